@@ -1,0 +1,95 @@
+"""Errors raised on bad input. Each kind of defect has its own class and carries
+the offending indices, so callers (CLI, Blender operators) can both print a
+clear message and select the culprits."""
+
+import numpy as np
+
+
+class MeshError(ValueError):
+    """Base class: the input is not a mesh the pipeline can work on."""
+
+    #: what the indices in ``indices`` refer to: 'vertex', 'edge', 'face'
+    element = "vertex"
+
+    def __init__(self, message, indices=()):
+        self.indices = np.asarray(indices, dtype=np.int64)
+        super().__init__(message)
+
+
+def _listing(indices, limit=8):
+    items = [str(tuple(int(v) for v in np.atleast_1d(i))) if np.ndim(i) else str(int(i))
+             for i in list(indices)[:limit]]
+    more = len(indices) - limit
+    return ", ".join(items) + (f" and {more} more" if more > 0 else "")
+
+
+class NonFiniteVertexError(MeshError):
+    element = "vertex"
+
+    def __init__(self, vertices):
+        super().__init__(f"vertex coordinates are not finite (NaN or inf) at vertices "
+                         f"{_listing(vertices)}", vertices)
+
+
+class BadFaceIndexError(MeshError):
+    element = "face"
+
+    def __init__(self, faces, vertex_count):
+        super().__init__(f"faces {_listing(faces)} refer to vertices outside 0..{vertex_count - 1}",
+                         faces)
+
+
+class DegenerateFaceError(MeshError):
+    """A face with fewer than three corners."""
+    element = "face"
+
+    def __init__(self, faces):
+        super().__init__(f"faces {_listing(faces)} have fewer than 3 vertices", faces)
+
+
+class RepeatedVertexError(MeshError):
+    element = "face"
+
+    def __init__(self, faces):
+        super().__init__(f"faces {_listing(faces)} use the same vertex more than once", faces)
+
+
+class ZeroAreaFaceError(MeshError):
+    element = "face"
+
+    def __init__(self, faces):
+        super().__init__(f"faces {_listing(faces)} have zero area", faces)
+
+
+class DuplicateFaceError(MeshError):
+    element = "face"
+
+    def __init__(self, face_pairs):
+        super().__init__(f"faces repeat another face on the same vertices: "
+                         f"(face, duplicate of) {_listing(face_pairs)}", face_pairs)
+
+
+class NonManifoldEdgeError(MeshError):
+    """An edge used by three or more faces (a 'book spine')."""
+    element = "edge"
+
+    def __init__(self, edges, counts):
+        self.counts = np.asarray(counts)
+        pairs = ", ".join(f"{tuple(int(v) for v in e)} by {int(c)} faces"
+                          for e, c in list(zip(edges, counts))[:8])
+        more = len(edges) - 8
+        super().__init__(f"edges shared by 3 or more faces (vertex pairs): {pairs}"
+                         + (f" and {more} more" if more > 0 else ""), edges)
+
+
+class NonManifoldVertexError(MeshError):
+    """A vertex whose faces do not form a single fan (a 'bow-tie')."""
+    element = "vertex"
+
+    def __init__(self, vertices):
+        super().__init__(f"non-manifold (bow-tie) vertices, where separate fans of faces "
+                         f"touch: {_listing(vertices)}", vertices)
+
+
+class UnreferencedVertexWarning(UserWarning):
+    """Vertices used by no face; they are dropped, which is harmless."""

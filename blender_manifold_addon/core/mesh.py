@@ -1,0 +1,184 @@
+"""The polygon mesh type and its half-edge connectivity.
+
+``PolyMesh`` stores faces the way Blender does: a flat array of corner
+vertices plus per-face offsets, so n-gons cost nothing extra and the arrays
+can be copied straight from a Blender mesh.
+
+``HalfEdges`` assumes no consistent orientation. Every face corner is a
+half-edge running from its vertex to the next corner's vertex; the twin of a
+half-edge may run the *same* way (``same_dir``), which marks an orientation
+seam as on a Möbius band. That is the normal case here, not an error.
+"""
+
+import numpy as np
+
+from .errors import NonManifoldEdgeError
+
+
+class PolyMesh:
+    """Vertices ``(V, 3)`` float64 and n-gon faces.
+
+    ``corner_verts[face_offsets[f]:face_offsets[f + 1]]`` are the vertices of
+    face ``f`` in winding order."""
+
+    __slots__ = ("vertices", "corner_verts", "face_offsets")
+
+    def __init__(self, vertices, corner_verts, face_offsets):
+        self.vertices = np.ascontiguousarray(vertices, dtype=np.float64).reshape(-1, 3)
+        self.corner_verts = np.ascontiguousarray(corner_verts, dtype=np.int64).ravel()
+        self.face_offsets = np.ascontiguousarray(face_offsets, dtype=np.int64).ravel()
+
+    @classmethod
+    def from_faces(cls, vertices, faces):
+        """Build from a list of vertex-index sequences, or an ``(F, k)`` array."""
+        if isinstance(faces, np.ndarray) and faces.ndim == 2:
+            f, k = faces.shape
+            return cls(vertices, faces.ravel(), np.arange(f + 1) * k)
+        sizes = np.fromiter((len(face) for face in faces), dtype=np.int64, count=len(faces))
+        offsets = np.zeros(len(faces) + 1, dtype=np.int64)
+        np.cumsum(sizes, out=offsets[1:])
+        corners = (np.fromiter((v for face in faces for v in face), dtype=np.int64,
+                               count=int(offsets[-1])))
+        return cls(vertices, corners, offsets)
+
+    @property
+    def n_vertices(self):
+        return len(self.vertices)
+
+    @property
+    def n_faces(self):
+        return len(self.face_offsets) - 1
+
+    @property
+    def n_corners(self):
+        return len(self.corner_verts)
+
+    @property
+    def face_sizes(self):
+        return np.diff(self.face_offsets)
+
+    @property
+    def corner_faces(self):
+        """Face index of every corner."""
+        return np.repeat(np.arange(self.n_faces, dtype=np.int64), self.face_sizes)
+
+    def is_uniform(self, k):
+        """True if every face has exactly ``k`` corners."""
+        return self.n_corners == k * self.n_faces and bool(np.all(self.face_sizes == k))
+
+    def faces(self):
+        """Faces as a list of lists (for I/O and tests; slow on huge meshes)."""
+        return [c.tolist() for c in np.split(self.corner_verts, self.face_offsets[1:-1])]
+
+    def next_corner(self):
+        """Index of the next corner within its face, for every corner."""
+        nxt = np.arange(1, self.n_corners + 1, dtype=np.int64)
+        nxt[self.face_offsets[1:] - 1] = self.face_offsets[:-1]
+        return nxt
+
+    def triangles(self):
+        """Fan triangulation ``(T, 3)`` keeping each face's winding."""
+        if self.is_uniform(3):
+            return self.corner_verts.reshape(-1, 3)
+        if self.is_uniform(4):
+            q = self.corner_verts.reshape(-1, 4)
+            return np.concatenate([q[:, [0, 1, 2]], q[:, [0, 2, 3]]]).reshape(2, -1, 3) \
+                .transpose(1, 0, 2).reshape(-1, 3)
+        sizes = self.face_sizes
+        n_tri = sizes - 2
+        first = np.repeat(self.face_offsets[:-1], n_tri)
+        # position of each triangle inside its face's fan: 0 .. size-3
+        step = np.arange(int(n_tri.sum()), dtype=np.int64) - np.repeat(
+            np.cumsum(n_tri) - n_tri, n_tri)
+        cv = self.corner_verts
+        return np.stack([cv[first], cv[first + step + 1], cv[first + step + 2]], axis=1)
+
+    def flipped(self, face_mask):
+        """A copy with the faces in ``face_mask`` wound the other way (each flipped
+        face keeps its first corner)."""
+        face_mask = np.asarray(face_mask, dtype=bool)
+        idx = np.arange(self.n_corners, dtype=np.int64)
+        start = np.repeat(self.face_offsets[:-1], self.face_sizes)
+        size = np.repeat(self.face_sizes, self.face_sizes)
+        local = idx - start
+        rev = start + (size - local) % size
+        pick = np.where(np.repeat(face_mask, self.face_sizes), rev, idx)
+        return PolyMesh(self.vertices.copy(), self.corner_verts[pick], self.face_offsets.copy())
+
+    def copy(self):
+        return PolyMesh(self.vertices.copy(), self.corner_verts.copy(), self.face_offsets.copy())
+
+    def __repr__(self):
+        return f"PolyMesh({self.n_vertices} vertices, {self.n_faces} faces)"
+
+
+class HalfEdges:
+    """Half-edge connectivity of a ``PolyMesh`` that allows orientation seams.
+
+    Half-edge ``h`` is corner ``h``: it starts at ``vert[h]`` and ends at
+    ``vert[next[h]]``, in face ``face[h]``. Arrays are indexed by half-edge
+    unless named ``edge_*`` (indexed by edge)."""
+
+    __slots__ = ("n_vertices", "n_faces", "vert", "next", "prev", "face", "edge", "twin",
+                 "same_dir", "edge_verts", "edge_canon", "edge_border")
+
+    @classmethod
+    def build(cls, mesh):
+        """Derive connectivity from face lists by sorting edge keys once.
+
+        Raises ``NonManifoldEdgeError`` for edges with three or more faces."""
+        self = cls()
+        self.n_vertices = mesh.n_vertices
+        self.n_faces = mesh.n_faces
+        self.vert = mesh.corner_verts
+        self.next = mesh.next_corner()
+        self.prev = np.empty_like(self.next)
+        self.prev[self.next] = np.arange(len(self.next), dtype=np.int64)
+        self.face = mesh.corner_faces
+        a, b = self.vert, self.vert[self.next]
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        keys = lo * np.int64(mesh.n_vertices) + hi
+        order = np.argsort(keys, kind="stable")
+        sk = keys[order]
+        is_first = np.empty(len(sk), dtype=bool)
+        is_first[:1] = True
+        np.not_equal(sk[1:], sk[:-1], out=is_first[1:])
+        starts = np.flatnonzero(is_first)
+        counts = np.diff(np.append(starts, len(sk)))
+        bad = np.flatnonzero(counts > 2)
+        if bad.size:
+            first = order[starts[bad]]
+            raise NonManifoldEdgeError(np.stack([lo[first], hi[first]], axis=1), counts[bad])
+        edge_sorted = np.cumsum(is_first) - 1
+        self.edge = np.empty(len(sk), dtype=np.int64)
+        self.edge[order] = edge_sorted
+        self.twin = np.full(len(sk), -1, dtype=np.int64)
+        pair = starts[counts == 2]
+        h0, h1 = order[pair], order[pair + 1]
+        self.twin[h0] = h1
+        self.twin[h1] = h0
+        self.edge_canon = order[starts]
+        self._finish()
+        return self
+
+    def _finish(self):
+        """Derived arrays shared by ``build`` and subdivision."""
+        has_twin = self.twin >= 0
+        self.same_dir = np.zeros(len(self.vert), dtype=bool)
+        t = self.twin[has_twin]
+        self.same_dir[has_twin] = self.vert[t] == self.vert[has_twin]
+        c = self.edge_canon
+        self.edge_verts = np.stack([self.vert[c], self.vert[self.next[c]]], axis=1)
+        self.edge_border = self.twin[c] < 0
+
+    @property
+    def n_halfedges(self):
+        return len(self.vert)
+
+    @property
+    def n_edges(self):
+        return len(self.edge_canon)
+
+    @property
+    def dest(self):
+        return self.vert[self.next]
