@@ -16,7 +16,7 @@ class MeshError(ValueError):
         super().__init__(message)
 
 
-def _listing(indices, limit=8):
+def listing(indices, limit=8):
     items = [str(tuple(int(v) for v in np.atleast_1d(i))) if np.ndim(i) else str(int(i))
              for i in list(indices)[:limit]]
     more = len(indices) - limit
@@ -28,14 +28,14 @@ class NonFiniteVertexError(MeshError):
 
     def __init__(self, vertices):
         super().__init__(f"vertex coordinates are not finite (NaN or inf) at vertices "
-                         f"{_listing(vertices)}", vertices)
+                         f"{listing(vertices)}", vertices)
 
 
 class BadFaceIndexError(MeshError):
     element = "face"
 
     def __init__(self, faces, vertex_count):
-        super().__init__(f"faces {_listing(faces)} refer to vertices outside 0..{vertex_count - 1}",
+        super().__init__(f"faces {listing(faces)} refer to vertices outside 0..{vertex_count - 1}",
                          faces)
 
 
@@ -44,21 +44,21 @@ class DegenerateFaceError(MeshError):
     element = "face"
 
     def __init__(self, faces):
-        super().__init__(f"faces {_listing(faces)} have fewer than 3 vertices", faces)
+        super().__init__(f"faces {listing(faces)} have fewer than 3 vertices", faces)
 
 
 class RepeatedVertexError(MeshError):
     element = "face"
 
     def __init__(self, faces):
-        super().__init__(f"faces {_listing(faces)} use the same vertex more than once", faces)
+        super().__init__(f"faces {listing(faces)} use the same vertex more than once", faces)
 
 
 class ZeroAreaFaceError(MeshError):
     element = "face"
 
     def __init__(self, faces):
-        super().__init__(f"faces {_listing(faces)} have zero area", faces)
+        super().__init__(f"faces {listing(faces)} have zero area", faces)
 
 
 class DuplicateFaceError(MeshError):
@@ -66,7 +66,7 @@ class DuplicateFaceError(MeshError):
 
     def __init__(self, face_pairs):
         super().__init__(f"faces repeat another face on the same vertices: "
-                         f"(face, duplicate of) {_listing(face_pairs)}", face_pairs)
+                         f"(face, duplicate of) {listing(face_pairs)}", face_pairs)
 
 
 class NonManifoldEdgeError(MeshError):
@@ -88,8 +88,13 @@ class NonManifoldVertexError(MeshError):
 
     def __init__(self, vertices):
         super().__init__(f"non-manifold (bow-tie) vertices, where separate fans of faces "
-                         f"touch: {_listing(vertices)}", vertices)
+                         f"touch: {listing(vertices)}", vertices)
 
 
 class UnreferencedVertexWarning(UserWarning):
-    """Vertices used by no face; they are dropped, which is harmless."""
+    """Vertices used by no face; they are ignored, which is harmless."""
+
+    def __init__(self, vertices):
+        self.indices = np.asarray(vertices, dtype=np.int64)
+        super().__init__(f"{len(vertices)} vertices are used by no face and are ignored: "
+                         f"{listing(vertices)}")

@@ -93,16 +93,31 @@ class PolyMesh:
         cv = self.corner_verts
         return np.stack([cv[first], cv[first + step + 1], cv[first + step + 2]], axis=1)
 
+    def vector_areas(self):
+        """Vector area of every face: half the sum of corner cross products,
+        well defined for non-planar n-gons; a quad fast path since subdivided
+        meshes are all quads."""
+        p = self.vertices
+        if self.is_uniform(4):
+            q = p[self.corner_verts.reshape(-1, 4)]
+            return 0.5 * np.cross(q[:, 2] - q[:, 0], q[:, 3] - q[:, 1])
+        cross = np.cross(p[self.corner_verts], p[self.corner_verts[self.next_corner()]])
+        faces = self.corner_faces
+        return 0.5 * np.stack([np.bincount(faces, weights=cross[:, k], minlength=self.n_faces)
+                               for k in range(3)], axis=1)
+
+    def reversed_corners(self):
+        """Corner permutation that reverses every face, keeping its first corner."""
+        sizes = self.face_sizes
+        start = np.repeat(self.face_offsets[:-1], sizes)
+        size = np.repeat(sizes, sizes)
+        return start + (size - (np.arange(self.n_corners, dtype=np.int64) - start)) % size
+
     def flipped(self, face_mask):
-        """A copy with the faces in ``face_mask`` wound the other way (each flipped
-        face keeps its first corner)."""
+        """A copy with the faces in ``face_mask`` wound the other way."""
         face_mask = np.asarray(face_mask, dtype=bool)
-        idx = np.arange(self.n_corners, dtype=np.int64)
-        start = np.repeat(self.face_offsets[:-1], self.face_sizes)
-        size = np.repeat(self.face_sizes, self.face_sizes)
-        local = idx - start
-        rev = start + (size - local) % size
-        pick = np.where(np.repeat(face_mask, self.face_sizes), rev, idx)
+        pick = np.where(np.repeat(face_mask, self.face_sizes), self.reversed_corners(),
+                        np.arange(self.n_corners, dtype=np.int64))
         return PolyMesh(self.vertices.copy(), self.corner_verts[pick], self.face_offsets.copy())
 
     def copy(self):
@@ -178,6 +193,12 @@ class HalfEdges:
     @property
     def n_edges(self):
         return len(self.edge_canon)
+
+    def face_offsets(self):
+        """Per-face corner offsets (corners of a face are contiguous)."""
+        if self.n_halfedges == 4 * self.n_faces:
+            return np.arange(self.n_faces + 1, dtype=np.int64) * 4
+        return np.searchsorted(self.face, np.arange(self.n_faces + 1)).astype(np.int64)
 
     @property
     def dest(self):

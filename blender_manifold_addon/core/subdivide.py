@@ -1,0 +1,198 @@
+"""Catmull-Clark subdivision that does not care how faces are wound.
+
+Every rule used here (face, edge and vertex points; sharp borders and creases)
+is symmetric in the direction of an edge, so the positions are the same
+whatever the winding of each face, and an orientation seam stays smooth
+instead of becoming a crease (unlike OpenSubdiv, which treats it as
+non-manifold).
+
+Refinement follows the halfedge scheme of Dupuy & Vanhoey: parent half-edge
+``h`` becomes the child quad ``4h .. 4h+3`` with corners at
+(vertex point, edge point of h, face point, edge point of prev h). Twins,
+edges and corner sides of the children follow from the parent's by formula,
+so no level after the first sorts anything.
+
+Vertex numbering matches Blender's: vertex points, then edge points, then
+face points.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .mesh import HalfEdges, PolyMesh
+
+
+@dataclass
+class Level:
+    """One subdivision level: positions, connectivity, per-edge sharpness and
+    the side (+1/-1) of each corner (see ``fans``)."""
+    positions: np.ndarray
+    he: HalfEdges
+    sharpness: np.ndarray
+    sides: np.ndarray
+
+    def mesh(self):
+        return PolyMesh(self.positions, self.he.vert, self.he.face_offsets())
+
+
+def _sum_by(index, values, n):
+    """Row sums of ``values`` (k, 3) grouped by ``index`` into ``n`` rows."""
+    out = np.empty((n, 3))
+    for k in range(3):
+        out[:, k] = np.bincount(index, weights=values[:, k], minlength=n)
+    return out
+
+
+def _face_points(p, he):
+    if he.n_halfedges == 4 * he.n_faces:
+        return p[he.vert].reshape(-1, 4, 3).mean(axis=1)
+    size = np.bincount(he.face, minlength=he.n_faces)
+    return _sum_by(he.face, p[he.vert], he.n_faces) / size[:, None]
+
+
+def _edge_points(p, he, fp, sharp):
+    ev = he.edge_verts
+    mid = 0.5 * (p[ev[:, 0]] + p[ev[:, 1]])
+    c = he.edge_canon
+    inner = ~he.edge_border
+    out = mid.copy()
+    t = he.twin[c[inner]]
+    smooth = 0.5 * mid[inner] + 0.25 * (fp[he.face[c[inner]]] + fp[he.face[t]])
+    # semi-sharp creases blend the smooth and sharp rules; sharpness >= 1 is fully sharp
+    w = np.clip(sharp[inner], 0.0, 1.0)[:, None]
+    out[inner] = (1.0 - w) * smooth + w * mid[inner]
+    return out
+
+
+def _vertex_points(p, he, fp, sharp, keep_corners):
+    n_v = len(p)
+    ev = he.edge_verts
+    a, b = ev[:, 0], ev[:, 1]
+    valence = np.bincount(a, minlength=n_v) + np.bincount(b, minlength=n_v)
+    nb_sum = _sum_by(a, p[b], n_v) + _sum_by(b, p[a], n_v)
+    fp_sum = _sum_by(he.vert, fp[he.face], n_v)
+    n = np.maximum(valence, 1)[:, None].astype(np.float64)
+    out = ((n - 2.0) * p + (nb_sum + fp_sum) / n) / n
+
+    # Edges count as sharp on borders and where a crease is set.
+    is_sharp = he.edge_border | (sharp > 0)
+    if not is_sharp.any():
+        return out
+    sa, sb = a[is_sharp], b[is_sharp]
+    n_sharp = np.bincount(sa, minlength=n_v) + np.bincount(sb, minlength=n_v)
+    s_nb = _sum_by(sa, p[sb], n_v) + _sum_by(sb, p[sa], n_v)
+    edge_s = np.where(he.edge_border, np.inf, sharp)[is_sharp]
+    s_sum = np.bincount(sa, weights=np.minimum(edge_s, 1.0), minlength=n_v) \
+        + np.bincount(sb, weights=np.minimum(edge_s, 1.0), minlength=n_v)
+    crease = n_sharp == 2
+    corner = n_sharp > 2
+    if keep_corners:
+        faces_at = np.bincount(he.vert, minlength=n_v)
+        on_border = np.bincount(a[he.edge_border], minlength=n_v) > 0
+        corner |= on_border & (faces_at == 1)
+        crease &= ~corner
+    sharp_pos = p.copy()
+    sharp_pos[crease] = (s_nb[crease] + 6.0 * p[crease]) / 8.0
+    special = crease | corner
+    # vertex sharpness: mean of its sharp edges' (capped) sharpness; borders are 1
+    w = np.where(special, s_sum / np.maximum(n_sharp, 1), 0.0)
+    w[corner & (n_sharp < 3)] = 1.0  # kept corners are fully sharp
+    w = np.clip(w, 0.0, 1.0)[:, None]
+    return np.where(special[:, None], (1.0 - w) * out + w * sharp_pos, out)
+
+
+def _refine_topology(he):
+    """Child connectivity of one Catmull-Clark step (all quads)."""
+    n_v, n_e, n_h = he.n_vertices, he.n_edges, he.n_halfedges
+    h = np.arange(n_h, dtype=np.int64)
+    nxt, prv = he.next, he.prev
+    child = HalfEdges()
+    child.n_vertices = n_v + n_e + he.n_faces
+    child.n_faces = n_h
+    vert = np.empty((n_h, 4), dtype=np.int64)
+    vert[:, 0] = he.vert
+    vert[:, 1] = n_v + he.edge
+    vert[:, 2] = n_v + n_e + he.face
+    vert[:, 3] = n_v + he.edge[prv]
+    child.vert = vert.ravel()
+    base = 4 * np.repeat(h, 4)
+    local = np.tile(np.arange(4, dtype=np.int64), n_h)
+    child.next = base + (local + 1) % 4
+    child.prev = base + (local + 3) % 4
+    child.face = base // 4
+
+    twin = np.empty((n_h, 4), dtype=np.int64)
+    twin[:, 1] = 4 * nxt + 2
+    twin[:, 2] = 4 * prv + 1
+    t = he.twin
+    has = t >= 0
+    ts = np.where(has, t, 0)
+    # halves of a parent edge pair up end to end; across a seam they run alike
+    twin[:, 0] = np.where(he.same_dir, 4 * ts, 4 * nxt[ts] + 3)
+    # half-edge 4h+3 lies on edge prev[h] near vert[h]: it is the "+3" child of h,
+    # i.e. the second half of parent half-edge prev[h]
+    tp = ts[prv]
+    twin[:, 3] = np.where(he.same_dir[prv], 4 * nxt[tp] + 3, 4 * tp)
+    twin[~has, 0] = -1
+    twin[~has[prv], 3] = -1
+    child.twin = twin.ravel()
+
+    # child edges: halves 2e (next to edge_verts[e, 0]) and 2e+1, then one
+    # interior edge per parent half-edge
+    near0 = he.vert == he.edge_verts[he.edge, 0]
+    edge = np.empty((n_h, 4), dtype=np.int64)
+    edge[:, 0] = 2 * he.edge + (~near0)
+    edge[:, 1] = 2 * n_e + h
+    edge[:, 2] = 2 * n_e + prv
+    # 4h+3 is on edge prev[h], next to vert[h] = the end vertex of prev[h]
+    near0_end = he.vert == he.edge_verts[he.edge[prv], 0]
+    edge[:, 3] = 2 * he.edge[prv] + (~near0_end)
+    child.edge = edge.ravel()
+    c = he.edge_canon
+    canon = np.empty(2 * n_e + n_h, dtype=np.int64)
+    canon[0:2 * n_e:2] = 4 * c
+    canon[1:2 * n_e:2] = 4 * nxt[c] + 3
+    canon[2 * n_e:] = 4 * h + 1
+    child.edge_canon = canon
+    child._finish()
+    return child
+
+
+def _refine_sides(he, sides):
+    """Corner sides of the children: a vertex point keeps its parent corner's
+    side; an edge point takes the canonical face as reference, flipped across
+    a seam; a face point has all its corners on one side."""
+    edge_side = np.where(he.same_dir & (np.arange(he.n_halfedges) != he.edge_canon[he.edge]),
+                         -1, 1).astype(np.int8)
+    out = np.empty((he.n_halfedges, 4), dtype=np.int8)
+    out[:, 0] = sides
+    out[:, 1] = edge_side
+    out[:, 2] = 1
+    out[:, 3] = edge_side[he.prev]
+    return out.ravel()
+
+
+def refine(level, keep_corners=False):
+    """One Catmull-Clark step."""
+    p, he, sharp = level.positions, level.he, level.sharpness
+    fp = _face_points(p, he)
+    ep = _edge_points(p, he, fp, sharp)
+    vp = _vertex_points(p, he, fp, sharp, keep_corners)
+    child_sharp = np.zeros(2 * he.n_edges + he.n_halfedges)
+    child_sharp[:2 * he.n_edges] = np.repeat(np.maximum(sharp - 1.0, 0.0), 2)
+    return Level(np.concatenate([vp, ep, fp]), _refine_topology(he), child_sharp,
+                 _refine_sides(he, level.sides))
+
+
+def subdivide(mesh, he, sides, levels, *, creases=None, keep_corners=False, progress=None):
+    """Subdivide ``levels`` times. ``creases`` maps edge index -> sharpness
+    (array of length ``he.n_edges``; >= 1 fully sharp for one level, larger
+    values stay sharp for more levels). Returns the last ``Level``."""
+    sharp = np.zeros(he.n_edges) if creases is None else np.asarray(creases, dtype=np.float64)
+    level = Level(mesh.vertices, he, sharp, np.asarray(sides, dtype=np.int8))
+    for i in range(levels):
+        if progress:
+            progress(f"subdividing level {i + 1}/{levels}", i / max(levels, 1))
+        level = refine(level, keep_corners)
+    return level
