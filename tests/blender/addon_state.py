@@ -1,0 +1,31 @@
+"""What of the add-on Blender currently holds: shared by conftest.py and install_probe.py,
+which runs in a subprocess of its own."""
+
+import sys
+
+import bpy
+
+REPOSITORY = "user_default"
+PACKAGE = "blender_manifold_addon"
+MODULE = f"bl_ext.{REPOSITORY}.{PACKAGE}"
+
+
+def loaded_modules():
+    """Names in sys.modules that belong to the add-on."""
+    return sorted(n for n in sys.modules if n == MODULE or n.startswith(MODULE + "."))
+
+
+def registered_classes():
+    """Every bpy class defined in the add-on's modules that Blender has registered."""
+    found, pending = set(), [bpy.types.bpy_struct]
+    while pending:
+        for cls in pending.pop().__subclasses__():
+            pending.append(cls)
+            if cls.__module__.startswith(MODULE) and cls.is_registered:
+                found.add(cls)
+    return found
+
+
+def repository_directory():
+    repo = next(r for r in bpy.context.preferences.extensions.repos if r.module == REPOSITORY)
+    return repo.directory

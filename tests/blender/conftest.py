@@ -1,0 +1,77 @@
+"""Integration harness: a real headless Blender (the bpy module) with the add-on set up the
+way Blender sets up an extension.
+
+Before bpy is imported, BLENDER_USER_RESOURCES points at a fresh temporary folder, so no
+test reads or writes a real user's Blender settings. The source package is linked into
+that folder's "user_default" extension repository and enabled with Blender's own
+addon_enable operator, which imports it as bl_ext.user_default.blender_manifold_addon.
+"""
+
+import atexit
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+
+if "bpy" in sys.modules:
+    raise RuntimeError("bpy was imported before tests/blender/conftest.py could give it a fresh user folder")
+
+USER_RESOURCES = Path(tempfile.mkdtemp(prefix="manifold-blender-user-"))
+# Registered before bpy is imported, so it runs after anything bpy does at exit.
+atexit.register(shutil.rmtree, USER_RESOURCES, ignore_errors=True)
+for _name in [n for n in os.environ if n.startswith("BLENDER_USER_")]:
+    del os.environ[_name]
+os.environ["BLENDER_USER_RESOURCES"] = str(USER_RESOURCES)
+
+import bpy  # noqa: E402
+import addon_utils  # noqa: E402  (Blender's own; importable once bpy is)
+
+from addon_state import MODULE, PACKAGE, repository_directory  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+SOURCE = ROOT / PACKAGE
+
+
+def enable_addon():
+    """Enable through Blender's operator (as the Preferences checkbox does); return the module."""
+    assert bpy.ops.preferences.addon_enable(module=MODULE) == {"FINISHED"}
+    return sys.modules[MODULE]
+
+
+def disable_addon():
+    assert bpy.ops.preferences.addon_disable(module=MODULE) == {"FINISHED"}
+
+
+@pytest.fixture(scope="session")
+def extension_link():
+    """The source package, linked into the temporary user_default repository."""
+    link = Path(repository_directory()) / PACKAGE
+    link.parent.mkdir(parents=True, exist_ok=True)
+    link.symlink_to(SOURCE, target_is_directory=True)
+    yield link
+    link.unlink()
+
+
+@pytest.fixture
+def addon(extension_link):
+    """The enabled add-on module; disabled again after the test, so each test starts from
+    the default preferences."""
+    module = enable_addon()
+    yield module
+    if addon_utils.check(MODULE)[1]:
+        disable_addon()
+
+
+@pytest.fixture
+def prefs(addon):
+    return bpy.context.preferences.addons[MODULE].preferences
+
+
+@pytest.fixture
+def empty_scene(addon):
+    """A new empty file, as File → New would give, with the add-on still enabled."""
+    assert bpy.ops.wm.read_homefile(use_empty=True) == {"FINISHED"}
+    return bpy.context.scene

@@ -1,0 +1,81 @@
+"""The built zip, installed the way a user installs it (Install from Disk), in a fresh
+user folder: Blender's own install operator, in a subprocess so the folder is set before
+bpy is imported."""
+
+import json
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+from bl_pkg.cli import blender_ext
+
+from conftest import ROOT, SOURCE
+
+PROBE = Path(__file__).with_name("install_probe.py")
+
+
+@pytest.fixture(scope="module")
+def dist(tmp_path_factory):
+    """The zips from scripts/build_extension.py: those dev.py built into MANIFOLD_DIST (the
+    files a user gets), or else built here with this bpy's builder."""
+    if os.environ.get("MANIFOLD_DIST"):
+        return Path(os.environ["MANIFOLD_DIST"])
+    out = tmp_path_factory.mktemp("dist")
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "build_extension.py"), "--output-dir", str(out)],
+                   check=True)
+    return out
+
+
+with open(SOURCE / "blender_manifest.toml", "rb") as _fh:
+    MANIFEST = tomllib.load(_fh)
+
+
+def zip_for(dist, platform):
+    path = dist / f"{MANIFEST['id']}-{MANIFEST['version']}-{platform.replace('-', '_')}.zip"
+    assert path.exists(), f"{path.name} was not built"
+    return path
+
+
+@pytest.fixture(scope="module")
+def probe(dist, tmp_path_factory):
+    this = blender_ext.platform_from_this_system()
+    other = "windows-x64" if this != "windows-x64" else "linux-x64"
+    user = tmp_path_factory.mktemp("user")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("BLENDER_USER_")}
+    env["BLENDER_USER_RESOURCES"] = str(user)
+    run = subprocess.run([sys.executable, str(PROBE), str(zip_for(dist, this)), str(zip_for(dist, other))],
+                         env=env, cwd=PROBE.parent, capture_output=True, text=True)
+    print(run.stdout, run.stderr)
+    assert run.returncode == 0
+    line = next(line for line in run.stdout.splitlines() if line.startswith("PROBE "))
+    return json.loads(line[len("PROBE "):]) | {"user": str(user)}
+
+
+def test_zip_for_another_platform_is_refused(probe):
+    assert probe["other_platform"]["installed"] is False
+    assert probe["other_platform"]["enabled"] is False
+
+
+def test_installs_and_enables_from_the_user_folder(probe):
+    assert probe["result"] == ["FINISHED"]
+    assert probe["check"] == [True, True]
+    assert Path(probe["module_file"]).is_relative_to(probe["user"])
+
+
+def test_installed_preferences_have_their_defaults(probe):
+    assert probe["prefs"] == {"thickness_mm": 2.0, "subdivision_levels": 3, "live_rebuild": True}
+
+
+def test_bundled_manifold3d_wheel_is_unpacked(probe):
+    version = {Path(w).name.split("-")[1] for w in MANIFEST["wheels"]}.pop()
+    assert f"manifold3d-{version}.dist-info" in probe["wheel_files"]
+    assert any(name.startswith("manifold3d.") and name.endswith((".so", ".pyd")) for name in probe["wheel_files"])
+
+
+def test_disable_leaves_nothing_registered(probe):
+    assert "ManifoldPreferences" in probe["classes"]
+    assert probe["after_disable"] == {
+        "check": [False, False], "in_preferences": False, "still_registered": [], "modules": []}

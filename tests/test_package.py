@@ -1,0 +1,61 @@
+"""The package as plain Python sees it: importable without Blender, pinned consistently."""
+
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# Prepended to the code the subprocess runs: from then on every Blender module fails to
+# import, as in a plain Python where bpy was never installed.
+BLOCK_BLENDER = """
+import importlib.abc, sys
+BLENDER_MODULES = {"bpy", "bpy_extras", "bmesh", "mathutils", "gpu", "gpu_extras", "blf", "bl_math",
+                   "aud", "idprop", "imbuf", "freestyle", "addon_utils"}
+
+class BlockBlender(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.partition(".")[0] in BLENDER_MODULES:
+            raise ImportError(f"{name} is blocked: this Python stands for one without Blender")
+        return None
+
+sys.meta_path.insert(0, BlockBlender())
+"""
+
+
+def run_without_blender(code, cwd):
+    return subprocess.run([sys.executable, "-c", BLOCK_BLENDER + code], cwd=cwd, capture_output=True, text=True)
+
+
+def test_package_and_core_import_without_bpy():
+    run = run_without_blender(
+        "import blender_manifold_addon, blender_manifold_addon.core\n"
+        "assert 'bpy' not in sys.modules\n", cwd=ROOT)
+    assert run.returncode == 0, run.stderr
+
+
+def test_the_blocker_catches_a_top_level_bpy_import(tmp_path):
+    (tmp_path / "needs_blender").mkdir()
+    (tmp_path / "needs_blender" / "__init__.py").write_text("import bpy\n")
+    run = run_without_blender("import needs_blender\n", cwd=tmp_path)
+    assert run.returncode != 0
+    assert "bpy is blocked" in run.stderr
+
+
+def pins(requirements):
+    lines = (line.split("#")[0].strip() for line in (ROOT / requirements).read_text().splitlines())
+    return dict(line.split("==") for line in lines if line)
+
+
+def test_blender42_venv_pins_the_same_packages_but_bpy():
+    dev, lts = pins("requirements-dev.txt"), pins("requirements-blender42.txt")
+    assert dev.pop("bpy") == "5.0.1"
+    assert lts.pop("bpy").startswith("4.2.")
+    assert dev == lts
+
+
+def test_bundled_wheels_are_the_pinned_manifold3d():
+    with open(ROOT / "blender_manifold_addon" / "blender_manifest.toml", "rb") as fh:
+        wheels = tomllib.load(fh)["wheels"]
+    assert {Path(w).name.split("-")[1] for w in wheels} == {pins("requirements-dev.txt")["manifold3d"]}
