@@ -120,6 +120,13 @@ class PolyMesh:
                         np.arange(self.n_corners, dtype=np.int64))
         return PolyMesh(self.vertices.copy(), self.corner_verts[pick], self.face_offsets.copy())
 
+    def without_unused(self):
+        """A copy without vertices that no face uses."""
+        used = np.zeros(self.n_vertices, dtype=bool)
+        used[self.corner_verts] = True
+        new_index = np.cumsum(used) - 1
+        return PolyMesh(self.vertices[used], new_index[self.corner_verts], self.face_offsets.copy())
+
     def copy(self):
         return PolyMesh(self.vertices.copy(), self.corner_verts.copy(), self.face_offsets.copy())
 

@@ -21,7 +21,7 @@ from .mesh import PolyMesh
 @dataclass
 class Solid:
     mesh: PolyMesh
-    #: surface face of each solid face (-1 for rim quads)
+    #: surface face each solid face was made from (for a rim quad: the face of its border edge)
     source_face: np.ndarray
     #: +1 for the copy wound as stored, -1 for the reversed copy, 0 for rims
     sheet: np.ndarray
@@ -82,7 +82,7 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     corners = np.concatenate([own, other[rev], rims])
     face_offsets = np.concatenate([offsets, offsets[1:] + offsets[-1],
                                    2 * offsets[-1] + 4 * np.arange(1, len(border) + 1)])
-    source = np.concatenate([np.arange(n_f), np.arange(n_f), np.full(len(border), -1)])
+    source = np.concatenate([np.arange(n_f), np.arange(n_f), he.face[border]])
     sheet = np.concatenate([np.ones(n_f, np.int8), -np.ones(n_f, np.int8),
                             np.zeros(len(border), np.int8)])
     mesh = PolyMesh(points, corners, face_offsets)

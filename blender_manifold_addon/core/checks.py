@@ -1,0 +1,200 @@
+"""Print checks on a thickened solid.
+
+manifold3d confirms that every half-edge has an opposite, but not outward
+orientation, folds or self-intersections, so those are checked here. Each
+check is one small function; ``check_solid`` runs them all and collects a
+``Report``."""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import MeshError
+from .intersect import self_intersections
+from .mesh import HalfEdges, PolyMesh
+from .topology import classify, face_components
+
+
+@dataclass
+class Report:
+    valid: bool
+    problems: list
+    manifold: str
+    volume: float
+    area: float
+    bbox: list
+    genus: int
+    expected_genus: object
+    shells: list
+    folds: dict
+    self_intersections: dict
+    min_wall: dict
+    #: surface faces worth showing to the artist (folded or intersecting)
+    bad_surface_faces: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+
+    def as_dict(self):
+        return {"valid": self.valid, "problems": self.problems, "manifold": self.manifold,
+                "volume": self.volume, "area": self.area, "bbox": self.bbox,
+                "genus": self.genus, "expected_genus": self.expected_genus,
+                "shells": self.shells, "folds": self.folds,
+                "self_intersections": self.self_intersections, "min_wall": self.min_wall}
+
+
+def manifold_status(vertices, triangles):
+    """manifold3d's verdict and volume, or ('unavailable', nan) without it."""
+    try:
+        import manifold3d
+    except ImportError:
+        return "unavailable", float("nan")
+    mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
+                           tri_verts=np.ascontiguousarray(triangles, dtype=np.uint32))
+    solid = manifold3d.Manifold(mesh)
+    status = solid.status()
+    return status.name, float(solid.volume())
+
+
+def signed_volumes(vertices, triangles, labels, n):
+    """Signed volume enclosed by the triangles of each label."""
+    p = vertices[triangles]
+    six = np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))
+    return np.bincount(labels, weights=six, minlength=n) / 6.0
+
+
+def folded_faces(solid, surface_area):
+    """Surface faces whose offset copy turned over: its normal no longer
+    points the way of the surface face it was offset from."""
+    offset_area = solid.mesh.vector_areas()
+    sheet_faces = np.flatnonzero(solid.sheet != 0)
+    expected = surface_area[solid.source_face[sheet_faces]] * solid.sheet[sheet_faces, None]
+    dot = np.einsum("ij,ij->i", offset_area[sheet_faces], expected)
+    return np.unique(solid.source_face[sheet_faces[dot <= 0]])
+
+
+def curvature_radius(positions, he, normals):
+    """Per vertex, the smallest radius of curvature along its edges, estimated
+    from the turn of the (sign-free) vertex normal over the edge length."""
+    a, b = he.edge_verts[:, 0], he.edge_verts[:, 1]
+    cos = np.abs(np.einsum("ij,ij->i", normals[a], normals[b]))
+    angle = np.arccos(np.clip(cos, -1.0, 1.0))
+    length = np.linalg.norm(positions[a] - positions[b], axis=1)
+    kappa = angle / np.maximum(length, 1e-300)
+    k_v = np.zeros(len(positions))
+    np.maximum.at(k_v, a, kappa)
+    np.maximum.at(k_v, b, kappa)
+    with np.errstate(divide="ignore"):
+        return 1.0 / k_v
+
+
+def fold_report(solid, positions, he, surface_area):
+    faces = folded_faces(solid, surface_area)
+    out = {"count": int(len(faces)), "faces": faces[:100].tolist()}
+    if len(faces):
+        radius = curvature_radius(positions, he, solid.normals)
+        # the tightest bend among the folded faces' corners says how much
+        folded = np.zeros(he.n_faces, dtype=bool)
+        folded[faces] = True
+        verts = he.vert[folded[he.face]]
+        worst = verts[np.argmin(radius[verts])]
+        out["worst"] = {"vertex": int(worst), "radius": float(radius[worst]),
+                        "half_thickness": float(0.5 * solid.thickness),
+                        "ratio": float(0.5 * solid.thickness / radius[worst])}
+    return out
+
+
+def wall_report(solid, positions, he, surface_area, sides):
+    """Thinnest wall: the distance between a vertex's two offset points,
+    measured along each of its faces' normals."""
+    unit = surface_area / np.maximum(np.linalg.norm(surface_area, axis=1), 1e-300)[:, None]
+    gap = solid.mesh.vertices[0::2] - solid.mesh.vertices[1::2]
+    wall = sides * np.einsum("ij,ij->i", gap[he.vert], unit[he.face])
+    i = int(np.argmin(wall))
+    return {"value": float(wall[i]), "vertex": int(he.vert[i]), "target": float(solid.thickness)}
+
+
+def expected_shells(topology):
+    """Per surface component: (number of shells, genus of each shell). A
+    component with a border or a single side thickens to one shell of genus
+    1 - χ; a closed two-sided one to an outer and an inner shell of its genus."""
+    return [(1, 1 - c.euler) if (c.borders or c.sides == 1) else (2, c.genus)
+            for c in topology.components]
+
+
+def check_solid(solid, positions, he, sides, topology, *, intersections=True, progress=None):
+    """Run every print check on ``solid``, built from the surface
+    (``positions``, ``he``, ``sides``) whose classification is ``topology``."""
+    problems = []
+    mesh = solid.mesh
+    triangles = mesh.triangles()
+    tri_face = np.repeat(np.arange(mesh.n_faces), mesh.face_sizes - 2)
+    if progress:
+        progress("checking watertightness", 0.0)
+    status, m_volume = manifold_status(mesh.vertices, triangles)
+    if status != "NoError":
+        problems.append(f"manifold3d rejects the solid: {status}")
+
+    try:
+        solid_he = HalfEdges.build(mesh)
+    except MeshError as err:
+        problems.append(str(err))
+        solid_he = None
+    shells, genus = [], None
+    expected = expected_shells(topology)
+    if solid_he is not None:
+        if (solid_he.twin < 0).any():
+            problems.append(f"the solid has {int((solid_he.twin < 0).sum())} open edges")
+        if solid_he.same_dir.any():
+            problems.append("the solid's faces are not consistently wound")
+        shell_of_face, n_shells = face_components(solid_he)
+        volumes = signed_volumes(mesh.vertices, triangles, shell_of_face[tri_face], n_shells)
+        solid_topology = classify(solid_he)
+        genus = int(sum(c.genus for c in solid_topology.components))
+        # which surface component each shell came from
+        comp_of_shell = np.zeros(n_shells, dtype=np.int64)
+        comp_of_shell[shell_of_face] = topology.face_component[solid.source_face]
+        for ci, (count, g) in enumerate(expected):
+            own = np.flatnonzero(comp_of_shell == ci)
+            vols = volumes[own]
+            gens = [solid_topology.components[s].genus for s in own]
+            shells.append({"component": ci, "volumes": vols.tolist(), "genus": gens})
+            if len(own) != count:
+                problems.append(f"surface component {ci} gave {len(own)} shells, expected {count}")
+            elif any(x != g for x in gens):
+                problems.append(f"surface component {ci}: shell genus {gens}, expected {g}")
+            if len(own) and (vols.sum() <= 0 or vols[np.argmax(np.abs(vols))] <= 0):
+                problems.append(f"surface component {ci} is inside out (volume {vols.sum():.6g})")
+
+    surface_area = PolyMesh(positions, he.vert, he.face_offsets()).vector_areas()
+    if progress:
+        progress("checking folds", 0.4)
+    folds = fold_report(solid, positions, he, surface_area)
+    if folds["count"]:
+        w = folds["worst"]
+        problems.append(f"{folds['count']} faces fold over: half the thickness "
+                        f"({w['half_thickness']:.4g}) exceeds the bend radius "
+                        f"({w['radius']:.4g}) near surface vertex {w['vertex']}")
+    wall = wall_report(solid, positions, he, surface_area, sides)
+
+    inter = {"count": None, "pairs": []}
+    bad_faces = [np.asarray(folds["faces"], dtype=np.int64)]
+    if intersections:
+        if progress:
+            progress("checking self-intersections", 0.6)
+        pairs = self_intersections(mesh.vertices, triangles)
+        src = solid.source_face[tri_face[pairs]].reshape(-1, 2)
+        inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}
+        if len(pairs):
+            problems.append(f"{len(pairs)} pairs of triangles intersect, e.g. offsets of "
+                            f"surface faces {src[0].tolist()}")
+            bad_faces.append(src.ravel())
+
+    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    tri_area = 0.5 * np.linalg.norm(np.cross(
+        mesh.vertices[triangles[:, 1]] - mesh.vertices[triangles[:, 0]],
+        mesh.vertices[triangles[:, 2]] - mesh.vertices[triangles[:, 0]]), axis=1)
+    volume = float(sum(sum(s["volumes"]) for s in shells)) if shells else m_volume
+    exp_genus = sum(c * g for c, g in expected) if len(expected) else None
+    return Report(valid=not problems, problems=problems, manifold=status, volume=volume,
+                  area=float(tri_area.sum()), bbox=[lo.tolist(), hi.tolist()], genus=genus,
+                  expected_genus=exp_genus, shells=shells, folds=folds,
+                  self_intersections=inter, min_wall=wall,
+                  bad_surface_faces=np.unique(np.concatenate(bad_faces)))

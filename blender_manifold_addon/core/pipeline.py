@@ -1,0 +1,115 @@
+"""The whole core in one call: validate → classify → subdivide → thicken → check.
+
+``progress``, where given, is called as ``progress(stage, fraction)`` with
+fraction in [0, 1]; the CLI prints it, Blender shows it in the status bar."""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .checks import check_solid
+from .subdivide import subdivide
+from .thicken import thicken
+from .topology import classify
+from .validate import validate
+
+
+@dataclass
+class Build:
+    topology: object
+    #: the last subdivision level (positions, connectivity, corner sides)
+    surface: object
+    solid: object = None
+    report: object = None
+    timings: dict = field(default_factory=dict)
+
+    def as_dict(self):
+        """The JSON the CLI prints: control-mesh topology at the top level, then
+        the subdivided surface, then the solid and its checks."""
+        out = dict(self.topology.summary())
+        out["subdivided"] = {"vertices": int(self.surface.he.n_vertices),
+                             "faces": int(self.surface.he.n_faces)}
+        if self.solid is not None:
+            solid = {"vertices": int(self.solid.mesh.n_vertices),
+                     "faces": int(self.solid.mesh.n_faces),
+                     "triangles": int((self.solid.mesh.face_sizes - 2).sum()),
+                     "thickness": self.solid.thickness}
+            if self.report is not None:
+                solid.update(self.report.as_dict())
+            out["solid"] = solid
+        out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
+        return out
+
+
+def crease_sharpness(he, edges, sharpness):
+    """Per-edge sharpness array from vertex pairs ``edges`` (k, 2)."""
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    n = np.int64(he.n_vertices)
+    keys = np.minimum(he.edge_verts[:, 0], he.edge_verts[:, 1]) * n \
+        + np.maximum(he.edge_verts[:, 0], he.edge_verts[:, 1])
+    want = edges.min(axis=1) * n + edges.max(axis=1)
+    order = np.argsort(keys)
+    pos = np.searchsorted(keys[order], want)
+    pos = np.minimum(pos, len(keys) - 1)
+    missing = keys[order][pos] != want
+    if missing.any():
+        raise ValueError(f"crease edges are not edges of the mesh: "
+                         f"{edges[missing][:8].tolist()}")
+    out = np.zeros(he.n_edges)
+    out[order[pos]] = np.broadcast_to(np.asarray(sharpness, dtype=np.float64), len(want))
+    return out
+
+
+def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, creases=None,
+          check=True, intersections=True, progress=None):
+    """Run the pipeline on a ``PolyMesh``. ``thickness=None`` stops after
+    subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``.
+    Raises a ``MeshError`` subclass on bad input."""
+    timings = {}
+    clock = time.perf_counter()
+
+    def lap(name):
+        nonlocal clock
+        now = time.perf_counter()
+        timings[name] = now - clock
+        clock = now
+
+    if progress:
+        progress("validating", 0.0)
+    he, sides = validate(mesh)
+    if np.bincount(mesh.corner_verts, minlength=mesh.n_vertices).min(initial=1) == 0:
+        # validate warned; drop them so no stray points reach the output
+        mesh = mesh.without_unused()
+        he, sides = validate(mesh)
+    topology = classify(he)
+    lap("validate")
+    sharp = None if creases is None else crease_sharpness(he, *creases)
+
+    def sub_progress(stage, fraction):
+        if progress:
+            progress(stage, 0.05 + 0.45 * fraction)
+
+    surface = subdivide(mesh, he, sides, levels, creases=sharp, keep_corners=keep_corners,
+                        progress=sub_progress)
+    lap("subdivide")
+    result = Build(topology, surface, timings=timings)
+    if thickness is None:
+        return result
+    if not thickness > 0:
+        raise ValueError(f"thickness must be positive, got {thickness}")
+    if progress:
+        progress("thickening", 0.5)
+    result.solid = thicken(surface.positions, surface.he, surface.sides, thickness, even=even)
+    lap("thicken")
+    if check:
+        def check_progress(stage, fraction):
+            if progress:
+                progress(stage, 0.6 + 0.4 * fraction)
+        result.report = check_solid(result.solid, surface.positions, surface.he, surface.sides,
+                                    topology, intersections=intersections,
+                                    progress=check_progress)
+        lap("check")
+    if progress:
+        progress("done", 1.0)
+    return result
