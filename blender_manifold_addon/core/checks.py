@@ -119,9 +119,11 @@ def expected_shells(topology):
             for c in topology.components]
 
 
-def check_solid(solid, positions, he, sides, topology, *, intersections=True, progress=None):
-    """Run every print check on ``solid``, built from the surface
-    (``positions``, ``he``, ``sides``) whose classification is ``topology``."""
+def check_solid(solid, surface, topology, *, intersections=True, progress=None):
+    """Run every print check on ``solid``, built from the subdivided
+    ``surface`` (a ``subdivide.Level``) of the control mesh whose
+    classification is ``topology``."""
+    positions, he, sides = surface.positions, surface.he, surface.sides
     problems = []
     mesh = solid.mesh
     triangles = mesh.triangles()
@@ -150,7 +152,8 @@ def check_solid(solid, positions, he, sides, topology, *, intersections=True, pr
         genus = int(sum(c.genus for c in solid_topology.components))
         # which surface component each shell came from
         comp_of_shell = np.zeros(n_shells, dtype=np.int64)
-        comp_of_shell[shell_of_face] = topology.face_component[solid.source_face]
+        comp_of_shell[shell_of_face] = topology.face_component[
+            surface.control_face[solid.source_face]]
         for ci, (count, g) in enumerate(expected):
             own = np.flatnonzero(comp_of_shell == ci)
             vols = volumes[own]

@@ -106,9 +106,8 @@ def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, crea
         def check_progress(stage, fraction):
             if progress:
                 progress(stage, 0.6 + 0.4 * fraction)
-        result.report = check_solid(result.solid, surface.positions, surface.he, surface.sides,
-                                    topology, intersections=intersections,
-                                    progress=check_progress)
+        result.report = check_solid(result.solid, surface, topology,
+                                    intersections=intersections, progress=check_progress)
         lap("check")
     if progress:
         progress("done", 1.0)

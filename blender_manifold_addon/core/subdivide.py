@@ -25,12 +25,14 @@ from .mesh import HalfEdges, PolyMesh
 
 @dataclass
 class Level:
-    """One subdivision level: positions, connectivity, per-edge sharpness and
-    the side (+1/-1) of each corner (see ``fans``)."""
+    """One subdivision level: positions, connectivity, per-edge sharpness,
+    the side (+1/-1) of each corner (see ``fans``) and the control face each
+    face descends from."""
     positions: np.ndarray
     he: HalfEdges
     sharpness: np.ndarray
     sides: np.ndarray
+    control_face: np.ndarray
 
     def mesh(self):
         return PolyMesh(self.positions, self.he.vert, self.he.face_offsets())
@@ -181,8 +183,9 @@ def refine(level, keep_corners=False):
     vp = _vertex_points(p, he, fp, sharp, keep_corners)
     child_sharp = np.zeros(2 * he.n_edges + he.n_halfedges)
     child_sharp[:2 * he.n_edges] = np.repeat(np.maximum(sharp - 1.0, 0.0), 2)
+    # child face h is the quad at parent half-edge h
     return Level(np.concatenate([vp, ep, fp]), _refine_topology(he), child_sharp,
-                 _refine_sides(he, level.sides))
+                 _refine_sides(he, level.sides), level.control_face[he.face])
 
 
 def subdivide(mesh, he, sides, levels, *, creases=None, keep_corners=False, progress=None):
@@ -190,7 +193,8 @@ def subdivide(mesh, he, sides, levels, *, creases=None, keep_corners=False, prog
     (array of length ``he.n_edges``; >= 1 fully sharp for one level, larger
     values stay sharp for more levels). Returns the last ``Level``."""
     sharp = np.zeros(he.n_edges) if creases is None else np.asarray(creases, dtype=np.float64)
-    level = Level(mesh.vertices, he, sharp, np.asarray(sides, dtype=np.int8))
+    level = Level(mesh.vertices, he, sharp, np.asarray(sides, dtype=np.int8),
+                  np.arange(mesh.n_faces, dtype=np.int64))
     for i in range(levels):
         if progress:
             progress(f"subdividing level {i + 1}/{levels}", i / max(levels, 1))

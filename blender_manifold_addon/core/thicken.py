@@ -45,10 +45,11 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     """Build the closed solid of wall thickness ``thickness`` around the
     surface given by ``positions``, connectivity ``he`` and corner ``sides``.
 
-    With ``even``, each vertex moves (t/2)/cos along its normal, cos being the
-    area-weighted mean cosine to its faces' normals, so the wall measured
-    perpendicular to the faces is t rather than the offset along the vertex
-    normal; ``max_stretch`` caps that factor at sharp spikes."""
+    With ``even``, each vertex moves the distance d along its normal that
+    best keeps the wall t measured perpendicular to its faces: d cos = t/2 in
+    the least-squares sense over its faces (area-weighted), so a crease of
+    90° gets d = t/2 · √2 instead of thinning the wall. ``max_stretch`` caps
+    d / (t/2) at sharp spikes."""
     corner_verts = he.vert
     offsets = he.face_offsets()
     surface = PolyMesh(positions, corner_verts, offsets)
@@ -61,9 +62,9 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
         cos = sides * np.einsum("ij,ij->i", area_vec[he.face], normals[corner_verts]) \
             / np.maximum(area[he.face], 1e-300)
         w = area[he.face]
-        mean_cos = np.bincount(corner_verts, weights=w * cos, minlength=n_v) \
-            / np.maximum(np.bincount(corner_verts, weights=w, minlength=n_v), 1e-300)
-        dist = half / np.clip(mean_cos, 1.0 / max_stretch, 1.0)
+        stretch = np.bincount(corner_verts, weights=w * cos, minlength=n_v) \
+            / np.maximum(np.bincount(corner_verts, weights=w * cos * cos, minlength=n_v), 1e-300)
+        dist = half * np.clip(stretch, 1.0, max_stretch)
     else:
         dist = np.full(n_v, half)
     shift = normals * dist[:, None]
