@@ -11,7 +11,7 @@ import time
 import warnings
 
 from .errors import MeshError
-from .io import ObjParseError, read_obj, write_obj, write_stl
+from .io import MeshFileError, read_obj, write_obj, write_stl
 from .pipeline import build
 
 DEFAULT_THICKNESS = 2.0
@@ -79,7 +79,9 @@ def main(argv=None):
                            intersections=not args.no_intersections, progress=progress)
         for w in caught:
             print(f"warning: {w.message}", file=sys.stderr)
-    except (MeshError, ObjParseError) as err:
+    except MeshFileError as err:
+        return fail(str(err))
+    except MeshError as err:
         return fail(f"{args.input}: {err}")
     except OSError as err:
         return fail(f"{args.input}: {err.strerror or err}")
