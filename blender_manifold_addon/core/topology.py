@@ -74,6 +74,18 @@ def orientation_cover(he):
     return components(2 * he.n_faces, a, b)
 
 
+def orientation_flips(he):
+    """Faces to flip so that every two-sided component is consistently wound
+    (each keeps the winding of its lowest-numbered face). Single-sided
+    components have no such winding and are left alone."""
+    face_comp, n_comp = face_components(he)
+    cover = orientation_cover(he)
+    sheet0 = cover[0::2]
+    _, ref = np.unique(face_comp, return_index=True)
+    two_sided = sheet0 != cover[1::2]
+    return two_sided & (sheet0 != sheet0[ref[face_comp]])
+
+
 def border_loops(he):
     """Vertex cycles of the border loops. Each border vertex of a manifold has
     exactly two border edges, so walking from neighbour to neighbour closes

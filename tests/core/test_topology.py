@@ -3,7 +3,8 @@
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from blender_manifold_addon.core.topology import classify
+from blender_manifold_addon.core.mesh import HalfEdges
+from blender_manifold_addon.core.topology import classify, orientation_flips
 from blender_manifold_addon.core.validate import validate
 
 from . import surfaces
@@ -65,3 +66,17 @@ def test_components_are_counted_separately():
     got = sorted((c.sides, c.borders, c.genus) for c in top.components)
     assert got == [(1, 1, 1), (2, 0, 1)]
     assert np.bincount(top.face_component).tolist() == [c.faces for c in top.components]
+
+
+@settings(max_examples=30, deadline=None)
+@given(any_surfaces(), st.data())
+def test_orientation_flips_wind_two_sided_components_consistently(surface, data):
+    flips = data.draw(face_flips(surface.mesh.n_faces))
+    mesh = surface.mesh.flipped(flips)
+    top, he = summary(mesh)
+    fixed = HalfEdges.build(mesh.flipped(orientation_flips(he)))
+    seams = fixed.face[fixed.same_dir]
+    single = [i for i, c in enumerate(top.components) if c.sides == 1]
+    assert set(top.face_component[seams].tolist()) <= set(single)
+    assert all(fixed.same_dir[np.isin(fixed.face, np.flatnonzero(top.face_component == i))].any()
+               for i in single)
