@@ -12,6 +12,7 @@ import os
 import shutil
 import sys
 import tempfile
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -33,6 +34,8 @@ from addon_state import MODULE, PACKAGE, repository_directory  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SOURCE = ROOT / PACKAGE
+with open(SOURCE / "blender_manifest.toml", "rb") as _fh:
+    MANIFEST = tomllib.load(_fh)
 
 
 def enable_addon():

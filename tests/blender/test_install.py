@@ -6,15 +6,16 @@ import json
 import os
 import subprocess
 import sys
-import tomllib
+import zipfile
 from pathlib import Path
 
 import pytest
 from bl_pkg.cli import blender_ext
 
-from conftest import ROOT, SOURCE
+from conftest import MANIFEST, ROOT
 
 PROBE = Path(__file__).with_name("install_probe.py")
+THIS_PLATFORM = blender_ext.platform_from_this_system()
 
 
 @pytest.fixture(scope="module")
@@ -29,10 +30,6 @@ def dist(tmp_path_factory):
     return out
 
 
-with open(SOURCE / "blender_manifest.toml", "rb") as _fh:
-    MANIFEST = tomllib.load(_fh)
-
-
 def zip_for(dist, platform):
     path = dist / f"{MANIFEST['id']}-{MANIFEST['version']}-{platform.replace('-', '_')}.zip"
     assert path.exists(), f"{path.name} was not built"
@@ -41,17 +38,27 @@ def zip_for(dist, platform):
 
 @pytest.fixture(scope="module")
 def probe(dist, tmp_path_factory):
-    this = blender_ext.platform_from_this_system()
-    other = "windows-x64" if this != "windows-x64" else "linux-x64"
+    other = "windows-x64" if THIS_PLATFORM != "windows-x64" else "linux-x64"
     user = tmp_path_factory.mktemp("user")
     env = {k: v for k, v in os.environ.items() if not k.startswith("BLENDER_USER_")}
     env["BLENDER_USER_RESOURCES"] = str(user)
-    run = subprocess.run([sys.executable, str(PROBE), str(zip_for(dist, this)), str(zip_for(dist, other))],
+    run = subprocess.run([sys.executable, str(PROBE), str(zip_for(dist, THIS_PLATFORM)), str(zip_for(dist, other))],
                          env=env, cwd=PROBE.parent, capture_output=True, text=True)
     print(run.stdout, run.stderr)
     assert run.returncode == 0
     line = next(line for line in run.stdout.splitlines() if line.startswith("PROBE "))
     return json.loads(line[len("PROBE "):]) | {"user": str(user)}
+
+
+def test_zip_holds_the_package_and_only_this_platforms_wheels(dist):
+    with zipfile.ZipFile(zip_for(dist, THIS_PLATFORM)) as archive:
+        names = archive.namelist()
+    assert {"blender_manifest.toml", "__init__.py", "preferences.py"} <= set(names)
+    assert [n for n in names if "__pycache__" in n or n.endswith(".pyc") or Path(n).name.startswith("test")] == []
+    expected = {w.removeprefix("./") for w in MANIFEST["wheels"]
+                if blender_ext.blender_platform_compatible_with_wheel_platform_from_filepath(THIS_PLATFORM, w)}
+    assert len(expected) == 2  # cp311 and cp313
+    assert {n for n in names if n.endswith(".whl")} == expected
 
 
 def test_zip_for_another_platform_is_refused(probe):

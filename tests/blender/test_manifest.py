@@ -1,11 +1,9 @@
 """blender_manifest.toml as Blender's own extension tools judge it."""
 
-import tomllib
-
 from bl_pkg import bl_extension_cli
 from bl_pkg.cli import blender_ext
 
-from conftest import SOURCE
+from conftest import MANIFEST, SOURCE
 
 PLATFORMS = {"linux-x64", "linux-arm64", "macos-arm64", "macos-x64", "windows-x64", "windows-arm64"}
 # Blender 4.2-5.0 run Python 3.11; 5.1 and later run Python 3.13.
@@ -15,11 +13,6 @@ PYTHONS = {(3, 11), (3, 13)}
 def validate(path):
     """What `blender --command extension validate PATH` runs, tag list included."""
     return bl_extension_cli.cli_extension_handler(["validate", str(path)])
-
-
-def manifest():
-    with open(SOURCE / "blender_manifest.toml", "rb") as fh:
-        return tomllib.load(fh)
 
 
 def test_blender_validates_the_manifest(capfd):
@@ -36,14 +29,13 @@ def test_validator_rejects_a_broken_manifest(tmp_path):
 
 
 def test_minimum_blender_is_4_2():
-    assert manifest()["blender_version_min"] == "4.2.0"
+    assert MANIFEST["blender_version_min"] == "4.2.0"
 
 
 def test_wheels_cover_every_platform_and_python():
-    data = manifest()
-    assert set(data["platforms"]) == PLATFORMS
+    assert set(MANIFEST["platforms"]) == PLATFORMS
     covered = set()
-    for wheel in data["wheels"]:
+    for wheel in MANIFEST["wheels"]:
         python_tag, _abi, platform_tag = wheel[:-len(".whl")].split("-")[-3:]
         # The last of a compound tag (manylinux_2_27_x86_64.manylinux_2_28_x86_64) names the same machine.
         platforms = blender_ext.blender_platforms_from_wheel_platform(platform_tag.split(".")[-1])
