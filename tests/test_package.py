@@ -35,6 +35,15 @@ def test_package_and_core_import_without_bpy():
     assert run.returncode == 0, run.stderr
 
 
+def test_core_cli_starts_without_bpy():
+    run = run_without_blender(
+        "import runpy\n"
+        "sys.argv = ['blender_manifold_addon.core', '--help']\n"
+        "runpy.run_module('blender_manifold_addon.core', run_name='__main__')\n", cwd=ROOT)
+    assert run.returncode == 0, run.stderr
+    assert "usage:" in run.stdout
+
+
 def test_the_blocker_catches_a_top_level_bpy_import(tmp_path):
     (tmp_path / "needs_blender").mkdir()
     (tmp_path / "needs_blender" / "__init__.py").write_text("import bpy\n")

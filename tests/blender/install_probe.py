@@ -14,12 +14,12 @@ from pathlib import Path
 import bpy
 import addon_utils  # Blender's own; importable once bpy is
 
-from addon_state import MODULE, PACKAGE, loaded_modules, registered_classes, repository_directory
+from addon_state import MODULE, PACKAGE, REPOSITORY, loaded_modules, registered_classes, repository_directory
 
 
 def install(zip_path):
     return sorted(bpy.ops.extensions.package_install_files(
-        filepath=zip_path, repo="user_default", enable_on_install=True))
+        filepath=zip_path, repo=REPOSITORY, enable_on_install=True))
 
 
 def main(this_zip, other_zip):
