@@ -9,10 +9,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import MeshError
+from .graph import relabel
 from .intersect import self_intersections
-from .mesh import HalfEdges, PolyMesh
-from .topology import classify, face_components
+from .mesh import PolyMesh
 
 
 @dataclass
@@ -41,16 +40,14 @@ class Report:
 
 
 def manifold_status(vertices, triangles):
-    """manifold3d's verdict and volume, or ('unavailable', nan) without it."""
+    """manifold3d's verdict on the triangles as a closed solid."""
     try:
         import manifold3d
     except ImportError:
-        return "unavailable", float("nan")
+        return "manifold3d is not installed"
     mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
                            tri_verts=np.ascontiguousarray(triangles, dtype=np.uint32))
-    solid = manifold3d.Manifold(mesh)
-    status = solid.status()
-    return status.name, float(solid.volume())
+    return manifold3d.Manifold(mesh).status().name
 
 
 def signed_volumes(vertices, triangles, labels, n):
@@ -119,6 +116,32 @@ def expected_shells(topology):
             for c in topology.components]
 
 
+def shell_labels(solid, surface, topology, expected):
+    """Shell of every solid face, as the construction made them: one per
+    surface component, two (the copy as stored, the reversed copy) for a
+    closed two-sided one. Returns (label per face, surface component per
+    shell). The genus and volume checks catch a construction that went wrong;
+    manifold3d confirms the shells are closed."""
+    comp = topology.face_component[surface.control_face[solid.source_face]]
+    two = np.array([count == 2 for count, _ in expected], dtype=bool)
+    label, n = relabel(2 * comp + (two[comp] & (solid.sheet < 0)))
+    comp_of_shell = np.zeros(n, dtype=np.int64)
+    comp_of_shell[label] = comp
+    return label, comp_of_shell
+
+
+def shell_genera(mesh, label, n):
+    """Genus of each closed shell from its Euler characteristic; in a closed
+    surface every edge has two corners, so E = corners / 2."""
+    corner_label = np.repeat(label, mesh.face_sizes)
+    vertex_label = np.zeros(mesh.n_vertices, dtype=np.int64)
+    vertex_label[mesh.corner_verts] = corner_label
+    v = np.bincount(vertex_label, minlength=n)
+    f = np.bincount(label, minlength=n)
+    e2 = np.bincount(corner_label, minlength=n)
+    return (2 - (v - e2 / 2 + f)) / 2
+
+
 def check_solid(solid, surface, topology, *, intersections=True, progress=None):
     """Run every print check on ``solid``, built from the subdivided
     ``surface`` (a ``subdivide.Level``) of the control mesh whose
@@ -130,41 +153,25 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
     tri_face = np.repeat(np.arange(mesh.n_faces), mesh.face_sizes - 2)
     if progress:
         progress("checking watertightness", 0.0)
-    status, m_volume = manifold_status(mesh.vertices, triangles)
+    status = manifold_status(mesh.vertices, triangles)
     if status != "NoError":
         problems.append(f"manifold3d rejects the solid: {status}")
 
-    try:
-        solid_he = HalfEdges.build(mesh)
-    except MeshError as err:
-        problems.append(str(err))
-        solid_he = None
-    shells, genus = [], None
+    shells = []
     expected = expected_shells(topology)
-    if solid_he is not None:
-        if (solid_he.twin < 0).any():
-            problems.append(f"the solid has {int((solid_he.twin < 0).sum())} open edges")
-        if solid_he.same_dir.any():
-            problems.append("the solid's faces are not consistently wound")
-        shell_of_face, n_shells = face_components(solid_he)
-        volumes = signed_volumes(mesh.vertices, triangles, shell_of_face[tri_face], n_shells)
-        solid_topology = classify(solid_he)
-        genus = int(sum(c.genus for c in solid_topology.components))
-        # which surface component each shell came from
-        comp_of_shell = np.zeros(n_shells, dtype=np.int64)
-        comp_of_shell[shell_of_face] = topology.face_component[
-            surface.control_face[solid.source_face]]
-        for ci, (count, g) in enumerate(expected):
-            own = np.flatnonzero(comp_of_shell == ci)
-            vols = volumes[own]
-            gens = [solid_topology.components[s].genus for s in own]
-            shells.append({"component": ci, "volumes": vols.tolist(), "genus": gens})
-            if len(own) != count:
-                problems.append(f"surface component {ci} gave {len(own)} shells, expected {count}")
-            elif any(x != g for x in gens):
-                problems.append(f"surface component {ci}: shell genus {gens}, expected {g}")
-            if len(own) and (vols.sum() <= 0 or vols[np.argmax(np.abs(vols))] <= 0):
-                problems.append(f"surface component {ci} is inside out (volume {vols.sum():.6g})")
+    label, comp_of_shell = shell_labels(solid, surface, topology, expected)
+    volumes = signed_volumes(mesh.vertices, triangles, label[tri_face], len(comp_of_shell))
+    shell_genus = shell_genera(mesh, label, len(comp_of_shell))
+    genus = int(shell_genus.sum())
+    for ci, (count, g) in enumerate(expected):
+        own = np.flatnonzero(comp_of_shell == ci)
+        vols = volumes[own]
+        gens = [int(x) if x.is_integer() else x for x in shell_genus[own].tolist()]
+        shells.append({"component": ci, "volumes": vols.tolist(), "genus": gens})
+        if any(x != g for x in gens):
+            problems.append(f"surface component {ci}: shell genus {gens}, expected {g}")
+        if vols.sum() <= 0 or vols[np.argmax(np.abs(vols))] <= 0:
+            problems.append(f"surface component {ci} is inside out (volume {vols.sum():.6g})")
 
     surface_area = PolyMesh(positions, he.vert, he.face_offsets()).vector_areas()
     if progress:
@@ -194,7 +201,7 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
     tri_area = 0.5 * np.linalg.norm(np.cross(
         mesh.vertices[triangles[:, 1]] - mesh.vertices[triangles[:, 0]],
         mesh.vertices[triangles[:, 2]] - mesh.vertices[triangles[:, 0]]), axis=1)
-    volume = float(sum(sum(s["volumes"]) for s in shells)) if shells else m_volume
+    volume = float(volumes.sum())
     exp_genus = sum(c * g for c, g in expected) if len(expected) else None
     return Report(valid=not problems, problems=problems, manifold=status, volume=volume,
                   area=float(tri_area.sum()), bbox=[lo.tolist(), hi.tolist()], genus=genus,

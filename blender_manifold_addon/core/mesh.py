@@ -68,6 +68,8 @@ class PolyMesh:
 
     def faces(self):
         """Faces as a list of lists (for I/O and tests; slow on huge meshes)."""
+        if not self.n_faces:
+            return []
         return [c.tolist() for c in np.split(self.corner_verts, self.face_offsets[1:-1])]
 
     def next_corner(self):
