@@ -28,9 +28,13 @@ def run_without_blender(code, cwd):
     return subprocess.run([sys.executable, "-c", BLOCK_BLENDER + code], cwd=cwd, capture_output=True, text=True)
 
 
-def test_package_and_core_import_without_bpy():
+def test_package_and_every_core_module_import_without_bpy():
     run = run_without_blender(
-        "import blender_manifold_addon, blender_manifold_addon.core\n"
+        "import importlib, pkgutil\n"
+        "import blender_manifold_addon, blender_manifold_addon.core as core\n"
+        "for module in pkgutil.walk_packages(core.__path__, core.__name__ + '.'):\n"
+        "    if not module.name.endswith('.__main__'):\n"
+        "        importlib.import_module(module.name)\n"
         "assert 'bpy' not in sys.modules\n", cwd=ROOT)
     assert run.returncode == 0, run.stderr
 
