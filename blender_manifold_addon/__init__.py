@@ -12,11 +12,9 @@ def _class_registry():
     """Blender's (register, unregister) pair for every class the add-on defines."""
     import bpy
 
-    from . import generators, operators, preferences
+    from . import operators, preferences
 
-    return bpy.utils.register_classes_factory(
-        (*preferences.classes, *generators.classes, *operators.classes)
-    )
+    return bpy.utils.register_classes_factory((*preferences.classes, *operators.classes))
 
 
 def register():

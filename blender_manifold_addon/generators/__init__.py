@@ -1,7 +1,11 @@
-"""Feature generators, one module per feature kind: its parameters, ports and node group.
+"""Feature generators, one module per feature kind: its parameters, patches
+(shape formulas), ports and expected topology, as a ``feature.Kind``.
 
-Imported only from register(), so modules here may import bpy. Each generator module
-defines its own ``classes`` tuple; add it to ``classes`` below to have it registered.
+Kinds and their numpy evaluation need no bpy; ``nodes`` turns a kind into a
+Geometry Nodes group inside Blender.
 """
 
-classes = ()
+from . import funnel
+
+#: every feature kind, by name, in menu order
+KINDS = {k.name: k for k in (funnel.KIND,)}

@@ -1,0 +1,191 @@
+"""Our pipeline against Blender's Subdivision Surface + Solidify (Complex), side by side.
+
+    .venv/bin/python benchmarks/pipeline_vs_blender.py [--levels 1 2 3 4] [--repeat 5]
+
+For each control mesh (a torus of 1,500 quads, a Möbius band of 800 quads) and level,
+it times, in the same run:
+  - ours: control mesh → validated, subdivided, thickened solid ("build"), and the
+    print checks on it (manifold3d, shells/genus, folds, walls, self-intersections);
+  - Blender: the same control mesh with a Subdivision Surface modifier (limit surface
+    off) and a Solidify modifier in Complex mode (the mode that handles single-sided
+    input), evaluated through the depsgraph.
+Each figure is the median of --repeat runs. Peak memory is measured per case in a fresh
+subprocess (peak RSS during the build minus RSS just before it). Results are printed
+and written to pipeline_vs_blender.md beside this script.
+"""
+
+import argparse
+import json
+import platform
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+
+THICKNESS = 0.05
+
+
+def control_mesh(case):
+    from tests.core import surfaces
+    if case == "torus":
+        return surfaces.torus(50, 30).mesh            # 1,500 quads
+    return surfaces.twisted_ring(1, around=200, across=4).mesh   # 800 quads
+
+
+def rss_mb():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * resource.getpagesize() / 2 ** 20
+
+
+def peak_mb():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+class Ours:
+    def __init__(self, case):
+        from blender_manifold_addon.core.pipeline import build
+        self.build, self.mesh = build, control_mesh(case)
+
+    def run(self, levels, check=True):
+        result = self.build(self.mesh, levels, THICKNESS, check=check)
+        t = result.timings
+        return {"build": t["validate"] + t["subdivide"] + t["thicken"],
+                "check": t.get("check", 0.0), "faces": result.solid.mesh.n_faces,
+                "valid": None if result.report is None else result.report.valid}
+
+
+class Blender:
+    def __init__(self, case):
+        import bpy
+        from blender_manifold_addon.core.topology import orientation_flips
+        from blender_manifold_addon.core.validate import validate
+        mesh = control_mesh(case)
+        he, _ = validate(mesh)
+        mesh = mesh.flipped(orientation_flips(he))  # as an artist's mesh would be
+        data = bpy.data.meshes.new(case)
+        data.from_pydata(mesh.vertices.tolist(), [], mesh.faces())
+        self.obj = bpy.data.objects.new(case, data)
+        bpy.context.scene.collection.objects.link(self.obj)
+        self.sub = self.obj.modifiers.new("subdivision", "SUBSURF")
+        self.sub.use_limit_surface = False
+        solid = self.obj.modifiers.new("solidify", "SOLIDIFY")
+        solid.solidify_mode = "NON_MANIFOLD"
+        solid.thickness = THICKNESS
+        solid.offset = 0.0
+        solid.use_even_offset = True
+        self.bpy = bpy
+
+    def run(self, levels, check=False):
+        self.sub.levels = levels
+        self.obj.update_tag()
+        start = time.perf_counter()
+        depsgraph = self.bpy.context.evaluated_depsgraph_get()
+        evaluated = self.obj.evaluated_get(depsgraph)
+        faces = len(evaluated.data.polygons)
+        out = {"build": time.perf_counter() - start, "check": 0.0, "faces": faces, "valid": None}
+        if check:
+            out["valid"] = manifold_accepts(evaluated.data)
+        return out
+
+
+def manifold_accepts(mesh):
+    """Does manifold3d take Blender's result as a closed solid?"""
+    import manifold3d
+    import numpy as np
+    mesh.calc_loop_triangles()
+    tris = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", tris)
+    pos = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", pos)
+    solid = manifold3d.Manifold(manifold3d.Mesh(vert_properties=pos.reshape(-1, 3),
+                                                tri_verts=tris.reshape(-1, 3).astype(np.uint32)))
+    return solid.status().name == "NoError"
+
+
+def one(tool, case, levels):
+    """Memory of one build in this (fresh) process: peak RSS growth in MB."""
+    runner = (Ours if tool == "ours" else Blender)(case)
+    before = rss_mb()
+    runner.run(levels, check=tool == "ours")
+    print(json.dumps({"peak_mb": peak_mb() - before}))
+
+
+def memory(tool, case, levels):
+    out = subprocess.run([sys.executable, __file__, "--one", tool, case, str(levels)],
+                         capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])["peak_mb"]
+
+
+def median_runs(runner, levels, repeat):
+    runs = [runner.run(levels) for _ in range(repeat)]
+    return {k: statistics.median(r[k] for r in runs) for k in ("build", "check")} | {
+        "faces": runs[0]["faces"], "valid": runs[0]["valid"]}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--levels", type=int, nargs="+", default=[1, 2, 3, 4])
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--one", nargs=3, metavar=("TOOL", "CASE", "LEVELS"))
+    args = ap.parse_args()
+    if args.one:
+        one(args.one[0], args.one[1], int(args.one[2]))
+        return
+    rows = []
+    for case in ("torus", "moebius"):
+        ours, blender = Ours(case), Blender(case)
+        ours.run(1), blender.run(1)  # warm up imports and caches
+        for levels in args.levels:
+            repeat = max(1, args.repeat if levels < 4 else args.repeat // 2)
+            o = median_runs(ours, levels, repeat)
+            b = median_runs(blender, levels, repeat)
+            b_valid = blender.run(levels, check=True)["valid"]
+            row = {"case": case, "levels": levels, "our_faces": o["faces"],
+                   "blender_faces": b["faces"], "ours_build_ms": 1e3 * o["build"],
+                   "ours_check_ms": 1e3 * o["check"], "blender_ms": 1e3 * b["build"],
+                   "ratio_build": o["build"] / b["build"],
+                   "ratio_checked": (o["build"] + o["check"]) / b["build"],
+                   "ours_valid": o["valid"], "blender_manifold_ok": b_valid,
+                   "ours_mb": memory("ours", case, levels),
+                   "blender_mb": memory("blender", case, levels)}
+            rows.append(row)
+            print(json.dumps({k: round(v, 2) if isinstance(v, float) else v
+                              for k, v in row.items()}), flush=True)
+    write_results(rows, args)
+
+
+def write_results(rows, args):
+    lines = [
+        "# Pipeline vs Blender (Subdivision Surface + Solidify, Complex mode)",
+        "",
+        f"Measured {time.strftime('%Y-%m-%d')} on {platform.machine()}, "
+        f"{platform.python_implementation()} {platform.python_version()}, "
+        f"median of {args.repeat} runs (half that at level 4); thickness {THICKNESS}.",
+        "Rerun: `.venv/bin/python benchmarks/pipeline_vs_blender.py`.",
+        "",
+        "*build* = validate + subdivide + thicken; *checks* = manifold3d, shells and genus, "
+        "folds, walls, self-intersections. Ratios are ours / Blender (below 1: we are faster). "
+        "Memory is the peak RSS growth of one build in a fresh process.",
+        "",
+        "| case | levels | solid faces (ours / Blender) | ours build ms | ours checks ms "
+        "| Blender ms | ratio build | ratio build+checks | ours MB | Blender MB "
+        "| Blender result accepted by manifold3d |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['case']} | {r['levels']} | {r['our_faces']} / {r['blender_faces']} "
+            f"| {r['ours_build_ms']:.1f} | {r['ours_check_ms']:.1f} | {r['blender_ms']:.1f} "
+            f"| {r['ratio_build']:.2f} | {r['ratio_checked']:.2f} | {r['ours_mb']:.0f} "
+            f"| {r['blender_mb']:.0f} | {'yes' if r['blender_manifold_ok'] else 'no'} |")
+    (HERE / "pipeline_vs_blender.md").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,46 @@
+"""Moving meshes between Blender and the core, with bulk array copies."""
+
+import bpy
+import numpy as np
+
+from .core.mesh import PolyMesh
+from .generators.feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, FeatureMesh
+
+
+def _attribute(mesh, name, dtype, width=1):
+    attr = mesh.attributes.get(name)
+    if attr is None:
+        return None
+    out = np.empty(len(attr.data) * width, dtype=dtype)
+    attr.data.foreach_get("vector" if width == 3 else "value", out)
+    return out.reshape(-1, 3) if width == 3 else out
+
+
+def to_polymesh(mesh, matrix=None):
+    """A Blender mesh as a PolyMesh; ``matrix`` (4×4) maps to world space."""
+    pos = _attribute(mesh, "position", np.float32, 3).astype(np.float64)
+    if matrix is not None:
+        m = np.array(matrix, dtype=np.float64)
+        pos = pos @ m[:3, :3].T + m[:3, 3]
+    corners = np.empty(len(mesh.loops), dtype=np.int64)
+    mesh.loops.foreach_get("vertex_index", corners)
+    starts = np.empty(len(mesh.polygons), dtype=np.int64)
+    mesh.polygons.foreach_get("loop_start", starts)
+    return PolyMesh(pos, corners, np.append(starts, len(corners)))
+
+
+def evaluated_feature(obj, depsgraph=None):
+    """The evaluated mesh of a feature object in world space, with its ports."""
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    evaluated = obj.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        poly = to_polymesh(mesh, evaluated.matrix_world)
+        n = poly.n_vertices
+        port = _attribute(mesh, PORT_ATTRIBUTE, np.int32)
+        index = _attribute(mesh, PORT_INDEX_ATTRIBUTE, np.int32)
+        return FeatureMesh(poly,
+                           np.zeros(n, np.int64) if port is None else port.astype(np.int64),
+                           np.full(n, -1, np.int64) if index is None else index.astype(np.int64))
+    finally:
+        evaluated.to_mesh_clear()

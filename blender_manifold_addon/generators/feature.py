@@ -1,0 +1,232 @@
+"""What a feature kind is, independent of Blender.
+
+A kind is a list of *patches*. A patch is a grid of ``nu × nv`` quads with
+vertices ``(i, j)``, ``u = i / nu``, ``v = j / nv``, placed by one formula
+``position(m, u, v, p)`` written on a math namespace (see ``expr``). Borders
+named in ``weld`` are merged with whatever vertex (of any patch) lands on the
+same spot: that is how a patch closes into a tube, a Möbius band or a torus,
+and how patches join. *Ports* are the border loops connecting meshes attach
+to, listed as chains of patch sides so that every vertex knows its port and
+its place along it.
+
+The numpy evaluation here (``reference_mesh``) and the Geometry Nodes
+evaluation (``nodes.py``) run the same formulas and the same welding rule
+(the lower vertex index survives), so they give the same mesh, vertex for
+vertex. This module must not import bpy.
+"""
+
+from dataclasses import dataclass, field
+from functools import reduce
+
+import numpy as np
+
+from ..core.mesh import PolyMesh
+from .expr import NumpyMath
+
+#: relative distance (to the feature's size) under which weld borders merge
+WELD_TOLERANCE = 1e-5
+
+PORT_ATTRIBUTE = "bma_port"          # 1-based port number, 0 where no port
+PORT_INDEX_ATTRIBUTE = "bma_port_index"
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    default: float
+    min: float
+    max: float
+    #: LENGTH, ANGLE (radians), FACTOR, NONE (a plain number) or COUNT (an integer)
+    unit: str = "LENGTH"
+    description: str = ""
+
+    @property
+    def integer(self):
+        return self.unit == "COUNT"
+
+    @property
+    def label(self):
+        return self.name.replace("_", " ").title()
+
+    def clamp(self, value):
+        value = min(max(value, self.min), self.max)
+        return int(round(value)) if self.integer else float(value)
+
+    def as_dict(self):
+        return {"name": self.name, "default": self.default, "min": self.min, "max": self.max,
+                "unit": self.unit, "description": self.description}
+
+
+@dataclass(frozen=True)
+class Side:
+    """One side of a patch as a piece of a port: ``side`` is u0, u1, v0 or v1
+    (the row or column at that end), walked forwards or ``reverse``."""
+    patch: int
+    side: str
+    reverse: bool = False
+
+
+@dataclass(frozen=True)
+class Port:
+    """A border loop: patch sides walked one after the other, back to the start."""
+    name: str
+    sides: tuple
+
+
+@dataclass
+class Patch:
+    #: (nu, nv) from the parameters (numbers, or node values in Blender)
+    counts: object
+    #: position(m, u, v, p) -> (x, y, z)
+    position: object
+    weld: tuple = ()
+
+
+@dataclass
+class Kind:
+    name: str
+    label: str
+    description: str
+    params: tuple
+    patches: list
+    ports: tuple = ()
+    #: size(m, p): a length of the order of the whole feature; weld tolerance is relative to it
+    size: object = None
+    #: what the classifier must say about the evaluated mesh: borders, sides, euler
+    topology: dict = field(default_factory=dict)
+    icon: str = "MESH_CYLINDER"
+
+    def param(self, name):
+        for p in self.params:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    def values(self, overrides=None):
+        """Every parameter's value: defaults, then clamped overrides.
+        Raises KeyError for an unknown name."""
+        values = {p.name: p.default for p in self.params}
+        for name, value in (overrides or {}).items():
+            values[name] = self.param(name).clamp(value)
+        return values
+
+
+#: the grid corners each side runs between, walking forwards
+SIDE_ENDS = {"u0": ("00", "01"), "u1": ("10", "11"), "v0": ("00", "10"), "v1": ("01", "11")}
+
+
+def side_mask(m, side, i, j, nu, nv):
+    """1 on the grid row or column ``side``, else 0 (i, j exact integers)."""
+    if side == "u0":
+        return m.less(i, 0.5)
+    if side == "u1":
+        return 1.0 - m.less(i, nu - 0.5)
+    if side == "v0":
+        return m.less(j, 0.5)
+    return 1.0 - m.less(j, nv - 0.5)
+
+
+def _ends(piece):
+    start, end = SIDE_ENDS[piece.side]
+    return (end, start) if piece.reverse else (start, end)
+
+
+def port_fields(m, kind, patch, i, j, counts):
+    """(port number, index along the port) of the vertices (i, j) of one
+    patch; 0 and -1 off the ports. Written on the math namespace so numpy
+    and Geometry Nodes number ports identically.
+
+    A side's last vertex is the next side's first. When that is the same grid
+    vertex the next side numbers it; otherwise (the next side lies in another
+    patch, or the loop closes over a weld) the last vertex carries the next
+    side's first index, so welded twins agree: Merge by Distance averages the
+    attributes of the vertices it merges."""
+    nu, nv = counts[patch]
+    number, index = 0.0, -1.0
+    for n, port in enumerate(kind.ports, start=1):
+        along = 0.0
+        for k, piece in enumerate(port.sides):
+            pnu, pnv = counts[piece.patch]
+            run = pnv if piece.side in ("u0", "u1") else pnu
+            nxt = port.sides[(k + 1) % len(port.sides)]
+            last_is_next = nxt.patch == piece.patch and _ends(piece)[1] == _ends(nxt)[0]
+            if piece.patch == patch:
+                t = j if piece.side in ("u0", "u1") else i
+                pos = (run - t) if piece.reverse else t
+                on = side_mask(m, piece.side, i, j, nu, nv)
+                body = on * m.less(pos, run - 0.5)
+                number = number + body * n
+                index = index + body * (along + pos + 1.0)
+                if not last_is_next:
+                    tail = on - body
+                    following = 0.0 if k + 1 == len(port.sides) else along + run
+                    number = number + tail * n
+                    index = index + tail * (following + 1.0)
+            along = along + run
+    return number, index
+
+
+def grid_faces(nu, nv):
+    """Quads of a grid in Blender's Grid node order (x-major vertices)."""
+    i, j = np.meshgrid(np.arange(nu), np.arange(nv), indexing="ij")
+    a = (i * (nv + 1) + j).ravel()
+    return np.stack([a, a + nv + 1, a + nv + 2, a + 1], axis=1)
+
+
+@dataclass
+class FeatureMesh:
+    mesh: PolyMesh
+    port: np.ndarray        # per vertex, 1-based port number or 0
+    port_index: np.ndarray  # per vertex, place along its port or -1
+
+
+def reference_mesh(kind, overrides=None):
+    """Evaluate a kind with numpy, welding like Blender's Merge by Distance
+    (selected vertices within the tolerance merge into the lowest index)."""
+    p = kind.values(overrides)
+    m = NumpyMath()
+    counts = [tuple(int(c) for c in patch.counts(p)) for patch in kind.patches]
+    points, faces, weld, ports, port_pos = [], [], [], [], []
+    offset = 0
+    for k, (patch, (nu, nv)) in enumerate(zip(kind.patches, counts)):
+        i, j = np.meshgrid(np.arange(nu + 1.0), np.arange(nv + 1.0), indexing="ij")
+        i, j = i.ravel(), j.ravel()
+        x, y, z = patch.position(m, i / nu, j / nv, p)
+        ids, pos = port_fields(m, kind, k, i, j, counts)
+        n = (nu + 1) * (nv + 1)
+        points.append(np.stack(np.broadcast_arrays(x, y, z), axis=1).reshape(n, 3))
+        faces.append(grid_faces(nu, nv) + offset)
+        weld.append(reduce(np.maximum, [side_mask(m, s, i, j, nu, nv) for s in patch.weld],
+                           np.zeros(n)) > 0)
+        ports.append(np.broadcast_to(ids, n).astype(np.int64))
+        port_pos.append(np.broadcast_to(pos, n).astype(np.int64))
+        offset += n
+    pts = np.concatenate(points)
+    target = merge_targets(pts, np.concatenate(weld), WELD_TOLERANCE * float(kind.size(m, p)))
+    keep = target == np.arange(len(pts))
+    new_index = np.cumsum(keep) - 1
+    corners = new_index[target[np.concatenate(faces).ravel()]]
+    mesh = PolyMesh(pts[keep], corners, np.arange(0, len(corners) + 1, 4))
+    return FeatureMesh(mesh, np.concatenate(ports)[keep], np.concatenate(port_pos)[keep])
+
+
+def merge_targets(points, selected, tol):
+    """For every point, the lowest-indexed selected point within ``tol``
+    (itself if none)."""
+    target = np.arange(len(points))
+    sel = np.flatnonzero(selected)
+    if not len(sel):
+        return target
+    # sort along a random direction so near points end up near in the order
+    key = points[sel] @ np.array([0.5724, 0.6015, 0.5573])
+    order = sel[np.argsort(key)]
+    ks = np.sort(key)
+    for shift in range(1, len(order)):
+        close = ks[shift:] - ks[:-shift] <= tol * 1.74
+        if not close.any():
+            break
+        a, b = order[:-shift][close], order[shift:][close]
+        hit = np.linalg.norm(points[a] - points[b], axis=1) <= tol
+        lo, hi = np.minimum(a[hit], b[hit]), np.maximum(a[hit], b[hit])
+        np.minimum.at(target, hi, lo)
+    return target[target]

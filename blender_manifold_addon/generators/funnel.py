@@ -1,0 +1,33 @@
+"""Funnel: a surface of revolution flaring from one radius to another, open at
+both ends (two border loops, an annulus: χ = 0, two-sided)."""
+
+from .feature import Kind, Param, Patch, Port, Side
+
+
+def position(m, u, v, p):
+    # flare < 1 bulges out early, > 1 stays narrow and opens like a trumpet
+    r = m.mix(p["bottom_radius"], p["top_radius"], v ** p["flare"])
+    a = 2.0 * m.pi * u
+    return r * m.cos(a), r * m.sin(a), p["height"] * v
+
+
+KIND = Kind(
+    name="funnel",
+    label="Funnel",
+    description="A funnel between two circular border loops, with a flaring profile",
+    params=(
+        Param("bottom_radius", 0.5, 0.05, 20.0, description="Radius of the lower border loop"),
+        Param("top_radius", 1.5, 0.05, 20.0, description="Radius of the upper border loop"),
+        Param("height", 1.5, 0.05, 20.0, description="Distance between the two loops"),
+        Param("flare", 2.0, 0.2, 5.0, "NONE",
+              description="Profile exponent: 1 is a cone, above 1 a trumpet, below 1 a bowl"),
+        Param("segments", 16, 3, 128, "COUNT", description="Quads around"),
+        Param("rings", 4, 1, 64, "COUNT", description="Quads from bottom to top"),
+    ),
+    patches=[Patch(counts=lambda p: (p["segments"], p["rings"]), position=position,
+                   weld=("u0", "u1"))],
+    ports=(Port("bottom", (Side(0, "v0"),)), Port("top", (Side(0, "v1"),))),
+    size=lambda m, p: m.max(m.max(p["bottom_radius"], p["top_radius"]), p["height"]),
+    topology={"borders": 2, "sides": 2, "euler": 0},
+    icon="MESH_CONE",
+)

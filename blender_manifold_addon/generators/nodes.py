@@ -1,0 +1,200 @@
+"""Geometry Nodes groups for feature kinds, emitted from the kinds' formulas.
+
+``NodeMath`` is the math namespace of ``expr`` on node sockets: every
+operation on an ``Expr`` adds a Math node, so a kind's ``position`` function
+becomes a node graph that Blender re-evaluates live whenever a modifier input
+changes. One group per kind, tagged with the kind's name and a version so
+that a newer add-on rebuilds stale groups instead of reusing them.
+"""
+
+from functools import reduce
+
+import bpy
+
+from .expr import MathBase
+from .feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, port_fields, side_mask
+
+#: bump when the emitted graphs change, so saved files get fresh groups
+GROUP_VERSION = 1
+TAG = "bma_kind"
+WELD_ATTRIBUTE = "bma_weld"
+
+SUBTYPES = {"LENGTH": "DISTANCE", "ANGLE": "ANGLE", "FACTOR": "FACTOR", "NONE": "NONE"}
+
+
+class Expr:
+    """A node output socket that arithmetic can be done on."""
+    __slots__ = ("nm", "socket")
+
+    def __init__(self, nm, socket):
+        self.nm, self.socket = nm, socket
+
+    def __add__(self, o):
+        return self.nm.op("ADD", self, o)
+
+    def __radd__(self, o):
+        return self.nm.op("ADD", o, self)
+
+    def __sub__(self, o):
+        return self.nm.op("SUBTRACT", self, o)
+
+    def __rsub__(self, o):
+        return self.nm.op("SUBTRACT", o, self)
+
+    def __mul__(self, o):
+        return self.nm.op("MULTIPLY", self, o)
+
+    def __rmul__(self, o):
+        return self.nm.op("MULTIPLY", o, self)
+
+    def __truediv__(self, o):
+        return self.nm.op("DIVIDE", self, o)
+
+    def __rtruediv__(self, o):
+        return self.nm.op("DIVIDE", o, self)
+
+    def __pow__(self, o):
+        return self.nm.op("POWER", self, o)
+
+    def __neg__(self):
+        return self.nm.op("MULTIPLY", self, -1.0)
+
+
+class NodeMath(MathBase):
+    """Math primitives as Geometry Nodes Math nodes in ``tree``."""
+
+    def __init__(self, tree):
+        self.tree = tree
+        self.count = 0
+
+    def node(self, kind):
+        node = self.tree.nodes.new(kind)
+        # a plain grid keeps the group readable if an artist opens it
+        node.location = (200 * (self.count // 12), -160 * (self.count % 12))
+        self.count += 1
+        return node
+
+    def feed(self, socket, value):
+        if isinstance(value, Expr):
+            self.tree.links.new(value.socket, socket)
+        else:
+            socket.default_value = {"BOOLEAN": bool, "INT": int}.get(socket.type, float)(value)
+
+    def op(self, operation, *args):
+        node = self.node("ShaderNodeMath")
+        node.operation = operation
+        for socket, value in zip(node.inputs, args):
+            self.feed(socket, value)
+        return Expr(self, node.outputs[0])
+
+    def sin(self, a):
+        return self.op("SINE", a)
+
+    def cos(self, a):
+        return self.op("COSINE", a)
+
+    def tan(self, a):
+        return self.op("TANGENT", a)
+
+    def sqrt(self, a):
+        return self.op("SQRT", a)
+
+    def abs(self, a):
+        return self.op("ABSOLUTE", a)
+
+    def floor(self, a):
+        return self.op("FLOOR", a)
+
+    def exp(self, a):
+        return self.op("EXPONENT", a)
+
+    def atan2(self, a, b):
+        return self.op("ARCTAN2", a, b)
+
+    def min(self, a, b):
+        return self.op("MINIMUM", a, b)
+
+    def max(self, a, b):
+        return self.op("MAXIMUM", a, b)
+
+    def less(self, a, b):
+        return self.op("LESS_THAN", a, b)
+
+
+def _interface(tree, kind):
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    for p in kind.params:
+        sock = tree.interface.new_socket(
+            p.label, in_out="INPUT",
+            socket_type="NodeSocketInt" if p.integer else "NodeSocketFloat")
+        if not p.integer:
+            sock.subtype = SUBTYPES[p.unit]
+        sock.default_value = p.default
+        sock.min_value = p.min
+        sock.max_value = p.max
+        sock.description = p.description
+
+
+def _store(m, geometry, name, data_type, value):
+    node = m.node("GeometryNodeStoreNamedAttribute")
+    node.data_type = data_type
+    node.domain = "POINT"
+    m.tree.links.new(geometry, node.inputs["Geometry"])
+    node.inputs["Name"].default_value = name
+    m.feed(node.inputs["Value"], value)
+    return node.outputs["Geometry"]
+
+
+def build_group(kind):
+    """A new node group that generates ``kind`` from its modifier inputs."""
+    tree = bpy.data.node_groups.new(kind.label, "GeometryNodeTree")
+    tree[TAG] = kind.name
+    tree["bma_version"] = GROUP_VERSION
+    _interface(tree, kind)
+    m = NodeMath(tree)
+    group_in = m.node("NodeGroupInput")
+    p = {prm.name: Expr(m, group_in.outputs[prm.label]) for prm in kind.params}
+    counts = [patch.counts(p) for patch in kind.patches]
+    join = m.node("GeometryNodeJoinGeometry")
+    for k, (patch, (nu, nv)) in enumerate(zip(kind.patches, counts)):
+        grid = m.node("GeometryNodeMeshGrid")
+        m.feed(grid.inputs["Vertices X"], nu + 1)
+        m.feed(grid.inputs["Vertices Y"], nv + 1)
+        index = Expr(m, m.node("GeometryNodeInputIndex").outputs[0])
+        i = m.floor((index + 0.5) / (nv + 1))
+        j = index - i * (nv + 1)
+        x, y, z = patch.position(m, i / nu, j / nv, p)
+        xyz = m.node("ShaderNodeCombineXYZ")
+        for socket, value in zip(xyz.inputs, (x, y, z)):
+            m.feed(socket, value)
+        place = m.node("GeometryNodeSetPosition")
+        tree.links.new(grid.outputs["Mesh"], place.inputs["Geometry"])
+        tree.links.new(xyz.outputs[0], place.inputs["Position"])
+        geometry = place.outputs["Geometry"]
+        number, along = port_fields(m, kind, k, i, j, counts)
+        geometry = _store(m, geometry, PORT_ATTRIBUTE, "INT", number)
+        geometry = _store(m, geometry, PORT_INDEX_ATTRIBUTE, "INT", along)
+        weld = reduce(m.max, [side_mask(m, s, i, j, nu, nv) for s in patch.weld], 0.0)
+        geometry = _store(m, geometry, WELD_ATTRIBUTE, "BOOLEAN", weld)
+        tree.links.new(geometry, join.inputs[0])
+    merge = m.node("GeometryNodeMergeByDistance")
+    tree.links.new(join.outputs[0], merge.inputs["Geometry"])
+    selected = m.node("GeometryNodeInputNamedAttribute")
+    selected.data_type = "BOOLEAN"
+    selected.inputs["Name"].default_value = WELD_ATTRIBUTE
+    tree.links.new(selected.outputs["Attribute"], merge.inputs["Selection"])
+    m.feed(merge.inputs["Distance"], kind.size(m, p) * WELD_TOLERANCE)
+    drop = m.node("GeometryNodeRemoveAttribute")
+    tree.links.new(merge.outputs[0], drop.inputs["Geometry"])
+    drop.inputs["Name"].default_value = WELD_ATTRIBUTE
+    group_out = m.node("NodeGroupOutput")
+    tree.links.new(drop.outputs[0], group_out.inputs[0])
+    return tree
+
+
+def group_for(kind):
+    """The kind's node group in this file, built (or rebuilt if stale) on demand."""
+    for tree in bpy.data.node_groups:
+        if tree.get(TAG) == kind.name and tree.get("bma_version") == GROUP_VERSION:
+            return tree
+    return build_group(kind)
