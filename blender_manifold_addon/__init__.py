@@ -18,11 +18,17 @@ def _class_registry():
 
 
 def register():
+    from . import operators
+
     register_classes, _ = _class_registry()
     register_classes()
+    operators.register_menus()
 
 
 def unregister():
+    from . import operators
+
+    operators.unregister_menus()
     _, unregister_classes = _class_registry()
     unregister_classes()
     _forget_modules()

@@ -17,12 +17,8 @@ from .pipeline import build
 DEFAULT_THICKNESS = 2.0
 
 
-def parser():
-    p = argparse.ArgumentParser(
-        prog="python -m blender_manifold_addon.core",
-        description="Classify a 2-manifold control mesh (OBJ), subdivide it with Catmull-Clark "
-                    "and thicken it into a printable solid, orientable or not.")
-    p.add_argument("input", help="control mesh, Wavefront OBJ")
+def add_build_options(p):
+    """Options shared with the Blender batch entry."""
     p.add_argument("--levels", type=int, default=3, help="Catmull-Clark levels (default 3)")
     p.add_argument("--thickness", type=float,
                    help=f"wall thickness; builds the solid (default {DEFAULT_THICKNESS} "
@@ -41,6 +37,15 @@ def parser():
     p.add_argument("--allow-invalid", action="store_true",
                    help="write output even when a print check fails")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def parser():
+    p = argparse.ArgumentParser(
+        prog="python -m blender_manifold_addon.core",
+        description="Classify a 2-manifold control mesh (OBJ), subdivide it with Catmull-Clark "
+                    "and thicken it into a printable solid, orientable or not.")
+    p.add_argument("input", help="control mesh, Wavefront OBJ")
+    add_build_options(p)
     return p
 
 
@@ -60,18 +65,37 @@ def fail(message):
     return 2
 
 
+def check_options(args):
+    """An error message for bad build options, or None."""
+    if args.levels < 0:
+        return f"--levels must be 0 or more, got {args.levels}"
+    if args.thickness is not None and not args.thickness > 0:
+        return f"--thickness must be positive, got {args.thickness}"
+    return None
+
+
 def main(argv=None):
     args = parser().parse_args(argv)
-    if args.levels < 0:
-        return fail(f"--levels must be 0 or more, got {args.levels}")
+    problem = check_options(args)
+    if problem:
+        return fail(problem)
+    try:
+        mesh = read_obj(args.input)
+    except MeshFileError as err:
+        return fail(str(err))
+    except OSError as err:
+        return fail(f"{args.input}: {err.strerror or err}")
     thickness = args.thickness
     if thickness is None and args.stl:
         thickness = DEFAULT_THICKNESS
-    if thickness is not None and not thickness > 0:
-        return fail(f"--thickness must be positive, got {thickness}")
+    return run_build(mesh, args, thickness, source=args.input)
+
+
+def run_build(mesh, args, thickness, source):
+    """Build ``mesh`` as the options say, write the outputs, print the report;
+    returns the exit status. ``source`` names the input in error messages."""
     progress = None if args.quiet else StderrProgress()
     try:
-        mesh = read_obj(args.input)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             result = build(mesh, args.levels, thickness, even=not args.no_even,
@@ -79,12 +103,8 @@ def main(argv=None):
                            intersections=not args.no_intersections, progress=progress)
         for w in caught:
             print(f"warning: {w.message}", file=sys.stderr)
-    except MeshFileError as err:
-        return fail(str(err))
     except MeshError as err:
-        return fail(f"{args.input}: {err}")
-    except OSError as err:
-        return fail(f"{args.input}: {err.strerror or err}")
+        return fail(f"{source}: {err}")
 
     report = result.report
     ok = report is None or report.valid

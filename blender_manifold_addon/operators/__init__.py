@@ -4,4 +4,14 @@ Imported only from register(), so modules here may import bpy. Each operator mod
 defines its own ``classes`` tuple; add it to ``classes`` below to have it registered.
 """
 
-classes = ()
+from . import add_feature
+
+classes = (*add_feature.classes,)
+
+
+def register_menus():
+    add_feature.register_menu()
+
+
+def unregister_menus():
+    add_feature.unregister_menu()
