@@ -1,0 +1,100 @@
+"""Every feature kind, evaluated with numpy (the same formulas Blender runs):
+right topology, valid mesh over the whole parameter range, shape parameters
+move vertices only, ports in order, printable on its own."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from blender_manifold_addon.core.pipeline import build
+from blender_manifold_addon.core.topology import classify
+from blender_manifold_addon.core.validate import validate
+from blender_manifold_addon.generators import KINDS
+from blender_manifold_addon.generators.expr import NumpyMath
+from blender_manifold_addon.generators.feature import reference_mesh
+
+KIND_NAMES = list(KINDS)
+
+
+@st.composite
+def param_values(draw, kind, shape_only=False):
+    """Values across each parameter's whole range, extremes included; counts
+    kept small so the examples stay quick."""
+    out = {}
+    for p in kind.params:
+        if p.integer:
+            if shape_only:
+                continue
+            out[p.name] = draw(st.integers(int(p.min), int(min(p.max, p.min + 12))))
+        else:
+            out[p.name] = draw(st.one_of(st.sampled_from([p.min, p.max, p.default]),
+                                         st.floats(p.min, p.max)))
+    return out
+
+
+def topology(mesh):
+    he, _ = validate(mesh)
+    return classify(he).summary()
+
+
+@pytest.mark.parametrize("name", KIND_NAMES)
+def test_default_topology_is_as_declared(name):
+    kind = KINDS[name]
+    s = topology(reference_mesh(kind).mesh)
+    assert s["components"] == 1
+    for key, want in kind.topology.items():
+        assert s[key] == want, key
+
+
+@pytest.mark.parametrize("name", KIND_NAMES)
+@settings(max_examples=40, deadline=None)
+@given(data=st.data())
+def test_valid_manifold_over_the_whole_range(name, data):
+    kind = KINDS[name]
+    values = data.draw(param_values(kind))
+    s = topology(reference_mesh(kind, values).mesh)
+    for key, want in kind.topology.items():
+        assert s[key] == want, (key, values)
+
+
+@pytest.mark.parametrize("name", KIND_NAMES)
+@settings(max_examples=25, deadline=None)
+@given(data=st.data())
+def test_shape_parameters_move_vertices_only(name, data):
+    kind = KINDS[name]
+    base = reference_mesh(kind)
+    moved = reference_mesh(kind, data.draw(param_values(kind, shape_only=True)))
+    assert moved.mesh.n_vertices == base.mesh.n_vertices
+    assert np.array_equal(moved.mesh.corner_verts, base.mesh.corner_verts)
+    assert np.array_equal(moved.port, base.port)
+    assert np.array_equal(moved.port_index, base.port_index)
+
+
+@pytest.mark.parametrize("name", KIND_NAMES)
+@settings(max_examples=20, deadline=None)
+@given(data=st.data())
+def test_ports_are_border_loops_in_order(name, data):
+    """Each port numbers one whole border loop 0..n-1, consecutive numbers
+    on consecutive border vertices, whatever the resolution."""
+    kind = KINDS[name]
+    fm = reference_mesh(kind, data.draw(param_values(kind)))
+    he, _ = validate(fm.mesh)
+    loops = classify(he).components[0].border_loops
+    for number in range(1, len(kind.ports) + 1):
+        verts = np.flatnonzero(fm.port == number)
+        order = verts[np.argsort(fm.port_index[verts])]
+        assert fm.port_index[order].tolist() == list(range(len(order)))
+        loop = next(lp for lp in loops if order[0] in lp)
+        assert sorted(loop) == sorted(order.tolist())
+        k = loop.index(order[0])
+        walk = loop[k:] + loop[:k]
+        assert walk == order.tolist() or [walk[0]] + walk[:0:-1] == order.tolist()
+
+
+@pytest.mark.parametrize("name", KIND_NAMES)
+def test_prints_alone_as_a_test_piece(name):
+    kind = KINDS[name]
+    values = kind.values()
+    thickness = float(kind.size(NumpyMath(), values)) / 20.0
+    result = build(reference_mesh(kind).mesh, 2, thickness)
+    assert result.report.valid, result.report.problems
