@@ -56,3 +56,14 @@ def test_enable_after_disable_imports_afresh(extension_link):
 def test_empty_scene_keeps_the_addon(empty_scene):
     assert len(empty_scene.objects) == 0
     assert addon_utils.check(MODULE) == (True, True)
+
+
+def test_add_menu_entry_comes_and_goes(extension_link):
+    def ours():
+        return [f for f in bpy.types.VIEW3D_MT_add._dyn_ui_initialize()
+                if getattr(f, "__module__", "").startswith(MODULE)]
+
+    enable_addon()
+    assert len(ours()) == 1
+    disable_addon()
+    assert ours() == []
