@@ -121,3 +121,14 @@ def test_batch_rejects_bad_input():
         run = batch(*args)
         assert run.returncode == 2
         assert [line for line in run.stderr.splitlines() if line.startswith("error:")]
+
+
+def test_batch_runs_as_a_script_like_blender_python():
+    """``blender -b --python batch.py -- ARGS`` runs the file as __main__ and
+    leaves Blender's own arguments before ``--``."""
+    script = ROOT / "blender_manifold_addon" / "batch.py"
+    run = subprocess.run([sys.executable, str(script), "--", "--feature", kind_names()[0],
+                          "--levels", "1", "--json", "--quiet"],
+                         cwd="/", capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["solid"]["valid"]
