@@ -118,13 +118,15 @@ def expected_shells(topology):
 
 def shell_labels(solid, surface, topology, expected):
     """Shell of every solid face, as the construction made them: one per
-    surface component, two (the copy as stored, the reversed copy) for a
-    closed two-sided one. Returns (label per face, surface component per
+    surface component, two (outer and inner) for a closed two-sided one. Returns (label per face, surface component per
     shell). The genus and volume checks catch a construction that went wrong;
     manifold3d confirms the shells are closed."""
-    comp = topology.face_component[surface.control_face[solid.source_face]]
+    control = surface.control_face[solid.source_face]
+    comp = topology.face_component[control]
     two = np.array([count == 2 for count, _ in expected], dtype=bool)
-    label, n = relabel(2 * comp + (two[comp] & (solid.sheet < 0)))
+    # the copy as stored of a face wound against its component lies on the inner shell
+    inner = (solid.sheet < 0) ^ topology.face_flip[control]
+    label, n = relabel(2 * comp + (two[comp] & inner))
     comp_of_shell = np.zeros(n, dtype=np.int64)
     comp_of_shell[label] = comp
     return label, comp_of_shell

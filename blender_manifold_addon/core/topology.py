@@ -38,6 +38,8 @@ class Topology:
     components: list
     #: component index of every face
     face_component: np.ndarray
+    #: faces wound against their two-sided component's orientation (see orientation_flips)
+    face_flip: np.ndarray
 
     def summary(self):
         """Whole-mesh figures for reports: sums over components, and sides = 1
@@ -78,8 +80,11 @@ def orientation_flips(he):
     """Faces to flip so that every two-sided component is consistently wound
     (each keeps the winding of its lowest-numbered face). Single-sided
     components have no such winding and are left alone."""
-    face_comp, n_comp = face_components(he)
-    cover = orientation_cover(he)
+    face_comp, _ = face_components(he)
+    return _flips(face_comp, orientation_cover(he))
+
+
+def _flips(face_comp, cover):
     sheet0 = cover[0::2]
     _, ref = np.unique(face_comp, return_index=True)
     two_sided = sheet0 != cover[1::2]
@@ -139,4 +144,4 @@ def classify(he):
 
     comps = [Component(int(n_v[i]), int(n_e[i]), int(n_f[i]), len(loops_by_comp[i]),
                        1 if single[i] else 2, loops_by_comp[i]) for i in range(n_comp)]
-    return Topology(comps, face_comp)
+    return Topology(comps, face_comp, _flips(face_comp, cover))
