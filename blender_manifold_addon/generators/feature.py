@@ -21,6 +21,7 @@ from functools import reduce
 import numpy as np
 
 from ..core.mesh import PolyMesh
+from ..core.weld import merge_targets
 from .expr import NumpyMath
 
 #: relative distance (to the feature's size) under which weld borders merge
@@ -208,25 +209,3 @@ def reference_mesh(kind, overrides=None):
     corners = new_index[target[np.concatenate(faces).ravel()]]
     mesh = PolyMesh(pts[keep], corners, np.arange(0, len(corners) + 1, 4))
     return FeatureMesh(mesh, np.concatenate(ports)[keep], np.concatenate(port_pos)[keep])
-
-
-def merge_targets(points, selected, tol):
-    """For every point, the lowest-indexed selected point within ``tol``
-    (itself if none)."""
-    target = np.arange(len(points))
-    sel = np.flatnonzero(selected)
-    if not len(sel):
-        return target
-    # sort along a random direction so near points end up near in the order
-    key = points[sel] @ np.array([0.5724, 0.6015, 0.5573])
-    order = sel[np.argsort(key)]
-    ks = np.sort(key)
-    for shift in range(1, len(order)):
-        close = ks[shift:] - ks[:-shift] <= tol * 1.74
-        if not close.any():
-            break
-        a, b = order[:-shift][close], order[shift:][close]
-        hit = np.linalg.norm(points[a] - points[b], axis=1) <= tol
-        lo, hi = np.minimum(a[hit], b[hit]), np.maximum(a[hit], b[hit])
-        np.minimum.at(target, hi, lo)
-    return target[target]
