@@ -1,0 +1,188 @@
+"""Gathering a sculpture's parts into one control mesh (no bpy).
+
+Features bring their evaluated meshes and ports; the connecting mesh brings
+its faces and, per vertex, an optional *anchor* (feature id, port, fraction
+along the port). An anchored connector vertex *is* the feature vertex it
+names, so the connecting mesh stays attached like a rubber sheet however the
+feature moves or changes resolution; free vertices keep their place. The
+whole piece is then copied by each element of the symmetry group and the
+copies are welded where their borders meet.
+
+Every vertex and face of the result remembers where it came from, so an
+error in the combined mesh can be reported (and selected) on the artist's
+own objects.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.errors import MeshError, listing
+from ..core.mesh import PolyMesh
+from ..core.weld import merge_targets
+
+#: symmetry seams weld within this fraction of the sculpture's size
+SEAM_TOLERANCE = 1e-6
+
+
+@dataclass
+class Part:
+    """One object's contribution, in world space."""
+    name: str
+    mesh: PolyMesh
+    uid: int = 0
+    port: np.ndarray = None
+    port_index: np.ndarray = None
+
+
+@dataclass
+class Anchors:
+    """Per connector vertex: feature uid (0 = free), port number, fraction."""
+    feature: np.ndarray
+    port: np.ndarray
+    fraction: np.ndarray
+
+
+class AnchorError(MeshError):
+    """Connector vertices whose anchors cannot be resolved."""
+    element = "vertex"
+
+    def __init__(self, connector, vertices, why):
+        self.object = connector
+        super().__init__(f"{connector}: connector vertices {listing(vertices)} {why}", vertices)
+
+
+@dataclass
+class Assembly:
+    mesh: PolyMesh
+    #: per vertex / face: (part number, index in that part, symmetry copy)
+    vertex_origin: np.ndarray
+    face_origin: np.ndarray
+    parts: list
+
+    def describe_vertices(self, indices):
+        """Where combined vertices came from, for messages."""
+        return [f"{self.parts[p].name} vertex {i}" + (f" (copy {c})" if c else "")
+                for p, i, c in self.vertex_origin[np.asarray(indices, dtype=np.int64)]]
+
+    def describe_faces(self, indices):
+        return [f"{self.parts[p].name} face {i}" + (f" (copy {c})" if c else "")
+                for p, i, c in self.face_origin[np.asarray(indices, dtype=np.int64)]]
+
+
+def port_vertices(part, number):
+    """The part's vertices on port ``number``, in port order."""
+    on = np.flatnonzero(part.port == number)
+    return on[np.argsort(part.port_index[on])]
+
+
+def resolve_anchors(features, connector, anchors):
+    """Index into the features' concatenated vertices for each connector vertex
+    (-1 for free ones). Raises ``AnchorError`` naming the connector vertices
+    whose feature or port is gone, or whose anchors collapsed onto one vertex."""
+    offsets = np.cumsum([0] + [f.mesh.n_vertices for f in features])
+    by_uid = {f.uid: k for k, f in enumerate(features)}
+    target = np.full(connector.mesh.n_vertices, -1, dtype=np.int64)
+    anchored = np.flatnonzero(anchors.feature != 0)
+    lost = [v for v in anchored if int(anchors.feature[v]) not in by_uid]
+    if lost:
+        raise AnchorError(connector.name, lost, "are anchored to a feature that no longer exists")
+    for uid in np.unique(anchors.feature[anchored]):
+        k = by_uid[int(uid)]
+        mine = anchored[anchors.feature[anchored] == uid]
+        for number in np.unique(anchors.port[mine]):
+            verts = mine[anchors.port[mine] == number]
+            ring = port_vertices(features[k], number)
+            if not len(ring):
+                raise AnchorError(connector.name, verts,
+                                  f"are anchored to port {int(number)} of {features[k].name}, "
+                                  "which has no such port")
+            # nearest vertex of the port at the same fraction of the way round
+            slot = np.rint(anchors.fraction[verts] * len(ring)).astype(np.int64) % len(ring)
+            target[verts] = offsets[k] + ring[slot]
+    hit = target[anchored]
+    uniq, first, counts = np.unique(hit, return_index=True, return_counts=True)
+    if (counts > 1).any():
+        clash = anchored[np.isin(hit, uniq[counts > 1])]
+        raise AnchorError(connector.name, clash,
+                          "are anchored to the same feature vertex (did a feature lose "
+                          "segments?)")
+    return target
+
+
+def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),)):
+    """One PolyMesh from features, an anchored connector and symmetry copies."""
+    parts = list(features) + ([connector] if connector is not None else [])
+    n_feat = sum(f.mesh.n_vertices for f in features)
+    points = [f.mesh.vertices for f in features]
+    corners = []
+    offsets = []
+    vorigin, forigin = [], []
+    base = 0
+    for k, f in enumerate(features):
+        corners.append(f.mesh.corner_verts + base)
+        offsets.append(f.mesh.face_sizes)
+        vorigin.append(np.stack([np.full(f.mesh.n_vertices, k), np.arange(f.mesh.n_vertices),
+                                 np.zeros(f.mesh.n_vertices, np.int64)], axis=1))
+        forigin.append(np.stack([np.full(f.mesh.n_faces, k), np.arange(f.mesh.n_faces),
+                                 np.zeros(f.mesh.n_faces, np.int64)], axis=1))
+        base += f.mesh.n_vertices
+    if connector is not None:
+        c = connector.mesh
+        target = resolve_anchors(features, connector, anchors) if anchors is not None \
+            else np.full(c.n_vertices, -1, np.int64)
+        free = np.flatnonzero(target < 0)
+        target[free] = n_feat + np.arange(len(free))
+        points.append(c.vertices[free])
+        corners.append(target[c.corner_verts])
+        offsets.append(c.face_sizes)
+        k = len(features)
+        vorigin.append(np.stack([np.full(len(free), k), free, np.zeros(len(free), np.int64)],
+                                axis=1))
+        forigin.append(np.stack([np.full(c.n_faces, k), np.arange(c.n_faces),
+                                 np.zeros(c.n_faces, np.int64)], axis=1))
+    piece = PolyMesh(np.concatenate(points) if points else np.zeros((0, 3)),
+                     np.concatenate(corners) if corners else np.zeros(0, np.int64),
+                     np.concatenate([[0], np.cumsum(np.concatenate(offsets))])
+                     if offsets else np.zeros(1, np.int64))
+    vorigin = np.concatenate(vorigin) if vorigin else np.zeros((0, 3), np.int64)
+    forigin = np.concatenate(forigin) if forigin else np.zeros((0, 3), np.int64)
+    mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry)
+    return Assembly(mesh, vorigin, forigin, parts)
+
+
+def border_vertices(mesh):
+    """Vertices on an edge used by a single face (seams can only be there)."""
+    nxt = mesh.next_corner()
+    a, b = mesh.corner_verts, mesh.corner_verts[nxt]
+    keys = np.minimum(a, b) * np.int64(max(mesh.n_vertices, 1)) + np.maximum(a, b)
+    uniq, counts = np.unique(keys, return_counts=True)
+    once = np.isin(keys, uniq[counts == 1])
+    mask = np.zeros(mesh.n_vertices, dtype=bool)
+    mask[a[once]] = True
+    mask[b[once]] = True
+    return mask
+
+
+def replicate(piece, vorigin, forigin, symmetry):
+    """The piece under every matrix in ``symmetry``, welded along shared borders."""
+    if len(symmetry) == 1 and np.allclose(symmetry[0], np.eye(3)):
+        return piece, vorigin, forigin
+    n = piece.n_vertices
+    copies = len(symmetry)
+    points = np.concatenate([piece.vertices @ np.asarray(g).T for g in symmetry])
+    corners = np.concatenate([piece.corner_verts + c * n for c in range(copies)])
+    sizes = np.tile(piece.face_sizes, copies)
+    seam = np.tile(border_vertices(piece), copies)
+    size = max(np.ptp(points, axis=0).max(), 1e-12) if len(points) else 1.0
+    target = merge_targets(points, seam, SEAM_TOLERANCE * size)
+    keep = target == np.arange(len(points))
+    new_index = np.cumsum(keep) - 1
+    mesh = PolyMesh(points[keep], new_index[target[corners]],
+                    np.concatenate([[0], np.cumsum(sizes)]))
+    copy_of = np.repeat(np.arange(copies), n)
+    v = np.tile(vorigin, (copies, 1))
+    v[:, 2] = copy_of
+    f = np.tile(forigin, (copies, 1))
+    f[:, 2] = np.repeat(np.arange(copies), piece.n_faces)
+    return mesh, v[keep], f
