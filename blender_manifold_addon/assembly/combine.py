@@ -100,18 +100,31 @@ def resolve_anchors(features, connector, anchors):
             # nearest vertex of the port at the same fraction of the way round
             slot = np.rint(anchors.fraction[verts] * len(ring)).astype(np.int64) % len(ring)
             target[verts] = offsets[k] + ring[slot]
-    hit = target[anchored]
-    uniq, first, counts = np.unique(hit, return_index=True, return_counts=True)
-    if (counts > 1).any():
-        clash = anchored[np.isin(hit, uniq[counts > 1])]
-        raise AnchorError(connector.name, clash,
-                          "are anchored to the same feature vertex (did a feature lose "
-                          "segments?)")
+    _check_collapsed_faces(connector, target)
     return target
 
 
-def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),)):
-    """One PolyMesh from features, an anchored connector and symmetry copies."""
+def _check_collapsed_faces(connector, target):
+    """Several connector vertices may share a feature vertex, but not within
+    one face: that face would collapse (a feature lost segments, say)."""
+    mesh = connector.mesh
+    mapped = np.where(target >= 0, target, -1 - np.arange(mesh.n_vertices))[mesh.corner_verts]
+    keys = mesh.corner_faces * np.int64(2 * mesh.n_vertices + 1) + mapped + mesh.n_vertices
+    order = np.argsort(keys, kind="stable")
+    dup = order[1:][keys[order][1:] == keys[order][:-1]]
+    if len(dup):
+        faces = np.unique(mesh.corner_faces[dup])
+        verts = np.unique(mesh.corner_verts[np.isin(mesh.corner_faces, faces) & (target[
+            mesh.corner_verts] >= 0)])
+        raise AnchorError(connector.name, verts,
+                          f"are anchored so that faces {listing(faces)} of the connector "
+                          "collapse onto one feature vertex (did a feature lose segments?)")
+
+
+def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_features=False):
+    """One PolyMesh from features, an anchored connector and symmetry copies.
+    ``weld_features`` merges feature border vertices that coincide, so
+    modules placed edge to edge become one surface (the paper's section 10)."""
     parts = list(features) + ([connector] if connector is not None else [])
     n_feat = sum(f.mesh.n_vertices for f in features)
     points = [f.mesh.vertices for f in features]
@@ -147,6 +160,8 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),)):
                      if offsets else np.zeros(1, np.int64))
     vorigin = np.concatenate(vorigin) if vorigin else np.zeros((0, 3), np.int64)
     forigin = np.concatenate(forigin) if forigin else np.zeros((0, 3), np.int64)
+    if weld_features:
+        piece, vorigin = weld(piece, vorigin, border_vertices(piece) & (vorigin[:, 0] < len(features)))
     mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry)
     return Assembly(mesh, vorigin, forigin, parts)
 
@@ -164,25 +179,29 @@ def border_vertices(mesh):
     return mask
 
 
+def weld(mesh, vorigin, selected):
+    """Merge selected vertices that coincide (within SEAM_TOLERANCE of the
+    mesh's size) into the lowest-numbered one."""
+    size = max(np.ptp(mesh.vertices, axis=0).max(), 1e-12) if mesh.n_vertices else 1.0
+    target = merge_targets(mesh.vertices, selected, SEAM_TOLERANCE * size)
+    keep = target == np.arange(mesh.n_vertices)
+    new_index = np.cumsum(keep) - 1
+    return (PolyMesh(mesh.vertices[keep], new_index[target[mesh.corner_verts]],
+                     mesh.face_offsets), vorigin[keep])
+
+
 def replicate(piece, vorigin, forigin, symmetry):
     """The piece under every matrix in ``symmetry``, welded along shared borders."""
-    if len(symmetry) == 1 and np.allclose(symmetry[0], np.eye(3)):
+    if len(symmetry) == 1:
         return piece, vorigin, forigin
-    n = piece.n_vertices
-    copies = len(symmetry)
+    n, copies = piece.n_vertices, len(symmetry)
     points = np.concatenate([piece.vertices @ np.asarray(g).T for g in symmetry])
     corners = np.concatenate([piece.corner_verts + c * n for c in range(copies)])
     sizes = np.tile(piece.face_sizes, copies)
-    seam = np.tile(border_vertices(piece), copies)
-    size = max(np.ptp(points, axis=0).max(), 1e-12) if len(points) else 1.0
-    target = merge_targets(points, seam, SEAM_TOLERANCE * size)
-    keep = target == np.arange(len(points))
-    new_index = np.cumsum(keep) - 1
-    mesh = PolyMesh(points[keep], new_index[target[corners]],
-                    np.concatenate([[0], np.cumsum(sizes)]))
-    copy_of = np.repeat(np.arange(copies), n)
+    copies_mesh = PolyMesh(points, corners, np.concatenate([[0], np.cumsum(sizes)]))
     v = np.tile(vorigin, (copies, 1))
-    v[:, 2] = copy_of
+    v[:, 2] = np.repeat(np.arange(copies), n)
     f = np.tile(forigin, (copies, 1))
     f[:, 2] = np.repeat(np.arange(copies), piece.n_faces)
-    return mesh, v[keep], f
+    mesh, v = weld(copies_mesh, v, np.tile(border_vertices(piece), copies))
+    return mesh, v, f

@@ -86,9 +86,19 @@ def test_lost_and_colliding_anchors_are_named():
         combine([a, b], conn, anchors)
     anchors.port[:] = 1
     anchors.fraction[1] = anchors.fraction[0]
-    with pytest.raises(AnchorError, match="same feature vertex") as info:
+    with pytest.raises(AnchorError, match="collapse onto one feature vertex") as info:
         combine([a, b], conn, anchors)
-    assert info.value.indices.tolist() == [0, 1]
+    assert info.value.indices.tolist() == [0, 1, 2, 3]
+
+
+def test_connector_vertices_may_share_a_feature_vertex_across_faces():
+    a, b = feature("A", 11, 0.0), feature("B", 22, 3.0)
+    # two separate quads, both using the corner vertex 4 of A (and 9 of A)
+    conn, anchors = bridge(a, b, [((3, 4), (3, 4)), ((4, 9), (4, 9))])
+    mesh = combine([a, b], conn, anchors).mesh
+    assert mesh.n_vertices == 2 * a.mesh.n_vertices
+    s = topology(mesh)
+    assert s["components"] == 1
 
 
 @pytest.mark.parametrize("n", [3, 5])
@@ -104,3 +114,28 @@ def test_cyclic_copies_weld_into_the_full_ring(n):
     assert (s["components"], s["borders"], s["sides"], s["euler"]) == (1, 2, 2, 0)
     assert whole.mesh.n_vertices == 2 * k * n
     assert whole.describe_vertices([whole.mesh.n_vertices - 1])[0].startswith("Sector vertex")
+
+
+@pytest.mark.parametrize("na,nb,closed", [(8, 8, True), (8, 5, True), (5, 12, True),
+                                          (6, 6, False), (7, 3, False)])
+@pytest.mark.parametrize("twist,reverse", [(0, False), (2, True)])
+def test_bridge_band_is_an_annulus_or_a_strip(na, nb, closed, twist, reverse):
+    from blender_manifold_addon.assembly.bridge import arc, bridge
+
+    def ring(n, z, turn=1.0, start=0.0):
+        t = turn * 2 * np.pi * (np.arange(n) + start) / n
+        return np.c_[np.cos(t), np.sin(t), np.full(n, z)]
+
+    band = bridge(arc(na), arc(nb), closed=closed, twist=twist, reverse=reverse)
+    # the second loop runs the other way round when reversed, and starts later by
+    # the twist, so that the band itself is not twisted in space
+    second = ring(nb, 1.0, -1.0 if reverse else 1.0, -twist if reverse else twist)
+    pts = np.where(band.side[:, None] == 0, ring(na, 0.0)[band.slot % na],
+                   second[band.slot % nb])
+    s = topology(PolyMesh.from_faces(pts, band.faces))
+    assert (s["borders"], s["euler"], s["sides"]) == ((2, 0, 2) if closed else (1, 1, 2))
+    quads = sum(len(f) == 4 for f in band.faces)
+    if na == nb:
+        assert quads == len(band.faces)
+    steps = (na + nb) if closed else (na + nb - 2)
+    assert len(band.faces) == steps - quads
