@@ -140,8 +140,9 @@ def port_fields(m, kind, patch, i, j, counts):
     A side's last vertex is the next side's first. When that is the same grid
     vertex the next side numbers it; otherwise (the next side lies in another
     patch, or the loop closes over a weld) the last vertex carries the next
-    side's first index, so welded twins agree: Merge by Distance averages the
-    attributes of the vertices it merges."""
+    side's first index, so welded twins agree. A twin off every port (a
+    patch corner that only touches a port's corner) does not count: a welded
+    vertex takes its port from its twins on ports."""
     nu, nv = counts[patch]
     number, index = 0.0, -1.0
     for n, port in enumerate(kind.ports, start=1):
@@ -208,4 +209,10 @@ def reference_mesh(kind, overrides=None):
     new_index = np.cumsum(keep) - 1
     corners = new_index[target[np.concatenate(faces).ravel()]]
     mesh = PolyMesh(pts[keep], corners, np.arange(0, len(corners) + 1, 4))
-    return FeatureMesh(mesh, np.concatenate(ports)[keep], np.concatenate(port_pos)[keep])
+    # twins on a port agree and outrank those off it (0 and -1)
+    survivor = new_index[target]
+    port = np.zeros(mesh.n_vertices, np.int64)
+    np.maximum.at(port, survivor, np.concatenate(ports))
+    port_index = np.full(mesh.n_vertices, -1, np.int64)
+    np.maximum.at(port_index, survivor, np.concatenate(port_pos))
+    return FeatureMesh(mesh, port, port_index)

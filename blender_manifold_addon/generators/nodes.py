@@ -15,9 +15,10 @@ from .expr import MathBase
 from .feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, port_fields, side_mask
 
 #: bump when the emitted graphs change, so saved files get fresh groups
-GROUP_VERSION = 1
+GROUP_VERSION = 2
 TAG = "bma_kind"
 WELD_ATTRIBUTE = "bma_weld"
+ON_PORT_ATTRIBUTE = "bma_on_port"
 
 SUBTYPES = {"LENGTH": "DISTANCE", "ANGLE": "ANGLE", "FACTOR": "FACTOR", "NONE": "NONE"}
 
@@ -145,6 +146,25 @@ def _store(m, geometry, name, data_type, value):
     return node.outputs["Geometry"]
 
 
+def _named(m, name):
+    node = m.node("GeometryNodeInputNamedAttribute")
+    node.data_type = "FLOAT"
+    node.inputs["Name"].default_value = name
+    return Expr(m, node.outputs["Attribute"])
+
+
+def _ports_from_twins(m, geometry):
+    """Integer port attributes after the weld. Merge by Distance averages the
+    attributes of the vertices it merges; dividing by the averaged on-port
+    flag leaves the value of the twins on a port (they agree), so a twin off
+    every port does not dilute it, as in ``feature.reference_mesh``."""
+    share = m.max(_named(m, ON_PORT_ATTRIBUTE), 1e-3)
+    number = m.floor(_named(m, PORT_ATTRIBUTE) / share + 0.5)
+    index = m.floor(_named(m, PORT_INDEX_ATTRIBUTE) / share + 0.5) - 1.0
+    geometry = _store(m, geometry, PORT_ATTRIBUTE, "INT", number)
+    return _store(m, geometry, PORT_INDEX_ATTRIBUTE, "INT", index)
+
+
 def build_group(kind):
     """A new node group that generates ``kind`` from its modifier inputs."""
     tree = bpy.data.node_groups.new(kind.label, "GeometryNodeTree")
@@ -156,6 +176,7 @@ def build_group(kind):
     p = {prm.name: Expr(m, group_in.outputs[prm.label]) for prm in kind.params}
     counts = [patch.counts(p) for patch in kind.patches]
     join = m.node("GeometryNodeJoinGeometry")
+    pieces = []
     for k, (patch, (nu, nv)) in enumerate(zip(kind.patches, counts)):
         grid = m.node("GeometryNodeMeshGrid")
         m.feed(grid.inputs["Vertices X"], nu + 1)
@@ -172,10 +193,15 @@ def build_group(kind):
         tree.links.new(xyz.outputs[0], place.inputs["Position"])
         geometry = place.outputs["Geometry"]
         number, along = port_fields(m, kind, k, i, j, counts)
-        geometry = _store(m, geometry, PORT_ATTRIBUTE, "INT", number)
-        geometry = _store(m, geometry, PORT_INDEX_ATTRIBUTE, "INT", along)
+        geometry = _store(m, geometry, ON_PORT_ATTRIBUTE, "FLOAT", m.min(number, 1.0))
+        geometry = _store(m, geometry, PORT_ATTRIBUTE, "FLOAT", number)
+        geometry = _store(m, geometry, PORT_INDEX_ATTRIBUTE, "FLOAT", along + 1.0)
         weld = reduce(m.max, [side_mask(m, s, i, j, nu, nv) for s in patch.weld], 0.0)
         geometry = _store(m, geometry, WELD_ATTRIBUTE, "BOOLEAN", weld)
+        pieces.append(geometry)
+    # Join Geometry takes its newest link first: link the last patch first, so
+    # vertices come out in patch order, as in the numpy reference
+    for geometry in reversed(pieces):
         tree.links.new(geometry, join.inputs[0])
     merge = m.node("GeometryNodeMergeByDistance")
     tree.links.new(join.outputs[0], merge.inputs["Geometry"])
@@ -184,11 +210,14 @@ def build_group(kind):
     selected.inputs["Name"].default_value = WELD_ATTRIBUTE
     tree.links.new(selected.outputs["Attribute"], merge.inputs["Selection"])
     m.feed(merge.inputs["Distance"], kind.size(m, p) * WELD_TOLERANCE)
-    drop = m.node("GeometryNodeRemoveAttribute")
-    tree.links.new(merge.outputs[0], drop.inputs["Geometry"])
-    drop.inputs["Name"].default_value = WELD_ATTRIBUTE
+    geometry = _ports_from_twins(m, merge.outputs[0])
+    for name in (WELD_ATTRIBUTE, ON_PORT_ATTRIBUTE):
+        drop = m.node("GeometryNodeRemoveAttribute")
+        tree.links.new(geometry, drop.inputs["Geometry"])
+        drop.inputs["Name"].default_value = name
+        geometry = drop.outputs[0]
     group_out = m.node("NodeGroupOutput")
-    tree.links.new(drop.outputs[0], group_out.inputs[0])
+    tree.links.new(geometry, group_out.inputs[0])
     return tree
 
 
