@@ -12,23 +12,26 @@ def _class_registry():
     """Blender's (register, unregister) pair for every class the add-on defines."""
     import bpy
 
-    from . import operators, preferences
+    from . import operators, preferences, sculpture
 
-    return bpy.utils.register_classes_factory((*preferences.classes, *operators.classes))
+    return bpy.utils.register_classes_factory(
+        (*preferences.classes, *sculpture.classes, *operators.classes))
 
 
 def register():
-    from . import operators
+    from . import operators, sculpture
 
     register_classes, _ = _class_registry()
     register_classes()
+    sculpture.register()
     operators.register_menus()
 
 
 def unregister():
-    from . import operators
+    from . import operators, sculpture
 
     operators.unregister_menus()
+    sculpture.unregister()
     _, unregister_classes = _class_registry()
     unregister_classes()
     _forget_modules()

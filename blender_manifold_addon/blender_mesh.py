@@ -44,3 +44,16 @@ def evaluated_feature(obj, depsgraph=None):
                            np.full(n, -1, np.int64) if index is None else index.astype(np.int64))
     finally:
         evaluated.to_mesh_clear()
+
+
+def write_polymesh(poly, name):
+    """A new Blender mesh holding ``poly`` (n-gons kept)."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(poly.n_vertices)
+    mesh.loops.add(poly.n_corners)
+    mesh.polygons.add(poly.n_faces)
+    mesh.vertices.foreach_set("co", poly.vertices.astype(np.float32).ravel())
+    mesh.loops.foreach_set("vertex_index", poly.corner_verts.astype(np.int32))
+    mesh.polygons.foreach_set("loop_start", poly.face_offsets[:-1].astype(np.int32))
+    mesh.update(calc_edges=True)
+    return mesh

@@ -59,6 +59,8 @@ class Assembly:
     vertex_origin: np.ndarray
     face_origin: np.ndarray
     parts: list
+    #: where each connector vertex is now: its feature vertex if anchored, else its own place
+    connector_positions: np.ndarray = None
 
     def describe_vertices(self, indices):
         """Where combined vertices came from, for messages."""
@@ -147,6 +149,7 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_
         free = np.flatnonzero(target < 0)
         target[free] = n_feat + np.arange(len(free))
         points.append(c.vertices[free])
+        connector_positions = np.concatenate(points)[target]
         corners.append(target[c.corner_verts])
         offsets.append(c.face_sizes)
         k = len(features)
@@ -163,7 +166,8 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_
     if weld_features:
         piece, vorigin = weld(piece, vorigin, border_vertices(piece) & (vorigin[:, 0] < len(features)))
     mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry)
-    return Assembly(mesh, vorigin, forigin, parts)
+    return Assembly(mesh, vorigin, forigin, parts,
+                    connector_positions if connector is not None else None)
 
 
 def border_vertices(mesh):

@@ -4,9 +4,9 @@ Imported only from register(), so modules here may import bpy. Each operator mod
 defines its own ``classes`` tuple; add it to ``classes`` below to have it registered.
 """
 
-from . import add_feature
+from . import add_feature, sculpt
 
-classes = (*add_feature.classes,)
+classes = (*add_feature.classes, *sculpt.classes)
 
 
 def register_menus():

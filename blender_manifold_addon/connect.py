@@ -1,0 +1,106 @@
+"""Editing a sculpture's connecting mesh: bands between ports, anchors,
+facets. The operators in ``operators/connect.py`` are thin wrappers."""
+
+import bmesh
+import numpy as np
+
+from . import features, sculpture
+from .assembly.bridge import arc, bridge
+from .assembly.combine import port_vertices
+from .blender_mesh import evaluated_feature
+
+
+def port_number(obj, name):
+    kind = features.kind_of(obj)
+    names = [p.name for p in kind.ports]
+    if name not in names:
+        raise ValueError(f"{obj.name} ({kind.label}) has no port {name!r}; it has "
+                         f"{', '.join(names)}")
+    return names.index(name) + 1
+
+
+def port_loop(obj, number, depsgraph):
+    """World positions of a feature's port vertices, in port order."""
+    fm = evaluated_feature(obj, depsgraph)
+    ring = port_vertices(fm, number)
+    return fm.mesh.vertices[ring]
+
+
+def _append(connector, points_world, faces, anchors):
+    """Add vertices (world space) and faces to the connector; ``anchors`` is
+    (uid, port, fraction) per new vertex, uid 0 for free ones. Returns the
+    new vertices' indices."""
+    mesh = connector.data
+    to_local = np.array(connector.matrix_world.inverted(), dtype=np.float64)
+    local = points_world @ to_local[:3, :3].T + to_local[:3, 3]
+    bm = bmesh.new()
+    bm.from_mesh(mesh)
+    bm.verts.ensure_lookup_table()
+    first = len(bm.verts)
+    new = [bm.verts.new(p) for p in local.tolist()]
+    for face in faces:
+        bm.faces.new([new[i] for i in face])
+    bm.to_mesh(mesh)
+    bm.free()
+    indices = np.arange(first, first + len(new))
+    uid, port, fraction = anchors
+    sculpture.write_anchors(mesh, indices, uid, port, fraction)
+    return indices
+
+
+def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False,
+             arc_a=None, arc_b=None, depsgraph=None):
+    """Bridge port ``port_a`` of feature ``obj_a`` to ``port_b`` of ``obj_b``
+    (names) with a band of faces anchored at both ends. ``arc_a``/``arc_b``
+    = (start, count) bridge only part of a loop (then the band is open)."""
+    import bpy
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    sculpture.ensure_uids(sculpture.feature_objects(collection))
+    na_num, nb_num = port_number(obj_a, port_a), port_number(obj_b, port_b)
+    loop_a, loop_b = port_loop(obj_a, na_num, depsgraph), port_loop(obj_b, nb_num, depsgraph)
+    closed = arc_a is None and arc_b is None
+    slots_a = arc(len(loop_a), *(arc_a or ()))
+    slots_b = arc(len(loop_b), *(arc_b or ()))
+    band = bridge(slots_a, slots_b, closed=closed, twist=twist, reverse=reverse)
+    on_a = band.side == 0
+    points = np.where(on_a[:, None], loop_a[band.slot % len(loop_a)],
+                      loop_b[band.slot % len(loop_b)])
+    uid = np.where(on_a, obj_a[sculpture.UID_PROPERTY], obj_b[sculpture.UID_PROPERTY])
+    port = np.where(on_a, na_num, nb_num)
+    fraction = np.where(on_a, band.slot / len(loop_a), band.slot / len(loop_b))
+    connector = sculpture.settings(collection).connector
+    return _append(connector, points, band.faces, (uid, port, fraction))
+
+
+def anchor_nearest(collection, vertices, max_distance, depsgraph=None):
+    """Anchor connector ``vertices`` to the nearest port vertex of any feature
+    within ``max_distance``; returns how many were anchored."""
+    import bpy
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    feats = sculpture.feature_objects(collection)
+    sculpture.ensure_uids(feats)
+    connector = sculpture.settings(collection).connector
+    world = np.array(connector.matrix_world, dtype=np.float64)
+    co = np.empty(len(connector.data.vertices) * 3)
+    connector.data.vertices.foreach_get("co", co)
+    pts = co.reshape(-1, 3)[np.asarray(vertices, dtype=np.int64)] @ world[:3, :3].T + world[:3, 3]
+    best = np.full(len(pts), np.inf)
+    uid = np.zeros(len(pts), np.int64)
+    port = np.zeros(len(pts), np.int64)
+    frac = np.zeros(len(pts))
+    for obj in feats:
+        fm = evaluated_feature(obj, depsgraph)
+        for number in range(1, len(features.kind_of(obj).ports) + 1):
+            ring = port_vertices(fm, number)
+            d = np.linalg.norm(pts[:, None, :] - fm.mesh.vertices[ring][None], axis=2)
+            k = d.argmin(axis=1)
+            dist = d[np.arange(len(pts)), k]
+            better = dist < best
+            best[better] = dist[better]
+            uid[better], port[better] = obj[sculpture.UID_PROPERTY], number
+            frac[better] = k[better] / len(ring)
+    hit = best <= max_distance
+    chosen = np.asarray(vertices, dtype=np.int64)[hit]
+    if len(chosen):
+        sculpture.write_anchors(connector.data, chosen, uid[hit], port[hit], frac[hit])
+    return int(hit.sum())

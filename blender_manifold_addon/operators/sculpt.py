@@ -1,0 +1,234 @@
+"""Sculpture operators: new sculpture, build, connecting tools, problem
+selection. Each is a thin wrapper over ``sculpture`` and ``connect``."""
+
+import json
+
+import bmesh
+import bpy
+
+from .. import connect, features, sculpture
+
+
+def active_sculpture(context):
+    """The sculpture of the active object, else the active collection if it is one."""
+    coll = sculpture.of_object(context.active_object)
+    if coll is None and sculpture.is_sculpture(context.collection):
+        coll = context.collection
+    return coll
+
+
+class SculptureOperator:
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return active_sculpture(context) is not None
+
+
+class OBJECT_OT_manifold_sculpture_new(bpy.types.Operator):
+    bl_idname = "object.manifold_sculpture_new"
+    bl_label = "New Sculpture"
+    bl_description = ("Make a sculpture: a collection for features, a connecting mesh and "
+                      "the printable result; selected features move into it")
+    bl_options = {"REGISTER", "UNDO"}
+
+    name: bpy.props.StringProperty(name="Name", default="Sculpture")
+
+    def execute(self, context):
+        coll = sculpture.new(self.name, context.scene.collection)
+        for obj in context.selected_objects:
+            if features.kind_of(obj) is not None:
+                for old in list(obj.users_collection):
+                    old.objects.unlink(obj)
+                coll.objects.link(obj)
+        layer = context.view_layer.layer_collection.children.get(coll.name)
+        if layer is not None:
+            context.view_layer.active_layer_collection = layer
+        return {"FINISHED"}
+
+
+class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_build"
+    bl_label = "Build Printable Solid"
+    bl_description = ("Subdivide and thicken the sculpture into a watertight solid in its "
+                      "result object (the artist's objects are not changed)")
+
+    def execute(self, context):
+        coll = active_sculpture(context)
+        wm = context.window_manager
+        wm.progress_begin(0, 100)
+        try:
+            outcome = sculpture.build(coll, context.evaluated_depsgraph_get(),
+                                      progress=lambda stage, f: wm.progress_update(int(100 * f)))
+        except sculpture.BuildError as err:
+            self.report({"ERROR"}, str(err))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+        solid = outcome.report.get("solid", {})
+        if solid.get("valid"):
+            self.report({"INFO"}, f"Built in {1e3 * outcome.seconds:.0f} ms: "
+                                  f"{solid['faces']} faces, volume {solid['volume']:.4g}")
+        else:
+            self.report({"WARNING"}, "Built, but print checks failed: "
+                                     + "; ".join(solid.get("problems", [])))
+        return {"FINISHED"}
+
+
+# Blender keeps only pointers to dynamic enum strings: they must outlive the call
+_PORT_ITEMS = {None: [("NONE", "(no ports)", "")]}
+
+
+def _port_items(obj):
+    kind = features.kind_of(obj)
+    key = kind.name if kind is not None else None
+    if key not in _PORT_ITEMS:
+        _PORT_ITEMS[key] = [(p.name, p.name.replace("_", " ").title(),
+                             f"Port {i + 1} of {kind.label}") for i, p in enumerate(kind.ports)]
+    return _PORT_ITEMS[key]
+
+
+def _bridge_pair(context):
+    """(first, second) feature: the other selected feature and the active one,
+    or the active one twice to bridge a feature to itself."""
+    active = context.active_object
+    others = [o for o in context.selected_objects
+              if o is not active and features.kind_of(o) is not None]
+    return (others[0] if others else active), active
+
+
+class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_bridge"
+    bl_label = "Bridge Ports"
+    bl_description = ("Join a port of the selected feature to a port of the active one with "
+                      "a band of faces anchored at both ends; reverse it for a Möbius twist")
+
+    port_a: bpy.props.EnumProperty(name="From Port",
+                                   items=lambda self, c: _port_items(_bridge_pair(c)[0]))
+    port_b: bpy.props.EnumProperty(name="To Port",
+                                   items=lambda self, c: _port_items(_bridge_pair(c)[1]))
+    twist: bpy.props.IntProperty(name="Twist Offset", default=0,
+                                 description="Shift where the second loop starts")
+    reverse: bpy.props.BoolProperty(name="Reverse", default=False,
+                                    description="Walk the second loop the other way round")
+    use_arcs: bpy.props.BoolProperty(name="Partial Arcs", default=False,
+                                     description="Bridge only part of each loop")
+    start_a: bpy.props.IntProperty(name="From Start", default=0, min=0)
+    count_a: bpy.props.IntProperty(name="From Count", default=4, min=2)
+    start_b: bpy.props.IntProperty(name="To Start", default=0, min=0)
+    count_b: bpy.props.IntProperty(name="To Count", default=4, min=2)
+
+    @classmethod
+    def poll(cls, context):
+        return (super().poll(context) and context.mode == "OBJECT"
+                and features.kind_of(context.active_object) is not None)
+
+    def execute(self, context):
+        first, second = _bridge_pair(context)
+        coll = active_sculpture(context)
+        arcs = dict(arc_a=(self.start_a, self.count_a), arc_b=(self.start_b, self.count_b)) \
+            if self.use_arcs else {}
+        try:
+            new = connect.add_band(coll, first, self.port_a, second, self.port_b,
+                                   twist=self.twist, reverse=self.reverse, **arcs)
+        except ValueError as err:
+            self.report({"ERROR"}, str(err))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Added {len(new)} anchored connector vertices")
+        return {"FINISHED"}
+
+
+def _connector_edit(context):
+    obj = context.edit_object
+    return obj is not None and obj.get(sculpture.CONNECTOR_PROPERTY)
+
+
+class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_anchor_selected"
+    bl_label = "Anchor to Features"
+    bl_description = ("Attach the selected connector vertices to the nearest feature port "
+                      "vertices, so they follow the features")
+
+    max_distance: bpy.props.FloatProperty(name="Max Distance", default=0.1, min=0.0,
+                                          subtype="DISTANCE")
+
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and _connector_edit(context)
+
+    def execute(self, context):
+        obj = context.edit_object
+        bpy.ops.object.mode_set(mode="OBJECT")
+        picked = [v.index for v in obj.data.vertices if v.select]
+        count = connect.anchor_nearest(active_sculpture(context), picked, self.max_distance)
+        bpy.ops.object.mode_set(mode="EDIT")
+        self.report({"INFO"}, f"Anchored {count} of {len(picked)} vertices")
+        return {"FINISHED"}
+
+
+class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_make_facet"
+    bl_label = "Make Facet"
+    bl_description = ("Make one face through the selected connector vertices in the order "
+                      "they were picked, anchoring those that sit on feature port vertices "
+                      "(snap them there first)")
+
+    snap_distance: bpy.props.FloatProperty(name="Anchor Within", default=1e-4, min=0.0,
+                                           subtype="DISTANCE")
+
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and _connector_edit(context)
+
+    def execute(self, context):
+        obj = context.edit_object
+        bm = bmesh.from_edit_mesh(obj.data)
+        order = [e for e in bm.select_history if isinstance(e, bmesh.types.BMVert)]
+        if len(order) < 3:
+            self.report({"ERROR"}, "pick at least 3 vertices, in order around the facet")
+            return {"CANCELLED"}
+        try:
+            bm.faces.new(order)
+        except ValueError as err:
+            self.report({"ERROR"}, f"cannot make that facet: {err}")
+            return {"CANCELLED"}
+        picked = [v.index for v in order]
+        bmesh.update_edit_mesh(obj.data)
+        bpy.ops.object.mode_set(mode="OBJECT")
+        count = connect.anchor_nearest(active_sculpture(context), picked, self.snap_distance)
+        bpy.ops.object.mode_set(mode="EDIT")
+        self.report({"INFO"}, f"Facet with {len(picked)} corners, {count} anchored")
+        return {"FINISHED"}
+
+
+class OBJECT_OT_manifold_select_problem(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_select_problem"
+    bl_label = "Select Problem"
+    bl_description = "Select the vertices or faces the last build complained about"
+
+    @classmethod
+    def poll(cls, context):
+        coll = active_sculpture(context)
+        return coll is not None and bool(sculpture.settings(coll).last_problem)
+
+    def execute(self, context):
+        problem = json.loads(sculpture.settings(active_sculpture(context)).last_problem)
+        obj = bpy.data.objects.get(problem["object"] or "")
+        if obj is None:
+            self.report({"WARNING"}, "the object at fault no longer exists")
+            return {"CANCELLED"}
+        if context.mode != "OBJECT":
+            bpy.ops.object.mode_set(mode="OBJECT")
+        sculpture.select_elements(obj, problem["element"], problem["indices"])
+        for other in context.selected_objects:
+            other.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        if features.kind_of(obj) is None:
+            bpy.ops.object.mode_set(mode="EDIT")
+        return {"FINISHED"}
+
+
+classes = (OBJECT_OT_manifold_sculpture_new, OBJECT_OT_manifold_build,
+           OBJECT_OT_manifold_bridge, OBJECT_OT_manifold_anchor, OBJECT_OT_manifold_facet,
+           OBJECT_OT_manifold_select_problem)

@@ -1,0 +1,288 @@
+"""Sculptures in a Blender file: a collection holding features, one connecting
+mesh and a result object, with the build settings on the collection.
+
+``build`` is the one synchronous build: gather the evaluated features, the
+anchored connector and the symmetry copies (``assembly.combine``), run the
+core pipeline, and write the solid into the sculpture's result object. It
+never changes the artist's objects; on any error the previous result stays
+and the error says which object and which vertices are at fault.
+"""
+
+import json
+import random
+import time
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+
+from . import features
+from .assembly.combine import AnchorError, Anchors, Part, combine
+from .assembly.symmetry import GROUPS, group
+from .blender_mesh import evaluated_feature, to_polymesh, write_polymesh
+from .core.errors import MeshError
+from .core.pipeline import build as core_build
+
+CONNECTOR_PROPERTY = "bma_connector"
+RESULT_PROPERTY = "bma_result"
+UID_PROPERTY = "bma_uid"
+ANCHOR_FEATURE = "bma_anchor_feature"
+ANCHOR_PORT = "bma_anchor_port"
+ANCHOR_FRACTION = "bma_anchor_fraction"
+
+
+class BuildError(Exception):
+    """A build that stopped; ``object`` and ``indices`` (of ``element``s) say
+    where, so the offending region can be selected."""
+
+    def __init__(self, message, object_name=None, element="vertex", indices=()):
+        super().__init__(message)
+        self.object_name, self.element, self.indices = object_name, element, list(indices)
+
+
+SYMMETRY_ITEMS = [(k, k.replace("_", " ").title(), v) for k, v in GROUPS.items()]
+
+
+class SculptureSettings(bpy.types.PropertyGroup):
+    is_sculpture: bpy.props.BoolProperty(default=False)
+    levels: bpy.props.IntProperty(name="Levels", default=3, min=0, soft_max=5, max=7,
+                                  description="Catmull-Clark levels before thickening")
+    thickness_mm: bpy.props.FloatProperty(name="Thickness (mm)", default=2.0, min=0.01,
+                                          soft_max=20.0, description="Printed wall thickness")
+    mm_per_unit: bpy.props.FloatProperty(
+        name="Scale (mm per unit)", default=25.0, min=1e-3, soft_max=1000.0,
+        description="Printed size of one Blender unit, for the wall thickness and exports")
+    even: bpy.props.BoolProperty(name="Even Thickness", default=True,
+                                 description="Keep the wall thickness measured across the wall")
+    keep_corners: bpy.props.BoolProperty(name="Keep Corners", default=False,
+                                         description="Border vertices with one face stay put")
+    symmetry: bpy.props.EnumProperty(name="Symmetry", items=SYMMETRY_ITEMS)
+    symmetry_order: bpy.props.IntProperty(name="Order", default=3, min=1, max=24,
+                                          description="n of C_n, D_n and C_nv")
+    weld_features: bpy.props.BoolProperty(
+        name="Merge Coinciding Borders", default=False,
+        description="Weld feature border vertices that lie on top of each other")
+    live: bpy.props.BoolProperty(name="Live Rebuild", default=False,
+                                 description="Rebuild when a feature or the connector changes")
+    connector: bpy.props.PointerProperty(name="Connector", type=bpy.types.Object)
+    result: bpy.props.PointerProperty(name="Result", type=bpy.types.Object)
+    last_build_ms: bpy.props.FloatProperty(name="Last Build (ms)", default=0.0)
+    last_report: bpy.props.StringProperty(default="")
+    last_error: bpy.props.StringProperty(default="")
+    #: JSON {object, element, indices} of the last failed build, for Select Problem
+    last_problem: bpy.props.StringProperty(default="")
+
+
+def settings(collection):
+    return collection.manifold_sculpture
+
+
+def is_sculpture(collection):
+    return collection is not None and settings(collection).is_sculpture
+
+
+def of_object(obj):
+    """The sculpture an object belongs to, if any."""
+    if obj is None:
+        return None
+    return next((c for c in obj.users_collection if is_sculpture(c)), None)
+
+
+def new(name="Sculpture", parent=None):
+    """A new sculpture collection with an empty connector; settings start
+    from the add-on preferences when available."""
+    coll = bpy.data.collections.new(name)
+    (parent or bpy.context.scene.collection).children.link(coll)
+    s = settings(coll)
+    s.is_sculpture = True
+    prefs = _preferences()
+    if prefs is not None:
+        s.levels = prefs.subdivision_levels
+        s.thickness_mm = prefs.thickness_mm
+        s.live = prefs.live_rebuild
+    mesh = bpy.data.meshes.new(f"{name} Connector")
+    conn = bpy.data.objects.new(f"{name} Connector", mesh)
+    conn[CONNECTOR_PROPERTY] = True
+    coll.objects.link(conn)
+    s.connector = conn
+    return coll
+
+
+def _preferences():
+    addon = bpy.context.preferences.addons.get(__package__)
+    return addon.preferences if addon is not None else None
+
+
+def feature_objects(collection):
+    return [o for o in collection.all_objects if features.kind_of(o) is not None]
+
+
+def ensure_uids(objects):
+    """Give every feature a stable id (anchors use it; names can change).
+    A copied feature carries its original's id: the copy gets a new one."""
+    seen = set()
+    for obj in sorted(objects, key=lambda o: o.name):
+        uid = obj.get(UID_PROPERTY, 0)
+        if not uid or uid in seen:
+            uid = random.randrange(1, 2 ** 31 - 1)
+            while uid in seen:
+                uid = random.randrange(1, 2 ** 31 - 1)
+            obj[UID_PROPERTY] = uid
+        seen.add(uid)
+
+
+def _attribute(mesh, name, dtype, fill):
+    attr = mesh.attributes.get(name)
+    out = np.full(len(mesh.vertices), fill, dtype=dtype)
+    if attr is not None and attr.domain == "POINT":
+        attr.data.foreach_get("value", out)
+    return out
+
+
+def read_anchors(mesh):
+    return Anchors(_attribute(mesh, ANCHOR_FEATURE, np.int32, 0).astype(np.int64),
+                   _attribute(mesh, ANCHOR_PORT, np.int32, 0).astype(np.int64),
+                   _attribute(mesh, ANCHOR_FRACTION, np.float32, 0.0).astype(np.float64))
+
+
+def write_anchors(mesh, vertices, feature_uid, port, fraction):
+    """Anchor connector ``vertices`` (indices) to a feature's port."""
+    for name, kind, values in ((ANCHOR_FEATURE, "INT", feature_uid), (ANCHOR_PORT, "INT", port),
+                               (ANCHOR_FRACTION, "FLOAT", fraction)):
+        attr = mesh.attributes.get(name) or mesh.attributes.new(name, kind, "POINT")
+        data = np.empty(len(mesh.vertices), dtype=np.int32 if kind == "INT" else np.float32)
+        attr.data.foreach_get("value", data)
+        data[np.asarray(vertices, dtype=np.int64)] = values
+        attr.data.foreach_set("value", data)
+    mesh.update()
+
+
+def gather(collection, depsgraph):
+    """The sculpture's parts as one control mesh (``assembly.Assembly``)."""
+    s = settings(collection)
+    feats = feature_objects(collection)
+    ensure_uids(feats)
+    parts = []
+    for obj in feats:
+        fm = evaluated_feature(obj, depsgraph)
+        parts.append(Part(obj.name, fm.mesh, obj[UID_PROPERTY], fm.port, fm.port_index))
+    conn, anchors = None, None
+    if s.connector is not None and len(s.connector.data.vertices):
+        conn = Part(s.connector.name, to_polymesh(s.connector.data, s.connector.matrix_world))
+        anchors = read_anchors(s.connector.data)
+    sym = group(s.symmetry, s.symmetry_order)
+    return combine(parts, conn, anchors, sym, weld_features=s.weld_features)
+
+
+@dataclass
+class Outcome:
+    report: dict
+    seconds: float
+
+
+def build(collection, depsgraph=None, progress=None):
+    """Build the sculpture into its result object; raises ``BuildError``."""
+    start = time.perf_counter()
+    s = settings(collection)
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    try:
+        assembly = gather(collection, depsgraph)
+    except AnchorError as err:
+        _fail(s, BuildError(str(err), err.object, "vertex", err.indices.tolist()))
+    if not assembly.mesh.n_faces:
+        _fail(s, BuildError(f"{collection.name} has nothing to build: add features first"))
+    try:
+        result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
+                            even=s.even, keep_corners=s.keep_corners, progress=progress)
+    except MeshError as err:
+        _fail(s, _locate(err, assembly))
+    report = result.as_dict()
+    if assembly.connector_positions is not None:
+        _move_connector(s.connector, assembly.connector_positions)
+    _write_result(collection, result.solid.mesh)
+    seconds = time.perf_counter() - start
+    s.last_build_ms = 1e3 * seconds
+    s.last_report = json.dumps(report)
+    s.last_error = ""
+    s.last_problem = ""
+    return Outcome(report, seconds)
+
+
+def _fail(s, error):
+    s.last_error = str(error)
+    s.last_problem = json.dumps({"object": error.object_name, "element": error.element,
+                                 "indices": [int(i) for i in error.indices]})
+    raise error
+
+
+def select_elements(obj, element, indices):
+    """Select exactly the given vertices or faces of a mesh object (object mode);
+    a feature's generated geometry cannot be selected, so only the object is."""
+    if features.kind_of(obj) is not None or obj.type != "MESH":
+        return
+    mesh = obj.data
+    for items in (mesh.vertices, mesh.edges, mesh.polygons):
+        items.foreach_set("select", np.zeros(len(items), dtype=bool))
+    items = mesh.polygons if element == "face" else mesh.vertices
+    flags = np.zeros(len(items), dtype=bool)
+    flags[[i for i in indices if i < len(items)]] = True
+    items.foreach_set("select", flags)
+    mesh.update()
+
+
+def _locate(err, assembly):
+    """A core error about the combined mesh, restated on the artist's objects."""
+    indices = np.atleast_1d(err.indices)
+    if err.element == "face":
+        flat = indices.ravel()
+        where = assembly.describe_faces(flat[:6])
+        part = assembly.face_origin[flat, 0]
+        local = assembly.face_origin[flat, 1]
+    else:
+        if err.element == "edge":
+            indices = indices.reshape(-1, 2)
+        flat = indices.ravel()
+        where = assembly.describe_vertices(flat[:6])
+        part = assembly.vertex_origin[flat, 0]
+        local = assembly.vertex_origin[flat, 1]
+    first = int(part[0]) if len(part) else None
+    name = assembly.parts[first].name if first is not None else None
+    mine = local[part == first] if first is not None else []
+    return BuildError(f"{type(err).__name__.replace('Error', '')}: {err} — at {', '.join(where)}",
+                      name, "face" if err.element == "face" else "vertex", mine.tolist())
+
+
+def _move_connector(connector, positions_world):
+    """The rubber sheet: anchored connector vertices go where their feature
+    vertices are now (free ones are given back unchanged)."""
+    to_local = np.array(connector.matrix_world.inverted(), dtype=np.float64)
+    local = positions_world @ to_local[:3, :3].T + to_local[:3, 3]
+    connector.data.vertices.foreach_set("co", local.astype(np.float32).ravel())
+    connector.data.update()
+
+
+def _write_result(collection, mesh):
+    s = settings(collection)
+    data = write_polymesh(mesh, f"{collection.name} Result")
+    obj = s.result
+    if obj is None or obj.name not in bpy.data.objects:
+        obj = bpy.data.objects.new(f"{collection.name} Result", data)
+        obj[RESULT_PROPERTY] = True
+        collection.objects.link(obj)
+        s.result = obj
+    else:
+        old = obj.data
+        obj.data = data
+        if old.users == 0:
+            bpy.data.meshes.remove(old)
+
+
+classes = (SculptureSettings,)
+
+
+def register():
+    bpy.types.Collection.manifold_sculpture = bpy.props.PointerProperty(type=SculptureSettings)
+
+
+def unregister():
+    del bpy.types.Collection.manifold_sculpture

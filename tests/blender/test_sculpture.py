@@ -1,0 +1,172 @@
+"""Sculptures through the bpy module: build, rubber-sheet anchors, symmetry,
+save/reload, and bad assemblies that stop with a message and keep the
+previous result."""
+
+import importlib
+import math
+
+import bpy
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from addon_state import MODULE
+
+
+def load(name):
+    return importlib.import_module(f"{MODULE}.{name}")
+
+
+@pytest.fixture
+def mods(empty_scene):
+    return load("sculpture"), load("connect"), load("features"), load("generators").KINDS
+
+
+def funnel(features, kinds, coll, z=0.0, angle=0.0, **values):
+    obj = features.create(kinds["funnel"], values, location=(0.0, 0.0, z), collection=coll)
+    obj.rotation_euler = (0.0, 0.0, angle)
+    return obj
+
+
+def result_points(sculpture, coll):
+    mesh = sculpture.settings(coll).result.data
+    co = np.empty(len(mesh.vertices) * 3)
+    mesh.vertices.foreach_get("co", co)
+    return co.reshape(-1, 3)
+
+
+def tube(mods):
+    """Two funnels, one above the other, joined top to bottom by a band."""
+    sculpture, connect, features, kinds = mods
+    coll = sculpture.new("Tube")
+    s = sculpture.settings(coll)
+    s.levels, s.thickness_mm, s.mm_per_unit = 2, 2.0, 20.0
+    low = funnel(features, kinds, coll, 0.0, segments=12, rings=2)
+    high = funnel(features, kinds, coll, 2.5, segments=12, rings=2, bottom_radius=1.5,
+                  top_radius=0.6)
+    connect.add_band(coll, low, "top", high, "bottom")
+    return coll, low, high
+
+
+def test_build_gives_a_printable_solid_and_a_topology_readout(mods):
+    sculpture = mods[0]
+    coll, _, _ = tube(mods)
+    outcome = sculpture.build(coll)
+    r = outcome.report
+    assert (r["borders"], r["sides"], r["genus"], r["components"]) == (2, 2, 0, 1)
+    assert r["solid"]["valid"] and r["solid"]["manifold"] == "NoError"
+    assert sculpture.settings(coll).result.name in coll.objects
+    assert sculpture.settings(coll).last_build_ms > 0
+
+
+def test_connector_follows_a_changed_feature(mods):
+    sculpture, _, features, _ = mods
+    coll, low, _ = tube(mods)
+    first = sculpture.build(coll).report
+    before = result_points(sculpture, coll).copy()
+    features.set_params(low, {"top_radius": 1.2})
+    low.location.z -= 0.5
+    second = sculpture.build(coll).report
+    for key in ("borders", "sides", "euler", "genus", "faces"):
+        assert first[key] == second[key]
+    assert second["solid"]["valid"]
+    after = result_points(sculpture, coll)
+    assert len(after) == len(before) and np.abs(after - before).max() > 0.1
+    # the connector's anchored vertices sit on the funnel's (moved, resized) top loop
+    conn = sculpture.settings(coll).connector
+    co = np.array([conn.matrix_world @ v.co for v in conn.data.vertices])
+    top = low.matrix_world.translation.z + 1.5
+    ring = co[np.abs(co[:, 2] - top) < 1e-4]
+    assert len(ring) == 12
+    assert np.allclose(np.linalg.norm(ring[:, :2], axis=1), 1.2, atol=1e-5)
+
+
+def test_lost_anchor_stops_the_build_and_keeps_the_result(mods):
+    sculpture = mods[0]
+    coll, _, high = tube(mods)
+    sculpture.build(coll)
+    result = sculpture.settings(coll).result
+    data, points = result.data, result_points(sculpture, coll).copy()
+    bpy.data.objects.remove(high)
+    with pytest.raises(sculpture.BuildError, match="no longer exists") as info:
+        sculpture.build(coll)
+    assert info.value.object_name == sculpture.settings(coll).connector.name
+    assert len(info.value.indices) == 12
+    assert result.data is data
+    assert np.array_equal(result_points(sculpture, coll), points)
+    assert "no longer exists" in sculpture.settings(coll).last_error
+
+
+@pytest.mark.parametrize("second_band,message", [("same", "DuplicateFace"),
+                                                  ("third funnel", "NonManifoldEdge")])
+def test_bad_assembly_names_the_problem_and_keeps_the_result(mods, second_band, message):
+    sculpture, connect, features, kinds = mods
+    coll, low, high = tube(mods)
+    sculpture.build(coll)
+    data = sculpture.settings(coll).result.data
+    # a second band on the same loops repeats faces; one from the same loop to
+    # another funnel puts three faces on the port's edges
+    other = high if second_band == "same" else funnel(features, kinds, coll, 5.0,
+                                                      segments=12, rings=2)
+    connect.add_band(coll, low, "top", other, "bottom")
+    with pytest.raises(sculpture.BuildError, match=message) as info:
+        sculpture.build(coll)
+    assert info.value.indices and info.value.object_name
+    assert sculpture.settings(coll).result.data is data
+    assert message in sculpture.settings(coll).last_error
+    assert sculpture.settings(coll).last_problem
+
+
+def test_save_reload_rebuild_gives_the_same_result(mods, tmp_path):
+    sculpture = mods[0]
+    coll, _, _ = tube(mods)
+    sculpture.build(coll)
+    before = result_points(sculpture, coll).copy()
+    path = str(tmp_path / "tube.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    sculpture = load("sculpture")
+    coll = bpy.data.collections["Tube"]
+    assert sculpture.is_sculpture(coll)
+    sculpture.build(coll)
+    assert np.allclose(result_points(sculpture, coll), before, atol=1e-6)
+
+
+def test_one_third_with_c3_symmetry_equals_the_full_model(mods):
+    sculpture, connect, features, kinds = mods
+    turn = 2 * math.pi / 3
+
+    def ring_of(coll, count):
+        objs = [funnel(features, kinds, coll, 0.0, k * turn, segments=8, rings=1)
+                for k in range(count)]
+        for obj in objs:
+            obj.location = (3.0 * math.cos(obj.rotation_euler.z),
+                            3.0 * math.sin(obj.rotation_euler.z), 0.0)
+        return objs
+
+    full = sculpture.new("Full")
+    objs = ring_of(full, 3)
+    bpy.context.view_layer.update()
+    for k in range(3):
+        connect.add_band(full, objs[k], "top", objs[(k + 1) % 3], "bottom")
+    third = sculpture.new("Third")
+    s = sculpture.settings(third)
+    s.symmetry, s.symmetry_order = "CYCLIC", 3
+    mine, neighbour = ring_of(third, 2)
+    bpy.context.view_layer.update()
+    new = connect.add_band(third, mine, "top", neighbour, "bottom")
+    # the far end stays free, on the seam where the next copy's funnel will be
+    conn = s.connector.data
+    far = [i for i in new if conn.attributes["bma_anchor_feature"].data[i].value ==
+           neighbour["bma_uid"]]
+    sculpture.write_anchors(conn, far, 0, 0, 0.0)
+    bpy.data.objects.remove(neighbour)
+    for coll in (full, third):
+        sculpture.settings(coll).levels = 1
+    a = sculpture.build(full).report
+    b = sculpture.build(third).report
+    for key in ("components", "vertices", "faces", "euler", "borders", "sides", "genus"):
+        assert a[key] == b[key], key
+    pa, pb = result_points(sculpture, full), result_points(sculpture, third)
+    dist, _ = cKDTree(pa).query(pb)
+    assert len(pa) == len(pb) and dist.max() < 1e-4
