@@ -111,9 +111,10 @@ def _check_collapsed_faces(connector, target):
     one face: that face would collapse (a feature lost segments, say)."""
     mesh = connector.mesh
     mapped = np.where(target >= 0, target, -1 - np.arange(mesh.n_vertices))[mesh.corner_verts]
-    keys = mesh.corner_faces * np.int64(2 * mesh.n_vertices + 1) + mapped + mesh.n_vertices
-    order = np.argsort(keys, kind="stable")
-    dup = order[1:][keys[order][1:] == keys[order][:-1]]
+    faces = mesh.corner_faces
+    order = np.lexsort((mapped, faces))
+    same = (faces[order][1:] == faces[order][:-1]) & (mapped[order][1:] == mapped[order][:-1])
+    dup = order[1:][same]
     if len(dup):
         faces = np.unique(mesh.corner_faces[dup])
         verts = np.unique(mesh.corner_verts[np.isin(mesh.corner_faces, faces) & (target[
@@ -163,11 +164,29 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_
                      if offsets else np.zeros(1, np.int64))
     vorigin = np.concatenate(vorigin) if vorigin else np.zeros((0, 3), np.int64)
     forigin = np.concatenate(forigin) if forigin else np.zeros((0, 3), np.int64)
+    if connector is not None:
+        _check_gaps(piece, vorigin, len(features), connector.name)
     if weld_features:
         piece, vorigin = weld(piece, vorigin, border_vertices(piece) & (vorigin[:, 0] < len(features)))
     mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry)
     return Assembly(mesh, vorigin, forigin, parts,
                     connector_positions if connector is not None else None)
+
+
+def _check_gaps(piece, vorigin, connector_part, name):
+    """Free connector vertices on top of another border vertex: the artist
+    meant them to be joined, but the surface would stay open there."""
+    border = border_vertices(piece)
+    size = max(np.ptp(piece.vertices, axis=0).max(), 1e-12) if piece.n_vertices else 1.0
+    target = merge_targets(piece.vertices, border, SEAM_TOLERANCE * size)
+    moved = np.flatnonzero(target != np.arange(piece.n_vertices))
+    pairs = np.c_[moved, target[moved]]
+    mine = (vorigin[pairs, 0] == connector_part).any(axis=1)
+    if mine.any():
+        verts = np.unique(vorigin[pairs[mine]][vorigin[pairs[mine], 0] == connector_part][:, 1])
+        raise AnchorError(name, verts, "lie on a border of the surface but are not joined to "
+                                       "it: the surface has a gap there (anchor them to the "
+                                       "feature, or merge them)")
 
 
 def border_vertices(mesh):

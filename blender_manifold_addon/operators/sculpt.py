@@ -229,6 +229,24 @@ class OBJECT_OT_manifold_select_problem(SculptureOperator, bpy.types.Operator):
         return {"FINISHED"}
 
 
-classes = (OBJECT_OT_manifold_sculpture_new, OBJECT_OT_manifold_build,
+class OBJECT_OT_manifold_merge_features(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_merge_features"
+    bl_label = "Merge Coinciding Borders"
+    bl_description = ("Weld the sculpture's features wherever their borders lie on top of "
+                      "each other, so modules placed edge to edge become one surface")
+
+    def execute(self, context):
+        coll = active_sculpture(context)
+        s = sculpture.settings(coll)
+        depsgraph = context.evaluated_depsgraph_get()
+        s.weld_features = False
+        apart = sculpture.gather(coll, depsgraph).mesh.n_vertices
+        s.weld_features = True
+        merged = apart - sculpture.gather(coll, depsgraph).mesh.n_vertices
+        self.report({"INFO"}, f"{merged} border vertices merged")
+        return {"FINISHED"}
+
+
+classes = (OBJECT_OT_manifold_sculpture_new, OBJECT_OT_manifold_merge_features, OBJECT_OT_manifold_build,
            OBJECT_OT_manifold_bridge, OBJECT_OT_manifold_anchor, OBJECT_OT_manifold_facet,
            OBJECT_OT_manifold_select_problem)

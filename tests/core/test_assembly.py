@@ -139,3 +139,13 @@ def test_bridge_band_is_an_annulus_or_a_strip(na, nb, closed, twist, reverse):
         assert quads == len(band.faces)
     steps = (na + nb) if closed else (na + nb - 2)
     assert len(band.faces) == steps - quads
+
+
+def test_an_unanchored_gap_is_named():
+    a, b = feature("A", 11, 0.0), feature("B", 22, 3.0)
+    conn, anchors = bridge(a, b, [((4, 9), (4, 9)), ((3, 4), (3, 4))])
+    anchors.feature[[4, 5, 6, 7]] = 0  # the second quad sits on the ports, unanchored
+    with pytest.raises(AnchorError, match="gap") as info:
+        combine([a, b], conn, anchors)
+    assert set(info.value.indices.tolist()) <= {4, 5, 6, 7}
+    assert len(info.value.indices)
