@@ -170,3 +170,19 @@ def test_one_third_with_c3_symmetry_equals_the_full_model(mods):
     pa, pb = result_points(sculpture, full), result_points(sculpture, third)
     dist, _ = cKDTree(pa).query(pb)
     assert len(pa) == len(pb) and dist.max() < 1e-4
+
+
+def test_merge_coinciding_borders_joins_modules_into_one_surface(mods):
+    sculpture, _, features, kinds = mods
+    coll = sculpture.new("Stack")
+    low = funnel(features, kinds, coll, 0.0, segments=10, rings=2)
+    funnel(features, kinds, coll, 1.5, segments=10, rings=2, bottom_radius=1.5,
+           top_radius=0.7)
+    bpy.context.view_layer.objects.active = low
+    sculpture.settings(coll).levels = 1
+    apart = sculpture.build(coll).report
+    assert apart["components"] == 2
+    assert bpy.ops.object.manifold_merge_features() == {"FINISHED"}
+    merged = sculpture.build(coll).report
+    assert (merged["components"], merged["borders"], merged["euler"]) == (1, 2, 0)
+    assert merged["vertices"] == apart["vertices"] - 10
