@@ -39,7 +39,7 @@ REL_TOL = 1e-9
 # A triangle spanning more grid cells than this moves to a coarser level.
 _MAX_CELLS = 64
 # Candidate pairs handled at once: bounds memory to a few hundred MB.
-_CHUNK = 1 << 20
+_CHUNK = 1 << 16
 # Cell coordinates fit in 20 bits per axis, so a cell key fits in an int64.
 _AXIS_CELLS = 1 << 20
 
@@ -69,6 +69,7 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL):
     for i, j in _candidate_pairs(geo):
         i, j = _narrow_phase(geo, i, j)
         if i.size:
+            i, j = geo.ids[i], geo.ids[j]
             found.append(np.stack([np.minimum(i, j), np.maximum(i, j)], axis=1))
             n_found += i.size
             if max_pairs is not None and n_found >= max_pairs:
@@ -76,7 +77,7 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL):
     if not found:
         return np.empty((0, 2), dtype=np.int64)
     pairs = np.concatenate(found)
-    n = np.int64(max(geo.n_tri, 1))
+    n = np.int64(geo.n_tri)
     keys = np.unique(pairs[:, 0] * n + pairs[:, 1])
     pairs = np.stack([keys // n, keys % n], axis=1)
     return pairs if max_pairs is None else pairs[:max_pairs]
@@ -89,38 +90,94 @@ def has_self_intersections(vertices, triangles, *, rel_tol=REL_TOL):
 
 
 class _Geometry:
-    """Per-triangle arrays, gathered row-wise by the pair tests."""
+    """Arrays for the triangles that have a plane, in the order of the grid
+    cell of their box's low corner: neighbours in space are then neighbours
+    in memory, which makes the pair tests' row gathers cache-friendly. Row
+    ``r`` is input triangle ``ids[r]``."""
 
     def __init__(self, vertices, triangles, rel_tol):
         vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
         tri = np.ascontiguousarray(triangles, dtype=np.int64).reshape(-1, 3)
         self.n_tri = len(tri)
-        self.tri = tri
-        used = np.unique(tri)
-        bad = used[~np.isfinite(vertices[used]).all(axis=1)]
-        if bad.size:
-            raise NonFiniteVertexError(bad)
-        if used.size:
-            lo, hi = vertices[used].min(axis=0), vertices[used].max(axis=0)
-        else:
-            lo = hi = np.zeros(3)
+        self.ids = np.arange(0)
+        if not len(tri):
+            return
+        p = np.take(vertices, tri, axis=0)                 # (T, 3 corners, 3)
+        if not np.isfinite(p).all():
+            raise NonFiniteVertexError(np.unique(tri[~np.isfinite(p).all(axis=2)]))
+        lo = np.minimum(np.minimum(p[:, 0], p[:, 1]), p[:, 2])
+        hi = np.maximum(np.maximum(p[:, 0], p[:, 1]), p[:, 2])
         # Centring halves the coordinates' magnitude and so their rounding error.
-        v = vertices - (lo + hi) / 2
-        self.eps = rel_tol * float(np.max(hi - lo, initial=0.0))
-        p = np.take(v, tri, axis=0)                        # (T, 3 corners, 3)
+        center = (_column_min(lo) + _column_max(hi)) / 2
+        p -= center
+        lo -= center
+        hi -= center
+        self.eps = rel_tol * float(np.max(_column_max(hi) - _column_min(lo)))
         e01, e02, e12 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 2] - p[:, 1]
         n = _cross(e01, e02)
-        area2 = np.sqrt(np.einsum("ij,ij->i", n, n))
-        longest = np.sqrt(np.max([np.einsum("ij,ij->i", e, e) for e in (e01, e02, e12)],
-                                 axis=0))
-        #: triangles with a well-defined plane: height above the tolerance
-        self.valid = area2 > self.eps * longest
-        n = n / np.where(self.valid, area2, 1.0)[:, None]
-        self.corners = p.reshape(-1, 9)
+        area2 = np.sqrt(_dot(n, n))
+        longest = np.sqrt(np.maximum(np.maximum(_dot(e01, e01), _dot(e02, e02)), _dot(e12, e12)))
+        # Only triangles with a well-defined plane: height above the tolerance.
+        keep = np.flatnonzero(area2 > self.eps * longest)
+        if not keep.size:
+            return
+        lo, hi = np.take(lo, keep, axis=0), np.take(hi, keep, axis=0)
+        self.origin = _column_min(lo)
+        self.span = float(np.max(_column_max(hi) - self.origin))
+        # Cells a little larger than a typical triangle's box, so most boxes
+        # span at most two cells per axis (the fast case of _cell_entries) and
+        # a cell holds a few triangles; the median ignores the few large ones,
+        # which move to coarser levels. Never so small that a key overflows.
+        extent = hi - lo
+        size = 1.25 * np.median(np.maximum(np.maximum(extent[:, 0], extent[:, 1]), extent[:, 2]))
+        self.cell = max(float(size), self.span / (_AXIS_CELLS - 2), np.finfo(float).tiny)
+        self.cells_lo, self.cells_hi = self.cell_range(lo, hi, self.cell)
+        order = np.argsort(self.keys(self.cells_lo, self.cell), kind="stable")
+        self.ids = keep[order]
+        self.cells_lo = np.take(self.cells_lo, order, axis=0)
+        self.cells_hi = np.take(self.cells_hi, order, axis=0)
+        self.lo, self.hi = np.take(lo, order, axis=0), np.take(hi, order, axis=0)
+        # The pair tests gather columns of these (3, T), (9, T) and (4, T)
+        # arrays and then work on contiguous rows: several times faster than
+        # arithmetic on the strided columns of (M, 9) gathers.
+        self.tri = np.ascontiguousarray(np.take(tri, self.ids, axis=0).T)
+        corners = np.take(p.reshape(-1, 9), self.ids, axis=0)
+        self.corners = np.ascontiguousarray(corners.T)
+        n = np.take(n, self.ids, axis=0) / np.take(area2, self.ids)[:, None]
         # unit normal and offset, so a signed distance is one dot product
-        self.plane = np.concatenate([n, np.einsum("ij,ij->i", n, p[:, 0])[:, None]], axis=1)
-        self.lo = p.min(axis=1)
-        self.hi = p.max(axis=1)
+        self.plane = np.ascontiguousarray(
+            np.concatenate([n, _dot(n, corners[:, :3])[:, None]], axis=1).T)
+        # Conservative float32 boxes: half the memory traffic in the box filter.
+        self.boxes = np.concatenate(
+            [np.nextafter(self.lo.astype(np.float32), np.float32(-np.inf)),
+             np.nextafter(self.hi.astype(np.float32), np.float32(np.inf))], axis=1)
+
+    def cell_range(self, lo, hi, h):
+        """Integer coordinates of the cells of size h holding lo and hi."""
+        return (np.floor((lo - self.origin) / h).astype(np.int64),
+                np.floor((hi - self.origin) / h).astype(np.int64))
+
+    def n_axis(self, h):
+        return np.int64(self.span / h) + 2
+
+    def keys(self, cells, h):
+        """Row-major keys of integer cell coordinates on the grid of size h."""
+        n = self.n_axis(h)
+        return (cells[:, 0] * n + cells[:, 1]) * n + cells[:, 2]
+
+
+# numpy reduces short axes slowly; these work column by column.
+
+def _column_min(a):
+    return np.array([a[:, k].min() for k in range(a.shape[1])])
+
+
+def _column_max(a):
+    return np.array([a[:, k].max() for k in range(a.shape[1])])
+
+
+def _dot(a, b):
+    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
 
 
 def _cross(a, b):
@@ -133,101 +190,113 @@ def _cross(a, b):
 # ---------------------------------------------------------------- broad phase
 
 def _candidate_pairs(geo):
-    """Yield chunks ``(i, j)`` of triangle pairs whose bounding boxes overlap,
-    each pair exactly once."""
-    ids = np.flatnonzero(geo.valid)
-    if ids.size < 2:
+    """Yield chunks ``(i, j)`` of row pairs whose bounding boxes overlap, each
+    pair exactly once."""
+    if len(geo.ids) < 2:
         return
-    lo, hi = geo.lo[ids], geo.hi[ids]
-    origin = lo.min(axis=0)
-    span = float(np.max(hi.max(axis=0) - origin))
-    # Cells about as big as a typical triangle: a few cells per triangle and a
-    # few triangles per cell. Never so small that a key would overflow.
-    size = float(np.median(np.max(hi - lo, axis=1)))
-    size = max(size, span / (_AXIS_CELLS - 2), np.finfo(float).tiny)
-    level = np.zeros(ids.size, dtype=np.int64)
-    todo = np.arange(ids.size)
-    h = size
+    level = np.zeros(len(geo.ids), dtype=np.int64)
+    todo = np.flatnonzero(_n_cells(geo.cells_lo, geo.cells_hi) > _MAX_CELLS)
+    h = geo.cell
     while todo.size:
-        lo_c, hi_c = _cell_range(lo[todo], hi[todo], origin, h)
-        too_big = np.prod(hi_c - lo_c + 1, axis=1) > _MAX_CELLS
-        todo = todo[too_big]
         level[todo] += 1
         h *= 2
-    # Conservative float32 boxes: half the memory traffic in the box filter.
-    box_lo = np.nextafter(geo.lo.astype(np.float32), np.float32(-np.inf))
-    box_hi = np.nextafter(geo.hi.astype(np.float32), np.float32(np.inf))
-    boxes = np.concatenate([box_lo, box_hi], axis=1)
+        lo_c, hi_c = geo.cell_range(geo.lo[todo], geo.hi[todo], h)
+        todo = todo[_n_cells(lo_c, hi_c) > _MAX_CELLS]
     for lev in np.unique(level):
-        h = size * 2.0 ** lev
-        own = level == lev
-        finer = level < lev
-        yield from _level_pairs(ids, lo, hi, own, finer, origin, h, span, boxes)
+        yield from _level_pairs(geo, level, lev)
 
 
-def _cell_range(lo, hi, origin, h):
-    return (np.floor((lo - origin) / h).astype(np.int64),
-            np.floor((hi - origin) / h).astype(np.int64))
-
-
-def _cell_entries(lo_c, hi_c):
-    """(owner row, cell x, y, z, low-corner bits) for every cell each box
-    overlaps. Bit ``a`` is set where the cell is the box's lowest along axis a."""
+def _n_cells(lo_c, hi_c):
     ext = hi_c - lo_c + 1
-    count = np.prod(ext, axis=1)
-    owner = np.repeat(np.arange(len(ext)), count)
-    local = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-    ey, ez = ext[owner, 1], ext[owner, 2]
-    dz = local % ez
-    local //= ez
-    dy = local % ey
-    dx = local // ey
-    bits = ((dx == 0).astype(np.uint8) | ((dy == 0).astype(np.uint8) << 1)
-            | ((dz == 0).astype(np.uint8) << 2))
-    cell = lo_c[owner] + np.stack([dx, dy, dz], axis=1)
-    return owner, cell, bits
+    return ext[:, 0] * ext[:, 1] * ext[:, 2]
 
 
-def _level_pairs(ids, lo, hi, own, finer, origin, h, span, boxes):
-    n_axis = np.int64(span / h) + 2
-    lo_c, hi_c = _cell_range(lo, hi, origin, h)
-    owner, cell, bits = _cell_entries(lo_c[own], hi_c[own])
-    tri = ids[own][owner]
-    key = (cell[:, 0] * n_axis + cell[:, 1]) * n_axis + cell[:, 2]
-    active = np.ones(len(key), dtype=bool)
-    if finer.any():
+def _cell_entries(geo, rows, h):
+    """(row, cell key, low-corner bits) for every cell each row's box
+    overlaps. Bit ``a`` is set where the cell is the box's lowest along axis a."""
+    if h == geo.cell:
+        lo_c, hi_c = np.take(geo.cells_lo, rows, axis=0), np.take(geo.cells_hi, rows, axis=0)
+    else:
+        lo_c, hi_c = geo.cell_range(geo.lo[rows], geo.hi[rows], h)
+    n = geo.n_axis(h)
+    base = geo.keys(lo_c, h)
+    ext = hi_c - lo_c
+    # Most boxes span one or two cells per axis: one masked copy per corner
+    # offset, each already in key order when the rows are.
+    small = (ext[:, 0] <= 1) & (ext[:, 1] <= 1) & (ext[:, 2] <= 1)
+    shape = ext[:, 0] | ext[:, 1] << 1 | ext[:, 2] << 2
+    parts = []
+    for dx, dy, dz in np.ndindex(2, 2, 2):
+        offset = dx | dy << 1 | dz << 2
+        r = np.flatnonzero(small & ((shape & offset) == offset))
+        bits = (1 - dx) | (1 - dy) << 1 | (1 - dz) << 2
+        parts.append((rows[r], base[r] + (dx * n + dy) * n + dz,
+                      np.full(r.size, bits, dtype=np.uint8)))
+    big = np.flatnonzero(~small)
+    if big.size:
+        ex, ey, ez = (np.take(ext[:, a], big) + 1 for a in range(3))
+        count = ex * ey * ez
+        local = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+        ey, ez = np.repeat(ey, count), np.repeat(ez, count)
+        dz = local % ez
+        local //= ez
+        dy = local % ey
+        dx = local // ey
+        bits = ((dx == 0).astype(np.uint8) | ((dy == 0).astype(np.uint8) << 1)
+                | ((dz == 0).astype(np.uint8) << 2))
+        parts.append((np.repeat(rows[big], count),
+                      np.repeat(base[big], count) + (dx * n + dy) * n + dz, bits))
+    return tuple(np.concatenate(x) for x in zip(*parts))
+
+
+def _level_pairs(geo, level, lev):
+    h = geo.cell * 2.0 ** lev
+    tri, key, bits = _cell_entries(geo, np.flatnonzero(level == lev), h)
+    finer = np.flatnonzero(level < lev)
+    if finer.size:
         # Finer triangles matter only in cells this level's triangles occupy.
-        f_owner, f_cell, f_bits = _cell_entries(lo_c[finer], hi_c[finer])
-        f_key = (f_cell[:, 0] * n_axis + f_cell[:, 1]) * n_axis + f_cell[:, 2]
+        # Sorting on key*2 + passive puts this level's entries first in each
+        # cell: pairing each active entry with every later entry of its cell
+        # covers active–active and active–finer pairs once each, and no
+        # finer–finer pair (those belong to a finer level).
+        f_tri, f_key, f_bits = _cell_entries(geo, finer, h)
         keep = np.isin(f_key, key)
-        tri = np.concatenate([tri, ids[finer][f_owner[keep]]])
-        key = np.concatenate([key, f_key[keep]])
+        n_active = len(key)
+        tri = np.concatenate([tri, f_tri[keep]])
         bits = np.concatenate([bits, f_bits[keep]])
-        active = np.concatenate([active, np.zeros(int(keep.sum()), dtype=bool)])
-    # Sort by cell, this level's triangles first: pairing each active entry
-    # with every later entry of its cell covers active–active and
-    # active–finer pairs once each, and no finer–finer pair.
-    order = np.lexsort((~active, key))
-    key, tri, bits, active = key[order], tri[order], bits[order], active[order]
+        key = np.concatenate([key, f_key[keep]]) * 2
+        key[n_active:] += 1
+        order = np.argsort(key, kind="stable")
+        key, tri, bits = key[order] >> 1, tri[order], bits[order]
+        active = order < n_active
+    else:
+        order = np.argsort(key, kind="stable")
+        key, tri, bits = key[order], tri[order], bits[order]
+        active = True
     n = len(key)
     starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     ends = np.r_[starts[1:], n]
-    end = np.repeat(ends, ends - starts)
-    count = np.where(active, end - 1 - np.arange(n), 0)
+    count = np.repeat(ends, ends - starts) - 1 - np.arange(n)
+    count = np.where(active, count, 0)
     cum = np.cumsum(count)
     cuts = np.searchsorted(cum, np.arange(_CHUNK, int(cum[-1]) + _CHUNK, _CHUNK))
+    boxes = geo.boxes
     e0 = 0
     for e1 in np.unique(np.r_[cuts + 1, n].clip(max=n)):
         c = count[e0:e1]
         total = int(c.sum())
         if total:
+            # every active entry with each later entry of its cell
             p = np.repeat(np.arange(e0, e1), c)
-            q = p + 1 + np.arange(total) - np.repeat(np.cumsum(c) - c, c)
+            q = np.arange(total) + np.repeat(np.arange(e0 + 1, e1 + 1) - (np.cumsum(c) - c), c)
             # keep the pair only in the cell at the low corner of the boxes' overlap
-            first = (bits[p] | bits[q]) == 7
+            first = np.flatnonzero((bits[p] | bits[q]) == 7)
             i, j = tri[p[first]], tri[q[first]]
             bi, bj = np.take(boxes, i, axis=0), np.take(boxes, j, axis=0)
-            overlap = np.all((bi[:, :3] <= bj[:, 3:]) & (bj[:, :3] <= bi[:, 3:]), axis=1)
+            overlap = ((bi[:, 0] <= bj[:, 3]) & (bj[:, 0] <= bi[:, 3])
+                       & (bi[:, 1] <= bj[:, 4]) & (bj[:, 1] <= bi[:, 4])
+                       & (bi[:, 2] <= bj[:, 5]) & (bj[:, 2] <= bi[:, 5]))
+            overlap = np.flatnonzero(overlap)
             yield i[overlap], j[overlap]
         e0 = e1
 
@@ -235,57 +304,81 @@ def _level_pairs(ids, lo, hi, own, finer, origin, h, span, boxes):
 # --------------------------------------------------------------- narrow phase
 
 def _narrow_phase(geo, i, j):
-    """The pairs among ``(i, j)`` that intersect."""
+    """The pairs among ``(i, j)`` that intersect.
+
+    Nearly all candidates are mesh neighbours that a plane test rejects, so
+    that test runs first; the survivors are classified in full. Per-pair
+    arrays here are (component, pair)."""
     eps = geo.eps
-    ta, tb = np.take(geo.tri, i, axis=0), np.take(geo.tri, j, axis=0)
-    same = ta[:, :, None] == tb[:, None, :]
-    shared_a, shared_b = same.any(axis=2), same.any(axis=1)
-    k = shared_a.sum(axis=1)
-    dup = k == 3
-    hits = [(i[dup], j[dup])]
-
-    a = np.take(geo.corners, i, axis=0).reshape(-1, 3, 3)
-    pb = np.take(geo.plane, j, axis=0)
-    da = _distances(a, pb, shared_a, eps)
-    free = 3 - k
-    # Reject when every corner not shared lies strictly on one side of the
-    # other plane: then the triangles meet at most in what they share.
-    apart = (np.sum(da > 0, axis=1) == free) | (np.sum(da < 0, axis=1) == free)
-    live = np.flatnonzero(~apart & ~dup)
-    i, j, a, pb, da, k = i[live], j[live], a[live], pb[live], da[live], k[live]
-    shared_a, shared_b, free = shared_a[live], shared_b[live], free[live]
-
-    b = np.take(geo.corners, j, axis=0).reshape(-1, 3, 3)
-    pa = np.take(geo.plane, i, axis=0)
-    db = _distances(b, pa, shared_b, eps)
-    apart = (np.sum(db > 0, axis=1) == free) | (np.sum(db < 0, axis=1) == free)
+    ta, tb = np.take(geo.tri, i, axis=1), np.take(geo.tri, j, axis=1)
+    eq = [[ta[r] == tb[s] for s in range(3)] for r in range(3)]
+    shared_a = np.array([eq[r][0] | eq[r][1] | eq[r][2] for r in range(3)])
+    shared_b = np.array([eq[0][s] | eq[1][s] | eq[2][s] for s in range(3)])
+    dup = shared_a[0] & shared_a[1] & shared_a[2]
+    apart = _one_sided(np.take(geo.corners, i, axis=1), np.take(geo.plane, j, axis=1),
+                       shared_a, eps)
+    live = np.flatnonzero(~(apart | dup))
+    i1, j1 = i[live], j[live]
+    shared_a, shared_b = shared_a[:, live], shared_b[:, live]
+    apart = _one_sided(np.take(geo.corners, j1, axis=1), np.take(geo.plane, i1, axis=1),
+                       shared_b, eps)
     live = np.flatnonzero(~apart)
-    i, j, a, b, pa, pb, da, db, k = (x[live] for x in (i, j, a, b, pa, pb, da, db, k))
-    shared_a, shared_b = shared_a[live], shared_b[live]
+    hit = live[_classify(geo, i1[live], j1[live], shared_a[:, live], shared_b[:, live])]
+    return np.concatenate([i[dup], i1[hit]]), np.concatenate([j[dup], j1[hit]])
 
-    in_b = ~np.any(da, axis=1)
-    coplanar = in_b | ~np.any(db, axis=1)
-    # the plane both lie in: the one the other triangle lies in within tolerance
-    normal = np.where(in_b[:, None], pb[:, :3], pa[:, :3])
 
+def _one_sided(corners, plane, shared, eps):
+    """Does every corner that is not shared lie beyond the tolerance on one
+    side of the other triangle's plane? Then the two meet at most in what
+    they share."""
+    above = below = True
+    for r in range(3):
+        d = _distance(corners, r, plane)
+        above = above & (shared[r] | (d > eps))
+        below = below & (shared[r] | (d < -eps))
+    return above | below
+
+
+def _distance(corners, r, plane):
+    """Signed distance of corner ``r`` of ``corners`` (9, M) from ``plane`` (4, M)."""
+    return (corners[3 * r] * plane[0] + corners[3 * r + 1] * plane[1]
+            + corners[3 * r + 2] * plane[2] - plane[3])
+
+
+def _classify(geo, i, j, shared_a, shared_b):
+    """Full test of pairs (no duplicates) that the plane test left: the
+    indices of those that intersect."""
+    eps = geo.eps
+    k = shared_a[0].astype(np.int8) + shared_a[1] + shared_a[2]
+    a, b = np.take(geo.corners, i, axis=1), np.take(geo.corners, j, axis=1)
+    pa, pb = np.take(geo.plane, i, axis=1), np.take(geo.plane, j, axis=1)
+    da = _distances(a, pb, shared_a, eps)
+    db = _distances(b, pa, shared_b, eps)
+    in_b = (da[0] == 0) & (da[1] == 0) & (da[2] == 0)
+    coplanar = in_b | ((db[0] == 0) & (db[1] == 0) & (db[2] == 0))
+    hit = np.zeros(len(i), dtype=bool)
+    # (Pairs sharing an edge get here only if coplanar.)
     sel = np.flatnonzero(~coplanar)
-    hit = _interval_test(a[sel], b[sel], pa[sel, :3], pb[sel, :3], da[sel], db[sel],
-                         k[sel] == 1, eps)
-    hits.append((i[sel[hit]], j[sel[hit]]))
-
+    hit[sel] = _interval_test(a[:, sel], b[:, sel], pa[:3, sel], pb[:3, sel], da[:, sel],
+                              db[:, sel], k[sel] == 1, eps)
+    # the plane both lie in: the one the other triangle lies in within tolerance
+    normal = np.where(in_b, pb[:3], pa[:3])
     for kind, test in ((0, _coplanar_disjoint), (1, _coplanar_vertex), (2, _coplanar_edge)):
         sel = np.flatnonzero(coplanar & (k == kind))
         if sel.size:
-            hit = test(a[sel], b[sel], normal[sel], shared_a[sel], shared_b[sel], eps)
-            hits.append((i[sel[hit]], j[sel[hit]]))
-    return np.concatenate([h[0] for h in hits]), np.concatenate([h[1] for h in hits])
+            # these rarer tests work on (pair, corner, xyz) arrays
+            hit[sel] = test(a[:, sel].T.reshape(-1, 3, 3), b[:, sel].T.reshape(-1, 3, 3),
+                            normal[:, sel].T, shared_a[:, sel].T, shared_b[:, sel].T, eps)
+    return np.flatnonzero(hit)
 
 
 def _distances(corners, plane, shared, eps):
-    """Signed distances of a triangle's corners from a plane; those within the
+    """Signed distances (3, M) of the corners from a plane; those within the
     tolerance, and shared corners, are exactly zero."""
-    d = np.einsum("mkc,mc->mk", corners, plane[:, :3]) - plane[:, 3:]
-    d[(np.abs(d) <= eps) | shared] = 0.0
+    d = np.empty((3, corners.shape[1]))
+    for r in range(3):
+        dr = _distance(corners, r, plane)
+        d[r] = np.where((np.abs(dr) > eps) & ~shared[r], dr, 0.0)
     return d
 
 
@@ -294,24 +387,28 @@ def _interval_test(a, b, na, nb, da, db, strict, eps):
     line overlap? Touching counts, except for pairs sharing a vertex
     (``strict``), whose cuts both start at that vertex and must overlap by
     more than the tolerance."""
-    line = _cross(na, nb)
-    line /= np.sqrt(np.einsum("ij,ij->i", line, line))[:, None]
-    lo_a, hi_a = _cut(np.einsum("mkc,mc->mk", a, line), da)
-    lo_b, hi_b = _cut(np.einsum("mkc,mc->mk", b, line), db)
+    line = _cross(na.T, nb.T).T
+    line = line / np.sqrt(line[0] ** 2 + line[1] ** 2 + line[2] ** 2)
+    lo_a, hi_a = _cut(a, line, da)
+    lo_b, hi_b = _cut(b, line, db)
     overlap = np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)
     return np.where(strict, overlap > eps, overlap >= -eps)
 
 
-def _cut(t, d):
-    """Interval of line parameters where a triangle, with corner parameters
-    ``t`` and signed distances ``d``, meets the other plane."""
-    on = d == 0
-    lo = np.where(on, t, np.inf).min(axis=1)
-    hi = np.where(on, t, -np.inf).max(axis=1)
+def _cut(corners, line, d):
+    """Interval of parameters along ``line`` where a triangle, whose corners
+    have signed distances ``d`` from the other plane, meets that plane."""
+    t = [corners[3 * r] * line[0] + corners[3 * r + 1] * line[1] + corners[3 * r + 2] * line[2]
+         for r in range(3)]
+    lo = np.full(len(t[0]), np.inf)
+    hi = np.full(len(t[0]), -np.inf)
+    for r in range(3):
+        on = d[r] == 0
+        lo = np.where(on, np.minimum(lo, t[r]), lo)
+        hi = np.where(on, np.maximum(hi, t[r]), hi)
     for u, v in ((0, 1), (1, 2), (2, 0)):
-        crossing = d[:, u] * d[:, v] < 0
-        frac = d[:, u] / np.where(crossing, d[:, u] - d[:, v], 1.0)
-        tc = t[:, u] + (t[:, v] - t[:, u]) * frac
+        crossing = d[u] * d[v] < 0
+        tc = t[u] + (t[v] - t[u]) * (d[u] / np.where(crossing, d[u] - d[v], 1.0))
         lo = np.where(crossing, np.minimum(lo, tc), lo)
         hi = np.where(crossing, np.maximum(hi, tc), hi)
     return lo, hi

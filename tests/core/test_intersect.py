@@ -451,15 +451,20 @@ def test_mixed_sizes_across_several_levels():
     assert got
 
 
-def test_broad_phase_yields_each_overlapping_pair_once():
+@pytest.mark.parametrize("kind", ["mixed sizes", "mesh"])
+def test_broad_phase_yields_each_overlapping_pair_once(kind):
     rng = np.random.default_rng(5)
-    centers = rng.uniform(-1, 1, (400, 3))
-    scale = np.repeat(10.0 ** rng.uniform(-2.5, 0.3, 400), 3)[:, None]
-    v = np.repeat(centers, 3, axis=0) + rng.normal(size=(1200, 3)) * scale
-    t = np.arange(1200).reshape(-1, 3)
+    if kind == "mixed sizes":
+        centers = rng.uniform(-1, 1, (400, 3))
+        scale = np.repeat(10.0 ** rng.uniform(-2.5, 0.3, 400), 3)[:, None]
+        v = np.repeat(centers, 3, axis=0) + rng.normal(size=(1200, 3)) * scale
+        t = np.arange(1200).reshape(-1, 3)
+    else:
+        v, t = torus(60, 24)
+        v = generic(v, 4, jitter=0.02)
     geo = intersect._Geometry(v, t, intersect.REL_TOL)
     chunks = list(intersect._candidate_pairs(geo))
-    cand = np.concatenate([np.stack([np.minimum(i, j), np.maximum(i, j)], axis=1)
+    cand = np.concatenate([np.sort(geo.ids[np.stack([i, j], axis=1)], axis=1)
                            for i, j in chunks])
     listed = [tuple(p) for p in cand.tolist()]
     assert len(listed) == len(set(listed))
