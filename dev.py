@@ -3,6 +3,7 @@
     python3.11 dev.py test      set up both venvs, build the zips, run every test
     python3.11 dev.py example   set up .venv, build the sample sculptures into out/
     python3.11 dev.py build     set up .venv, build the extension zips into dist/
+    python3.11 dev.py docs      set up .venv, render the pictures in docs/
     python3.11 dev.py setup     set up both venvs only
 
 .venv holds bpy 5.0.1 (Blender 5.0 as a module) and the test tools; .venv-blender42 holds
@@ -127,6 +128,12 @@ def cmd_example(args):
             "--thickness", 2, "--stl", f"{OUT.relative_to(ROOT)}/{sample.stem}.stl", "--json", cwd=ROOT)
 
 
+def cmd_docs(_args):
+    python = ensure_venv(*MAIN)
+    step("rendering the feature palette into docs/")
+    run(python, ROOT / "scripts" / "render_docs.py", cwd=ROOT)
+
+
 def main():
     if sys.version_info[:2] != (3, 11):
         sys.exit(f"run dev.py with Python 3.11 (the bpy wheels are built for it), not {sys.version.split()[0]}")
@@ -138,6 +145,7 @@ def main():
     example.set_defaults(fn=cmd_example)
     commands.add_parser("build", help="build the extension zips into dist/").set_defaults(fn=cmd_build)
     commands.add_parser("setup", help="set up both venvs only").set_defaults(fn=cmd_setup)
+    commands.add_parser("docs", help="render the pictures in docs/").set_defaults(fn=cmd_docs)
     args = parser.parse_args()
     try:
         args.fn(args)
