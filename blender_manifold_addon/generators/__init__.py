@@ -5,7 +5,12 @@ Kinds and their numpy evaluation need no bpy; ``nodes`` turns a kind into a
 Geometry Nodes group inside Blender.
 """
 
+from . import dyck
 from . import funnel
 
 #: every feature kind, by name, in menu order
-KINDS = {k.name: k for k in (funnel.KIND,)}
+KINDS = {k.name: k for k in (
+    funnel.KIND,
+    dyck.DYCK_DISK,
+    dyck.DYCK_DISK4,
+)}

@@ -1,0 +1,126 @@
+"""A sheet with square holes, made of rectangular patches that weld.
+
+The sheet is a grid of ``columns`` × ``rows`` blocks, every block ``k``
+quads a side (``k`` is a COUNT parameter); some blocks are holes. Each row of
+blocks is cut at its holes into runs of open blocks, one patch per run, so
+neighbouring patches meet along whole block borders and weld there.
+
+Positions go through domain coordinates (a, b): the kind gives the block
+edges as formulas of the parameters (so shape parameters slide the blocks
+without changing any count) and a map from (a, b) to space. ``hole_point``
+walks a hole's border ring with the very same formulas, so a tube whose
+first row is that ring welds to the sheet vertex for vertex.
+
+With ``periodic`` the a direction wraps around (a tube of blocks): block
+edge ``columns`` is edge 0 one period on, and runs may cross the seam.
+"""
+
+from dataclasses import dataclass
+
+from .feature import Patch, Side
+
+ALL_SIDES = ("u0", "u1", "v0", "v1")
+
+
+@dataclass(frozen=True)
+class HoledSheet:
+    columns: int
+    rows: int
+    #: (column, row) blocks left open
+    holes: frozenset
+    #: column_edges(m, p) -> columns + 1 increasing values of a
+    column_edges: object
+    #: row_edges(m, p) -> rows + 1 increasing values of b
+    row_edges: object
+    #: point(m, a, b, p) -> (x, y, z)
+    point: object
+    #: the parameter giving the quads along a block side
+    count: str = "segments"
+    periodic: bool = False
+
+    def runs(self):
+        """(row, first column, number of blocks) of every patch, row by row;
+        the runs of a periodic row start right after a hole."""
+        out = []
+        for r in range(self.rows):
+            cut = sorted(c for c, row in self.holes if row == r)
+            if not cut:
+                out.append((r, 0, self.columns))
+                continue
+            if self.periodic:
+                bounds = zip(cut, cut[1:] + [cut[0] + self.columns])
+            else:
+                bounds = zip([-1] + cut, cut + [self.columns])
+            out += [(r, lo + 1, hi - lo - 1) for lo, hi in bounds if hi - lo > 1]
+        return out
+
+    def patches(self):
+        return [Patch(counts=self._counts(n), position=self._position(r, c, n), weld=ALL_SIDES)
+                for r, c, n in self.runs()]
+
+    def _counts(self, blocks):
+        return lambda p: (blocks * p[self.count], p[self.count])
+
+    def _edge(self, edges, index):
+        """Edge ``index`` of a list, one period on past the end (periodic)."""
+        if index < len(edges):
+            return edges[index]
+        return edges[index - self.columns] + (edges[-1] - edges[0])
+
+    def _across(self, m, edges, first, blocks, t):
+        """Domain coordinate at ``t`` blocks (0..blocks) from edge ``first``:
+        linear inside each block, so a block's k quads share its width."""
+        e = [self._edge(edges, first + n) for n in range(blocks + 1)]
+        if blocks == 1:
+            return e[0] + (e[1] - e[0]) * t
+        out = e[0]
+        for n in range(blocks):
+            out = out + (e[n + 1] - e[n]) * m.clamp(t - n, 0.0, 1.0)
+        return out
+
+    def _position(self, row, first, blocks):
+        def position(m, u, v, p):
+            a = self._across(m, self.column_edges(m, p), first, blocks, u * blocks)
+            b = self._across(m, self.row_edges(m, p), row, 1, v)
+            return self.point(m, a, b, p)
+        return position
+
+    def hole_point(self, m, hole, t, p):
+        """The point at ``t`` (0..4, one unit a side) along a hole's ring:
+        from its (low a, low b) corner, first along a, counterclockwise in
+        (a, b). ``t = 4u`` on a tube of ``4k`` quads around."""
+        c, r = hole
+        ce, re = self.column_edges(m, p), self.row_edges(m, p)
+        da = m.clamp(t, 0.0, 1.0) - m.clamp(t - 2.0, 0.0, 1.0)
+        db = m.clamp(t - 1.0, 0.0, 1.0) - m.clamp(t - 3.0, 0.0, 1.0)
+        return self.point(m, ce[c] + (ce[c + 1] - ce[c]) * da,
+                          re[r] + (re[r + 1] - re[r]) * db, p)
+
+    def hole_center(self, m, hole, p):
+        c, r = hole
+        ce, re = self.column_edges(m, p), self.row_edges(m, p)
+        return self.point(m, 0.5 * (ce[c] + ce[c + 1]), 0.5 * (re[r] + re[r + 1]), p)
+
+    def tube_counts(self, rings):
+        """(around, along) of a tube on a hole ring, ``rings`` a parameter."""
+        return lambda p: (4 * p[self.count], p[rings])
+
+    def rim(self):
+        """The outer border loop of a sheet that does not wrap, as patch
+        sides: along the bottom row, up the right ends, back along the top
+        row, down the left ends. Needs hole-free first and last rows."""
+        runs = self.runs()
+        first = [runs.index(next(x for x in runs if x[0] == r and x[1] == 0))
+                 for r in range(self.rows)]
+        last = [runs.index(next(x for x in runs if x[0] == r and x[1] + x[2] == self.columns))
+                for r in range(self.rows)]
+        assert first[0] == last[0] and first[-1] == last[-1], "holes in the first or last row"
+        return ((Side(first[0], "v0"),) + tuple(Side(k, "u1") for k in last)
+                + (Side(last[-1], "v1", True),)
+                + tuple(Side(k, "u0", True) for k in reversed(first)))
+
+    def end_rows(self):
+        """The bottom and the top border loops of a periodic sheet."""
+        runs = self.runs()
+        assert runs[0][2] == runs[-1][2] == self.columns, "holes in the first or last row"
+        return (Side(0, "v0"),), (Side(len(runs) - 1, "v1"),)
