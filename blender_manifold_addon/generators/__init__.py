@@ -7,10 +7,12 @@ Geometry Nodes group inside Blender.
 
 from . import dyck
 from . import funnel
+from . import saddle
 
 #: every feature kind, by name, in menu order
 KINDS = {k.name: k for k in (
     funnel.KIND,
+    saddle.KIND,
     dyck.DYCK_DISK,
     dyck.DYCK_DISK4,
 )}
