@@ -12,11 +12,14 @@ finest of a hierarchy of grids (cell size doubling) where it spans at most
 ``_MAX_CELLS`` cells; on a coarser level, finer triangles join in only where
 that level's own triangles are.
 
-Narrow phase: each triangle is cut with the other's plane (signed vertex
-distances) and the two cuts, intervals on the planes' common line, are
-compared (Möller's interval test). Coplanar pairs are tested in their plane
-with the separating-axis test. Distances within ``rel_tol`` times the model
-size count as zero, so touching counts as intersecting — except at shared
+Narrow phase: most candidates are mesh neighbours lying on one side of each
+other's plane, which signed corner distances reject first. For the rest, each
+triangle is cut with the other's plane and the two cuts, intervals on the
+planes' common line, are compared (Möller's interval test); coplanar pairs
+are tested in their plane (separating axes; wedges at a shared vertex).
+
+Tolerance: distances within ``rel_tol`` times the model's largest bounding-box
+side count as zero, so touching counts as intersecting — except at shared
 vertices and edges, which the mesh itself joins:
 
 * a pair sharing an edge is reported only if the two are coplanar and lie on
@@ -25,13 +28,14 @@ vertices and edges, which the mesh itself joins:
   as well, by more than the tolerance;
 * triangles with the same three vertices are always reported.
 
-Zero-area triangles (height within the tolerance) have no plane and are
-skipped; validation rejects them on input (``ZeroAreaFaceError``).
+A pair is coplanar when all corners of one lie within the tolerance of the
+other's plane. Zero-area triangles (height within the tolerance) have no
+plane and are skipped; validation rejects them on input (``ZeroAreaFaceError``).
 """
 
 import numpy as np
 
-from .errors import NonFiniteVertexError
+from .errors import BadFaceIndexError, NonFiniteVertexError
 
 #: distances below this times the largest bounding-box side count as zero
 REL_TOL = 1e-9
@@ -40,15 +44,10 @@ REL_TOL = 1e-9
 _MAX_CELLS = 64
 # Candidate pairs handled at once: bounds memory to a few hundred MB.
 _CHUNK = 1 << 16
+# Relative size of rounding noise in the distances: no tolerance goes below.
+_NOISE = 64 * np.finfo(float).eps
 # Cell coordinates fit in 20 bits per axis, so a cell key fits in an int64.
 _AXIS_CELLS = 1 << 20
-
-# For the coplanar separating-axis test on the six corners of a pair: each
-# edge (start, end, opposite corner) and the other triangle's corners.
-_EDGE_P = np.array([0, 1, 2, 3, 4, 5])
-_EDGE_Q = np.array([1, 2, 0, 4, 5, 3])
-_EDGE_R = np.array([2, 0, 1, 5, 3, 4])
-_OTHER = np.array([[3, 4, 5]] * 3 + [[0, 1, 2]] * 3)
 
 
 def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL):
@@ -62,7 +61,9 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL):
     Pairs of triangles that share an edge are never reported unless they
     overlap in area (coplanar and folded onto each other). Pairs sharing
     exactly one vertex are reported only if they intersect somewhere other
-    than that shared vertex."""
+    than that shared vertex. Triangles that touch without sharing vertices
+    are reported; ``rel_tol`` (times the largest side of the bounding box)
+    is how close counts as touching."""
     geo = _Geometry(vertices, triangles, rel_tol)
     found = []
     n_found = 0
@@ -92,28 +93,45 @@ def has_self_intersections(vertices, triangles, *, rel_tol=REL_TOL):
 class _Geometry:
     """Arrays for the triangles that have a plane, in the order of the grid
     cell of their box's low corner: neighbours in space are then neighbours
-    in memory, which makes the pair tests' row gathers cache-friendly. Row
-    ``r`` is input triangle ``ids[r]``."""
+    in memory, which makes the pair tests' gathers cache-friendly. Row ``r``
+    is input triangle ``ids[r]``.
+
+    Arrays are (component, row): the pair tests gather columns and then work
+    on contiguous rows, several times faster than on the strided columns of
+    (row, component) arrays."""
 
     def __init__(self, vertices, triangles, rel_tol):
         vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
-        tri = np.ascontiguousarray(triangles, dtype=np.int64).reshape(-1, 3)
+        tri = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
         self.n_tri = len(tri)
         self.ids = np.arange(0)
         if not len(tri):
             return
-        p = np.take(vertices, tri, axis=0)                 # (T, 3 corners, 3)
-        if not np.isfinite(p).all():
-            raise NonFiniteVertexError(np.unique(tri[~np.isfinite(p).all(axis=2)]))
-        lo = np.minimum(np.minimum(p[:, 0], p[:, 1]), p[:, 2])
-        hi = np.maximum(np.maximum(p[:, 0], p[:, 1]), p[:, 2])
+        bad = np.flatnonzero((tri.min(axis=1) < 0) | (tri.max(axis=1) >= len(vertices)))
+        if bad.size:
+            raise BadFaceIndexError(bad, len(vertices))
+        tri = [np.ascontiguousarray(tri[:, c]) for c in range(3)]
+        xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
+        p = [[np.take(xyz[k], tri[c]) for k in range(3)] for c in range(3)]  # corner, axis
+        if not all(np.isfinite(x).all() for x in xyz):
+            bad = ~np.isfinite(vertices).all(axis=1)
+            used = np.unique(np.concatenate(tri))
+            if bad[used].any():
+                raise NonFiniteVertexError(used[bad[used]])
+        lo = [np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
+        hi = [np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
         # Centring halves the coordinates' magnitude and so their rounding error.
-        center = (_column_min(lo) + _column_max(hi)) / 2
-        p -= center
-        lo -= center
-        hi -= center
-        self.eps = rel_tol * float(np.max(_column_max(hi) - _column_min(lo)))
-        e01, e02, e12 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 2] - p[:, 1]
+        size = 0.0
+        for k in range(3):
+            low, high = lo[k].min(), hi[k].max()
+            size = max(size, float(high - low))
+            for x in (p[0][k], p[1][k], p[2][k], lo[k], hi[k]):
+                x -= (low + high) / 2
+        self.eps = max(rel_tol, _NOISE) * size
+        self.noise = _NOISE * size
+        e01 = [p[1][k] - p[0][k] for k in range(3)]
+        e02 = [p[2][k] - p[0][k] for k in range(3)]
+        e12 = [p[2][k] - p[1][k] for k in range(3)]
         n = _cross(e01, e02)
         area2 = np.sqrt(_dot(n, n))
         longest = np.sqrt(np.maximum(np.maximum(_dot(e01, e01), _dot(e02, e02)), _dot(e12, e12)))
@@ -121,39 +139,34 @@ class _Geometry:
         keep = np.flatnonzero(area2 > self.eps * longest)
         if not keep.size:
             return
-        lo, hi = np.take(lo, keep, axis=0), np.take(hi, keep, axis=0)
-        self.origin = _column_min(lo)
-        self.span = float(np.max(_column_max(hi) - self.origin))
+        lo, hi = np.array([x[keep] for x in lo]), np.array([x[keep] for x in hi])
+        self.origin = lo.min(axis=1)[:, None]
+        self.span = float(np.max(hi.max(axis=1) - self.origin[:, 0]))
         # Cells a little larger than a typical triangle's box, so most boxes
         # span at most two cells per axis (the fast case of _cell_entries) and
         # a cell holds a few triangles; the median ignores the few large ones,
         # which move to coarser levels. Never so small that a key overflows.
         extent = hi - lo
-        size = 1.25 * np.median(np.maximum(np.maximum(extent[:, 0], extent[:, 1]), extent[:, 2]))
+        size = 1.25 * np.median(np.maximum(np.maximum(extent[0], extent[1]), extent[2]))
         self.cell = max(float(size), self.span / (_AXIS_CELLS - 2), np.finfo(float).tiny)
-        self.cells_lo, self.cells_hi = self.cell_range(lo, hi, self.cell)
-        order = np.argsort(self.keys(self.cells_lo, self.cell), kind="stable")
-        self.ids = keep[order]
-        self.cells_lo = np.take(self.cells_lo, order, axis=0)
-        self.cells_hi = np.take(self.cells_hi, order, axis=0)
-        self.lo, self.hi = np.take(lo, order, axis=0), np.take(hi, order, axis=0)
-        # The pair tests gather columns of these (3, T), (9, T) and (4, T)
-        # arrays and then work on contiguous rows: several times faster than
-        # arithmetic on the strided columns of (M, 9) gathers.
-        self.tri = np.ascontiguousarray(np.take(tri, self.ids, axis=0).T)
-        corners = np.take(p.reshape(-1, 9), self.ids, axis=0)
-        self.corners = np.ascontiguousarray(corners.T)
-        n = np.take(n, self.ids, axis=0) / np.take(area2, self.ids)[:, None]
+        cells_lo, cells_hi = self.cell_range(lo, hi, self.cell)
+        order = np.argsort(self.keys(cells_lo, self.cell), kind="stable")
+        self.ids = ids = keep[order]
+        self.cells_lo, self.cells_hi = np.take(cells_lo, order, axis=1), np.take(cells_hi, order,
+                                                                                  axis=1)
+        self.lo, self.hi = np.take(lo, order, axis=1), np.take(hi, order, axis=1)
+        self.tri = np.array([np.take(x, ids) for x in tri])
+        self.corners = np.array([np.take(p[c][k], ids) for c in range(3) for k in range(3)])
+        inv_area = 1 / np.take(area2, ids)
+        n = [np.take(x, ids) * inv_area for x in n]
         # unit normal and offset, so a signed distance is one dot product
-        self.plane = np.ascontiguousarray(
-            np.concatenate([n, _dot(n, corners[:, :3])[:, None]], axis=1).T)
+        self.plane = np.array(n + [_dot(n, self.corners[:3])])
         # Conservative float32 boxes: half the memory traffic in the box filter.
-        self.boxes = np.concatenate(
-            [np.nextafter(self.lo.astype(np.float32), np.float32(-np.inf)),
-             np.nextafter(self.hi.astype(np.float32), np.float32(np.inf))], axis=1)
+        self.boxes = np.concatenate([np.nextafter(self.lo.astype(np.float32), np.float32(-np.inf)),
+                                     np.nextafter(self.hi.astype(np.float32), np.float32(np.inf))])
 
     def cell_range(self, lo, hi, h):
-        """Integer coordinates of the cells of size h holding lo and hi."""
+        """Integer coordinates (3, M) of the cells of size h holding lo and hi."""
         return (np.floor((lo - self.origin) / h).astype(np.int64),
                 np.floor((hi - self.origin) / h).astype(np.int64))
 
@@ -163,28 +176,17 @@ class _Geometry:
     def keys(self, cells, h):
         """Row-major keys of integer cell coordinates on the grid of size h."""
         n = self.n_axis(h)
-        return (cells[:, 0] * n + cells[:, 1]) * n + cells[:, 2]
-
-
-# numpy reduces short axes slowly; these work column by column.
-
-def _column_min(a):
-    return np.array([a[:, k].min() for k in range(a.shape[1])])
-
-
-def _column_max(a):
-    return np.array([a[:, k].max() for k in range(a.shape[1])])
+        return (cells[0] * n + cells[1]) * n + cells[2]
 
 
 def _dot(a, b):
-    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def _cross(a, b):
-    """Row-wise cross product (np.cross is several times slower)."""
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
-                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+    """Cross product of (3, ...) arrays (or lists of three)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 # ---------------------------------------------------------------- broad phase
@@ -200,7 +202,7 @@ def _candidate_pairs(geo):
     while todo.size:
         level[todo] += 1
         h *= 2
-        lo_c, hi_c = geo.cell_range(geo.lo[todo], geo.hi[todo], h)
+        lo_c, hi_c = geo.cell_range(geo.lo[:, todo], geo.hi[:, todo], h)
         todo = todo[_n_cells(lo_c, hi_c) > _MAX_CELLS]
     for lev in np.unique(level):
         yield from _level_pairs(geo, level, lev)
@@ -208,23 +210,23 @@ def _candidate_pairs(geo):
 
 def _n_cells(lo_c, hi_c):
     ext = hi_c - lo_c + 1
-    return ext[:, 0] * ext[:, 1] * ext[:, 2]
+    return ext[0] * ext[1] * ext[2]
 
 
 def _cell_entries(geo, rows, h):
     """(row, cell key, low-corner bits) for every cell each row's box
     overlaps. Bit ``a`` is set where the cell is the box's lowest along axis a."""
     if h == geo.cell:
-        lo_c, hi_c = np.take(geo.cells_lo, rows, axis=0), np.take(geo.cells_hi, rows, axis=0)
+        lo_c, hi_c = np.take(geo.cells_lo, rows, axis=1), np.take(geo.cells_hi, rows, axis=1)
     else:
-        lo_c, hi_c = geo.cell_range(geo.lo[rows], geo.hi[rows], h)
+        lo_c, hi_c = geo.cell_range(geo.lo[:, rows], geo.hi[:, rows], h)
     n = geo.n_axis(h)
     base = geo.keys(lo_c, h)
     ext = hi_c - lo_c
     # Most boxes span one or two cells per axis: one masked copy per corner
     # offset, each already in key order when the rows are.
-    small = (ext[:, 0] <= 1) & (ext[:, 1] <= 1) & (ext[:, 2] <= 1)
-    shape = ext[:, 0] | ext[:, 1] << 1 | ext[:, 2] << 2
+    small = (ext[0] <= 1) & (ext[1] <= 1) & (ext[2] <= 1)
+    shape = ext[0] | ext[1] << 1 | ext[2] << 2
     parts = []
     for dx, dy, dz in np.ndindex(2, 2, 2):
         offset = dx | dy << 1 | dz << 2
@@ -234,7 +236,7 @@ def _cell_entries(geo, rows, h):
                       np.full(r.size, bits, dtype=np.uint8)))
     big = np.flatnonzero(~small)
     if big.size:
-        ex, ey, ez = (np.take(ext[:, a], big) + 1 for a in range(3))
+        ex, ey, ez = np.take(ext, big, axis=1) + 1
         count = ex * ey * ez
         local = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
         ey, ez = np.repeat(ey, count), np.repeat(ez, count)
@@ -292,10 +294,9 @@ def _level_pairs(geo, level, lev):
             # keep the pair only in the cell at the low corner of the boxes' overlap
             first = np.flatnonzero((bits[p] | bits[q]) == 7)
             i, j = tri[p[first]], tri[q[first]]
-            bi, bj = np.take(boxes, i, axis=0), np.take(boxes, j, axis=0)
-            overlap = ((bi[:, 0] <= bj[:, 3]) & (bj[:, 0] <= bi[:, 3])
-                       & (bi[:, 1] <= bj[:, 4]) & (bj[:, 1] <= bi[:, 4])
-                       & (bi[:, 2] <= bj[:, 5]) & (bj[:, 2] <= bi[:, 5]))
+            bi, bj = np.take(boxes, i, axis=1), np.take(boxes, j, axis=1)
+            overlap = ((bi[0] <= bj[3]) & (bj[0] <= bi[3]) & (bi[1] <= bj[4])
+                       & (bj[1] <= bi[4]) & (bi[2] <= bj[5]) & (bj[2] <= bi[5]))
             overlap = np.flatnonzero(overlap)
             yield i[overlap], j[overlap]
         e0 = e1
@@ -352,43 +353,50 @@ def _classify(geo, i, j, shared_a, shared_b):
     k = shared_a[0].astype(np.int8) + shared_a[1] + shared_a[2]
     a, b = np.take(geo.corners, i, axis=1), np.take(geo.corners, j, axis=1)
     pa, pb = np.take(geo.plane, i, axis=1), np.take(geo.plane, j, axis=1)
-    da = _distances(a, pb, shared_a, eps)
-    db = _distances(b, pa, shared_b, eps)
-    in_b = (da[0] == 0) & (da[1] == 0) & (da[2] == 0)
-    coplanar = in_b | ((db[0] == 0) & (db[1] == 0) & (db[2] == 0))
+    da, db = _distances(a, pb, shared_a), _distances(b, pa, shared_b)
+    near_a, near_b = np.abs(da) <= eps, np.abs(db) <= eps
+    in_b = near_a[0] & near_a[1] & near_a[2]
+    coplanar = in_b | (near_b[0] & near_b[1] & near_b[2])
     hit = np.zeros(len(i), dtype=bool)
     # (Pairs sharing an edge get here only if coplanar.)
     sel = np.flatnonzero(~coplanar)
     hit[sel] = _interval_test(a[:, sel], b[:, sel], pa[:3, sel], pb[:3, sel], da[:, sel],
-                              db[:, sel], k[sel] == 1, eps)
+                              db[:, sel], k[sel] == 1, eps, geo.noise)
     # the plane both lie in: the one the other triangle lies in within tolerance
     normal = np.where(in_b, pb[:3], pa[:3])
     for kind, test in ((0, _coplanar_disjoint), (1, _coplanar_vertex), (2, _coplanar_edge)):
         sel = np.flatnonzero(coplanar & (k == kind))
         if sel.size:
-            # these rarer tests work on (pair, corner, xyz) arrays
-            hit[sel] = test(a[:, sel].T.reshape(-1, 3, 3), b[:, sel].T.reshape(-1, 3, 3),
-                            normal[:, sel].T, shared_a[:, sel].T, shared_b[:, sel].T, eps)
+            hit[sel] = test(a[:, sel], b[:, sel], normal[:, sel], shared_a[:, sel],
+                            shared_b[:, sel], eps)
     return np.flatnonzero(hit)
 
 
-def _distances(corners, plane, shared, eps):
-    """Signed distances (3, M) of the corners from a plane; those within the
-    tolerance, and shared corners, are exactly zero."""
+def _distances(corners, plane, shared):
+    """Signed distances (3, M) of the corners from a plane, exactly zero for
+    shared corners."""
     d = np.empty((3, corners.shape[1]))
     for r in range(3):
-        dr = _distance(corners, r, plane)
-        d[r] = np.where((np.abs(dr) > eps) & ~shared[r], dr, 0.0)
+        d[r] = np.where(shared[r], 0.0, _distance(corners, r, plane))
     return d
 
 
-def _interval_test(a, b, na, nb, da, db, strict, eps):
+def _interval_test(a, b, na, nb, da, db, strict, eps, noise):
     """Non-coplanar pairs: do the triangles' cuts along the planes' common
     line overlap? Touching counts, except for pairs sharing a vertex
     (``strict``), whose cuts both start at that vertex and must overlap by
     more than the tolerance."""
-    line = _cross(na.T, nb.T).T
-    line = line / np.sqrt(line[0] ** 2 + line[1] ** 2 + line[2] ** 2)
+    line = _cross(na, nb)
+    sin = np.sqrt(_dot(line, line))
+    line /= sin
+    # A corner at distance d from the other plane is d / sin from the common
+    # line: it counts as on the plane (and so on the line) only if that is
+    # within the tolerance. Snapping by d alone would, at grazing angles, put
+    # corners far from the line onto it. Distances within rounding noise are
+    # zero regardless: such a corner is on both planes, so on the line.
+    snap = np.maximum(eps * sin, noise)
+    da = np.where(np.abs(da) <= snap, 0.0, da)
+    db = np.where(np.abs(db) <= snap, 0.0, db)
     lo_a, hi_a = _cut(a, line, da)
     lo_b, hi_b = _cut(b, line, db)
     overlap = np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)
@@ -417,54 +425,59 @@ def _cut(corners, line, d):
 def _coplanar_disjoint(a, b, normal, shared_a, shared_b, eps):
     """Coplanar pairs sharing no vertex: intersecting unless one of the six
     edges' in-plane normals separates them by more than the tolerance."""
-    x = np.concatenate([a, b], axis=1)                      # (M, 6, 3)
-    edge = x[:, _EDGE_Q] - x[:, _EDGE_P]
-    axis = _cross(np.broadcast_to(normal[:, None], edge.shape), edge)
-    axis /= np.sqrt(np.einsum("mec,mec->me", axis, axis))[..., None]
-    proj = (np.einsum("mec,mpc->mep", axis, x)
-            - np.einsum("mec,mec->me", axis, x[:, _EDGE_P])[..., None])  # (M, 6, 6)
-    rows = np.arange(6)
-    own = proj[:, rows, _EDGE_R]                            # third corner; the edge is at 0
-    other = np.take_along_axis(proj, np.broadcast_to(_OTHER, proj.shape[:1] + _OTHER.shape),
-                               axis=2)
-    separated = ((other.min(axis=2) > np.maximum(own, 0) + eps)
-                 | (other.max(axis=2) < np.minimum(own, 0) - eps))
-    return ~separated.any(axis=1)
+    pts = [a[3 * c:3 * c + 3] for c in range(3)] + [b[3 * c:3 * c + 3] for c in range(3)]
+    separated = np.zeros(a.shape[1], dtype=bool)
+    for own in ((0, 1, 2), (3, 4, 5)):
+        others = (3, 4, 5) if own[0] == 0 else (0, 1, 2)
+        for e in range(3):
+            p, q, r = own[e], own[(e + 1) % 3], own[(e + 2) % 3]
+            axis = _cross(normal, pts[q] - pts[p])
+            axis /= np.sqrt(_dot(axis, axis))
+            # the edge itself projects to 0, the triangle to [min(0, far), max(0, far)]
+            far = _dot(axis, pts[r] - pts[p])
+            proj = [_dot(axis, pts[o] - pts[p]) for o in others]
+            low = np.minimum(np.minimum(proj[0], proj[1]), proj[2])
+            high = np.maximum(np.maximum(proj[0], proj[1]), proj[2])
+            separated |= (low > np.maximum(far, 0) + eps) | (high < np.minimum(far, 0) - eps)
+    return ~separated
 
 
 def _coplanar_vertex(a, b, normal, shared_a, shared_b, eps):
     """Coplanar pairs sharing one vertex: near it each triangle is a wedge;
     they meet elsewhere iff an edge ray of one lies in the other's wedge."""
-    ua = _rays(a, np.argmax(shared_a, axis=1))
-    ub = _rays(b, np.argmax(shared_b, axis=1))
+    ua = _rays(a, np.argmax(shared_a, axis=0))
+    ub = _rays(b, np.argmax(shared_b, axis=0))
     return _rays_in_wedge(ua, ub, normal, eps) | _rays_in_wedge(ub, ua, normal, eps)
 
 
+def _corner(corners, c):
+    """Corner ``c[m]`` of every triangle ``m``, as (3, M)."""
+    return corners.reshape(3, 3, -1)[c, :, np.arange(len(c))].T
+
+
 def _rays(corners, apex):
-    """The two edges leaving corner ``apex``, as vectors ``(M, 2, 3)``."""
-    rows = np.arange(len(corners))
-    p = corners[rows, apex]
-    return np.stack([corners[rows, (apex + 1) % 3] - p, corners[rows, (apex + 2) % 3] - p],
-                    axis=1)
+    """The two edges leaving corner ``apex``, as vectors (3, M)."""
+    p = _corner(corners, apex)
+    return _corner(corners, (apex + 1) % 3) - p, _corner(corners, (apex + 2) % 3) - p
 
 
 def _rays_in_wedge(rays, wedge, normal, eps):
     """Does either of ``rays`` lie in the wedge (within ``eps`` of it at its
     far end)?"""
-    w0, w1 = wedge[:, 0], wedge[:, 1]
-    turn = np.sign(np.einsum("mc,mc->m", _cross(w0, w1), normal))
-    w0 = w0 / np.sqrt(np.einsum("mc,mc->m", w0, w0))[:, None]
-    w1 = w1 / np.sqrt(np.einsum("mc,mc->m", w1, w1))[:, None]
-    inside = np.zeros(len(rays), dtype=bool)
-    for r in (rays[:, 0], rays[:, 1]):
+    w0, w1 = wedge
+    turn = np.sign(_dot(_cross(w0, w1), normal))
+    w0 = w0 / np.sqrt(_dot(w0, w0))
+    w1 = w1 / np.sqrt(_dot(w1, w1))
+    inside = np.zeros(len(turn), dtype=bool)
+    for r in rays:
         # distances of the ray's far end from the wedge's two edge lines,
         # positive on the wedge's side
-        left = turn * np.einsum("mc,mc->m", _cross(w0, r), normal)
-        right = turn * np.einsum("mc,mc->m", _cross(r, w1), normal)
+        left = turn * _dot(_cross(w0, r), normal)
+        right = turn * _dot(_cross(r, w1), normal)
         # The tolerance widens both half-planes, which near the apex would also
         # admit rays pointing away from the wedge; the wedge (under 180°) lies
         # ahead of its bisector.
-        ahead = np.einsum("mc,mc->m", r, w0 + w1) > 0
+        ahead = _dot(r, w0 + w1) > 0
         inside |= (left >= -eps) & (right >= -eps) & ahead
     return inside
 
@@ -472,9 +485,8 @@ def _rays_in_wedge(rays, wedge, normal, eps):
 def _coplanar_edge(a, b, normal, shared_a, shared_b, eps):
     """Coplanar pairs sharing an edge overlap iff their third corners lie on
     the same side of it."""
-    rows = np.arange(len(a))
-    third_a = np.argmin(shared_a, axis=1)
-    p, q = a[rows, (third_a + 1) % 3], a[rows, (third_a + 2) % 3]
-    side_a = _cross(q - p, a[rows, third_a] - p)
-    side_b = _cross(q - p, b[rows, np.argmin(shared_b, axis=1)] - p)
-    return np.einsum("mc,mc->m", side_a, side_b) > 0
+    third_a = np.argmin(shared_a, axis=0)
+    p, q = _corner(a, (third_a + 1) % 3), _corner(a, (third_a + 2) % 3)
+    side_a = _cross(q - p, _corner(a, third_a) - p)
+    side_b = _cross(q - p, _corner(b, np.argmin(shared_b, axis=0)) - p)
+    return _dot(side_a, side_b) > 0

@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import blender_manifold_addon.core.intersect as intersect
-from blender_manifold_addon.core.errors import NonFiniteVertexError
+from blender_manifold_addon.core.errors import BadFaceIndexError, NonFiniteVertexError
 from blender_manifold_addon.core.intersect import has_self_intersections, self_intersections
 
 
@@ -320,9 +320,26 @@ def test_tilted_planar_soups_match_exact_reference(soup):
 @settings(max_examples=100, deadline=None)
 @given(soups(grid=6))
 def test_finer_integer_soups_match_exact_reference(soup):
-    # A finer grid allows near-touching gaps near the default tolerance; a
-    # tighter one keeps them apart from touching.
-    check_against_reference(*soup, rel_tol=1e-13)
+    # A finer grid allows near-touching gaps near the default tolerance, so
+    # ask for none: what is left is the floor for rounding noise.
+    check_against_reference(*soup, rel_tol=0)
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_touching_at_a_grazing_angle(seed):
+    # A corner lying exactly on a slightly tilted plane, its triangle at a
+    # small angle to that plane; exact binary fractions, shifted. Even with no
+    # tolerance asked for, rounding noise in its distance must count as zero.
+    rng = np.random.default_rng(seed)
+    s, u = 2.0 ** -rng.integers(6, 14), 2.0 ** -rng.integers(8, 20)
+    x0, y0 = rng.integers(1, 8, 2) / 16
+    shift = rng.integers(-50, 50, 3) / 8
+    a0 = (x0, y0, s * (x0 + y0))
+    tri_a = [a0, (x0 + 1, y0, s * (x0 + 1 + y0) + u), (x0, y0 + 1, s * (x0 + y0 + 1) + u)]
+    pts = [tuple(float(c) for c in np.add(p, shift))
+           for p in [(0, 0, 0), (1, 0, s), (0, 1, s)] + tri_a]
+    assert check_against_reference([tuple(map(Fraction, p)) for p in pts],
+                                   [(0, 1, 2), (3, 4, 5)], rel_tol=0) == {(0, 1)}
 
 
 @pytest.mark.parametrize("seed", range(40))
@@ -374,6 +391,25 @@ def test_nested_offset_tori_report_nothing():
     v = np.concatenate([v1, v2])
     t = np.concatenate([t1, t2[:, ::-1] + len(v1)])
     assert len(self_intersections(v, t)) == 0
+
+
+def test_nearly_flat_fine_patches_report_nothing():
+    # Tiny triangles on gently curved height fields, with a far triangle
+    # setting the model size: neighbours' corners lie about the tolerance
+    # away from each other's planes, which meet at grazing angles. Corners
+    # near a plane but far from the planes' common line must not be snapped
+    # onto that line.
+    vs, ts, n_v = [], [], 0
+    for k, curv in enumerate(np.geomspace(0.01, 10, 13)):
+        x = np.arange(13) * 1e-4
+        X, Y = np.meshgrid(x, x, indexing="ij")
+        Z = curv * (X ** 2 + 0.7 * Y ** 2 + 0.3 * X * Y)
+        vs.append(np.stack([X + k * 0.01, Y, Z], axis=-1).reshape(-1, 3))
+        ts.append(np.array(grid_sheet(12)) + n_v)
+        n_v += 169
+    vs.append(np.array([[0.0, 1, 0], [1, 1, 0], [0, 1, 1]]))
+    ts.append(np.array([[n_v, n_v + 1, n_v + 2]]))
+    assert len(self_intersections(np.concatenate(vs), np.concatenate(ts))) == 0
 
 
 def test_subdivided_cube_reports_nothing():
@@ -505,7 +541,12 @@ def test_empty_and_tiny_inputs():
     assert not has_self_intersections(np.zeros((0, 3)), np.zeros((0, 3), dtype=int))
 
 
-def test_non_finite_vertices_are_rejected():
-    v = np.array([[0, 0, 0], [1, 0, 0], [0, np.nan, 0]])
+def test_bad_input_is_rejected():
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, np.nan, 0], [0, 1, 0]])
     with pytest.raises(NonFiniteVertexError):
         self_intersections(v, [[0, 1, 2]])
+    assert self_intersections(v, [[0, 1, 3]]).shape == (0, 2)  # unused vertex 2 is harmless
+    with pytest.raises(BadFaceIndexError):
+        self_intersections(v, [[0, 1, 4]])
+    with pytest.raises(BadFaceIndexError):
+        self_intersections(v, [[0, 1, -1]])
