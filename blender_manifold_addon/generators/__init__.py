@@ -5,6 +5,7 @@ Kinds and their numpy evaluation need no bpy; ``nodes`` turns a kind into a
 Geometry Nodes group inside Blender.
 """
 
+from . import cross_tunnel
 from . import dyck
 from . import funnel
 from . import saddle
@@ -13,6 +14,7 @@ from . import saddle
 KINDS = {k.name: k for k in (
     funnel.KIND,
     saddle.KIND,
+    cross_tunnel.KIND,
     dyck.DYCK_DISK,
     dyck.DYCK_DISK4,
 )}
