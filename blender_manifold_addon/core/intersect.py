@@ -9,8 +9,9 @@ kept only in the one cell that holds the low corner of the two boxes'
 intersection, so no sort is needed to remove duplicates. A few large triangles
 must not force a coarse grid on everyone, so each triangle lives on the
 finest of a hierarchy of grids (cell size doubling) where it spans at most
-``_MAX_CELLS`` cells; on a coarser level, finer triangles join in only where
-that level's own triangles are.
+``_MAX_CELLS`` cells, unless all such large triangles together span fewer
+cells than there are triangles; on a coarser level, finer triangles join in
+only where that level's own triangles are.
 
 Narrow phase: most candidates are mesh neighbours lying on one side of each
 other's plane, which signed corner distances reject first. For the rest, each
@@ -40,7 +41,8 @@ from .errors import BadFaceIndexError, NonFiniteVertexError
 #: distances below this times the largest bounding-box side count as zero
 REL_TOL = 1e-9
 
-# A triangle spanning more grid cells than this moves to a coarser level.
+# Triangles spanning more grid cells than this move to a coarser level (if
+# there are enough of them to be worth it).
 _MAX_CELLS = 64
 # Candidate pairs handled at once: bounds memory to a few hundred MB.
 _CHUNK = 1 << 16
@@ -197,13 +199,19 @@ def _candidate_pairs(geo):
     if len(geo.ids) < 2:
         return
     level = np.zeros(len(geo.ids), dtype=np.int64)
-    todo = np.flatnonzero(_n_cells(geo.cells_lo, geo.cells_hi) > _MAX_CELLS)
-    h = geo.cell
-    while todo.size:
+    todo = np.arange(len(geo.ids))
+    lo_c, hi_c, h = geo.cells_lo, geo.cells_hi, geo.cell
+    while True:
+        cells = _n_cells(lo_c, hi_c)
+        big = cells > _MAX_CELLS
+        # A coarser level costs a pass over all finer triangles: worth it only
+        # when the big boxes would make more grid entries than that.
+        if cells[big].sum() <= len(geo.ids):
+            break
+        todo = todo[big]
         level[todo] += 1
         h *= 2
         lo_c, hi_c = geo.cell_range(geo.lo[:, todo], geo.hi[:, todo], h)
-        todo = todo[_n_cells(lo_c, hi_c) > _MAX_CELLS]
     for lev in np.unique(level):
         yield from _level_pairs(geo, level, lev)
 
