@@ -5,7 +5,7 @@ import bmesh
 import numpy as np
 
 from . import features, sculpture
-from .assembly.bridge import arc, bridge
+from .assembly.bridge import arc, bridge, inner_points
 from .assembly.combine import port_vertices
 from .blender_mesh import evaluated_feature
 
@@ -49,7 +49,7 @@ def _append(connector, points_world, faces, anchors):
 
 
 def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False,
-             arc_a=None, arc_b=None, depsgraph=None):
+             arc_a=None, arc_b=None, rows=1, depsgraph=None):
     """Bridge port ``port_a`` of feature ``obj_a`` to ``port_b`` of ``obj_b``
     (names) with a band of faces anchored at both ends. ``arc_a``/``arc_b``
     = (start, count) bridge only part of a loop (then the band is open)."""
@@ -61,13 +61,19 @@ def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False
     closed = arc_a is None and arc_b is None
     slots_a = arc(len(loop_a), *(arc_a or ()))
     slots_b = arc(len(loop_b), *(arc_b or ()))
-    band = bridge(slots_a, slots_b, closed=closed, twist=twist, reverse=reverse)
+    band = bridge(slots_a, slots_b, closed=closed, twist=twist, reverse=reverse, rows=rows)
     on_a = band.side == 0
     points = np.where(on_a[:, None], loop_a[band.slot % len(loop_a)],
                       loop_b[band.slot % len(loop_b)])
     uid = np.where(on_a, obj_a[sculpture.UID_PROPERTY], obj_b[sculpture.UID_PROPERTY])
     port = np.where(on_a, na_num, nb_num)
     fraction = np.where(on_a, band.slot / len(loop_a), band.slot / len(loop_b))
+    if band.inner_t is not None:
+        n = int(on_a.sum())
+        inner = inner_points(points[:n], points[n:], band.inner_t, band.inner_pair)
+        points = np.vstack([points, inner])
+        uid, port = np.r_[uid, np.zeros(len(inner), np.int64)], np.r_[port, np.zeros(len(inner))]
+        fraction = np.r_[fraction, np.zeros(len(inner))]
     connector = sculpture.settings(collection).connector
     return _append(connector, points, band.faces, (uid, port, fraction))
 

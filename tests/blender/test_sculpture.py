@@ -186,3 +186,33 @@ def test_merge_coinciding_borders_joins_modules_into_one_surface(mods):
     merged = sculpture.build(coll).report
     assert (merged["components"], merged["borders"], merged["euler"]) == (1, 2, 0)
     assert merged["vertices"] == apart["vertices"] - 10
+
+
+def test_two_saddles_and_a_twisted_bridge_make_a_printable_moebius_band(mods):
+    sculpture, connect, features, kinds = mods
+    nx = ny = 4
+
+    def build_ring(reverse_second):
+        coll = sculpture.new("Ring")
+        s = sculpture.settings(coll)
+        s.levels, s.mm_per_unit, s.thickness_mm = 2, 20.0, 1.0
+        # a saddle below and one above, their ±x ends (running along y) joined
+        # by two upright bands: a loop like a picture frame stood on edge
+        a, b = (features.create(kinds["saddle"], {"segments_x": nx, "segments_y": ny,
+                                                  "curvature_1": 0.3, "curvature_2": -0.3},
+                                location=(0.0, 0.0, z), collection=coll) for z in (0.0, 3.0))
+        bpy.context.view_layer.update()
+        plus_x, minus_x = (nx, ny + 1), (2 * nx + ny, ny + 1)
+        connect.add_band(coll, a, "border", b, "border", arc_a=plus_x, arc_b=plus_x, rows=4)
+        connect.add_band(coll, a, "border", b, "border", arc_a=minus_x, arc_b=minus_x,
+                         reverse=reverse_second, rows=4)
+        return sculpture.build(coll).report
+
+    outcomes = {flag: build_ring(flag) for flag in (False, True)}
+    kinds_seen = {(r["borders"], r["sides"]) for r in outcomes.values()}
+    assert kinds_seen == {(2, 2), (1, 1)}
+    moebius = next(r for r in outcomes.values() if r["sides"] == 1)
+    assert (moebius["borders"], moebius["euler"], moebius["genus"]) == (1, 0, 1)
+    assert moebius["solid"]["manifold"] == "NoError"
+    assert moebius["solid"]["valid"], moebius["solid"]["problems"]
+    assert moebius["solid"]["genus"] == 1
