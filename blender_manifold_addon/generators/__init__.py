@@ -5,16 +5,21 @@ Kinds and their numpy evaluation need no bpy; ``nodes`` turns a kind into a
 Geometry Nodes group inside Blender.
 """
 
-from . import cross_tunnel
+from . import bulb
 from . import dyck
 from . import funnel
 from . import saddle
+from . import toroid
+from . import tunnel
 
 #: every feature kind, by name, in menu order
 KINDS = {k.name: k for k in (
     funnel.KIND,
+    tunnel.KIND,
+    bulb.KIND,
+    toroid.SEGMENT,
+    toroid.END,
     saddle.KIND,
-    cross_tunnel.KIND,
     dyck.DYCK_DISK,
     dyck.DYCK_DISK4,
 )}
