@@ -6,6 +6,7 @@ Geometry Nodes group inside Blender.
 """
 
 from . import bulb
+from . import cross_tunnel
 from . import dyck
 from . import funnel
 from . import saddle
@@ -20,6 +21,7 @@ KINDS = {k.name: k for k in (
     toroid.SEGMENT,
     toroid.END,
     saddle.KIND,
+    cross_tunnel.KIND,
     dyck.DYCK_DISK,
     dyck.DYCK_DISK4,
 )}
