@@ -79,7 +79,7 @@ SEGMENT = Kind(
 # Spans of the three grids of the end module; w and h are the opening's
 # width (along the ring) and height (around the tube), centred on a = phi = 0.
 
-def in_opening_height(m, p, u):
+def in_opening_height(p, u):
     return p["opening_height"] * (u - 0.5)
 
 
@@ -93,12 +93,12 @@ def along_rest_of_ring(m, p, v):
     return m.mix(0.5 * w, TURN - 0.5 * w, v)
 
 
-def across_opening(m, p, v):
+def across_opening(p, v):
     return p["opening_width"] * (v - 0.5)
 
 
 def front(m, u, v, p):
-    return torus_point(m, p, in_opening_height(m, p, u), along_rest_of_ring(m, p, v))
+    return torus_point(m, p, in_opening_height(p, u), along_rest_of_ring(m, p, v))
 
 
 def back(m, u, v, p):
@@ -106,7 +106,7 @@ def back(m, u, v, p):
 
 
 def bridge(m, u, v, p):
-    return torus_point(m, p, around_rest_of_tube(m, p, u), across_opening(m, p, v))
+    return torus_point(m, p, around_rest_of_tube(m, p, u), across_opening(p, v))
 
 
 END = Kind(
