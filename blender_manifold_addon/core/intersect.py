@@ -109,10 +109,12 @@ class _Geometry:
         self.ids = np.arange(0)
         if not len(tri):
             return
-        bad = np.flatnonzero((tri.min(axis=1) < 0) | (tri.max(axis=1) >= len(vertices)))
-        if bad.size:
-            raise BadFaceIndexError(bad, len(vertices))
         tri = [np.ascontiguousarray(tri[:, c]) for c in range(3)]
+        if min(t.min() for t in tri) < 0 or max(t.max() for t in tri) >= len(vertices):
+            bad = np.zeros(len(tri[0]), dtype=bool)
+            for t in tri:
+                bad |= (t < 0) | (t >= len(vertices))
+            raise BadFaceIndexError(np.flatnonzero(bad), len(vertices))
         xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
         p = [[np.take(xyz[k], tri[c]) for k in range(3)] for c in range(3)]  # corner, axis
         if not all(np.isfinite(x).all() for x in xyz):
@@ -149,13 +151,14 @@ class _Geometry:
         # a cell holds a few triangles; the median ignores the few large ones,
         # which move to coarser levels. Never so small that a key overflows.
         extent = hi - lo
-        size = 1.25 * np.median(np.maximum(np.maximum(extent[0], extent[1]), extent[2]))
-        self.cell = max(float(size), self.span / (_AXIS_CELLS - 2), np.finfo(float).tiny)
+        typical = np.median(np.maximum(np.maximum(extent[0], extent[1]), extent[2]))
+        self.cell = max(1.25 * float(typical), self.span / (_AXIS_CELLS - 2),
+                        np.finfo(float).tiny)
         cells_lo, cells_hi = self.cell_range(lo, hi, self.cell)
         order = np.argsort(self.keys(cells_lo, self.cell), kind="stable")
         self.ids = ids = keep[order]
-        self.cells_lo, self.cells_hi = np.take(cells_lo, order, axis=1), np.take(cells_hi, order,
-                                                                                  axis=1)
+        self.cells_lo = np.take(cells_lo, order, axis=1)
+        self.cells_hi = np.take(cells_hi, order, axis=1)
         self.lo, self.hi = np.take(lo, order, axis=1), np.take(hi, order, axis=1)
         self.tri = np.array([np.take(x, ids) for x in tri])
         self.corners = np.array([np.take(p[c][k], ids) for c in range(3) for k in range(3)])
@@ -260,6 +263,8 @@ def _cell_entries(geo, rows, h):
 
 
 def _level_pairs(geo, level, lev):
+    """Candidate pairs of the triangles on grid level ``lev`` with each other
+    and with finer ones, on that level's grid."""
     h = geo.cell * 2.0 ** lev
     tri, key, bits = _cell_entries(geo, np.flatnonzero(level == lev), h)
     finer = np.flatnonzero(level < lev)
@@ -290,6 +295,8 @@ def _level_pairs(geo, level, lev):
     count = np.where(active, count, 0)
     cum = np.cumsum(count)
     cuts = np.searchsorted(cum, np.arange(_CHUNK, int(cum[-1]) + _CHUNK, _CHUNK))
+    # row and bits in one word: one gather per side of each pair
+    code = tri << 3 | bits
     boxes = geo.boxes
     e0 = 0
     for e1 in np.unique(np.r_[cuts + 1, n].clip(max=n)):
@@ -297,11 +304,12 @@ def _level_pairs(geo, level, lev):
         total = int(c.sum())
         if total:
             # every active entry with each later entry of its cell
-            p = np.repeat(np.arange(e0, e1), c)
-            q = np.arange(total) + np.repeat(np.arange(e0 + 1, e1 + 1) - (np.cumsum(c) - c), c)
+            first = np.repeat(code[e0:e1], c)
+            later = np.take(code, np.arange(total) + np.repeat(
+                np.arange(e0 + 1, e1 + 1) - (np.cumsum(c) - c), c))
             # keep the pair only in the cell at the low corner of the boxes' overlap
-            first = np.flatnonzero((bits[p] | bits[q]) == 7)
-            i, j = tri[p[first]], tri[q[first]]
+            keep = np.flatnonzero(((first | later) & 7) == 7)
+            i, j = first[keep] >> 3, later[keep] >> 3
             bi, bj = np.take(boxes, i, axis=1), np.take(boxes, j, axis=1)
             overlap = ((bi[0] <= bj[3]) & (bj[0] <= bi[3]) & (bi[1] <= bj[4])
                        & (bj[1] <= bi[4]) & (bi[2] <= bj[5]) & (bj[2] <= bi[5]))

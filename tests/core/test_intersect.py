@@ -48,7 +48,8 @@ def _orient2(a, b, c):
 
 def _on_segment2(p, a, b):
     """p, collinear with ab, lies on the closed segment ab."""
-    return min(a[0], b[0]) <= p[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= p[1] <= max(a[1], b[1])
+    return (min(a[0], b[0]) <= p[0] <= max(a[0], b[0])
+            and min(a[1], b[1]) <= p[1] <= max(a[1], b[1]))
 
 
 def _segments_meet2(p, q, a, b):
