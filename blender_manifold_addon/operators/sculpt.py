@@ -111,6 +111,9 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
                                  description="Shift where the second loop starts")
     reverse: bpy.props.BoolProperty(name="Reverse", default=False,
                                     description="Walk the second loop the other way round")
+    rows: bpy.props.IntProperty(name="Rows", default=1, min=1, max=64,
+                                description="Quad rows across the band (more than one needs "
+                                            "loops of equal length; a half twist needs 2+)")
     use_arcs: bpy.props.BoolProperty(name="Partial Arcs", default=False,
                                      description="Bridge only part of each loop")
     start_a: bpy.props.IntProperty(name="From Start", default=0, min=0)
@@ -130,7 +133,8 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
             if self.use_arcs else {}
         try:
             new = connect.add_band(coll, first, self.port_a, second, self.port_b,
-                                   twist=self.twist, reverse=self.reverse, **arcs)
+                                   twist=self.twist, reverse=self.reverse, rows=self.rows,
+                                   **arcs)
         except ValueError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
@@ -192,6 +196,7 @@ class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
         except ValueError as err:
             self.report({"ERROR"}, f"cannot make that facet: {err}")
             return {"CANCELLED"}
+        bm.verts.index_update()  # vertices made in this edit have no index yet
         picked = [v.index for v in order]
         bmesh.update_edit_mesh(obj.data)
         bpy.ops.object.mode_set(mode="OBJECT")

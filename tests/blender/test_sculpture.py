@@ -216,3 +216,44 @@ def test_two_saddles_and_a_twisted_bridge_make_a_printable_moebius_band(mods):
     assert moebius["solid"]["manifold"] == "NoError"
     assert moebius["solid"]["valid"], moebius["solid"]["problems"]
     assert moebius["solid"]["genus"] == 1
+
+
+def test_renamed_feature_keeps_its_anchors(mods):
+    sculpture = mods[0]
+    coll, low, high = tube(mods)
+    first = sculpture.build(coll).report
+    low.name, high.name = "Base Funnel", "Top Funnel"
+    assert sculpture.build(coll).report["faces"] == first["faces"]
+
+
+def test_make_facet_anchors_picked_vertices_on_feature_ports(mods):
+    """Snap connector vertices onto two funnels' port vertices, pick them in
+    order and make a facet: it is anchored, so the facet follows the funnels."""
+    import bmesh
+    sculpture, connect, features, kinds = mods
+    coll = sculpture.new("Facet")
+    low = funnel(features, kinds, coll, 0.0, segments=8, rings=1)
+    high = funnel(features, kinds, coll, 2.5, segments=8, rings=1, bottom_radius=1.5)
+    bpy.context.view_layer.update()
+    top = connect.port_loop(low, connect.port_number(low, "top"), bpy.context.evaluated_depsgraph_get())
+    bottom = connect.port_loop(high, connect.port_number(high, "bottom"),
+                               bpy.context.evaluated_depsgraph_get())
+    conn = sculpture.settings(coll).connector
+    bpy.context.view_layer.objects.active = conn
+    conn.select_set(True)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bm = bmesh.from_edit_mesh(conn.data)
+    for p in (top[0], top[1], bottom[1], bottom[0]):
+        bm.select_history.add(bm.verts.new(p))
+    bmesh.update_edit_mesh(conn.data)
+    assert bpy.ops.object.manifold_make_facet() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    anchors = sculpture.read_anchors(conn.data)
+    assert len(conn.data.polygons) == 1
+    assert set(anchors.feature.tolist()) == {low["bma_uid"], high["bma_uid"]}
+    # moving a funnel moves the facet's corners with it at the next build
+    high.location.z += 1.0
+    sculpture.settings(coll).levels = 1
+    sculpture.build(coll)
+    zs = sorted(round((conn.matrix_world @ v.co).z, 4) for v in conn.data.vertices)
+    assert zs == [1.5, 1.5, 3.5, 3.5]
