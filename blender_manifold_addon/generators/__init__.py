@@ -12,6 +12,7 @@ from . import funnel
 from . import saddle
 from . import toroid
 from . import tunnel
+from . import tunnel_chain
 
 #: every feature kind, by name, in menu order
 KINDS = {k.name: k for k in (
@@ -22,6 +23,7 @@ KINDS = {k.name: k for k in (
     toroid.END,
     saddle.KIND,
     cross_tunnel.KIND,
+    tunnel_chain.KIND,
     dyck.DYCK_DISK,
     dyck.DYCK_DISK4,
 )}
