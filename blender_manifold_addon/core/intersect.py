@@ -133,25 +133,24 @@ class _Geometry:
                 x -= (low + high) / 2
         self.eps = max(rel_tol, _NOISE) * size
         self.noise = _NOISE * size
-        e01 = [p[1][k] - p[0][k] for k in range(3)]
-        e02 = [p[2][k] - p[0][k] for k in range(3)]
-        e12 = [p[2][k] - p[1][k] for k in range(3)]
-        n = _cross(e01, e02)
-        area2 = np.sqrt(_dot(n, n))
-        longest = np.sqrt(np.maximum(np.maximum(_dot(e01, e01), _dot(e02, e02)), _dot(e12, e12)))
+        n, area2, longest = _normals(p)
         # Only triangles with a well-defined plane: height above the tolerance.
         keep = np.flatnonzero(area2 > self.eps * longest)
+        del longest
         if not keep.size:
             return
-        lo, hi = np.array([x[keep] for x in lo]), np.array([x[keep] for x in hi])
-        self.origin = lo.min(axis=1)[:, None]
-        self.span = float(np.max(hi.max(axis=1) - self.origin[:, 0]))
+        lo, hi = _gather(lo, keep), _gather(hi, keep)
+        # The grid's extent, with a margin for the rounding of float32 boxes.
+        margin = size * 2.0 ** -20
+        self.origin = lo.min(axis=1)[:, None] - margin
+        self.span = float(np.max(hi.max(axis=1) - self.origin[:, 0])) + margin
         # Cells a little larger than a typical triangle's box, so most boxes
         # span at most two cells per axis (the fast case of _cell_entries) and
         # a cell holds a few triangles; the median ignores the few large ones,
         # which move to coarser levels. Never so small that a key overflows.
         extent = hi - lo
         typical = np.median(np.maximum(np.maximum(extent[0], extent[1]), extent[2]))
+        del extent
         self.cell = max(1.25 * float(typical), self.span / (_AXIS_CELLS - 2),
                         np.finfo(float).tiny)
         cells_lo, cells_hi = self.cell_range(lo, hi, self.cell)
@@ -159,21 +158,31 @@ class _Geometry:
         self.ids = ids = keep[order]
         self.cells_lo = np.take(cells_lo, order, axis=1)
         self.cells_hi = np.take(cells_hi, order, axis=1)
-        self.lo, self.hi = np.take(lo, order, axis=1), np.take(hi, order, axis=1)
-        self.tri = np.array([np.take(x, ids) for x in tri])
-        self.corners = np.array([np.take(p[c][k], ids) for c in range(3) for k in range(3)])
-        inv_area = 1 / np.take(area2, ids)
-        n = [np.take(x, ids) * inv_area for x in n]
-        # unit normal and offset, so a signed distance is one dot product
-        self.plane = np.array(n + [_dot(n, self.corners[:3])])
         # Conservative float32 boxes: half the memory traffic in the box filter.
-        self.boxes = np.concatenate([np.nextafter(self.lo.astype(np.float32), np.float32(-np.inf)),
-                                     np.nextafter(self.hi.astype(np.float32), np.float32(np.inf))])
+        self.boxes = np.concatenate(
+            [np.nextafter(np.take(lo, order, axis=1).astype(np.float32), np.float32(-np.inf)),
+             np.nextafter(np.take(hi, order, axis=1).astype(np.float32), np.float32(np.inf))])
+        del lo, hi, cells_lo, cells_hi
+        # Gathers go straight into the final arrays: no stacked copies. Vertex
+        # indices are only compared, so int32 does when it can hold them.
+        self.tri = _gather(tri, ids, np.int32 if len(vertices) < 2 ** 31 else np.int64)
+        self.corners = _gather([p[c][k] for c in range(3) for k in range(3)], ids)
+        # unit normal and offset, so a signed distance is one dot product
+        # (row 3 holds twice the area until it becomes the offset)
+        self.plane = _gather([n[0], n[1], n[2], area2], ids)
+        self.plane[:3] /= self.plane[3]
+        self.plane[3] = _dot(self.plane, self.corners[:3])
 
     def cell_range(self, lo, hi, h):
         """Integer coordinates (3, M) of the cells of size h holding lo and hi."""
         return (np.floor((lo - self.origin) / h).astype(np.int64),
                 np.floor((hi - self.origin) / h).astype(np.int64))
+
+    def coarse_cell_range(self, rows, h):
+        """Cell ranges (3, M) of ``rows`` on a coarser grid, from the boxes:
+        any box containing the triangle will do."""
+        boxes = np.take(self.boxes, rows, axis=1)
+        return self.cell_range(boxes[:3], boxes[3:], h)
 
     def n_axis(self, h):
         return np.int64(self.span / h) + 2
@@ -182,6 +191,25 @@ class _Geometry:
         """Row-major keys of integer cell coordinates on the grid of size h."""
         n = self.n_axis(h)
         return (cells[0] * n + cells[1]) * n + cells[2]
+
+
+def _normals(p):
+    """Normals (twice the area long), twice the areas and the longest edges of
+    triangles with corners ``p[corner][axis]``."""
+    e01 = [p[1][k] - p[0][k] for k in range(3)]
+    e02 = [p[2][k] - p[0][k] for k in range(3)]
+    e12 = [p[2][k] - p[1][k] for k in range(3)]
+    n = _cross(e01, e02)
+    longest = np.sqrt(np.maximum(np.maximum(_dot(e01, e01), _dot(e02, e02)), _dot(e12, e12)))
+    return n, np.sqrt(_dot(n, n)), longest
+
+
+def _gather(arrays, index, dtype=np.float64):
+    """(len(arrays), len(index)) array of ``arrays[k][index]``."""
+    out = np.empty((len(arrays), len(index)), dtype=dtype)
+    for k, a in enumerate(arrays):
+        np.take(a, index, out=out[k])
+    return out
 
 
 def _dot(a, b):
@@ -214,7 +242,7 @@ def _candidate_pairs(geo):
         todo = todo[big]
         level[todo] += 1
         h *= 2
-        lo_c, hi_c = geo.cell_range(geo.lo[:, todo], geo.hi[:, todo], h)
+        lo_c, hi_c = geo.coarse_cell_range(todo, h)
     for lev in np.unique(level):
         yield from _level_pairs(geo, level, lev)
 
@@ -230,7 +258,7 @@ def _cell_entries(geo, rows, h):
     if h == geo.cell:
         lo_c, hi_c = np.take(geo.cells_lo, rows, axis=1), np.take(geo.cells_hi, rows, axis=1)
     else:
-        lo_c, hi_c = geo.cell_range(geo.lo[:, rows], geo.hi[:, rows], h)
+        lo_c, hi_c = geo.coarse_cell_range(rows, h)
     n = geo.n_axis(h)
     base = geo.keys(lo_c, h)
     ext = hi_c - lo_c
