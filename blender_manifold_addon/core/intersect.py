@@ -44,7 +44,8 @@ REL_TOL = 1e-9
 # Triangles spanning more grid cells than this move to a coarser level (if
 # there are enough of them to be worth it).
 _MAX_CELLS = 64
-# Candidate pairs handled at once: bounds memory to a few hundred MB.
+# Raw grid pairs handled at once: each chunk's arrays (a few MB) stay in
+# cache, and memory is bounded by the per-triangle arrays whatever the mesh.
 _CHUNK = 1 << 16
 # Relative size of rounding noise in the distances: no tolerance goes below.
 _NOISE = 64 * np.finfo(float).eps
