@@ -85,7 +85,7 @@ def tunnel_position(hole, axis, radius):
         along = x * ax + y * ay
         tx, ty, tz = x - along * ax, y - along * ay, z - zc
         rho = waist(m, p, radius)
-        angle = 0.5 * m.pi * t - 0.75 * m.pi
+        angle = SHEET.ring_angle(m, t)
         c, h = rho * m.cos(angle), rho * m.sin(angle)
         s = 1.0 - 2.0 * v
         w = s * s

@@ -66,7 +66,7 @@ def stub_position(sheet, hole, up):
         x, y, _ = sheet.hole_point(m, hole, t, p)
         cx, cy, _ = sheet.hole_center(m, hole, p)
         radius = hole_size(m, p) * p["disk_radius"]
-        angle = 0.5 * m.pi * t - 0.75 * m.pi  # the ring's first corner is at -135°
+        angle = sheet.ring_angle(m, t)
         w = v * (2.0 - v)
         height = p["stub_length"] * v
         return (m.mix(x, cx + radius * m.cos(angle), w), m.mix(y, cy + radius * m.sin(angle), w),

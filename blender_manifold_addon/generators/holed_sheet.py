@@ -96,6 +96,12 @@ class HoledSheet:
         return self.point(m, ce[c] + (ce[c + 1] - ce[c]) * da,
                           re[r] + (re[r + 1] - re[r]) * db, p)
 
+    @staticmethod
+    def ring_angle(m, t):
+        """The angle about a hole's centre matching ``t`` on its ring, in
+        (a, b): the first corner at -135°, a quarter turn a side."""
+        return 0.5 * m.pi * t - 0.75 * m.pi
+
     def hole_center(self, m, hole, p):
         c, r = hole
         ce, re = self.column_edges(m, p), self.row_edges(m, p)
