@@ -9,10 +9,14 @@ from . import bulb
 from . import cross_tunnel
 from . import dyck
 from . import funnel
+from . import gabo
+from . import moebius_rim
+from . import rim
 from . import saddle
 from . import toroid
 from . import tunnel
 from . import tunnel_chain
+from . import twisted_rim
 
 #: every feature kind, by name, in menu order
 KINDS = {k.name: k for k in (
@@ -21,6 +25,10 @@ KINDS = {k.name: k for k in (
     bulb.KIND,
     toroid.SEGMENT,
     toroid.END,
+    rim.KIND,
+    twisted_rim.KIND,
+    gabo.KIND,
+    moebius_rim.KIND,
     saddle.KIND,
     cross_tunnel.KIND,
     tunnel_chain.KIND,

@@ -1,0 +1,85 @@
+"""The ribbon family (rim, twisted_rim, gabo, moebius_rim): what each shape
+promises beyond the checks every kind gets in test_kinds.py."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from blender_manifold_addon.core.intersect import has_self_intersections
+from blender_manifold_addon.generators import KINDS, gabo, rim
+from blender_manifold_addon.generators.expr import NumpyMath
+from blender_manifold_addon.generators.feature import reference_mesh
+
+from .test_kinds import param_values
+
+RIBBONS = ["rim", "twisted_rim", "gabo", "moebius_rim"]
+#: fine enough to stand for the smooth ribbon the control mesh is subdivided into
+FINE = {"segments": 96, "segments_across": 2}
+
+
+def frame(name, u, values):
+    """Centre and reach of a ribbon kind at u, read off its two edges."""
+    kind = KINDS[name]
+    p = kind.values(values)
+    lo, hi = (np.stack(kind.patches[0].position(NumpyMath(), u, v, p), axis=-1)
+              for v in (0.0, 1.0))
+    return (lo + hi) / 2, (hi - lo) / 2
+
+
+@pytest.mark.parametrize("name", RIBBONS)
+@settings(max_examples=12, deadline=None)
+@given(data=st.data())
+def test_ribbon_stays_clear_of_itself_over_the_whole_range(name, data):
+    """The width caps and the ranges of the shape parameters hold: whatever
+    the values, the ribbon never runs into itself (the figure-8's passes, the
+    Gabo curve's waves, the rim's sharpest control-point corners)."""
+    kind = KINDS[name]
+    values = {**data.draw(param_values(kind)), **FINE}
+    fm = reference_mesh(kind, values)
+    assert not has_self_intersections(fm.mesh.vertices, fm.mesh.triangles()), values
+
+
+@pytest.mark.parametrize("name", RIBBONS)
+@settings(max_examples=10, deadline=None)
+@given(data=st.data())
+def test_ribbon_stands_across_its_centre_curve(name, data):
+    """The hand-derived tangents are right: the ribbon's across direction is
+    at right angles to the centre curve (a numeric derivative)."""
+    values = data.draw(param_values(KINDS[name], shape_only=True))
+    u = np.linspace(0.0, 1.0, 401)
+    h = 1e-6
+    centre, reach = frame(name, u, values)
+    tangent = (frame(name, u + h, values)[0] - frame(name, u - h, values)[0]) / (2 * h)
+    cosine = np.sum(tangent * reach, axis=1) / np.linalg.norm(tangent, axis=1) \
+        / np.linalg.norm(reach, axis=1)
+    assert np.abs(cosine).max() < 1e-5, values
+
+
+@settings(max_examples=15, deadline=None)
+@given(data=st.data())
+def test_gabo_curve_lies_on_its_sphere_with_n_fold_symmetry(data):
+    values = KINDS["gabo"].values(data.draw(param_values(KINDS["gabo"])))
+    n = values["periods"]
+    t = np.linspace(0.0, 2 * np.pi, 241)
+    point = np.stack(gabo.curve(NumpyMath(), t, values)[0], axis=1)
+    assert np.allclose(np.linalg.norm(point, axis=1), 1.0)
+    # a turn by 1/n of the loop is a turn by 2π/n about the z axis
+    later = np.stack(gabo.curve(NumpyMath(), t + 2 * np.pi / n, values)[0], axis=1)
+    c, s = np.cos(2 * np.pi / n), np.sin(2 * np.pi / n)
+    turned = point @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    assert np.allclose(later, turned)
+
+
+@settings(max_examples=15, deadline=None)
+@given(data=st.data())
+def test_rim_is_the_uniform_periodic_cubic_b_spline_of_its_control_points(data):
+    """At its knots a uniform cubic B-spline passes through
+    (P[k-1] + 4 P[k] + P[k+1]) / 6 with tangent (P[k+1] - P[k-1]) / 2 per knot
+    span: the curve Blender draws for a cyclic order-4 NURBS spline."""
+    values = KINDS["rim"].values(data.draw(param_values(KINDS["rim"], shape_only=True)))
+    P = np.array(rim.control_points(values))
+    knots = np.arange(rim.POINTS) / rim.POINTS
+    point, tangent = (np.stack(a, axis=1) for a in rim.spline(NumpyMath(), knots, values))
+    before, after = np.roll(P, 1, axis=0), np.roll(P, -1, axis=0)
+    assert np.allclose(point, (before + 4 * P + after) / 6)
+    assert np.allclose(tangent, rim.POINTS * (after - before) / 2)
