@@ -50,30 +50,29 @@ DEFAULT_OUT = (1.2, 1.0, 0.8, 1.0, 1.2, 1.0, 0.8, 1.0)
 DEFAULT_UP = (0.25, 0.0, -0.2, 0.0, 0.25, 0.0, -0.2, 0.0)
 
 
-def cube(x):
-    return x * x * x
-
-
 def basis(m, w):
     """Cubic B-spline basis N(w) (support |w| < 2) and its derivative."""
     a = m.abs(w)
     far, near = m.max(2.0 - a, 0.0), m.max(1.0 - a, 0.0)
+    far2, near2 = far * far, near * near
     sign = 1.0 - 2.0 * m.less(w, 0.0)
-    return (cube(far) - 4.0 * cube(near)) / 6.0, sign * (4.0 * near * near - far * far) / 2.0
+    return (far2 * far - 4.0 * near2 * near) / 6.0, sign * (4.0 * near2 - far2) / 2.0
 
 
 def control_points(p):
     """The 8 control points (x, y, z) from the parameters."""
-    r = p["radius"]
-    return [(r * p[f"out_{k + 1}"] * c, r * p[f"out_{k + 1}"] * s, r * p[f"up_{k + 1}"])
-            for k, (c, s) in enumerate(DIRECTIONS)]
+    points = []
+    for k, (c, s) in enumerate(DIRECTIONS):
+        out = p["radius"] * p[f"out_{k + 1}"]
+        points.append((out * c, out * s, p["radius"] * p[f"up_{k + 1}"]))
+    return points
 
 
-def spline(m, u, p):
-    """Point and tangent (d/du) of the rim's B-spline at u in [0, 1]."""
+def spline(m, u, points):
+    """Point and tangent (d/du) at u in [0, 1] of the B-spline of ``points``."""
     s = POINTS * u
     point, tangent = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-    for k, control in enumerate(control_points(p)):
+    for k, control in enumerate(points):
         # the control point's offset in parameter, wrapped into [-4, 4)
         w = m.mod(s - k + 0.5 * POINTS, float(POINTS)) - 0.5 * POINTS
         weight, slope = basis(m, w)
@@ -82,29 +81,29 @@ def spline(m, u, p):
     return point, tangent
 
 
-def half_width(m, p):
+def half_width(m, p, points):
     """Half the width, capped by the control polygon's sharpest corner: with
     D the largest second difference |P_{k-1} − 2P_k + P_{k+1}| (which bounds
     the curve's second derivative), the ribbon was measured to stay clear of
     itself up to a half-width of 0.19·radius²/D or more, over the whole box
     of control values, at every tilt and twist; the cap is 0.16·radius²/D."""
-    points = control_points(p)
-    corner = 0.0
+    corner = 0.0  # D², the largest squared second difference
     for k, here in enumerate(points):
         before, after = points[k - 1], points[(k + 1) % POINTS]
         bend = [b - 2.0 * h + a for b, h, a in zip(before, here, after)]
-        corner = m.max(corner, m.sqrt(dot(bend, bend)))
-    return m.min(0.5 * p["width"], 0.16 * p["radius"] * p["radius"] / corner)
+        corner = m.max(corner, dot(bend, bend))
+    return m.min(0.5 * p["width"], 0.16 * p["radius"] * p["radius"] / m.sqrt(corner))
 
 
 def make_frame(twist):
     """frame(m, u, p) for a rim whose ribbon turns by ``twist(p)`` half-turns
     along the loop."""
     def frame(m, u, p):
-        centre, tangent = spline(m, u, p)
+        points = control_points(p)
+        centre, tangent = spline(m, u, points)
         side, lift = level_frame(m, tangent)
         across = turned(m, side, lift, p["tilt"] + m.pi * twist(p) * u)
-        return centre, scale(across, half_width(m, p))
+        return centre, scale(across, half_width(m, p, points))
     return frame
 
 

@@ -79,7 +79,7 @@ def test_rim_is_the_uniform_periodic_cubic_b_spline_of_its_control_points(data):
     values = KINDS["rim"].values(data.draw(param_values(KINDS["rim"], shape_only=True)))
     P = np.array(rim.control_points(values))
     knots = np.arange(rim.POINTS) / rim.POINTS
-    point, tangent = (np.stack(a, axis=1) for a in rim.spline(NumpyMath(), knots, values))
+    point, tangent = (np.stack(a, axis=1) for a in rim.spline(NumpyMath(), knots, P))
     before, after = np.roll(P, 1, axis=0), np.roll(P, -1, axis=0)
     assert np.allclose(point, (before + 4 * P + after) / 6)
     assert np.allclose(tangent, rim.POINTS * (after - before) / 2)
