@@ -13,23 +13,9 @@ from blender_manifold_addon.generators import KINDS
 from blender_manifold_addon.generators.expr import NumpyMath
 from blender_manifold_addon.generators.feature import reference_mesh
 
+from .kind_tools import param_values
+
 KIND_NAMES = list(KINDS)
-
-
-@st.composite
-def param_values(draw, kind, shape_only=False):
-    """Values across each parameter's whole range, extremes included; counts
-    kept small so the examples stay quick."""
-    out = {}
-    for p in kind.params:
-        if p.integer:
-            if shape_only:
-                continue
-            out[p.name] = draw(st.integers(int(p.min), int(min(p.max, p.min + 12))))
-        else:
-            out[p.name] = draw(st.one_of(st.sampled_from([p.min, p.max, p.default]),
-                                         st.floats(p.min, p.max)))
-    return out
 
 
 def topology(mesh):

@@ -13,28 +13,10 @@ from blender_manifold_addon.generators.dyck import hole_size
 from blender_manifold_addon.generators.expr import NumpyMath
 from blender_manifold_addon.generators.feature import reference_mesh
 
+from .kind_tools import port_points, values
+
 COMPOSITE = ["saddle", "cross_tunnel", "tunnel_chain", "dyck_disk", "dyck_disk4"]
 M = NumpyMath()
-
-
-@st.composite
-def values(draw, kind, **fixed):
-    """Any values in range, extremes often; counts kept small."""
-    out = {}
-    for p in kind.params:
-        if p.integer:
-            out[p.name] = draw(st.integers(int(p.min), int(min(p.max, p.min + 5))))
-        else:
-            out[p.name] = draw(st.one_of(st.sampled_from([p.min, p.max]),
-                                         st.floats(p.min, p.max)))
-    out.update(fixed)
-    return kind.values(out)
-
-
-def port_points(fm, number):
-    """A port's vertices in port order."""
-    verts = np.flatnonzero(fm.port == number)
-    return fm.mesh.vertices[verts[np.argsort(fm.port_index[verts])]]
 
 
 @pytest.mark.parametrize("name", COMPOSITE)
@@ -42,7 +24,7 @@ def port_points(fm, number):
 @given(data=st.data())
 def test_control_mesh_never_meets_itself(name, data):
     kind = KINDS[name]
-    mesh = reference_mesh(kind, data.draw(values(kind))).mesh
+    mesh = reference_mesh(kind, data.draw(values(kind, count_span=5))).mesh
     assert not has_self_intersections(mesh.vertices, mesh.triangles())
 
 
@@ -50,7 +32,7 @@ def test_control_mesh_never_meets_itself(name, data):
 @given(data=st.data())
 def test_saddle_ends_are_the_documented_index_ranges(data):
     kind = KINDS["saddle"]
-    p = data.draw(values(kind))
+    p = data.draw(values(kind, count_span=5))
     border = port_points(reference_mesh(kind, p), 1)
     nx, ny, hx, hy = p["segments_x"], p["segments_y"], p["size_x"] / 2, p["size_y"] / 2
     corners = {0: (-hx, -hy), nx: (hx, -hy), nx + ny: (hx, hy), 2 * nx + ny: (-hx, hy)}
@@ -66,7 +48,7 @@ def test_dyck_rim_and_stub_ends_are_circles(name, data):
     """The rim lies on the disk's circle; every stub ends in a circle of the
     stub radius at the stub length above or below, as its port name says."""
     kind = KINDS[name]
-    p = data.draw(values(kind))
+    p = data.draw(values(kind, count_span=5))
     fm = reference_mesh(kind, p)
     rim = port_points(fm, 1)
     assert np.hypot(rim[:, 0], rim[:, 1]) == pytest.approx(p["disk_radius"])
@@ -98,7 +80,7 @@ def test_cross_tunnel_is_symmetric_and_its_waists_are_circles(data):
     """Mirrored in x and in y the collar and tunnels map onto themselves; at
     its middle each tunnel is a circle of its waist radius around its axis."""
     kind = KINDS["cross_tunnel"]
-    p = data.draw(values(kind))
+    p = data.draw(values(kind, count_span=5))
     p["rings"] += p["rings"] % 2    # a ring of vertices at each waist
     v = reference_mesh(kind, p).mesh.vertices
     for flip in ((-1, 1, 1), (1, -1, 1)):
@@ -120,7 +102,7 @@ def test_tunnel_chain_keeps_each_tunnel_in_its_slab(data):
     """Sections lie in their planes, in order along x, and every arch runs
     strictly between its two planes: tunnels cannot meet."""
     kind = KINDS["tunnel_chain"]
-    p = data.draw(values(kind))
+    p = data.draw(values(kind, count_span=5))
     planes = [tunnel_chain.section(M, p, k)[0] for k in range(tunnel_chain.SECTIONS)]
     assert np.all(np.diff(planes) > 0)
     u, v = np.meshgrid(np.linspace(0, 1, 7), np.linspace(0.01, 0.99, 9))

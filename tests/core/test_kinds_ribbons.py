@@ -10,7 +10,7 @@ from blender_manifold_addon.generators import KINDS, gabo, rim
 from blender_manifold_addon.generators.expr import NumpyMath
 from blender_manifold_addon.generators.feature import reference_mesh
 
-from .test_kinds import param_values
+from .kind_tools import param_values
 
 RIBBONS = ["rim", "twisted_rim", "gabo", "moebius_rim"]
 #: fine enough to stand for the smooth ribbon the control mesh is subdivided into

@@ -13,26 +13,9 @@ from blender_manifold_addon.generators.bulb import BEND_MARGIN
 from blender_manifold_addon.generators.feature import reference_mesh
 from blender_manifold_addon.generators.toroid import MINOR_LIMIT
 
+from .kind_tools import port_points, values
+
 TUBES = ["tunnel", "bulb", "toroid_segment", "toroid_end"]
-
-
-@st.composite
-def values(draw, kind, **fixed):
-    """Any values in range, extremes often; counts kept small."""
-    out = {}
-    for p in kind.params:
-        if p.integer:
-            out[p.name] = draw(st.integers(int(p.min), int(min(p.max, p.min + 10))))
-        else:
-            out[p.name] = draw(st.one_of(st.sampled_from([p.min, p.max]),
-                                         st.floats(p.min, p.max)))
-    out.update(fixed)
-    return kind.values(out)
-
-
-def port_loop(fm, number):
-    verts = np.flatnonzero(fm.port == number)
-    return fm.mesh.vertices[verts[np.argsort(fm.port_index[verts])]]
 
 
 def plane_normal(points):
@@ -44,7 +27,7 @@ def plane_normal(points):
 @given(data=st.data())
 def test_no_self_intersections_anywhere_in_the_range(name, data):
     kind = KINDS[name]
-    v = data.draw(values(kind))
+    v = data.draw(values(kind, count_span=10))
     mesh = reference_mesh(kind, v).mesh
     assert not has_self_intersections(mesh.vertices, mesh.triangles()), v
 
@@ -53,14 +36,14 @@ def test_no_self_intersections_anywhere_in_the_range(name, data):
 @given(data=st.data())
 def test_tunnel_narrows_from_its_ends_to_its_waist(data):
     kind = KINDS["tunnel"]
-    v = data.draw(values(kind))
+    v = data.draw(values(kind, count_span=10))
     fm = reference_mesh(kind, v)
     radius = np.hypot(fm.mesh.vertices[:, 0], fm.mesh.vertices[:, 1])
     waist = min(v["waist_radius"], v["end_radius_a"], v["end_radius_b"])
     assert radius.min() >= waist - 1e-9
     assert radius.max() <= max(v["end_radius_a"], v["end_radius_b"]) + 1e-9
     for number, end, z in ((1, "end_radius_a", -0.5), (2, "end_radius_b", 0.5)):
-        loop = port_loop(fm, number)
+        loop = port_points(fm, number)
         assert np.allclose(np.hypot(loop[:, 0], loop[:, 1]), v[end])
         assert np.allclose(loop[:, 2], z * v["length"])
 
@@ -80,11 +63,11 @@ def test_bulb_ends_are_stub_sized_circles_turned_by_the_bend(data):
     """The end loops are circles of the end radii, and the second one's plane
     is turned from the first by the bend, unless that would fold the bulge."""
     kind = KINDS["bulb"]
-    v = data.draw(values(kind))
+    v = data.draw(values(kind, count_span=10))
     fm = reference_mesh(kind, v)
     normals = []
     for number, end in ((1, "end_radius_a"), (2, "end_radius_b")):
-        loop = port_loop(fm, number)
+        loop = port_points(fm, number)
         assert np.allclose(np.linalg.norm(loop - loop.mean(axis=0), axis=1), v[end], atol=1e-9)
         normals.append(plane_normal(loop))
     bulge = max(v["bulge_radius"], v["end_radius_a"], v["end_radius_b"])
@@ -115,7 +98,7 @@ def torus_angles(points, major):
 @given(data=st.data())
 def test_toroids_lie_on_a_torus_with_an_open_hole(name, data):
     kind = KINDS[name]
-    v = data.draw(values(kind))
+    v = data.draw(values(kind, count_span=10))
     minor = min(v["minor_radius"], MINOR_LIMIT * v["major_radius"])
     _, _, off_centre = torus_angles(reference_mesh(kind, v).mesh.vertices, v["major_radius"])
     assert np.allclose(off_centre, minor)
@@ -125,10 +108,10 @@ def test_toroids_lie_on_a_torus_with_an_open_hole(name, data):
 @given(data=st.data())
 def test_toroid_segment_ends_are_the_sweep_apart(data):
     kind = KINDS["toroid_segment"]
-    v = data.draw(values(kind))
+    v = data.draw(values(kind, count_span=10))
     fm = reference_mesh(kind, v)
     for number, side in ((1, -1.0), (2, 1.0)):
-        along, _, _ = torus_angles(port_loop(fm, number), v["major_radius"])
+        along, _, _ = torus_angles(port_points(fm, number), v["major_radius"])
         assert np.allclose(along, side * 0.5 * v["sweep"])
 
 
@@ -138,9 +121,9 @@ def test_toroid_end_opening_is_the_rectangle_on_the_outer_equator(data):
     """The port runs around the rectangle |along| ≤ width/2, |around| ≤
     height/2 centred on +x, with opening_segments edges on each of its sides."""
     kind = KINDS["toroid_end"]
-    v = data.draw(values(kind))
+    v = data.draw(values(kind, count_span=10))
     fm = reference_mesh(kind, v)
-    loop = port_loop(fm, 1)
+    loop = port_points(fm, 1)
     assert len(loop) == 4 * v["opening_segments"]
     along, around, _ = torus_angles(loop, v["major_radius"])
     across = np.maximum(np.abs(along) / v["opening_width"], np.abs(around) / v["opening_height"])
