@@ -15,8 +15,10 @@ from .expr import MathBase
 from .feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, port_fields, side_mask
 
 #: bump when the emitted graphs change, so saved files get fresh groups
-GROUP_VERSION = 2
+GROUP_VERSION = 3
 TAG = "bma_kind"
+#: marks the per-patch groups a kind's group is made of
+PART_TAG = "bma_kind_part"
 WELD_ATTRIBUTE = "bma_weld"
 ON_PORT_ATTRIBUTE = "bma_on_port"
 
@@ -61,12 +63,34 @@ class Expr:
         return self.nm.op("MULTIPLY", self, -1.0)
 
 
+def _identity(operation, args):
+    """x + 0, x - 0, x * 1, x / 1 are x and x * 0 is 0: no node needed."""
+    if len(args) != 2:
+        return None
+    a, b = args
+    const_a, const_b = not isinstance(a, Expr), not isinstance(b, Expr)
+    if operation in ("ADD", "SUBTRACT") and const_b and b == 0:
+        return a
+    if operation == "ADD" and const_a and a == 0:
+        return b
+    if operation in ("MULTIPLY", "DIVIDE") and const_b and b == 1:
+        return a
+    if operation == "MULTIPLY" and const_a and a == 1:
+        return b
+    if operation == "MULTIPLY" and ((const_a and a == 0) or (const_b and b == 0)):
+        return 0.0
+    return None
+
+
 class NodeMath(MathBase):
     """Math primitives as Geometry Nodes Math nodes in ``tree``."""
 
     def __init__(self, tree):
         self.tree = tree
         self.count = 0
+        # the same operation on the same inputs reuses its node: formulas repeat
+        # subexpressions a lot, and Blender's cost per added node grows with the tree
+        self.known = {}
 
     def node(self, kind):
         node = self.tree.nodes.new(kind)
@@ -82,11 +106,18 @@ class NodeMath(MathBase):
             socket.default_value = {"BOOLEAN": bool, "INT": int}.get(socket.type, float)(value)
 
     def op(self, operation, *args):
-        node = self.node("ShaderNodeMath")
-        node.operation = operation
-        for socket, value in zip(node.inputs, args):
-            self.feed(socket, value)
-        return Expr(self, node.outputs[0])
+        simple = _identity(operation, args)
+        if simple is not None:
+            return simple
+        key = (operation, *((a.socket.as_pointer(),) if isinstance(a, Expr) else ("c", float(a))
+                            for a in args))
+        if key not in self.known:
+            node = self.node("ShaderNodeMath")
+            node.operation = operation
+            for socket, value in zip(node.inputs, args):
+                self.feed(socket, value)
+            self.known[key] = Expr(self, node.outputs[0])
+        return self.known[key]
 
     def sin(self, a):
         return self.op("SINE", a)
@@ -165,44 +196,62 @@ def _ports_from_twins(m, geometry):
     return _store(m, geometry, PORT_INDEX_ATTRIBUTE, "INT", index)
 
 
-def build_group(kind):
-    """A new node group that generates ``kind`` from its modifier inputs."""
-    tree = bpy.data.node_groups.new(kind.label, "GeometryNodeTree")
-    tree[TAG] = kind.name
+def _new_tree(kind, name):
+    tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
     tree["bma_version"] = GROUP_VERSION
     _interface(tree, kind)
     m = NodeMath(tree)
     group_in = m.node("NodeGroupInput")
-    p = {prm.name: Expr(m, group_in.outputs[prm.label]) for prm in kind.params}
-    counts = [patch.counts(p) for patch in kind.patches]
+    return tree, m, group_in, {prm.name: Expr(m, group_in.outputs[prm.label])
+                               for prm in kind.params}
+
+
+def _patch_group(kind, k):
+    """A node group making patch ``k``: its grid placed by its formula, with
+    its port and weld attributes. Each patch gets a group of its own because
+    Blender's cost per added node grows with the size of the tree."""
+    tree, m, _, p = _new_tree(kind, f"{kind.label} · patch {k + 1}")
+    tree[PART_TAG] = kind.name
+    patch = kind.patches[k]
+    counts = [pt.counts(p) for pt in kind.patches]
+    nu, nv = counts[k]
+    grid = m.node("GeometryNodeMeshGrid")
+    m.feed(grid.inputs["Vertices X"], nu + 1)
+    m.feed(grid.inputs["Vertices Y"], nv + 1)
+    index = Expr(m, m.node("GeometryNodeInputIndex").outputs[0])
+    i = m.floor((index + 0.5) / (nv + 1))
+    j = index - i * (nv + 1)
+    x, y, z = patch.position(m, i / nu, j / nv, p)
+    xyz = m.node("ShaderNodeCombineXYZ")
+    for socket, value in zip(xyz.inputs, (x, y, z)):
+        m.feed(socket, value)
+    place = m.node("GeometryNodeSetPosition")
+    tree.links.new(grid.outputs["Mesh"], place.inputs["Geometry"])
+    tree.links.new(xyz.outputs[0], place.inputs["Position"])
+    geometry = place.outputs["Geometry"]
+    number, along = port_fields(m, kind, k, i, j, counts)
+    geometry = _store(m, geometry, ON_PORT_ATTRIBUTE, "FLOAT", m.min(number, 1.0))
+    geometry = _store(m, geometry, PORT_ATTRIBUTE, "FLOAT", number)
+    geometry = _store(m, geometry, PORT_INDEX_ATTRIBUTE, "FLOAT", along + 1.0)
+    weld = reduce(m.max, [side_mask(m, s, i, j, nu, nv) for s in patch.weld], 0.0)
+    geometry = _store(m, geometry, WELD_ATTRIBUTE, "BOOLEAN", weld)
+    tree.links.new(geometry, m.node("NodeGroupOutput").inputs[0])
+    return tree
+
+
+def build_group(kind):
+    """A new node group that generates ``kind`` from its modifier inputs."""
+    tree, m, group_in, p = _new_tree(kind, kind.label)
+    tree[TAG] = kind.name
     join = m.node("GeometryNodeJoinGeometry")
-    pieces = []
-    for k, (patch, (nu, nv)) in enumerate(zip(kind.patches, counts)):
-        grid = m.node("GeometryNodeMeshGrid")
-        m.feed(grid.inputs["Vertices X"], nu + 1)
-        m.feed(grid.inputs["Vertices Y"], nv + 1)
-        index = Expr(m, m.node("GeometryNodeInputIndex").outputs[0])
-        i = m.floor((index + 0.5) / (nv + 1))
-        j = index - i * (nv + 1)
-        x, y, z = patch.position(m, i / nu, j / nv, p)
-        xyz = m.node("ShaderNodeCombineXYZ")
-        for socket, value in zip(xyz.inputs, (x, y, z)):
-            m.feed(socket, value)
-        place = m.node("GeometryNodeSetPosition")
-        tree.links.new(grid.outputs["Mesh"], place.inputs["Geometry"])
-        tree.links.new(xyz.outputs[0], place.inputs["Position"])
-        geometry = place.outputs["Geometry"]
-        number, along = port_fields(m, kind, k, i, j, counts)
-        geometry = _store(m, geometry, ON_PORT_ATTRIBUTE, "FLOAT", m.min(number, 1.0))
-        geometry = _store(m, geometry, PORT_ATTRIBUTE, "FLOAT", number)
-        geometry = _store(m, geometry, PORT_INDEX_ATTRIBUTE, "FLOAT", along + 1.0)
-        weld = reduce(m.max, [side_mask(m, s, i, j, nu, nv) for s in patch.weld], 0.0)
-        geometry = _store(m, geometry, WELD_ATTRIBUTE, "BOOLEAN", weld)
-        pieces.append(geometry)
     # Join Geometry takes its newest link first: link the last patch first, so
     # vertices come out in patch order, as in the numpy reference
-    for geometry in reversed(pieces):
-        tree.links.new(geometry, join.inputs[0])
+    for k in reversed(range(len(kind.patches))):
+        part = m.node("GeometryNodeGroup")
+        part.node_tree = _patch_group(kind, k)
+        for prm in kind.params:
+            tree.links.new(group_in.outputs[prm.label], part.inputs[prm.label])
+        tree.links.new(part.outputs[0], join.inputs[0])
     merge = m.node("GeometryNodeMergeByDistance")
     tree.links.new(join.outputs[0], merge.inputs["Geometry"])
     selected = m.node("GeometryNodeInputNamedAttribute")
