@@ -44,7 +44,11 @@ def rss_mb():
 
 
 def peak_mb():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    """This process's peak RSS (VmHWM; unlike ru_maxrss it starts afresh at exec,
+    so a subprocess does not inherit this run's peak)."""
+    with open("/proc/self/status") as f:
+        line = next(x for x in f if x.startswith("VmHWM:"))
+    return int(line.split()[1]) / 1024
 
 
 class Ours:
@@ -109,10 +113,11 @@ def manifold_accepts(mesh):
 
 
 def one(tool, case, levels):
-    """Memory of one build in this (fresh) process: peak RSS growth in MB."""
-    runner = (Ours if tool == "ours" else Blender)(case)
+    """Memory of one build in this (fresh) process: peak RSS growth in MB.
+    ``ours`` builds without the print checks, ``ours+checks`` with them."""
+    runner = (Blender if tool == "blender" else Ours)(case)
     before = rss_mb()
-    runner.run(levels, check=tool == "ours")
+    runner.run(levels, check=tool == "ours+checks")
     print(json.dumps({"peak_mb": peak_mb() - before}))
 
 
@@ -153,6 +158,7 @@ def main():
                    "ratio_checked": (o["build"] + o["check"]) / b["build"],
                    "ours_valid": o["valid"], "blender_manifold_ok": b_valid,
                    "ours_mb": memory("ours", case, levels),
+                   "ours_checked_mb": memory("ours+checks", case, levels),
                    "blender_mb": memory("blender", case, levels)}
             rows.append(row)
             print(json.dumps({k: round(v, 2) if isinstance(v, float) else v
@@ -174,15 +180,16 @@ def write_results(rows, args):
         "Memory is the peak RSS growth of one build in a fresh process.",
         "",
         "| case | levels | solid faces (ours / Blender) | ours build ms | ours checks ms "
-        "| Blender ms | ratio build | ratio build+checks | ours MB | Blender MB "
-        "| Blender result accepted by manifold3d |",
+        "| Blender ms | ratio build | ratio build+checks | ours MB (build / +checks) "
+        "| Blender MB | Blender result accepted by manifold3d |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['case']} | {r['levels']} | {r['our_faces']} / {r['blender_faces']} "
             f"| {r['ours_build_ms']:.1f} | {r['ours_check_ms']:.1f} | {r['blender_ms']:.1f} "
-            f"| {r['ratio_build']:.2f} | {r['ratio_checked']:.2f} | {r['ours_mb']:.0f} "
+            f"| {r['ratio_build']:.2f} | {r['ratio_checked']:.2f} "
+            f"| {r['ours_mb']:.0f} / {r['ours_checked_mb']:.0f} "
             f"| {r['blender_mb']:.0f} | {'yes' if r['blender_manifold_ok'] else 'no'} |")
     (HERE / "pipeline_vs_blender.md").write_text("\n".join(lines) + "\n")
 
