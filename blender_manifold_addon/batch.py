@@ -24,7 +24,6 @@ if __package__ in (None, ""):
 
 from .core import cli  # noqa: E402
 from .generators import KINDS  # noqa: E402
-from .generators.expr import NumpyMath  # noqa: E402
 
 
 def parser():
@@ -107,8 +106,8 @@ def main(argv=None):
     if problem:
         return cli.fail(problem)
     mesh = feature_mesh(kind, values).mesh
-    # a test piece is always thickened: by default a wall a twentieth of its size
-    thickness = args.thickness or float(kind.size(NumpyMath(), values)) / 20.0
+    # a test piece is always thickened, by default with the kind's test wall
+    thickness = args.thickness or kind.test_thickness(values)
     return cli.run_build(mesh, args, thickness, source=f"feature {kind.name}")
 
 

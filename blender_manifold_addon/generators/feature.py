@@ -93,9 +93,15 @@ class Kind:
     ports: tuple = ()
     #: size(m, p): a length of the order of the whole feature; weld tolerance is relative to it
     size: object = None
+    #: wall of the feature's printable test piece, as a fraction of its size
+    test_wall: float = 1 / 20
     #: what the classifier must say about the evaluated mesh: borders, sides, euler
     topology: dict = field(default_factory=dict)
     icon: str = "MESH_CYLINDER"
+
+    def test_thickness(self, values):
+        """Wall thickness of the feature printed alone (batch builds, docs)."""
+        return float(self.size(NumpyMath(), values)) * self.test_wall
 
     def param(self, name):
         for p in self.params:

@@ -183,6 +183,8 @@ KIND = Kind(
     + [_arch(j, sign) for j in range(1, TUNNELS + 1) for sign in (1, -1)],
     ports=(Port("border", border()),),
     size=lambda m, p: TUNNELS * p["spacing"],
+    # the walls between tunnels are thin next to the chain's length
+    test_wall=1 / 40,
     topology={"borders": 1, "sides": 2, "euler": 1 - TUNNELS},
     icon="MOD_ARRAY",
 )

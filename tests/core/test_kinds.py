@@ -10,7 +10,6 @@ from blender_manifold_addon.core.pipeline import build
 from blender_manifold_addon.core.topology import classify
 from blender_manifold_addon.core.validate import validate
 from blender_manifold_addon.generators import KINDS
-from blender_manifold_addon.generators.expr import NumpyMath
 from blender_manifold_addon.generators.feature import reference_mesh
 
 from .kind_tools import param_values
@@ -81,6 +80,6 @@ def test_ports_are_border_loops_in_order(name, data):
 def test_prints_alone_as_a_test_piece(name):
     kind = KINDS[name]
     values = kind.values()
-    thickness = float(kind.size(NumpyMath(), values)) / 20.0
+    thickness = kind.test_thickness(values)
     result = build(reference_mesh(kind).mesh, 2, thickness)
     assert result.report.valid, result.report.problems
