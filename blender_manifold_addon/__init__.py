@@ -12,24 +12,26 @@ def _class_registry():
     """Blender's (register, unregister) pair for every class the add-on defines."""
     import bpy
 
-    from . import operators, preferences, sculpture
+    from . import operators, preferences, sculpture, ui
 
     return bpy.utils.register_classes_factory(
-        (*preferences.classes, *sculpture.classes, *operators.classes))
+        (*preferences.classes, *sculpture.classes, *operators.classes, *ui.classes))
 
 
 def register():
-    from . import operators, sculpture
+    from . import live, operators, sculpture
 
     register_classes, _ = _class_registry()
     register_classes()
     sculpture.register()
     operators.register_menus()
+    live.register()
 
 
 def unregister():
-    from . import operators, sculpture
+    from . import live, operators, sculpture
 
+    live.unregister()
     operators.unregister_menus()
     sculpture.unregister()
     _, unregister_classes = _class_registry()

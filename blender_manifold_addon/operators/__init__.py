@@ -4,14 +4,16 @@ Imported only from register(), so modules here may import bpy. Each operator mod
 defines its own ``classes`` tuple; add it to ``classes`` below to have it registered.
 """
 
-from . import add_feature, sculpt
+from . import add_feature, export, sculpt
 
-classes = (*add_feature.classes, *sculpt.classes)
+classes = (*add_feature.classes, *sculpt.classes, *export.classes)
 
 
 def register_menus():
     add_feature.register_menu()
+    export.register_menu()
 
 
 def unregister_menus():
+    export.unregister_menu()
     add_feature.unregister_menu()

@@ -6,7 +6,7 @@ import json
 import bmesh
 import bpy
 
-from .. import connect, features, sculpture
+from .. import connect, features, live, sculpture
 
 
 def active_sculpture(context):
@@ -65,6 +65,7 @@ class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
             return {"CANCELLED"}
         finally:
             wm.progress_end()
+        live.remember(coll)  # so live rebuild takes this build's writes for its own
         solid = outcome.report.get("solid", {})
         if solid.get("valid"):
             self.report({"INFO"}, f"Built in {1e3 * outcome.seconds:.0f} ms: "

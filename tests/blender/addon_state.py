@@ -26,6 +26,14 @@ def registered_classes():
     return found
 
 
+def registered_handlers():
+    """Names of the add-on's functions in any of bpy.app.handlers' lists."""
+    return sorted(f"{name}:{fn.__name__}" for name in dir(bpy.app.handlers)
+                  if isinstance(getattr(bpy.app.handlers, name), list)
+                  for fn in getattr(bpy.app.handlers, name)
+                  if getattr(fn, "__module__", "").startswith(MODULE))
+
+
 def repository_directory():
     repo = next(r for r in bpy.context.preferences.extensions.repos if r.module == REPOSITORY)
     return repo.directory

@@ -14,7 +14,8 @@ from pathlib import Path
 import bpy
 import addon_utils  # Blender's own; importable once bpy is
 
-from addon_state import MODULE, PACKAGE, REPOSITORY, loaded_modules, registered_classes, repository_directory
+from addon_state import (MODULE, PACKAGE, REPOSITORY, loaded_modules, registered_classes,
+                         registered_handlers, repository_directory)
 
 
 def install(zip_path):
@@ -42,12 +43,14 @@ def main(this_zip, other_zip):
 
     classes = registered_classes()
     report["classes"] = sorted(cls.__name__ for cls in classes)
+    report["handlers"] = registered_handlers()
     assert bpy.ops.preferences.addon_disable(module=MODULE) == {"FINISHED"}
     report["after_disable"] = {
         "check": addon_utils.check(MODULE),
         "in_preferences": MODULE in bpy.context.preferences.addons,
         "still_registered": sorted(cls.__name__ for cls in classes if cls.is_registered),
         "modules": loaded_modules(),
+        "handlers": registered_handlers(),
     }
     print("PROBE " + json.dumps(report))
 

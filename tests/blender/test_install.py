@@ -84,5 +84,6 @@ def test_bundled_manifold3d_wheel_is_unpacked(probe):
 
 def test_disable_leaves_nothing_registered(probe):
     assert "ManifoldPreferences" in probe["classes"]
-    assert probe["after_disable"] == {
-        "check": [False, False], "in_preferences": False, "still_registered": [], "modules": []}
+    assert probe["handlers"]
+    assert probe["after_disable"] == {"check": [False, False], "in_preferences": False,
+                                      "still_registered": [], "modules": [], "handlers": []}

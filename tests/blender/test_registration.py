@@ -4,8 +4,9 @@ from pathlib import Path
 
 import addon_utils
 import bpy
+import pytest
 
-from addon_state import MODULE, loaded_modules, registered_classes
+from addon_state import MODULE, loaded_modules, registered_classes, registered_handlers
 from conftest import USER_RESOURCES, disable_addon, enable_addon
 
 
@@ -32,7 +33,7 @@ def test_preferences_class_is_registered(addon):
 def test_disable_leaves_nothing_behind(extension_link):
     enable_addon()
     classes = registered_classes()
-    assert classes and loaded_modules()
+    assert classes and loaded_modules() and registered_handlers()
 
     disable_addon()
 
@@ -40,6 +41,7 @@ def test_disable_leaves_nothing_behind(extension_link):
     assert MODULE not in bpy.context.preferences.addons
     assert [cls for cls in classes if cls.is_registered] == []
     assert loaded_modules() == []
+    assert registered_handlers() == []
 
 
 def test_enable_after_disable_imports_afresh(extension_link):
@@ -58,9 +60,10 @@ def test_empty_scene_keeps_the_addon(empty_scene):
     assert addon_utils.check(MODULE) == (True, True)
 
 
-def test_add_menu_entry_comes_and_goes(extension_link):
+@pytest.mark.parametrize("menu", ["VIEW3D_MT_add", "TOPBAR_MT_file_export"])
+def test_menu_entry_comes_and_goes(extension_link, menu):
     def ours():
-        return [f for f in bpy.types.VIEW3D_MT_add._dyn_ui_initialize()
+        return [f for f in getattr(bpy.types, menu)._dyn_ui_initialize()
                 if getattr(f, "__module__", "").startswith(MODULE)]
 
     enable_addon()

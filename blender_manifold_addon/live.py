@@ -1,0 +1,222 @@
+"""Live rebuild: a change to a live sculpture rebuilds it.
+
+A depsgraph handler notes which sculptures changed; in the GUI a timer rebuilds
+them ``DEBOUNCE`` seconds after the last change, so dragging a slider stays
+smooth. Timers do not run headless, so tests call ``rebuild_pending`` (what the
+timer calls) directly.
+
+Settings changes come through the message bus (a Python update callback on the
+settings would do too, but the bpy 4.2 module crashes at exit with one), which
+Blender serves only in a window: headless, ``on_settings_change`` is called
+directly.
+
+A build writes the result object, the connector's anchored vertices and the
+sculpture's status properties, and those writes come back as depsgraph updates
+that must not start another build. Features are never written by a build, so a
+geometry or transform update of one always counts. An update of the connector
+or of the sculpture collection counts only when what a build reads of them
+(``inputs``) differs from what the last build saw.
+"""
+
+import hashlib
+import time
+
+import bpy
+import numpy as np
+from bpy.app.handlers import persistent
+
+from . import sculpture
+from .blender_mesh import to_polymesh
+
+#: seconds after the last change before the rebuild starts
+DEBOUNCE = 0.15
+
+#: the settings a build reads (the status properties it writes are left out)
+BUILD_SETTINGS = ("levels", "thickness_mm", "mm_per_unit", "even", "keep_corners", "symmetry",
+                  "symmetry_order", "weld_features")
+
+#: every settings property whose change may call for a rebuild
+WATCHED = (*BUILD_SETTINGS, "live", "connector")
+_OWNER = object()  # of the message bus subscriptions, to drop them all at once
+
+# keyed by Collection.session_uid, which survives renames within a session
+_pending = set()
+_built = {}
+_last_change = 0.0
+_building = False
+
+
+def enabled():
+    """The add-on preference that switches live rebuild on and off everywhere."""
+    addon = bpy.context.preferences.addons.get(__package__)
+    return addon is not None and addon.preferences.live_rebuild
+
+
+def _connector_digest(obj):
+    """A digest of what a build reads of the connector: placement, mesh, anchors
+    (nothing of one without vertices)."""
+    if obj is None or obj.type != "MESH" or not len(obj.data.vertices):
+        return None
+    h = hashlib.blake2b(np.array(obj.matrix_world, dtype=np.float64).tobytes())
+    poly = to_polymesh(obj.data)
+    anchors = sculpture.read_anchors(obj.data)
+    for array in (poly.vertices, poly.corner_verts, poly.face_offsets, anchors.feature,
+                  anchors.port, anchors.fraction):
+        h.update(np.ascontiguousarray(array).tobytes())
+    return h.digest()
+
+
+def inputs(collection):
+    """What a build reads of a sculpture besides its features' geometry and
+    placement, as one comparable value."""
+    s = sculpture.settings(collection)
+    return (tuple(getattr(s, name) for name in BUILD_SETTINGS),
+            tuple(sorted(o.name for o in sculpture.feature_objects(collection))),
+            _connector_digest(s.connector))
+
+
+def remember(collection):
+    """Note what a build just saw, so its own writes are not taken for changes
+    and changes it already took in are not built again. Every build calls it:
+    live ones here, the Build operator after its build."""
+    _built[collection.session_uid] = inputs(collection)
+    _pending.discard(collection.session_uid)
+
+
+def dirty_sculptures(objects, collections=()):
+    """The live sculptures to rebuild after an update of the objects named in
+    ``objects`` (their geometry or transform) and the collections named in
+    ``collections``.
+
+    A sculpture that changed while not live forgets what its last build saw, so
+    that switching it live later brings it up to date."""
+    objects, collections = set(objects), set(collections)
+    if not objects and not collections:
+        return []
+    live_everywhere = enabled()
+    out = []
+    for coll in bpy.data.collections:
+        if not sculpture.is_sculpture(coll):
+            continue
+        s = sculpture.settings(coll)
+        feature_names = {o.name for o in sculpture.feature_objects(coll)}
+        if not feature_names:
+            continue  # nothing to build yet: a fresh sculpture must not show an error
+        if feature_names & objects:
+            changed = True
+        else:
+            touched = coll.name in collections or (s.connector is not None
+                                                   and s.connector.name in objects)
+            changed = touched and inputs(coll) != _built.get(coll.session_uid)
+        if not changed:
+            continue
+        if live_everywhere and s.live:
+            out.append(coll)
+        else:
+            _built.pop(coll.session_uid, None)
+    return out
+
+
+def schedule(collections):
+    """Rebuild these sculptures once no change has come for ``DEBOUNCE`` seconds."""
+    global _last_change
+    if not collections:
+        return
+    _pending.update(c.session_uid for c in collections)
+    _last_change = time.monotonic()
+    if not bpy.app.background and not bpy.app.timers.is_registered(_tick):
+        bpy.app.timers.register(_tick, first_interval=DEBOUNCE)
+
+
+def pending():
+    """The sculptures waiting for a rebuild."""
+    return [c for c in bpy.data.collections if c.session_uid in _pending]
+
+
+def _tick():
+    wait = _last_change + DEBOUNCE - time.monotonic()
+    if wait > 1e-3:
+        return wait  # a change came since this timer was set: wait for quiet
+    rebuild_pending()
+    return None
+
+
+def rebuild_pending():
+    """Rebuild every live sculpture waiting for it; returns those built. A failed
+    build leaves its message in the sculpture's ``last_error``, never raises."""
+    global _building
+    # changes not yet evaluated become pending now; none can come during the builds
+    bpy.context.evaluated_depsgraph_get()
+    todo = [c for c in pending() if sculpture.is_sculpture(c) and sculpture.settings(c).live]
+    _pending.clear()
+    _building = True
+    try:
+        for coll in todo:
+            _build(coll)
+    finally:
+        _building = False
+    for window in bpy.context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()
+    return todo
+
+
+def _build(collection):
+    try:
+        sculpture.build(collection)
+    except sculpture.BuildError:
+        pass  # build() has put the message in last_error and kept the previous result
+    except Exception as err:  # a timer must not raise into Blender's event loop
+        sculpture.settings(collection).last_error = f"{type(err).__name__}: {err}"
+    remember(collection)
+
+
+def on_settings_change():
+    """A sculpture's settings changed (the message bus does not say whose)."""
+    sculptures = {c.name for c in bpy.data.collections if sculpture.is_sculpture(c)}
+    schedule(dirty_sculptures(set(), sculptures))
+
+
+@persistent
+def subscribe(*_):
+    """Subscribe to the settings; loading a file drops every subscription."""
+    for name in WATCHED:
+        bpy.msgbus.subscribe_rna(key=(sculpture.SculptureSettings, name), owner=_OWNER,
+                                 args=(), notify=on_settings_change)
+
+
+@persistent
+def on_depsgraph_update(scene, depsgraph):
+    if _building:
+        return
+    objects, collections = set(), set()
+    for update in depsgraph.updates:
+        if isinstance(update.id, bpy.types.Object):
+            # a bare shading update comes with selection and collection changes
+            if update.is_updated_geometry or update.is_updated_transform:
+                objects.add(update.id.name)
+        elif isinstance(update.id, bpy.types.Collection):
+            collections.add(update.id.name)
+    schedule(dirty_sculptures(objects, collections))
+
+
+HANDLERS = ((bpy.app.handlers.depsgraph_update_post, on_depsgraph_update),
+            (bpy.app.handlers.load_post, subscribe))
+
+
+def register():
+    for handlers, fn in HANDLERS:
+        handlers.append(fn)
+    subscribe()
+
+
+def unregister():
+    bpy.msgbus.clear_by_owner(_OWNER)
+    for handlers, fn in HANDLERS:
+        if fn in handlers:
+            handlers.remove(fn)
+    if bpy.app.timers.is_registered(_tick):
+        bpy.app.timers.unregister(_tick)
+    _pending.clear()
+    _built.clear()

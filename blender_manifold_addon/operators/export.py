@@ -1,0 +1,102 @@
+"""File → Export: the active sculpture's printable solid as binary STL or OBJ,
+in millimetres. Files are written through ``core.io``, which writes a temporary
+file and renames it, so a failed export leaves any previous file intact."""
+
+import os
+
+import bpy
+from bpy_extras.io_utils import ExportHelper
+
+from .. import sculpture
+from ..blender_mesh import to_polymesh
+from ..core import io
+from ..core.mesh import PolyMesh
+from .sculpt import active_sculpture
+
+
+class ExportError(Exception):
+    pass
+
+
+def printable_mesh(collection):
+    """The sculpture's result in millimetres: mesh coordinates × mm per unit. The
+    result object's own transform is left out, since the wall thickness was set
+    in those coordinates."""
+    s = sculpture.settings(collection)
+    obj = s.result
+    if obj is None or obj.type != "MESH" or not len(obj.data.polygons):
+        raise ExportError(f"{collection.name} has no printable result yet: build it first")
+    mesh = to_polymesh(obj.data)
+    return PolyMesh(mesh.vertices * s.mm_per_unit, mesh.corner_verts, mesh.face_offsets)
+
+
+def export(collection, path, write):
+    """Write the printable mesh with ``write(path, mesh)``; returns the mesh."""
+    mesh = printable_mesh(collection)
+    write(path, mesh)
+    return mesh
+
+
+class ExportSolid(ExportHelper):
+    """Shared behaviour; each format sets ``filename_ext``, ``filter_glob`` and ``write``."""
+    bl_options = {"REGISTER"}
+
+    @classmethod
+    def poll(cls, context):
+        return active_sculpture(context) is not None
+
+    def invoke(self, context, event):
+        if not self.filepath:
+            folder = os.path.dirname(bpy.data.filepath)
+            name = bpy.path.clean_name(active_sculpture(context).name)
+            self.filepath = os.path.join(folder, name + self.filename_ext)
+        return super().invoke(context, event)
+
+    def execute(self, context):
+        coll = active_sculpture(context)
+        try:
+            mesh = export(coll, self.filepath, self.write)
+        except (ExportError, OSError, ValueError) as err:
+            self.report({"ERROR"}, str(err))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Wrote {mesh.n_faces} faces of {coll.name} to {self.filepath}")
+        return {"FINISHED"}
+
+
+class EXPORT_MESH_OT_manifold_stl(ExportSolid, bpy.types.Operator):
+    bl_idname = "export_mesh.manifold_stl"
+    bl_label = "Export Printable STL"
+    bl_description = "Write the active sculpture's printable solid as binary STL, in millimetres"
+
+    filename_ext = ".stl"
+    filter_glob: bpy.props.StringProperty(default="*.stl", options={"HIDDEN"})
+    write = staticmethod(io.write_stl)
+
+
+class EXPORT_MESH_OT_manifold_obj(ExportSolid, bpy.types.Operator):
+    bl_idname = "export_mesh.manifold_obj"
+    bl_label = "Export Printable OBJ"
+    bl_description = "Write the active sculpture's printable solid as OBJ, in millimetres"
+
+    filename_ext = ".obj"
+    filter_glob: bpy.props.StringProperty(default="*.obj", options={"HIDDEN"})
+    write = staticmethod(io.write_obj)
+
+
+OPERATORS = (EXPORT_MESH_OT_manifold_stl, EXPORT_MESH_OT_manifold_obj)
+
+
+def draw_export_menu(self, context):
+    for op in OPERATORS:
+        self.layout.operator(op.bl_idname, text=f"Manifold Sculpture ({op.filename_ext})")
+
+
+def register_menu():
+    bpy.types.TOPBAR_MT_file_export.append(draw_export_menu)
+
+
+def unregister_menu():
+    bpy.types.TOPBAR_MT_file_export.remove(draw_export_menu)
+
+
+classes = OPERATORS

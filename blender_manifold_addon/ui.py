@@ -1,0 +1,269 @@
+"""The Manifold tab in the 3D viewport's sidebar (N panel).
+
+Panels only lay out; what they show is computed by the plain functions above
+them (``topology_rows``, ``solid_rows``, ``check_rows``, ``modifier_inputs``),
+which tests call directly, since a real UILayout exists only in a window.
+"""
+
+import functools
+import json
+import textwrap
+
+import bpy
+
+from . import features, live, sculpture
+from .generators import KINDS
+from .operators.add_feature import OPERATORS as ADD_OPERATORS
+from .operators.export import OPERATORS as EXPORT_OPERATORS
+from .operators.sculpt import active_sculpture
+
+SIDES = {1: "One-sided", 2: "Two-sided"}
+#: symmetry groups whose size is set by the order n
+ORDERED = {"CYCLIC", "DIHEDRAL", "CYCLIC_MIRROR"}
+WRAP = 40  # characters per line of long messages; a sidebar label does not wrap
+
+
+@functools.lru_cache(maxsize=8)
+def parse_report(text):
+    """The build report as a dict, parsed once per report string (panels redraw
+    often); the dict is shared, so callers must not change it."""
+    return json.loads(text) if text else None
+
+
+def report_of(collection):
+    return parse_report(sculpture.settings(collection).last_report)
+
+
+def _count(n):
+    return f"{n:,}"
+
+
+def topology_rows(report):
+    """(label, value) rows of the control mesh's topology."""
+    return [("Borders", _count(report["borders"])),
+            ("Sided", SIDES[report["sides"]]),
+            ("Euler Characteristic χ", str(report["euler"])),
+            ("Genus", str(report["genus"])),
+            ("Components", _count(report["components"])),
+            ("Faces", _count(report["faces"]))]
+
+
+def solid_rows(report):
+    """(label, value) rows of the solid's topology; none before a solid exists."""
+    solid = report.get("solid")
+    if solid is None:
+        return []
+    shells = sum(len(shell["volumes"]) for shell in solid.get("shells", []))
+    genus = str(solid["genus"])
+    if solid.get("expected_genus") not in (None, solid["genus"]):
+        genus += f" (expected {solid['expected_genus']})"
+    return [("Faces", _count(solid["faces"])), ("Vertices", _count(solid["vertices"])),
+            ("Shells", _count(shells)), ("Genus", genus)]
+
+
+def _found(count, things):
+    """(value, icon) of a check that counts bad things; ``None`` means not run."""
+    if count is None:
+        return "Not checked", "NONE"
+    return (f"{count:,} {things}", "ERROR") if count else ("None", "CHECKMARK")
+
+
+def check_rows(report, mm_per_unit):
+    """(label, value, icon) rows of the print checks, lengths in millimetres."""
+    solid = report.get("solid")
+    if solid is None or "valid" not in solid:
+        return []
+    low, high = solid["bbox"]
+    size = " × ".join(f"{mm_per_unit * (b - a):.1f}" for a, b in zip(low, high))
+    wall = solid["min_wall"]
+    return [
+        ("Printable", "Yes" if solid["valid"] else "No",
+         "CHECKMARK" if solid["valid"] else "ERROR"),
+        ("Size", f"{size} mm", "NONE"),
+        ("Volume", f"{solid['volume'] * mm_per_unit ** 3 / 1000:.3g} cm³", "NONE"),
+        ("Minimum Wall",
+         f"{wall['value'] * mm_per_unit:.2f} of {wall['target'] * mm_per_unit:.2f} mm", "NONE"),
+        ("Folds", *_found(solid["folds"]["count"], "faces")),
+        ("Self-Intersections", *_found(solid["self_intersections"]["count"], "pairs")),
+    ]
+
+
+def modifier_inputs(modifier):
+    """(label, property path) of each input a Geometry Nodes modifier shows, in
+    interface order; ``layout.prop(modifier, path)`` draws it."""
+    if modifier is None or modifier.node_group is None:
+        return []
+    keys = set(modifier.keys())
+    return [(item.name, f'["{item.identifier}"]')
+            for item in modifier.node_group.interface.items_tree
+            if item.item_type == "SOCKET" and item.in_out == "INPUT" and item.identifier in keys]
+
+
+def _rows(layout, rows):
+    col = layout.column(align=True)
+    for label, value, *icon in rows:
+        split = col.split(factor=0.5)
+        split.label(text=label, icon=icon[0] if icon else "NONE")
+        split.label(text=value)
+
+
+def _message(layout, text, icon):
+    col = layout.column(align=True)
+    for i, line in enumerate(textwrap.wrap(text, WRAP) or [""]):
+        col.label(text=line, icon=icon if i == 0 else "BLANK1")
+
+
+class SidebarPanel:
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Manifold"
+
+
+class SculpturePanel(SidebarPanel):
+    """A panel about the active sculpture, shown only when there is one."""
+
+    @classmethod
+    def poll(cls, context):
+        return active_sculpture(context) is not None
+
+
+class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
+    bl_label = "Features"
+
+    def draw(self, context):
+        layout = self.layout
+        grid = layout.grid_flow(columns=2, even_columns=True, align=True)
+        for kind, op in zip(KINDS.values(), ADD_OPERATORS):
+            grid.operator(op.bl_idname, text=kind.label, icon=kind.icon)
+        obj = context.active_object
+        kind = features.kind_of(obj)
+        if kind is None:
+            layout.label(text="Select a feature to edit it", icon="INFO")
+            return
+        box = layout.box()
+        box.label(text=obj.name, icon=kind.icon)
+        col = box.column()
+        col.use_property_split = True
+        col.use_property_decorate = False
+        modifier = features.modifier(obj)
+        for label, path in modifier_inputs(modifier):
+            col.prop(modifier, path, text=label)
+        if sculpture.of_object(obj) is None:
+            box.label(text="Not in a sculpture: New Sculpture takes it in", icon="INFO")
+
+
+class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):
+    bl_label = "Sculpture"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator("object.manifold_sculpture_new", icon="COLLECTION_NEW")
+        coll = active_sculpture(context)
+        if coll is None:
+            layout.label(text="Select a sculpture's object", icon="INFO")
+            return
+        s = sculpture.settings(coll)
+        layout.label(text=coll.name, icon="OUTLINER_COLLECTION")
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.prop(s, "connector")
+        col = layout.column()
+        col.prop(s, "symmetry")
+        row = col.row()
+        row.active = s.symmetry in ORDERED
+        row.prop(s, "symmetry_order")
+        col = layout.column()
+        col.prop(s, "levels")
+        col.prop(s, "thickness_mm")
+        col.prop(s, "mm_per_unit")
+        col = layout.column(heading="Options")
+        col.prop(s, "even")
+        col.prop(s, "keep_corners")
+        col.prop(s, "weld_features")
+        row = layout.row(heading="Live")
+        row.active = live.enabled()
+        row.prop(s, "live", text="Rebuild on Change")
+        if not live.enabled():
+            layout.label(text="Live rebuild is off in the preferences", icon="INFO")
+        row = layout.row()
+        row.scale_y = 1.4
+        row.operator("object.manifold_build", icon="MOD_SOLIDIFY")
+        if s.last_error:
+            box = layout.box()
+            box.alert = True
+            _message(box, s.last_error, "ERROR")
+        elif s.last_report:
+            layout.label(text=f"Last build: {s.last_build_ms:,.0f} ms", icon="TIME")
+
+
+class VIEW3D_PT_manifold_connect(SculpturePanel, bpy.types.Panel):
+    bl_label = "Connect"
+
+    def draw(self, context):
+        layout = self.layout
+        col = layout.column(align=True)
+        edit = context.edit_object
+        if edit is not None and edit.get(sculpture.CONNECTOR_PROPERTY):
+            col.operator("object.manifold_anchor_selected", icon="PINNED")
+            col.operator("object.manifold_make_facet", icon="FACESEL")
+            return
+        col.operator("object.manifold_bridge", icon="MOD_SIMPLEDEFORM")
+        col.operator("object.manifold_merge_features", icon="AUTOMERGE_ON")
+        if features.kind_of(context.active_object) is None:
+            layout.label(text="Select features to bridge their ports", icon="INFO")
+        layout.label(text="Edit the connector to anchor or add facets", icon="INFO")
+
+
+class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
+    bl_label = "Topology"
+
+    def draw(self, context):
+        layout = self.layout
+        report = report_of(active_sculpture(context))
+        if report is None:
+            layout.label(text="Not built yet", icon="INFO")
+            return
+        layout.label(text="Control Mesh", icon="MESH_DATA")
+        _rows(layout, topology_rows(report))
+        solid = solid_rows(report)
+        if solid:
+            layout.label(text="Solid", icon="MOD_SOLIDIFY")
+            _rows(layout, solid)
+
+
+class VIEW3D_PT_manifold_checks(SculpturePanel, bpy.types.Panel):
+    bl_label = "Print Checks"
+
+    def draw(self, context):
+        layout = self.layout
+        coll = active_sculpture(context)
+        s = sculpture.settings(coll)
+        report = report_of(coll)
+        if s.last_error:
+            layout.label(text="The last build failed: this is the one before", icon="ERROR")
+        if report is not None:
+            _rows(layout, check_rows(report, s.mm_per_unit))
+            for problem in report.get("solid", {}).get("problems", []):
+                box = layout.box()
+                box.alert = True
+                _message(box, problem, "ERROR")
+        layout.operator("object.manifold_select_problem", icon="RESTRICT_SELECT_OFF")
+
+
+class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
+    bl_label = "Export"
+
+    def draw(self, context):
+        layout = self.layout
+        s = sculpture.settings(active_sculpture(context))
+        if s.result is None:
+            layout.label(text="Build the sculpture to export it", icon="INFO")
+        row = layout.row(align=True)
+        for op in EXPORT_OPERATORS:
+            row.operator(op.bl_idname, text=op.filename_ext[1:].upper(), icon="EXPORT")
+        layout.label(text=f"In millimetres, {s.mm_per_unit:g} mm per unit")
+
+
+classes = (VIEW3D_PT_manifold_features, VIEW3D_PT_manifold_sculpture,
+           VIEW3D_PT_manifold_connect, VIEW3D_PT_manifold_topology, VIEW3D_PT_manifold_checks,
+           VIEW3D_PT_manifold_export)
