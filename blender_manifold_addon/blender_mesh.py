@@ -46,14 +46,24 @@ def evaluated_feature(obj, depsgraph=None):
         evaluated.to_mesh_clear()
 
 
+def _set_attribute(mesh, name, values, prop="value"):
+    if len(values):  # a mesh without vertices (corners) has no such attribute
+        mesh.attributes[name].data.foreach_set(prop, values)
+
+
 def write_polymesh(poly, name):
-    """A new Blender mesh holding ``poly`` (n-gons kept)."""
+    """A new Blender mesh holding ``poly`` (n-gons kept).
+
+    Positions and corners go in through the attribute API: with
+    ``vertices.foreach_set("co")`` and ``loops.foreach_set`` the whole write took
+    about 4× as long (50k quads: 24 ms against 6 ms), and those two calls, not
+    the edge calculation, were most of it."""
     mesh = bpy.data.meshes.new(name)
     mesh.vertices.add(poly.n_vertices)
     mesh.loops.add(poly.n_corners)
     mesh.polygons.add(poly.n_faces)
-    mesh.vertices.foreach_set("co", poly.vertices.astype(np.float32).ravel())
-    mesh.loops.foreach_set("vertex_index", poly.corner_verts.astype(np.int32))
+    _set_attribute(mesh, "position", poly.vertices.astype(np.float32).ravel(), "vector")
+    _set_attribute(mesh, ".corner_vert", poly.corner_verts.astype(np.int32))
     mesh.polygons.foreach_set("loop_start", poly.face_offsets[:-1].astype(np.int32))
     mesh.update(calc_edges=True)
     return mesh
