@@ -26,7 +26,7 @@ def port_loop(obj, number, depsgraph):
     return fm.mesh.vertices[ring]
 
 
-def _append(connector, points_world, faces, anchors):
+def append_faces(connector, points_world, faces, anchors):
     """Add vertices (world space) and faces to the connector; ``anchors`` is
     (uid, port, fraction) per new vertex, uid 0 for free ones. Returns the
     new vertices' indices."""
@@ -75,7 +75,7 @@ def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False
         uid, port = np.r_[uid, np.zeros(len(inner), np.int64)], np.r_[port, np.zeros(len(inner))]
         fraction = np.r_[fraction, np.zeros(len(inner))]
     connector = sculpture.settings(collection).connector
-    return _append(connector, points, band.faces, (uid, port, fraction))
+    return append_faces(connector, points, band.faces, (uid, port, fraction))
 
 
 def anchor_nearest(collection, vertices, max_distance, depsgraph=None):

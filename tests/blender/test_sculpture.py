@@ -257,3 +257,21 @@ def test_make_facet_anchors_picked_vertices_on_feature_ports(mods):
     sculpture.build(coll)
     zs = sorted(round((conn.matrix_world @ v.co).z, 4) for v in conn.data.vertices)
     assert zs == [1.5, 1.5, 3.5, 3.5]
+
+
+def test_bow_tie_in_the_connector_is_named_and_keeps_the_result(mods):
+    """Two connector triangles meeting at one vertex only: a bow-tie."""
+    sculpture, connect, _, _ = mods
+    coll, _, _ = tube(mods)
+    sculpture.build(coll)
+    data = sculpture.settings(coll).result.data
+    conn = sculpture.settings(coll).connector
+    pts = [(5.0, 0.0, 0.0), (6.0, 0.0, 0.0), (5.0, 1.0, 0.0), (4.0, 0.0, 0.0), (5.0, -1.0, 0.0)]
+    connect.append_faces(conn, np.array(pts), [[0, 1, 2], [0, 3, 4]],
+                    (np.zeros(5, np.int64), np.zeros(5, np.int64), np.zeros(5)))
+    with pytest.raises(sculpture.BuildError, match="NonManifoldVertex") as info:
+        sculpture.build(coll)
+    assert info.value.object_name == conn.name
+    first_new = len(conn.data.vertices) - 5
+    assert info.value.indices == [first_new]
+    assert sculpture.settings(coll).result.data is data
