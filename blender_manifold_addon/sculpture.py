@@ -200,12 +200,29 @@ def build(collection, depsgraph=None, progress=None):
     if assembly.connector_positions is not None:
         _move_connector(s.connector, assembly.connector_positions)
     _write_result(collection, result.solid.mesh)
+    problem = _check_problem(result, assembly)
     seconds = time.perf_counter() - start
     s.last_build_ms = 1e3 * seconds
     s.last_report = json.dumps(report)
     s.last_error = ""
-    s.last_problem = ""
+    s.last_problem = json.dumps(problem) if problem else ""
     return Outcome(report, seconds)
+
+
+def _check_problem(result, assembly):
+    """Where a failed print check points on the artist's objects: the control
+    faces whose subdivided faces fold or intersect, on the first object that
+    has any (the connector's faces can be selected; a feature is selected whole)."""
+    bad = result.report.bad_surface_faces
+    if not len(bad):
+        return None
+    control = np.unique(result.surface.control_face[bad])
+    origin = assembly.face_origin[control]
+    parts = origin[:, 0]
+    first = int(parts[0]) if not (parts == len(assembly.parts) - 1).any() \
+        else len(assembly.parts) - 1
+    return {"object": assembly.parts[first].name, "element": "face",
+            "indices": sorted(set(origin[parts == first, 1].tolist()))}
 
 
 def _fail(s, error):

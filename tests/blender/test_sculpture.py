@@ -3,6 +3,7 @@ save/reload, and bad assemblies that stop with a message and keep the
 previous result."""
 
 import importlib
+import json
 import math
 
 import bpy
@@ -275,3 +276,26 @@ def test_bow_tie_in_the_connector_is_named_and_keeps_the_result(mods):
     first_new = len(conn.data.vertices) - 5
     assert info.value.indices == [first_new]
     assert sculpture.settings(coll).result.data is data
+
+
+def test_failed_print_check_points_select_problem_at_the_faces(mods):
+    sculpture = mods[0]
+    coll, low, _ = tube(mods)
+    sculpture.settings(coll).thickness_mm = 40.0  # 2 units: far thicker than the bends allow
+    report = sculpture.build(coll).report
+    assert not report["solid"]["valid"]
+    problem = json.loads(sculpture.settings(coll).last_problem)
+    assert problem["element"] == "face" and problem["indices"]
+    obj = bpy.data.objects[problem["object"]]
+    bpy.context.view_layer.objects.active = low
+    assert bpy.ops.object.manifold_select_problem() == {"FINISHED"}
+    assert obj.name in coll.objects
+    parts = {p.name: p for p in sculpture.gather(coll, bpy.context.evaluated_depsgraph_get()).parts}
+    assert max(problem["indices"]) < parts[obj.name].mesh.n_faces
+    assert bpy.context.active_object == obj
+    # on the connector (a mesh of the artist's) the faces themselves get selected
+    conn = sculpture.settings(coll).connector
+    if bpy.context.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+    sculpture.select_elements(conn, "face", [1, 3])
+    assert [p.index for p in conn.data.polygons if p.select] == [1, 3]
