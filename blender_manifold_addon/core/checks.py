@@ -39,12 +39,15 @@ class Report:
                 "self_intersections": self.self_intersections, "min_wall": self.min_wall}
 
 
+UNCHECKED = "unchecked"
+
+
 def manifold_status(vertices, triangles):
     """manifold3d's verdict on the triangles as a closed solid."""
     try:
         import manifold3d
     except ImportError:
-        return "manifold3d is not installed"
+        return UNCHECKED
     mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
                            tri_verts=np.ascontiguousarray(triangles, dtype=np.uint32))
     return manifold3d.Manifold(mesh).status().name
@@ -156,7 +159,10 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
     if progress:
         progress("checking watertightness", 0.0)
     status = manifold_status(mesh.vertices, triangles)
-    if status != "NoError":
+    if status == UNCHECKED:
+        problems.append("watertightness unchecked: manifold3d is not installed "
+                        "(pip install manifold3d)")
+    elif status != "NoError":
         problems.append(f"manifold3d rejects the solid: {status}")
 
     shells = []
