@@ -22,8 +22,8 @@ def to_polymesh(mesh, matrix=None):
     if matrix is not None:
         m = np.array(matrix, dtype=np.float64)
         pos = pos @ m[:3, :3].T + m[:3, 3]
-    corners = np.empty(len(mesh.loops), dtype=np.int64)
-    mesh.loops.foreach_get("vertex_index", corners)
+    # the corner attribute reads ~100x faster than mesh.loops
+    corners = _attribute(mesh, ".corner_vert", np.int32)
     starts = np.empty(len(mesh.polygons), dtype=np.int64)
     mesh.polygons.foreach_get("loop_start", starts)
     return PolyMesh(pos, corners, np.append(starts, len(corners)))
