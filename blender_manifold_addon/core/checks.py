@@ -11,7 +11,6 @@ import numpy as np
 
 from .graph import relabel
 from .intersect import self_intersections
-from .mesh import PolyMesh
 
 
 @dataclass
@@ -53,10 +52,16 @@ def manifold_status(vertices, triangles):
     return manifold3d.Manifold(mesh).status().name
 
 
-def signed_volumes(vertices, triangles, labels, n):
-    """Signed volume enclosed by the triangles of each label."""
+def triangle_cross(vertices, triangles):
+    """(first corner, (p1 - p0) × (p2 - p0)) per triangle: twice the vector area,
+    and with the first corner six times the signed volume it spans with the origin."""
     p = vertices[triangles]
-    six = np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))
+    return p[:, 0], np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+
+
+def signed_volumes(first, cross, labels, n):
+    """Signed volume enclosed by the triangles of each label."""
+    six = np.einsum("ij,ij->i", first, cross)
     return np.bincount(labels, weights=six, minlength=n) / 6.0
 
 
@@ -101,7 +106,7 @@ def fold_report(solid, positions, he, surface_area):
     return out
 
 
-def wall_report(solid, positions, he, surface_area, sides):
+def wall_report(solid, he, surface_area, sides):
     """Thinnest wall: the distance between a vertex's two offset points,
     measured along each of its faces' normals."""
     unit = surface_area / np.maximum(np.linalg.norm(surface_area, axis=1), 1e-300)[:, None]
@@ -168,7 +173,8 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
     shells = []
     expected = expected_shells(topology)
     label, comp_of_shell = shell_labels(solid, surface, topology, expected)
-    volumes = signed_volumes(mesh.vertices, triangles, label[tri_face], len(comp_of_shell))
+    first, cross = triangle_cross(mesh.vertices, triangles)
+    volumes = signed_volumes(first, cross, label[tri_face], len(comp_of_shell))
     shell_genus = shell_genera(mesh, label, len(comp_of_shell))
     genus = int(shell_genus.sum())
     for ci, (count, g) in enumerate(expected):
@@ -181,7 +187,7 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
         if vols.sum() <= 0 or vols[np.argmax(np.abs(vols))] <= 0:
             problems.append(f"surface component {ci} is inside out (volume {vols.sum():.6g})")
 
-    surface_area = PolyMesh(positions, he.vert, he.face_offsets()).vector_areas()
+    surface_area = solid.surface_area
     if progress:
         progress("checking folds", 0.4)
     folds = fold_report(solid, positions, he, surface_area)
@@ -190,7 +196,7 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
         problems.append(f"{folds['count']} faces fold over: half the thickness "
                         f"({w['half_thickness']:.4g}) exceeds the bend radius "
                         f"({w['radius']:.4g}) near surface vertex {w['vertex']}")
-    wall = wall_report(solid, positions, he, surface_area, sides)
+    wall = wall_report(solid, he, surface_area, sides)
 
     inter = {"count": None, "pairs": []}
     bad_faces = [np.asarray(folds["faces"], dtype=np.int64)]
@@ -206,9 +212,7 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
             bad_faces.append(src.ravel())
 
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
-    tri_area = 0.5 * np.linalg.norm(np.cross(
-        mesh.vertices[triangles[:, 1]] - mesh.vertices[triangles[:, 0]],
-        mesh.vertices[triangles[:, 2]] - mesh.vertices[triangles[:, 0]]), axis=1)
+    tri_area = 0.5 * np.linalg.norm(cross, axis=1)
     volume = float(volumes.sum())
     exp_genus = sum(c * g for c, g in expected) if len(expected) else None
     return Report(valid=not problems, problems=problems, manifold=status, volume=volume,

@@ -25,10 +25,9 @@ class Solid:
     source_face: np.ndarray
     #: +1 for the copy wound as stored, -1 for the reversed copy, 0 for rims
     sheet: np.ndarray
-    #: border half-edge of each rim quad
-    rim_halfedge: np.ndarray
+    #: the surface's vertex normals and face vector areas, which the checks reuse
     normals: np.ndarray
-    offsets: np.ndarray
+    surface_area: np.ndarray
     thickness: float
 
 
@@ -87,4 +86,4 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     sheet = np.concatenate([np.ones(n_f, np.int8), -np.ones(n_f, np.int8),
                             np.zeros(len(border), np.int8)])
     mesh = PolyMesh(points, corners, face_offsets)
-    return Solid(mesh, source, sheet, border, normals, dist, thickness)
+    return Solid(mesh, source, sheet, normals, area_vec, thickness)
