@@ -1,15 +1,23 @@
-"""Headless builds in Blender.
+"""Headless builds in Blender: sculptures and single features.
 
+    python -m blender_manifold_addon.batch SCULPTURE [--set FEATURE.PARAM=VALUE ...]
+        [--levels N] [--thickness MM] [--stl OUT] [--obj OUT] [--blend OUT]
+        [--png OUT] [--json] [--allow-invalid]
     python -m blender_manifold_addon.batch --feature KIND [--set NAME=VALUE ...]
         [--levels N] [--thickness T] [--stl OUT] [--obj OUT] [--json]
-    python -m blender_manifold_addon.batch --list-features
-    blender -b --python blender_manifold_addon/batch.py -- ARGS
+    python -m blender_manifold_addon.batch --list-examples | --list-features
+    blender -b [FILE.blend] --python blender_manifold_addon/batch.py -- ARGS
 
-The first form needs the bpy module; under ``blender -b --python`` the
-arguments after ``--`` are used. A feature is created in a fresh empty scene
-from its Geometry Nodes group, evaluated, and built by the core pipeline as a
-printable test piece. Exit status as the core CLI: 0 success, 1 a print check
-failed, 2 bad input (one ``error:`` line on stderr).
+SCULPTURE is an example name, a build script (.py with a ``build()``) or a
+.blend file with sculptures in it; under ``blender -b FILE.blend`` it may be
+left out. Sculptures are built with their own settings unless ``--levels``
+or ``--thickness`` (the printed wall, in millimetres) say otherwise, and
+written in millimetres. A feature is created in a fresh empty scene from its
+Geometry Nodes group and built by the core pipeline as a printable test
+piece, in model units. The first form needs the bpy module; under ``blender
+-b --python`` the arguments after ``--`` are used. Exit status as the core
+CLI: 0 success, 1 a print check failed (nothing written unless
+--allow-invalid), 2 bad input (one ``error:`` line on stderr).
 """
 
 import argparse
@@ -22,6 +30,7 @@ if __package__ in (None, ""):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     __package__ = "blender_manifold_addon"  # noqa: A001
 
+from . import examples  # noqa: E402
 from .core import cli  # noqa: E402
 from .generators import KINDS  # noqa: E402
 
@@ -30,12 +39,19 @@ def parser():
     p = argparse.ArgumentParser(prog="python -m blender_manifold_addon.batch",
                                 description="Build features into printable test pieces "
                                             "in headless Blender.")
-    p.add_argument("--feature", help="feature kind (see --list-features)")
-    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="set a parameter (repeatable)")
+    p.add_argument("sculpture", nargs="?",
+                   help="example name, build script (.py) or .blend file")
+    p.add_argument("--feature", help="build one feature kind instead (see --list-features)")
+    p.add_argument("--set", action="append", default=[], metavar="[FEATURE.]PARAM=VALUE",
+                   help="set a parameter (repeatable); FEATURE is the object's name")
     p.add_argument("--list-features", action="store_true",
                    help="print every kind with its parameters as JSON")
+    p.add_argument("--list-examples", action="store_true",
+                   help="print every example sculpture's name and description as JSON")
+    p.add_argument("--blend", help="save the built scene as a .blend file")
+    p.add_argument("--png", help="render the built solid to a PNG picture")
     cli.add_build_options(p)
+    p.set_defaults(levels=None)
     return p
 
 
@@ -88,12 +104,20 @@ def feature_mesh(kind, values):
 
 def main(argv=None):
     args = parser().parse_args(argv)
-    if args.list_features:
-        json.dump(list_features(), sys.stdout, indent=1)
+    if args.list_features or args.list_examples:
+        listing = list_features() if args.list_features else \
+            [examples.summary(examples.module(n)) for n in examples.available()]
+        json.dump(listing, sys.stdout, indent=1)
         print()
         return 0
+    if args.feature and args.sculpture:
+        return cli.fail("give a sculpture or --feature KIND, not both")
     if not args.feature:
-        return cli.fail("give --feature KIND or --list-features")
+        return build_sculptures(args)
+    if args.blend or args.png:
+        return cli.fail("--blend and --png are for sculptures, not --feature test pieces")
+    if args.levels is None:
+        args.levels = 3
     kind = KINDS.get(args.feature)
     if kind is None:
         return cli.fail(f"unknown feature kind {args.feature!r}; "
@@ -109,6 +133,59 @@ def main(argv=None):
     # a test piece is always thickened, by default with the kind's test wall
     thickness = args.thickness or kind.test_thickness(values)
     return cli.run_build(mesh, args, thickness, source=f"feature {kind.name}")
+
+
+def build_sculptures(args):
+    """Model or open the sculptures, build each, write the outputs; the exit status."""
+    import bpy
+
+    from . import sculpture
+    from . import sculpture_batch as sb
+
+    if args.levels is not None and args.levels < 0:
+        return cli.fail(f"--levels must be 0 or more, got {args.levels}")
+    if args.thickness is not None and not args.thickness > 0:
+        return cli.fail(f"--thickness must be positive, got {args.thickness}")
+    progress = None if args.quiet else cli.StderrProgress()
+    try:
+        if progress:
+            progress(f"modelling {args.sculpture or bpy.data.filepath}", 0.0)
+        collections, modelling = sb.load(args.sculpture)
+        sb.apply_settings(collections, args.set)
+    except sb.BadInput as err:
+        return cli.fail(str(err))
+    reports, status, many = [], 0, len(collections) > 1
+    for coll in collections:
+        s = sculpture.settings(coll)
+        if args.levels is not None:
+            s.levels = args.levels
+        if args.thickness is not None:
+            s.thickness_mm = args.thickness
+        try:
+            outcome = sculpture.build(coll, progress=progress)
+        except sculpture.BuildError as err:
+            return cli.fail(f"{coll.name}: {err}")
+        report = {"sculpture": coll.name, **outcome.report}
+        report["timings"] = {**report["timings"], "model": round(modelling, 4),
+                             "build": round(outcome.seconds, 4)}
+        solid = report.get("solid", {})
+        if not solid.get("valid"):
+            for problem in solid.get("problems", []):
+                print(f"check failed: {coll.name}: {problem}", file=sys.stderr)
+            status = 1
+        if solid.get("valid") or args.allow_invalid:
+            try:
+                sb.write_outputs(coll, args, many)
+            except OSError as err:
+                return cli.fail(f"cannot write output: {err}")
+        reports.append(report)
+    if args.blend and (status == 0 or args.allow_invalid):
+        sb.replace_into(args.blend, lambda tmp: bpy.ops.wm.save_as_mainfile(
+            filepath=tmp, copy=True, compress=True))
+    if args.json:
+        json.dump(reports[0] if not many else reports, sys.stdout, indent=1)
+        print()
+    return status
 
 
 def blender_argv():

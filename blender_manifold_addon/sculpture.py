@@ -21,6 +21,7 @@ from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
 from .blender_mesh import evaluated_feature, to_polymesh, write_polymesh
 from .core.errors import MeshError
+from .core.mesh import PolyMesh
 from .core.pipeline import build as core_build
 
 CONNECTOR_PROPERTY = "bma_connector"
@@ -207,6 +208,22 @@ def build(collection, depsgraph=None, progress=None):
     s.last_error = ""
     s.last_problem = json.dumps(problem) if problem else ""
     return Outcome(report, seconds)
+
+
+class ExportError(Exception):
+    pass
+
+
+def printable_mesh(collection):
+    """The sculpture's result in millimetres: mesh coordinates × mm per unit. The
+    result object's own transform is left out, since the wall thickness was set
+    in those coordinates."""
+    s = settings(collection)
+    obj = s.result
+    if obj is None or obj.type != "MESH" or not len(obj.data.polygons):
+        raise ExportError(f"{collection.name} has no printable result yet: build it first")
+    mesh = to_polymesh(obj.data)
+    return PolyMesh(mesh.vertices * s.mm_per_unit, mesh.corner_verts, mesh.face_offsets)
 
 
 def _check_problem(result, assembly):

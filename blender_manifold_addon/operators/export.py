@@ -8,31 +8,13 @@ import bpy
 from bpy_extras.io_utils import ExportHelper
 
 from .. import sculpture
-from ..blender_mesh import to_polymesh
 from ..core import io
-from ..core.mesh import PolyMesh
 from .sculpt import active_sculpture
-
-
-class ExportError(Exception):
-    pass
-
-
-def printable_mesh(collection):
-    """The sculpture's result in millimetres: mesh coordinates × mm per unit. The
-    result object's own transform is left out, since the wall thickness was set
-    in those coordinates."""
-    s = sculpture.settings(collection)
-    obj = s.result
-    if obj is None or obj.type != "MESH" or not len(obj.data.polygons):
-        raise ExportError(f"{collection.name} has no printable result yet: build it first")
-    mesh = to_polymesh(obj.data)
-    return PolyMesh(mesh.vertices * s.mm_per_unit, mesh.corner_verts, mesh.face_offsets)
 
 
 def export(collection, path, write):
     """Write the printable mesh with ``write(path, mesh)``; returns the mesh."""
-    mesh = printable_mesh(collection)
+    mesh = sculpture.printable_mesh(collection)
     write(path, mesh)
     return mesh
 
@@ -56,7 +38,7 @@ class ExportSolid(ExportHelper):
         coll = active_sculpture(context)
         try:
             mesh = export(coll, self.filepath, self.write)
-        except (ExportError, OSError, ValueError) as err:
+        except (sculpture.ExportError, OSError, ValueError) as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
         self.report({"INFO"}, f"Wrote {mesh.n_faces} faces of {coll.name} to {self.filepath}")

@@ -1,0 +1,128 @@
+"""Modelling sculptures from a script, with the same features, connecting
+tools and symmetry an artist uses in the viewport (the example sculptures in
+``examples/`` are written with it).
+
+    s = Sculpt("Ring", levels=3, thickness_mm=2.0, mm_per_unit=25.0)
+    a = s.feature("dyck_disk", location=(3, 0, 0), rotation=(0, 90, 0), stub_length=0.8)
+    b = s.feature("dyck_disk", location=(-3, 0, 0))
+    s.band(a, "stub_1_up", b, "stub_2_down", rows=3)
+    s.facet([s.on_port(a, "rim", 0), s.on_port(b, "rim", 0), (0, 0, 2)])
+
+Angles are in degrees, as in Blender's fields. Every connecting face goes into
+the sculpture's one connector object; its vertices on feature ports are
+anchored there, so the sheet follows when the script's caller (or ``batch
+--set``) changes a feature afterwards.
+"""
+
+import math
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+from mathutils import Euler, Matrix
+
+from . import connect, features, sculpture
+from .generators import KINDS
+
+
+@dataclass(frozen=True)
+class PortVertex:
+    """Vertex ``slot`` (0-based, wrapping) of a feature's port."""
+    obj: object
+    port: str
+    slot: int
+
+
+class Sculpt:
+    """One sculpture collection being modelled."""
+
+    def __init__(self, name, *, levels=3, thickness_mm=2.0, mm_per_unit=25.0,
+                 symmetry="NONE", order=1, weld_features=False):
+        self.collection = sculpture.new(name)
+        s = sculpture.settings(self.collection)
+        s.levels, s.thickness_mm, s.mm_per_unit = levels, thickness_mm, mm_per_unit
+        s.symmetry, s.symmetry_order, s.weld_features = symmetry, order, weld_features
+        s.live = False
+
+    def feature(self, kind, *, name=None, location=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0),
+                matrix=None, **params):
+        """A feature of ``kind`` (its name in ``generators.KINDS``); parameters
+        not given keep their defaults, values outside a range are clamped.
+        ``matrix`` (4×4, or 3×3 for a pure rotation about ``location``) wins
+        over ``rotation`` (XYZ Euler, degrees)."""
+        if kind not in KINDS:
+            raise ValueError(f"unknown feature kind {kind!r}; known: {', '.join(KINDS)}")
+        k = KINDS[kind]
+        unknown = set(params) - {p.name for p in k.params}
+        if unknown:
+            raise ValueError(f"{kind} has no parameter {', '.join(sorted(unknown))}")
+        values = {n: k.param(n).clamp(v) for n, v in params.items()}
+        obj = features.create(k, values, location=location, collection=self.collection)
+        if name:
+            obj.name = name
+        if matrix is not None:
+            m = Matrix(np.asarray(matrix, dtype=np.float64).tolist())
+            if len(m) == 3:
+                m = m.to_4x4()
+                m.translation = location
+            obj.matrix_world = m
+        else:
+            obj.rotation_euler = Euler([math.radians(a) for a in rotation], "XYZ")
+        return obj
+
+    def update(self):
+        """Let Blender evaluate moved or changed features before reading ports."""
+        bpy.context.view_layer.update()
+
+    def port_length(self, obj, port):
+        """How many vertices the port has now."""
+        self.update()
+        return len(connect.port_loop(obj, connect.port_number(obj, port),
+                                     bpy.context.evaluated_depsgraph_get()))
+
+    def port_points(self, obj, port):
+        """World positions of a port's vertices, in port order."""
+        self.update()
+        return connect.port_loop(obj, connect.port_number(obj, port),
+                                 bpy.context.evaluated_depsgraph_get())
+
+    def band(self, obj_a, port_a, obj_b, port_b, **options):
+        """A band of faces from one port to another (see ``connect.add_band``:
+        ``twist``, ``reverse``, ``arc_a``/``arc_b``, ``rows``)."""
+        self.update()
+        return connect.add_band(self.collection, obj_a, port_a, obj_b, port_b, **options)
+
+    @staticmethod
+    def on_port(obj, port, slot):
+        return PortVertex(obj, port, slot)
+
+    def patch(self, points, faces):
+        """Connecting faces over ``points``: each a world position (a free
+        vertex) or a ``PortVertex`` (anchored). ``faces`` index ``points``.
+        Returns the connector indices of the points."""
+        self.update()
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        sculpture.ensure_uids(sculpture.feature_objects(self.collection))
+        loops = {}
+        xyz = np.empty((len(points), 3))
+        anchors = np.zeros((len(points), 3))
+        for i, p in enumerate(points):
+            if isinstance(p, PortVertex):
+                key = (p.obj.name, p.port)
+                if key not in loops:
+                    number = connect.port_number(p.obj, p.port)
+                    loops[key] = number, connect.port_loop(p.obj, number, depsgraph)
+                number, loop = loops[key]
+                slot = p.slot % len(loop)
+                xyz[i] = loop[slot]
+                anchors[i] = p.obj[sculpture.UID_PROPERTY], number, slot / len(loop)
+            else:
+                xyz[i] = p
+        connector = sculpture.settings(self.collection).connector
+        return connect.append_faces(connector, xyz, faces,
+                                    (anchors[:, 0].astype(np.int64), anchors[:, 1].astype(np.int64),
+                                     anchors[:, 2]))
+
+    def facet(self, points):
+        """One n-sided connecting face."""
+        return self.patch(points, [list(range(len(points)))])
