@@ -137,9 +137,6 @@ def main(argv=None):
 
 def build_sculptures(args):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
-    import bpy
-
-    from . import sculpture
     from . import sculpture_batch as sb
 
     if args.levels is not None and args.levels < 0:
@@ -148,42 +145,15 @@ def build_sculptures(args):
         return cli.fail(f"--thickness must be positive, got {args.thickness}")
     progress = None if args.quiet else cli.StderrProgress()
     try:
-        if progress:
-            progress(f"modelling {args.sculpture or bpy.data.filepath}", 0.0)
-        collections, modelling = sb.load(args.sculpture)
-        sb.apply_settings(collections, args.set)
+        # Blender's own messages would spoil the JSON on stdout
+        with sb.stdout_to_stderr():
+            status, reports = sb.build_all(args, progress)
     except sb.BadInput as err:
         return cli.fail(str(err))
-    reports, status, many = [], 0, len(collections) > 1
-    for coll in collections:
-        s = sculpture.settings(coll)
-        if args.levels is not None:
-            s.levels = args.levels
-        if args.thickness is not None:
-            s.thickness_mm = args.thickness
-        try:
-            outcome = sculpture.build(coll, progress=progress)
-        except sculpture.BuildError as err:
-            return cli.fail(f"{coll.name}: {err}")
-        report = {"sculpture": coll.name, **outcome.report}
-        report["timings"] = {**report["timings"], "model": round(modelling, 4),
-                             "build": round(outcome.seconds, 4)}
-        solid = report.get("solid", {})
-        if not solid.get("valid"):
-            for problem in solid.get("problems", []):
-                print(f"check failed: {coll.name}: {problem}", file=sys.stderr)
-            status = 1
-        if solid.get("valid") or args.allow_invalid:
-            try:
-                sb.write_outputs(coll, args, many)
-            except OSError as err:
-                return cli.fail(f"cannot write output: {err}")
-        reports.append(report)
-    if args.blend and (status == 0 or args.allow_invalid):
-        sb.replace_into(args.blend, lambda tmp: bpy.ops.wm.save_as_mainfile(
-            filepath=tmp, copy=True, compress=True))
+    except OSError as err:
+        return cli.fail(f"cannot write output: {err}")
     if args.json:
-        json.dump(reports[0] if not many else reports, sys.stdout, indent=1)
+        json.dump(reports[0] if len(reports) == 1 else reports, sys.stdout, indent=1)
         print()
     return status
 

@@ -6,6 +6,7 @@ Every output is written to a temporary file in its folder and renamed into
 place, and only after the build passed its checks (or ``--allow-invalid``),
 so a failed build never clobbers an earlier good file."""
 
+import contextlib
 import os
 import sys
 import time
@@ -15,6 +16,15 @@ import bpy
 
 from . import examples, features, sculpture
 from .core import io
+
+
+#: the camera angles (render.frame_camera keywords) an example asks for
+VIEW_PROPERTY = "bma_view"
+
+
+def view_of(collection):
+    view = collection.get(VIEW_PROPERTY)
+    return view.to_dict() if view is not None else {}
 
 
 class BadInput(ValueError):
@@ -73,9 +83,11 @@ def run_script(source):
     bpy.ops.wm.read_homefile(use_empty=True)
     ensure_registered()
     try:
-        mod.build()
+        coll = mod.build()
     except Exception as err:  # a broken script is bad input, said in one line
         raise BadInput(f"{source}: build() failed: {type(err).__name__}: {err}") from err
+    if getattr(mod, "VIEW", None) and coll is not None:
+        coll[VIEW_PROPERTY] = mod.VIEW  # kept in a saved .blend too
 
 
 def apply_settings(collections, items):
@@ -128,6 +140,26 @@ def replace_into(path, write):
         tmp.unlink(missing_ok=True)
 
 
+@contextlib.contextmanager
+def stdout_to_stderr():
+    """Blender's own messages (render and save lines) go to stderr, so that
+    stdout carries only the JSON report."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def save_blend(path):
+    replace_into(path, lambda tmp: bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True,
+                                                               compress=True))
+
+
 def write_outputs(collection, args, many):
     mesh = sculpture.printable_mesh(collection)
     if args.stl:
@@ -137,4 +169,39 @@ def write_outputs(collection, args, many):
     if args.png:
         from .render import render
         result = sculpture.settings(collection).result
-        replace_into(output_path(args.png, collection, many), lambda tmp: render([result], tmp))
+        replace_into(output_path(args.png, collection, many),
+                     lambda tmp: render([result], tmp, **view_of(collection)))
+
+
+def build_all(args, progress=None):
+    """Set up, build and write every sculpture the arguments name; returns
+    (exit status, one report per sculpture). Raises ``BadInput``."""
+    if progress:
+        progress(f"modelling {args.sculpture or bpy.data.filepath}", 0.0)
+    collections, modelling = load(args.sculpture)
+    apply_settings(collections, args.set)
+    reports, status, many = [], 0, len(collections) > 1
+    for coll in collections:
+        s = sculpture.settings(coll)
+        if args.levels is not None:
+            s.levels = args.levels
+        if args.thickness is not None:
+            s.thickness_mm = args.thickness
+        try:
+            outcome = sculpture.build(coll, progress=progress)
+        except sculpture.BuildError as err:
+            raise BadInput(f"{coll.name}: {err}") from None
+        report = {"sculpture": coll.name, **outcome.report}
+        report["timings"] = {**report["timings"], "model": round(modelling, 4),
+                             "build": round(outcome.seconds, 4)}
+        solid = report.get("solid", {})
+        if not solid.get("valid"):
+            for problem in solid.get("problems", []):
+                print(f"check failed: {coll.name}: {problem}", file=sys.stderr)
+            status = 1
+        if solid.get("valid") or args.allow_invalid:
+            write_outputs(coll, args, many)
+        reports.append(report)
+    if args.blend and (status == 0 or args.allow_invalid):
+        save_blend(args.blend)
+    return status, reports

@@ -1,0 +1,172 @@
+"""The example sculptures and the batch entry for sculptures, through the bpy
+module in a subprocess, exactly as a user runs ``python -m
+blender_manifold_addon.batch``. Solids are read back from the written STL and
+checked by manifold3d, independently of the build's own report."""
+
+import importlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import manifold3d
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+examples = importlib.import_module("blender_manifold_addon.examples")
+read_stl = importlib.import_module("blender_manifold_addon.core.io").read_stl
+
+SMALLEST = "dyck_ring_5"
+
+
+def batch(*args, cwd=ROOT):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", *map(str, args)],
+                          cwd=cwd, env=env, capture_output=True, text=True)
+
+
+def error_lines(run):
+    return [line for line in run.stderr.splitlines() if line.startswith("error:")]
+
+
+def manifold_of(path):
+    mesh = read_stl(path)
+    tris = mesh.corner_verts.reshape(-1, 3).astype(np.uint32)
+    return manifold3d.Manifold(manifold3d.Mesh(mesh.vertices.astype(np.float32), tris))
+
+
+def test_list_examples_names_every_script_with_a_description():
+    run = batch("--list-examples")
+    assert run.returncode == 0, run.stderr
+    listing = json.loads(run.stdout)
+    assert [e["name"] for e in listing] == examples.available()
+    assert set(examples.available()) <= set(examples.NAMES)
+    for entry in listing:
+        assert entry["title"] and entry["description"], entry["name"]
+        assert set(entry["expect"]) == {"borders", "sides", "euler", "genus"}, entry["name"]
+
+
+@pytest.mark.parametrize("name", examples.available())
+def test_example_builds_a_valid_solid_with_the_topology_of_its_construction(name, tmp_path):
+    mod = examples.module(name)
+    levels = getattr(mod, "TEST_LEVELS", mod.LEVELS)
+    stl = tmp_path / f"{name}.stl"
+    run = batch(name, "--levels", levels, "--stl", stl, "--json", "--quiet")
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    got = {k: report[k] for k in mod.EXPECT}
+    assert got == mod.EXPECT
+    # formula (1) holds for what the classifier found
+    assert report["genus"] * report["sides"] == 2 - report["euler"] - report["borders"]
+    assert report["components"] == 1
+    solid = report["solid"]
+    assert solid["valid"], solid["problems"]
+    assert solid["genus"] == 1 - report["euler"]
+    assert set(report["timings"]) >= {"model", "build", "subdivide", "thicken", "check"}
+    m = manifold_of(stl)
+    assert m.status() == manifold3d.Error.NoError
+    # the STL is in millimetres: the solid's volume scaled by mm per unit cubed
+    assert m.volume() > 0
+    assert m.genus() == solid["genus"]
+
+
+def test_set_changes_a_feature_and_the_connector_follows(tmp_path):
+    base = json.loads(batch(SMALLEST, "--levels", 1, "--json", "--quiet").stdout)
+    run = batch(SMALLEST, "--levels", 1, "--json", "--quiet", "--set", "Disk 1.stub_length=0.9",
+                "--set", "Disk 2.disk_radius=1.4")
+    assert run.returncode == 0, run.stderr
+    changed = json.loads(run.stdout)
+    for key in ("vertices", "faces", "euler", "borders", "sides"):
+        assert changed[key] == base[key], key
+    assert changed["solid"]["valid"], changed["solid"]["problems"]
+    assert changed["solid"]["volume"] != pytest.approx(base["solid"]["volume"], rel=1e-3)
+
+
+@pytest.mark.parametrize("args, says", [
+    (["no_such_example"], "unknown example"),
+    (["missing.py"], "no such file"),
+    (["missing.blend"], "no such file"),
+    ([SMALLEST, "--set", "Nobody.stub_length=1"], "no feature named"),
+    ([SMALLEST, "--set", "Disk 1.nonesuch=1"], "has no parameter"),
+    ([SMALLEST, "--set", "Disk 1.stub_length=long"], "is not a number"),
+    ([SMALLEST, "--set", "stub_length=1"], "FEATURE.PARAM=VALUE"),
+    ([SMALLEST, "--levels", "-1"], "--levels"),
+    ([SMALLEST, "--thickness", "0"], "--thickness"),
+    ([SMALLEST, "--feature", "funnel"], "not both"),
+    ([], "give a sculpture"),
+])
+def test_bad_input_exits_2_with_one_clear_line(args, says, tmp_path):
+    stl = tmp_path / "out.stl"
+    run = batch(*args, "--stl", stl)
+    assert run.returncode == 2, run.stderr
+    lines = error_lines(run)
+    assert len(lines) == 1 and says in lines[0], run.stderr
+    assert "Traceback" not in run.stderr
+    assert not stl.exists()
+
+
+def test_a_broken_build_script_is_bad_input(tmp_path):
+    script = tmp_path / "broken.py"
+    script.write_text("def build():\n    raise RuntimeError('the rim is missing')\n")
+    run = batch(script)
+    assert run.returncode == 2
+    assert "the rim is missing" in error_lines(run)[0]
+    script.write_text("TITLE = 'no build function'\n")
+    run = batch(script)
+    assert run.returncode == 2 and "build()" in error_lines(run)[0]
+
+
+def test_failed_print_check_exits_1_and_keeps_the_previous_file(tmp_path):
+    stl = tmp_path / "ring.stl"
+    stl.write_bytes(b"a previous good file")
+    # a wall far thicker than the tubes are wide folds the offset sheets
+    run = batch(SMALLEST, "--levels", 1, "--thickness", 40, "--stl", stl, "--json", "--quiet")
+    assert run.returncode == 1, run.stderr
+    assert [line for line in run.stderr.splitlines() if line.startswith("check failed:")]
+    assert not json.loads(run.stdout)["solid"]["valid"]
+    assert stl.read_bytes() == b"a previous good file"
+    run = batch(SMALLEST, "--levels", 1, "--thickness", 40, "--stl", stl, "--allow-invalid",
+                "--quiet")
+    assert run.returncode == 1
+    assert stl.read_bytes() != b"a previous good file"
+
+
+def test_a_build_script_by_path_and_the_saved_blend_rebuild_alike(tmp_path):
+    script = tmp_path / "two_funnels.py"
+    script.write_text(
+        "from blender_manifold_addon.modeling import Sculpt\n"
+        "def build():\n"
+        "    s = Sculpt('Pair', levels=1, thickness_mm=1.0, mm_per_unit=20.0)\n"
+        "    low = s.feature('funnel', name='Low', segments=12, rings=2)\n"
+        "    high = s.feature('funnel', name='High', location=(0, 0, 2.5), segments=12,\n"
+        "                     rings=2, bottom_radius=1.5, top_radius=0.6)\n"
+        "    s.band(low, 'top', high, 'bottom', rows=2)\n"
+        "    return s.collection\n")
+    blend, png = tmp_path / "pair.blend", tmp_path / "pair.png"
+    run = batch(script, "--json", "--quiet", "--blend", blend, "--png", png, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    first = json.loads(run.stdout)
+    assert first["components"] == 1 and first["solid"]["valid"], first["solid"]["problems"]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    again = batch(blend, "--json", "--quiet")
+    assert again.returncode == 0, again.stderr
+    second = json.loads(again.stdout)
+    for key in ("vertices", "faces", "euler", "borders", "sides", "genus"):
+        assert second[key] == first[key], key
+    assert second["solid"]["volume"] == pytest.approx(first["solid"]["volume"], rel=1e-6)
+    assert not list(tmp_path.glob(".tmp-*")) and not list(tmp_path.glob("*.blend1"))
+
+
+def test_runs_as_a_script_the_way_blender_python_does(tmp_path):
+    """``blender -b --python batch.py -- ARGS``: the file runs as __main__ and
+    the arguments after ``--`` are the batch's."""
+    stl = tmp_path / "ring.stl"
+    run = subprocess.run([sys.executable, str(ROOT / "blender_manifold_addon" / "batch.py"),
+                          "--", SMALLEST, "--levels", "1", "--stl", str(stl), "--json", "--quiet"],
+                         cwd="/", capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["sides"] == 1
+    assert manifold_of(stl).status() == manifold3d.Error.NoError
