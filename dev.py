@@ -1,7 +1,8 @@
 """Task runner for a fresh machine that has Python 3.11 and nothing else (stdlib only).
 
     python3.11 dev.py test      set up both venvs, build the zips, run every test
-    python3.11 dev.py example   set up .venv, build the sample sculptures into out/
+    python3.11 dev.py example   set up .venv, build the example sculptures and samples into out/
+    python3.11 dev.py gallery   set up .venv, rebuild the examples' pictures and the README gallery
     python3.11 dev.py build     set up .venv, build the extension zips into dist/
     python3.11 dev.py docs      set up .venv, render the pictures in docs/
     python3.11 dev.py setup     set up both venvs only
@@ -116,16 +117,36 @@ def cmd_test(_args):
     sys.exit(1 if failed else 0)
 
 
+def sculpture_examples():
+    """The example sculpture names (the package imports without bpy)."""
+    sys.path.insert(0, str(ROOT))
+    from blender_manifold_addon import examples
+    return examples.available()
+
+
 def cmd_example(args):
     python = ensure_venv(*MAIN)
-    samples = [EXAMPLES / f"{name}.obj" for name in args.names] or sorted(EXAMPLES.glob("*.obj"))
-    if not samples:
-        sys.exit(f"no sample OBJ in {EXAMPLES.relative_to(ROOT)}/")
+    known = sculpture_examples()
+    samples = {p.stem: p for p in EXAMPLES.glob("*.obj")}
+    names = args.names or sorted(samples) + known
+    unknown = [n for n in names if n not in samples and n not in known]
+    if unknown:
+        sys.exit(f"unknown examples {', '.join(unknown)}; known: {', '.join(sorted(samples) + known)}")
     OUT.mkdir(exist_ok=True)
-    for sample in samples:
-        step(f"building {sample.relative_to(ROOT)} into {OUT.relative_to(ROOT)}/{sample.stem}.stl")
-        run(python, "-m", "blender_manifold_addon.core", sample.relative_to(ROOT), "--levels", 3,
-            "--thickness", 2, "--stl", f"{OUT.relative_to(ROOT)}/{sample.stem}.stl", "--json", cwd=ROOT)
+    out = OUT.relative_to(ROOT)
+    for name in names:
+        step(f"building {name} into {out}/{name}.stl")
+        if name in samples:
+            run(python, "-m", "blender_manifold_addon.core", samples[name].relative_to(ROOT), "--levels", 3,
+                "--thickness", 2, "--stl", f"{out}/{name}.stl", "--json", cwd=ROOT)
+        else:
+            run(python, "-m", "blender_manifold_addon.batch", name, "--stl", f"{out}/{name}.stl", cwd=ROOT)
+
+
+def cmd_gallery(args):
+    python = ensure_venv(*MAIN)
+    step("building every example sculpture into docs/gallery/ and the README gallery")
+    run(python, ROOT / "scripts" / "gallery.py", *args.names, cwd=ROOT)
 
 
 def cmd_docs(_args):
@@ -141,11 +162,15 @@ def main():
     commands = parser.add_subparsers(dest="command", required=True)
     commands.add_parser("test", help="set up both venvs, build the zips, run every test").set_defaults(fn=cmd_test)
     example = commands.add_parser("example", help="build the sample sculptures into out/")
-    example.add_argument("names", nargs="*", help="samples in examples/ without .obj (default: all)")
+    example.add_argument("names", nargs="*", help="example sculptures (see batch --list-examples) or samples in "
+                         "examples/ without .obj (default: all)")
     example.set_defaults(fn=cmd_example)
     commands.add_parser("build", help="build the extension zips into dist/").set_defaults(fn=cmd_build)
     commands.add_parser("setup", help="set up both venvs only").set_defaults(fn=cmd_setup)
     commands.add_parser("docs", help="render the pictures in docs/").set_defaults(fn=cmd_docs)
+    gallery = commands.add_parser("gallery", help="rebuild the example pictures and the README gallery")
+    gallery.add_argument("names", nargs="*", help="examples to rebuild (default: all)")
+    gallery.set_defaults(fn=cmd_gallery)
     args = parser.parse_args()
     try:
         args.fn(args)
