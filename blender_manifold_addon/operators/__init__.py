@@ -4,16 +4,18 @@ Imported only from register(), so modules here may import bpy. Each operator mod
 defines its own ``classes`` tuple; add it to ``classes`` below to have it registered.
 """
 
-from . import add_feature, export, sculpt
+from . import add_feature, examples, export, sculpt
 
-classes = (*add_feature.classes, *sculpt.classes, *export.classes)
+classes = (*add_feature.classes, *sculpt.classes, *export.classes, *examples.classes)
 
 
 def register_menus():
     add_feature.register_menu()
+    examples.register_menu()
     export.register_menu()
 
 
 def unregister_menus():
     export.unregister_menu()
+    examples.unregister_menu()
     add_feature.unregister_menu()

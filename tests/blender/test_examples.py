@@ -14,6 +14,8 @@ import manifold3d
 import numpy as np
 import pytest
 
+from addon_state import MODULE
+
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 examples = importlib.import_module("blender_manifold_addon.examples")
@@ -170,3 +172,31 @@ def test_runs_as_a_script_the_way_blender_python_does(tmp_path):
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout)["sides"] == 1
     assert manifold_of(stl).status() == manifold3d.Error.NoError
+
+
+def draws_examples(menu, submenu):
+    """Whether ``menu`` draws ``submenu`` (its appended draw functions, run on a recorder)."""
+    calls = []
+
+    class Recorder:
+        def __getattr__(self, name):
+            return lambda *a, **k: calls.append((name, a))
+
+    holder = type("Holder", (), {"layout": Recorder()})()
+    for draw in menu._dyn_ui_initialize()[1:]:
+        draw(holder, None)
+    return ("menu", (submenu,)) in [(n, a[:1]) for n, a in calls]
+
+
+def test_add_example_operator_models_and_builds_it_in_the_scene(empty_scene):
+    import bpy
+    module = importlib.import_module(f"{MODULE}.sculpture")
+    menu = bpy.types.VIEW3D_MT_manifold_examples
+    assert draws_examples(bpy.types.VIEW3D_MT_manifold_add, menu.bl_idname)
+    assert bpy.ops.object.manifold_add_example(example=SMALLEST) == {"FINISHED"}
+    colls = [c for c in bpy.data.collections if module.is_sculpture(c)]
+    assert len(colls) == 1
+    report = json.loads(module.settings(colls[0]).last_report)
+    expect = examples.module(SMALLEST).EXPECT
+    assert {k: report[k] for k in expect} == expect
+    assert report["solid"]["valid"]
