@@ -200,3 +200,31 @@ def test_add_example_operator_models_and_builds_it_in_the_scene(empty_scene):
     expect = examples.module(SMALLEST).EXPECT
     assert {k: report[k] for k in expect} == expect
     assert report["solid"]["valid"]
+
+
+def test_a_file_with_two_sculptures_builds_both_into_named_outputs(tmp_path):
+    script = tmp_path / "two.py"
+    script.write_text(
+        "from blender_manifold_addon.modeling import Sculpt\n"
+        "def build():\n"
+        "    for name, z in (('Left', 0.0), ('Right', 4.0)):\n"
+        "        s = Sculpt(name, levels=1, thickness_mm=1.0, mm_per_unit=20.0)\n"
+        "        f = s.feature('funnel', name=name + ' Funnel', location=(0, 0, z), segments=8,\n"
+        "                      rings=2)\n"
+        "        t = s.feature('tunnel', name=name + ' Tunnel', location=(0, 0, z + 2.6),\n"
+        "                      segments=8, rings=2, end_radius_a=1.5)\n"
+        "        s.band(f, 'top', t, 'end_a')\n"
+        "    return s.collection\n")
+    blend = tmp_path / "two.blend"
+    assert batch(script, "--blend", blend, "--quiet").returncode == 0
+    run = batch(blend, "--json", "--quiet", "--stl", tmp_path / "out.stl",
+                "--set", "Right Funnel.height=2.0")
+    assert run.returncode == 0, run.stderr
+    reports = json.loads(run.stdout)
+    assert sorted(r["sculpture"] for r in reports) == ["Left", "Right"]
+    assert all(r["borders"] == 2 and r["solid"]["valid"] for r in reports)
+    # the two were modelled alike; --set changed one of them only
+    left, right = sorted(reports, key=lambda r: r["sculpture"])
+    assert right["solid"]["volume"] != pytest.approx(left["solid"]["volume"], rel=1e-3)
+    for name in ("Left", "Right"):
+        assert manifold_of(tmp_path / f"out-{name}.stl").status() == manifold3d.Error.NoError
