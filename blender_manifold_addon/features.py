@@ -1,9 +1,12 @@
 """Feature objects in a Blender scene: create one, set and read its
-parameters (the inputs of its Geometry Nodes modifier)."""
+parameters (the inputs of its Geometry Nodes modifier). A rim or twisted rim
+comes with a curve object that drives its control points (``rim_curve``)."""
 
 import bpy
 
+from . import rim_curve
 from .generators import KINDS
+from .generators.rim import CURVE_PARAMS
 from .generators.nodes import group_for
 
 KIND_PROPERTY = "bma_feature"
@@ -24,12 +27,23 @@ def _identifiers(tree):
             if item.item_type == "SOCKET" and item.in_out == "INPUT"}
 
 
+def input_paths(obj):
+    """Each parameter's data path on the object (its modifier input)."""
+    kind, mod = kind_of(obj), modifier(obj)
+    ids = _identifiers(mod.node_group)
+    return {p.name: f'modifiers["{mod.name}"]["{ids[p.label]}"]' for p in kind.params}
+
+
 def set_params(obj, values):
-    """Set modifier inputs by parameter name (values already clamped)."""
+    """Set modifier inputs by parameter name (values already clamped). On a
+    rim whose curve drives its control points, setting them or the radius
+    moves the curve's points there, and the drivers take them from it."""
     kind, mod = kind_of(obj), modifier(obj)
     ids = _identifiers(mod.node_group)
     for name, value in values.items():
         mod[ids[kind.param(name).label]] = value
+    if rim_curve.curve_data(obj) is not None and not CURVE_PARAMS.isdisjoint(values):
+        rim_curve.write(obj, get_params(obj))
     obj.update_tag()
 
 
@@ -40,7 +54,8 @@ def get_params(obj):
 
 
 def create(kind, values, *, location=(0.0, 0.0, 0.0), collection=None):
-    """A new feature object of ``kind`` with parameters ``values``."""
+    """A new feature object of ``kind`` with parameters ``values``; a rim's
+    curve object goes into the same collection, as the rim's child."""
     mesh = bpy.data.meshes.new(kind.label)
     obj = bpy.data.objects.new(kind.label, mesh)
     obj[KIND_PROPERTY] = kind.name
@@ -49,4 +64,13 @@ def create(kind, values, *, location=(0.0, 0.0, 0.0), collection=None):
     mod = obj.modifiers.new(MODIFIER_NAME, "NODES")
     mod.node_group = group_for(kind)
     set_params(obj, kind.values(values))
+    if rim_curve.has_curve(kind):
+        rim_curve.link(obj, get_params(obj), input_paths(obj), collection)
     return obj
+
+
+def problems(obj):
+    """What keeps a feature from being what its inputs say, in words naming
+    the feature and where (a rim's curve out of the rim's range, ...)."""
+    return rim_curve.problems(obj, get_params(obj)["radius"]) if rim_curve.has_curve(
+        kind_of(obj)) else []

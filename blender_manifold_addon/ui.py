@@ -11,9 +11,9 @@ import textwrap
 
 import bpy
 
-from . import features, live, sculpture
+from . import features, live, rim_curve, sculpture
 from .generators import KINDS
-from .operators.add_feature import OPERATORS as ADD_OPERATORS
+from .operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
 from .operators.export import OPERATORS as EXPORT_OPERATORS
 from .operators.sculpt import active_sculpture
 
@@ -135,13 +135,16 @@ class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
         grid = layout.grid_flow(columns=2, even_columns=True, align=True)
         for kind, op in zip(KINDS.values(), ADD_OPERATORS):
             grid.operator(op.bl_idname, text=kind.label, icon=kind.icon)
-        obj = context.active_object
+        # a rim's curve, active or in Edit Mode, shows its rim
+        obj = curve_rim(context) or context.active_object
         kind = features.kind_of(obj)
         if kind is None:
             layout.label(text="Select a feature to edit it", icon="INFO")
             return
         box = layout.box()
         box.label(text=obj.name, icon=kind.icon)
+        if rim_curve.has_curve(kind):
+            self.draw_curve(box, obj)
         col = box.column()
         col.use_property_split = True
         col.use_property_decorate = False
@@ -150,6 +153,21 @@ class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
             col.prop(modifier, path, text=label)
         if sculpture.of_object(obj) is None:
             box.label(text="Not in a sculpture: New Sculpture takes it in", icon="INFO")
+
+    @staticmethod
+    def draw_curve(layout, obj):
+        """The rim's curve: edit it, what keeps the rim from following it."""
+        row = layout.row(align=True)
+        if rim_curve.curve_data(obj) is None:
+            row.operator("object.manifold_edit_rim_curve", text="Make Curve", icon="CURVE_DATA")
+            return
+        row.operator("object.manifold_edit_rim_curve", text="Edit Curve", icon="EDITMODE_HLT")
+        row.operator("object.manifold_free_rim_curve", text="", icon="UNLINKED")
+        found = features.problems(obj)
+        for text in found:
+            _message(layout, text.removeprefix(f"{obj.name}: "), "ERROR")
+        if found:
+            layout.operator("object.manifold_snap_rim_curve", icon="SNAP_ON")
 
 
 class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):

@@ -15,7 +15,7 @@ from .expr import MathBase
 from .feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, port_fields, side_mask
 
 #: bump when the emitted graphs change, so saved files get fresh groups
-GROUP_VERSION = 3
+GROUP_VERSION = 4
 TAG = "bma_kind"
 #: marks the per-patch groups a kind's group is made of
 PART_TAG = "bma_kind_part"

@@ -1,9 +1,11 @@
 """Add → Manifold Feature → <kind>: one operator per feature kind, so each
-kind's parameters show in the redo panel, as Blender's own primitives do."""
+kind's parameters show in the redo panel, as Blender's own primitives do; and
+the operators on a rim's curve (``rim_curve``): edit it, snap it onto the rim,
+free the control points from it."""
 
 import bpy
 
-from .. import features
+from .. import features, rim_curve
 from ..generators import KINDS
 
 SUBTYPES = {"LENGTH": "DISTANCE", "ANGLE": "ANGLE", "FACTOR": "FACTOR", "NONE": "NONE"}
@@ -70,4 +72,80 @@ def unregister_menu():
     bpy.types.VIEW3D_MT_add.remove(draw_add_menu)
 
 
-classes = (*OPERATORS, VIEW3D_MT_manifold_add)
+def curve_rim(context):
+    """The rim the active object is, or whose curve it is (None otherwise)."""
+    obj = context.active_object
+    if rim_curve.has_curve(features.kind_of(obj)):
+        return obj
+    return rim_curve.rim_of(obj)
+
+
+class RimCurveOperator:
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return curve_rim(context) is not None
+
+
+def _to_object_mode(context):
+    if context.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+
+
+class OBJECT_OT_manifold_edit_rim_curve(RimCurveOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_edit_rim_curve"
+    bl_label = "Edit Rim Curve"
+    bl_description = ("Edit the rim's curve in Edit Mode with Blender's curve tools; the rim "
+                      "follows it (a rim without one gets a curve through its control points)")
+
+    def execute(self, context):
+        obj = curve_rim(context)
+        _to_object_mode(context)
+        curve = rim_curve.link(obj, features.get_params(obj), features.input_paths(obj),
+                               context.collection)
+        for other in context.selected_objects:
+            other.select_set(False)
+        curve.hide_set(False)
+        curve.select_set(True)
+        context.view_layer.objects.active = curve
+        bpy.ops.object.mode_set(mode="EDIT")
+        return {"FINISHED"}
+
+
+class OBJECT_OT_manifold_snap_rim_curve(RimCurveOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_snap_rim_curve"
+    bl_label = "Snap Curve to Rim"
+    bl_description = ("Move the curve's points to where the rim holds them (points out of "
+                      "the rim's range stay at its limits) and the curve back onto the rim")
+
+    @classmethod
+    def poll(cls, context):
+        obj = curve_rim(context)
+        return obj is not None and rim_curve.curve_data(obj) is not None
+
+    def execute(self, context):
+        obj = curve_rim(context)
+        rim_curve.snap(obj, features.get_params(obj))
+        return {"FINISHED"}
+
+
+class OBJECT_OT_manifold_free_rim_curve(RimCurveOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_free_rim_curve"
+    bl_label = "Free Control Points"
+    bl_description = ("Delete the rim's curve: the control points keep their values and are "
+                      "set in the modifier again")
+
+    poll = OBJECT_OT_manifold_snap_rim_curve.poll
+
+    def execute(self, context):
+        obj = curve_rim(context)
+        _to_object_mode(context)
+        rim_curve.free(obj, features.input_paths(obj))
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        return {"FINISHED"}
+
+
+classes = (*OPERATORS, VIEW3D_MT_manifold_add, OBJECT_OT_manifold_edit_rim_curve,
+           OBJECT_OT_manifold_snap_rim_curve, OBJECT_OT_manifold_free_rim_curve)

@@ -77,9 +77,73 @@ def test_rim_is_the_uniform_periodic_cubic_b_spline_of_its_control_points(data):
     (P[k-1] + 4 P[k] + P[k+1]) / 6 with tangent (P[k+1] - P[k-1]) / 2 per knot
     span: the curve Blender draws for a cyclic order-4 NURBS spline."""
     values = KINDS["rim"].values(data.draw(param_values(KINDS["rim"], shape_only=True)))
-    P = np.array(rim.control_points(values))
+    P = np.array(rim.control_points(NumpyMath(), values))
     knots = np.arange(rim.POINTS) / rim.POINTS
     point, tangent = (np.stack(a, axis=1) for a in rim.spline(NumpyMath(), knots, P))
     before, after = np.roll(P, 1, axis=0), np.roll(P, -1, axis=0)
     assert np.allclose(point, (before + 4 * P + after) / 6)
     assert np.allclose(tangent, rim.POINTS * (after - before) / 2)
+
+
+@settings(max_examples=25, deadline=None)
+@given(data=st.data())
+def test_rim_control_points_come_back_from_their_positions(data):
+    """``point_values`` undoes ``control_points``: what a rim's curve drivers
+    compute from the curve's points are the parameters that put them there."""
+    values = KINDS["rim"].values(data.draw(param_values(KINDS["rim"], shape_only=True)))
+    P = np.array(rim.control_points(NumpyMath(), values))
+    back = rim.point_values(P, values["radius"])
+    assert back.keys() == {p.name for p in rim.POINT_PARAMS}
+    assert all(back[name] == pytest.approx(values[name], abs=1e-12) for name in back)
+    assert rim.curve_problems(P, values["radius"]) == []
+
+
+def default_rim_points():
+    values = KINDS["rim"].values()
+    return np.array(rim.control_points(NumpyMath(), values)), values["radius"]
+
+
+def test_rim_curve_problems_name_the_point_and_what_is_out_of_range():
+    P, radius = default_rim_points()
+    far, turned, high = P.copy(), P.copy(), P.copy()
+    far[2] *= [2.0, 2.0, 1.0]                      # point 3 at 1.6 radii
+    c, s = np.cos(np.radians(20)), np.sin(np.radians(20))
+    turned[4, :2] = turned[4, :2] @ np.array([[c, s], [-s, c]])  # point 5 turned 20°
+    high[6, 2] = radius                            # point 7 one radius high
+    assert rim.curve_problems(far, radius) == [
+        "point 3 is 1.60× the radius from the axis (the rim takes 0.6× to 1.4×)"]
+    assert rim.curve_problems(turned, radius) == [
+        "point 5 is turned +20° from its place at 180° (the rim takes ±15°)"]
+    assert rim.curve_problems(high, radius) == [
+        "point 7 is +1.00× the radius high (the rim takes -0.6× to 0.6×)"]
+
+
+def test_a_self_crossing_rim_curve_is_named_where_it_doubles_back():
+    P, radius = default_rim_points()
+    crossed = P.copy()
+    crossed[[3, 4]] = crossed[[4, 3]]              # points 4 and 5 swapped
+    found = rim.curve_problems(crossed, radius)
+    assert found[0].startswith("the curve doubles back near point 4")
+    assert any("point 4 is turned" in text for text in found[1:])
+    # a curve run clockwise doubles back everywhere
+    assert rim.curve_problems(P[::-1], radius)[0].startswith("the curve doubles back")
+
+
+@pytest.mark.parametrize("name", ["rim", "twisted_rim"])
+@settings(max_examples=12, deadline=None)
+@given(data=st.data())
+def test_rim_with_every_point_turned_to_its_limit_stays_clear_of_itself(name, data):
+    """The width cap shrinks with the turns: the measured worst cases have
+    every point at a corner of the box, turned to the limit, the width wide
+    open, the ribbon upright or flat."""
+    kind = KINDS[name]
+    corners = st.sampled_from
+    values = {"width": kind.param("width").max, "radius": 1.0, **FINE,
+              "tilt": data.draw(corners([-np.pi / 2, 0.0, np.pi / 2]))}
+    for k in range(rim.POINTS):
+        out, turn, up = rim.point_params(k)
+        values[out.name] = data.draw(corners([out.min, out.max]))
+        values[turn.name] = data.draw(corners([turn.min, turn.max]))
+        values[up.name] = data.draw(corners([up.min, up.max]))
+    fm = reference_mesh(kind, values)
+    assert not has_self_intersections(fm.mesh.vertices, fm.mesh.triangles()), values
