@@ -16,8 +16,8 @@ written in millimetres. A feature is created in a fresh empty scene from its
 Geometry Nodes group and built by the core pipeline as a printable test
 piece, in model units. The first form needs the bpy module; under ``blender
 -b --python`` the arguments after ``--`` are used. Exit status as the core
-CLI: 0 success, 1 a print check failed (nothing written unless
---allow-invalid), 2 bad input (one ``error:`` line on stderr).
+CLI: 0 success, 1 a print check failed (nothing written; with
+--allow-invalid written anyway, status 0), 2 bad input (one ``error:`` line on stderr).
 """
 
 import argparse

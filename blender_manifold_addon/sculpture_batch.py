@@ -198,10 +198,10 @@ def build_all(args, progress=None):
         if not solid.get("valid"):
             for problem in solid.get("problems", []):
                 print(f"check failed: {coll.name}: {problem}", file=sys.stderr)
-            status = 1
+            status = 0 if args.allow_invalid else 1
         if solid.get("valid") or args.allow_invalid:
             write_outputs(coll, args, many)
         reports.append(report)
-    if args.blend and (status == 0 or args.allow_invalid):
+    if args.blend and status == 0:
         save_blend(args.blend)
     return status, reports

@@ -1,7 +1,7 @@
 """Command line: ``python -m blender_manifold_addon.core INPUT.obj [options]``.
 
-Exit status: 0 success, 1 a print check failed (nothing written unless
---allow-invalid), 2 bad input (one ``error:`` line on stderr, nothing
+Exit status: 0 success, 1 a print check failed (nothing written; with
+--allow-invalid the output is written and the status is 0), 2 bad input (one ``error:`` line on stderr, nothing
 written)."""
 
 import argparse
@@ -35,7 +35,8 @@ def add_build_options(p):
     p.add_argument("--no-intersections", action="store_true",
                    help="skip the self-intersection check")
     p.add_argument("--allow-invalid", action="store_true",
-                   help="write output even when a print check fails")
+                   help="write the output and exit 0 even when a print check fails "
+                        "(the failures are still listed)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -123,4 +124,4 @@ def run_build(mesh, args, thickness, source):
     if args.json:
         json.dump(result.as_dict(), sys.stdout, indent=1)
         print()
-    return 0 if ok else 1
+    return 0 if ok or args.allow_invalid else 1

@@ -132,7 +132,8 @@ def test_failed_print_check_exits_1_and_keeps_the_previous_file(tmp_path):
     assert stl.read_bytes() == b"a previous good file"
     run = batch(SMALLEST, "--levels", 1, "--thickness", 40, "--stl", stl, "--allow-invalid",
                 "--quiet")
-    assert run.returncode == 1
+    assert run.returncode == 0
+    assert [line for line in run.stderr.splitlines() if line.startswith("check failed:")]
     assert stl.read_bytes() != b"a previous good file"
 
 

@@ -100,4 +100,5 @@ def test_failed_check_exits_1_and_writes_nothing(tmp_path):
     assert not stl.exists()
     forced = cli(obj, "--levels", 1, "--thickness", 1, "--stl", stl, "--no-intersections",
                  "--allow-invalid")
-    assert forced.returncode == 1 and stl.exists()
+    assert forced.returncode == 0 and stl.exists()
+    assert "fold" in forced.stderr
