@@ -113,6 +113,21 @@ def _message(layout, text, icon):
         col.label(text=line, icon=icon if i == 0 else "BLANK1")
 
 
+def _draw_rim_curve(layout, obj):
+    """The rim's curve: edit it, what keeps the rim from following it."""
+    row = layout.row(align=True)
+    if rim_curve.curve_data(obj) is None:
+        row.operator("object.manifold_edit_rim_curve", text="Make Curve", icon="CURVE_DATA")
+        return
+    row.operator("object.manifold_edit_rim_curve", text="Edit Curve", icon="EDITMODE_HLT")
+    row.operator("object.manifold_free_rim_curve", text="", icon="UNLINKED")
+    found = features.problems(obj)
+    for text in found:
+        _message(layout, text.removeprefix(f"{obj.name}: "), "ERROR")
+    if found:
+        layout.operator("object.manifold_snap_rim_curve", icon="SNAP_ON")
+
+
 class SidebarPanel:
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
@@ -144,7 +159,7 @@ class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
         box = layout.box()
         box.label(text=obj.name, icon=kind.icon)
         if rim_curve.has_curve(kind):
-            self.draw_curve(box, obj)
+            _draw_rim_curve(box, obj)
         col = box.column()
         col.use_property_split = True
         col.use_property_decorate = False
@@ -153,21 +168,6 @@ class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
             col.prop(modifier, path, text=label)
         if sculpture.of_object(obj) is None:
             box.label(text="Not in a sculpture: New Sculpture takes it in", icon="INFO")
-
-    @staticmethod
-    def draw_curve(layout, obj):
-        """The rim's curve: edit it, what keeps the rim from following it."""
-        row = layout.row(align=True)
-        if rim_curve.curve_data(obj) is None:
-            row.operator("object.manifold_edit_rim_curve", text="Make Curve", icon="CURVE_DATA")
-            return
-        row.operator("object.manifold_edit_rim_curve", text="Edit Curve", icon="EDITMODE_HLT")
-        row.operator("object.manifold_free_rim_curve", text="", icon="UNLINKED")
-        found = features.problems(obj)
-        for text in found:
-            _message(layout, text.removeprefix(f"{obj.name}: "), "ERROR")
-        if found:
-            layout.operator("object.manifold_snap_rim_curve", icon="SNAP_ON")
 
 
 class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):

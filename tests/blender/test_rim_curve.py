@@ -224,3 +224,54 @@ def test_free_control_points_gives_the_sliders_back(m):
     # Make Curve links a new one through the current control points
     assert bpy.ops.object.manifold_edit_rim_curve() == {"FINISHED"}
     assert m.features.get_params(obj)["out_1"] == pytest.approx(0.9, abs=1e-6)
+
+
+def test_the_features_panel_shows_the_rim_while_its_curve_is_edited(m):
+    from test_ui_live_export import draw, operators, texts
+    panel = load("ui").VIEW3D_PT_manifold_features
+    obj = make(m, "rim")
+    edit_points(m.rim_curve.curve_object(obj), [2])
+    log = draw(panel)
+    assert obj.name in texts(log)
+    assert {"object.manifold_edit_rim_curve", "object.manifold_free_rim_curve"} <= set(
+        operators(log))
+    assert "object.manifold_snap_rim_curve" not in operators(log)
+    bpy.ops.transform.translate(value=(-1.8, -0.4, 0.0), orient_type="LOCAL")
+    log = draw(panel)
+    assert any(t.startswith("the curve doubles back near point") for t in texts(log))
+    assert "object.manifold_snap_rim_curve" in operators(log)
+
+
+def test_editing_the_curve_rebuilds_a_live_sculpture(m):
+    from test_sculpture import result_points
+    sculpture, live = load("sculpture"), load("live")
+    coll = sculpture.new("Sculpture")
+    sculpture.settings(coll).levels = 1
+    obj = m.features.create(m.kinds["rim"], {"segments": 16}, collection=coll)
+    sculpture.build(coll)
+    live.remember(coll)
+    bpy.context.view_layer.update()
+    live.rebuild_pending()
+    before = result_points(sculpture, coll).copy()
+    edit_points(m.rim_curve.curve_object(obj), [0])
+    bpy.ops.transform.translate(value=(0.0, 0.0, 0.3), orient_type="LOCAL")
+    bpy.context.view_layer.update()
+    assert live.pending() == [coll]
+    assert live.rebuild_pending() == [coll]
+    assert sculpture.settings(coll).last_error == ""
+    after = result_points(sculpture, coll)
+    assert len(after) == len(before) and np.abs(after - before).max() > 0.1
+
+
+def test_batch_sets_a_rims_control_points():
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+    run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", "--feature",
+                          "twisted_rim", "--set", "turn_3=0.2", "--set", "out_4=1.3",
+                          "--levels", "1", "--json", "--quiet"],
+                         cwd=Path(__file__).resolve().parents[2], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    assert (report["borders"], report["sides"], report["solid"]["valid"]) == (1, 1, True)
