@@ -1,0 +1,123 @@
+"""Shared construction of the *Interruption* family (section 4 and 7): a
+foot funnel, a vessel wall rising from it to a rim, and tunnels through the
+wall, all joined by one connecting patch.
+
+The wall is a grid of rings (rows) from the funnel's top loop to the rim's
+lower edge. Rows are closed loops of free vertices, spaced evenly by arc
+length, so the grid's quads are about equally long all round. Where a tunnel
+ends on the wall a square block of cells is left out, and the block's border
+(4k vertices) is joined to the tunnel's end loop (4k vertices) by one row of
+quads: Séquin's "first quad faces" (Fig. 8c) around each passage.
+"""
+
+import numpy as np
+
+from ..modeling import Sculpt
+
+
+def superellipse(half_x, half_y, power, count, z):
+    """``count`` points spaced evenly along |x/a|^p + |y/b|^p = 1 at height
+    ``z``, the first on +x, going counter-clockwise (as feature ports do)."""
+    t = np.linspace(0.0, 2.0 * np.pi, 721)
+    c, s = np.cos(t), np.sin(t)
+    dense = np.stack([half_x * np.sign(c) * np.abs(c) ** (2.0 / power),
+                      half_y * np.sign(s) * np.abs(s) ** (2.0 / power)], axis=1)
+    length = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))]
+    at = np.linspace(0.0, length[-1], count, endpoint=False)
+    x, y = np.interp(at, length, dense[:, 0]), np.interp(at, length, dense[:, 1])
+    return np.stack([x, y, np.full(count, float(z))], axis=1)
+
+
+def matching_slots(points, loop):
+    """The slot of ``loop`` to join to each of ``points`` (two loops of the
+    same length): the cyclic shift and direction that keep them closest."""
+    n = len(loop)
+    best = None
+    for order in (np.arange(n), -np.arange(n)):
+        for shift in range(n):
+            slots = (order + shift) % n
+            cost = np.linalg.norm(points - loop[slots], axis=1).sum()
+            if best is None or cost < best[0]:
+                best = cost, slots
+    return best[1]
+
+
+class Sheet:
+    """One connecting patch being assembled: points (free positions or port
+    vertices) and faces over their indices."""
+
+    def __init__(self, sculpt):
+        self.sculpt = sculpt
+        self.points = []
+        self.faces = []
+
+    def free(self, positions):
+        first = len(self.points)
+        self.points += [tuple(map(float, p)) for p in positions]
+        return np.arange(first, len(self.points))
+
+    def port(self, obj, port, slots=None):
+        """Indices of a feature port's vertices (all of them, or ``slots``)."""
+        if slots is None:
+            slots = range(self.sculpt.port_length(obj, port))
+        first = len(self.points)
+        self.points += [Sculpt.on_port(obj, port, int(k)) for k in slots]
+        return np.arange(first, len(self.points))
+
+    def quads(self, lower, upper, skip=()):
+        """Quads between two rings of equal length, column by column."""
+        n = len(lower)
+        for j in range(n):
+            if j not in skip:
+                self.faces.append([lower[j], lower[(j + 1) % n], upper[(j + 1) % n], upper[j]])
+
+    def widen(self, lower, upper):
+        """A ring of pentagons from ``lower`` to a ring twice as long: each
+        lower edge meets two upper edges."""
+        n = len(lower)
+        for j in range(n):
+            self.faces.append([lower[j], lower[(j + 1) % n], upper[(2 * j + 2) % (2 * n)],
+                               upper[2 * j + 1], upper[2 * j]])
+
+    def build(self):
+        self.sculpt.patch(self.points, self.faces)
+
+
+def block_border(col, row, size, n):
+    """(ring, column) of the border vertices of the ``size``² block of cells
+    whose lower left corner is (``col``, ``row``) on rings of ``n``, in
+    cyclic order."""
+    ring = [(row, col + k) for k in range(size)]
+    ring += [(row + k, col + size) for k in range(size)]
+    ring += [(row + size, col + size - k) for k in range(size)]
+    ring += [(row + size - k, col) for k in range(size)]
+    return [(r, c % n) for r, c in ring]
+
+
+def block_cells(col, row, size, n):
+    """(ring, column) of every cell of a block, columns wrapped."""
+    return {(row + i, (col + j) % n) for i in range(size) for j in range(size)}
+
+
+def round_border(rings, border, pull):
+    """Move a hole's border (in ``rings``, in place) part of the way
+    (``pull``) from its square towards a circle about its centre, in its
+    best-fitting plane, so that the hole opens round."""
+    points = np.array([rings[r][c] for r, c in border])
+    centre = points.mean(axis=0)
+    offset = points - centre
+    normal = np.linalg.svd(offset)[2][2]
+    along = offset @ normal
+    flat = offset - np.outer(along, normal)
+    length = np.linalg.norm(flat, axis=1)
+    scale = (1 - pull) + pull * length.mean() / length
+    for (r, c), o, a, f in zip(border, offset, along, flat * scale[:, None]):
+        rings[r][c] = centre + f + a * normal
+    return centre
+
+
+def join_tunnel_end(sheet, border, tunnel, port):
+    """One row of quads from a hole's border to a tunnel's end loop."""
+    positions = np.array([sheet.points[i] for i in border])
+    slots = matching_slots(positions, sheet.sculpt.port_points(tunnel, port))
+    sheet.quads(border, sheet.port(tunnel, port, slots))
