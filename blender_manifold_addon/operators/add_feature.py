@@ -19,6 +19,15 @@ def _property(param):
     return bpy.props.FloatProperty(subtype=SUBTYPES[param.unit], **common)
 
 
+def select_only(context, obj):
+    """Make ``obj`` the one selected object, and the active one."""
+    for other in context.selected_objects:
+        other.select_set(False)
+    obj.hide_set(False)
+    obj.select_set(True)
+    context.view_layer.objects.active = obj
+
+
 class AddFeature:
     """Shared behaviour; ``kind_name`` is set per generated class."""
     bl_options = {"REGISTER", "UNDO"}
@@ -27,12 +36,9 @@ class AddFeature:
     def execute(self, context):
         kind = KINDS[self.kind_name]
         values = {p.name: getattr(self, p.name) for p in kind.params}
-        for obj in context.selected_objects:
-            obj.select_set(False)
         obj = features.create(kind, values, location=context.scene.cursor.location.copy(),
                               collection=context.collection)
-        obj.select_set(True)
-        context.view_layer.objects.active = obj
+        select_only(context, obj)
         return {"FINISHED"}
 
 
@@ -104,11 +110,7 @@ class OBJECT_OT_manifold_edit_rim_curve(RimCurveOperator, bpy.types.Operator):
         _to_object_mode(context)
         curve = rim_curve.link(obj, features.get_params(obj), features.input_paths(obj),
                                context.collection)
-        for other in context.selected_objects:
-            other.select_set(False)
-        curve.hide_set(False)
-        curve.select_set(True)
-        context.view_layer.objects.active = curve
+        select_only(context, curve)
         bpy.ops.object.mode_set(mode="EDIT")
         return {"FINISHED"}
 
@@ -142,8 +144,7 @@ class OBJECT_OT_manifold_free_rim_curve(RimCurveOperator, bpy.types.Operator):
         obj = curve_rim(context)
         _to_object_mode(context)
         rim_curve.free(obj, features.input_paths(obj))
-        obj.select_set(True)
-        context.view_layer.objects.active = obj
+        select_only(context, obj)
         return {"FINISHED"}
 
 
