@@ -146,12 +146,15 @@ def disk_frame(centre, forward):
     return m
 
 
-def disk(s, name, centre, forward, size=1.0, **params):
-    """A Dyck disk of ``size`` times the ring's standard proportions."""
-    shape = {"disk_radius": 1.2, "stub_radius": 0.24, "stub_length": 0.7, "separation": 0.8}
-    shape = {k: v * size for k, v in shape.items()}
+def disk_shape(size):
+    """A Dyck disk's parameters, ``size`` times the rings' proportions."""
+    return {"disk_radius": 1.2 * size, "stub_radius": 0.24 * size,
+            "stub_length": 0.7 * size, "separation": 0.8 * size}
+
+
+def disk(s, name, centre, forward, size=1.0):
     return s.feature("dyck_disk", name=name, matrix=disk_frame(centre, forward),
-                     **shape, **params)
+                     **disk_shape(size))
 
 
 def chain(s, placements):

@@ -1,0 +1,86 @@
+"""Five Dyck disks, each 10% smaller than the last, on a logarithmic spiral through 300°, closed by a bulb: single-sided.
+
+Section 8, Fig. 19: Hild avoids rigid symmetry, so the disks of
+``dyck_ring_5`` shrink by 10% from one to the next and stand on a
+logarithmic spiral (the whole chain is self-similar: each disk is the last
+one scaled by 0.9 and turned 75° about the axis) that sweeps through 300°.
+The remaining 60° is a ``bulb``: the convenient way to join the last,
+smallest disk's up stub to the first, largest disk's down stub, which have
+rather different diameters. Short tubes join the bulb to both stubs.
+
+Topology: as for the ring, each disk is χ = -1 with three borders; the four
+tubes between disks, the bulb and its two tubes are annuli (χ = 0) glued
+along circles, so they only close stub ends. χ = -5, b = 5 (the rims). The
+loop runs through five disks, entering each on the other side from the one
+it left the last by, so it turns the surface over an odd number of times:
+s = 1, genus (2 - χ - b)/s = (2 + 5 - 5)/1 = 2, the same surface as
+``dyck_ring_5`` (the paper gives no numbers for it).
+"""
+
+import math
+
+import numpy as np
+
+from ..modeling import Sculpt
+from .dyck_ring_parts import chain, disk_shape, odd_ring_topology, port_end, tube
+
+TITLE = "Spiral of five Dyck disks"
+SECTION = 8
+DISKS = 5
+EXPECT = odd_ring_topology(DISKS)
+LEVELS = 3
+VIEW = {"elevation": 60.0, "azimuth": 15.0}
+#: each disk is this times the one before
+SHRINK = 0.9
+#: each disk owns a 60° sector of the spiral, at its middle: five sectors
+#: sweep 300°, the bulb fills the last 60° between the fifth and the first
+STEP = math.radians(60.0)
+#: the first disk's distance from the spiral's centre
+START = 2.8
+#: the bulb's bend; the tubes to it turn the rest of the way to the stubs
+BEND = math.radians(85.0)
+#: how far beyond each stub the bulb starts (the tube between them)
+GAP = 0.5
+
+
+def spiral_placements():
+    """(centre, forward, size) of each disk on r = START · SHRINK^(φ/STEP)."""
+    b = math.log(SHRINK) / STEP
+    out = []
+    for k in range(DISKS):
+        phi, r = (k + 0.5) * STEP, START * SHRINK ** k
+        c, s = math.cos(phi), math.sin(phi)
+        out.append(((r * c, r * s, 0.0), (b * c - s, b * s + c, 0.0), SHRINK ** k))
+    return out
+
+
+def bulb_between(s, a, b, **params):
+    """A bulb whose circular axis bends by ``BEND`` from ``GAP`` beyond end
+    ``a`` to ``GAP`` before end ``b``, in the plane of that chord and a's
+    normal, leaning from the chord towards a's normal by half the bend."""
+    qa, qb = a.centre + GAP * a.normal, b.centre + GAP * b.normal
+    chord = np.linalg.norm(qb - qa)
+    along = (qb - qa) / chord
+    bend = BEND
+    w = a.normal - (a.normal @ along) * along
+    w /= np.linalg.norm(w)
+    # the bulb starts along its local z and curves towards local x
+    z = math.cos(bend / 2) * along + math.sin(bend / 2) * w
+    x = math.sin(bend / 2) * along - math.cos(bend / 2) * w
+    m = np.eye(4)
+    m[:3, :3] = np.column_stack([x, np.cross(z, x), z])
+    m[:3, 3] = qa
+    length = chord * (bend / 2) / math.sin(bend / 2)
+    return s.feature("bulb", name="Bulb", matrix=m, length=length, bend=bend, **params)
+
+
+def build():
+    s = Sculpt("Dyck Spiral", levels=LEVELS, thickness_mm=1.6, mm_per_unit=16.0)
+    disks = chain(s, spiral_placements())
+    last, first = port_end(s, disks[-1], "stub_1_up"), port_end(s, disks[0], "stub_2_down")
+    small, large = (disk_shape(SHRINK ** k)["stub_radius"] for k in (DISKS - 1, 0))
+    bulb = bulb_between(s, last, first, end_radius_a=small, end_radius_b=large,
+                        bulge_radius=0.75, segments=len(last.points), rings=12)
+    tube(s, last, port_end(s, bulb, "end_a"))
+    tube(s, port_end(s, bulb, "end_b"), first)
+    return s.collection
