@@ -1,5 +1,7 @@
 """Twisted rim: the rim's free-form B-spline ribbon (see ``rim``) turning by
 an odd number of half-turns, 2·twists + 1, at a steady rate around the loop.
+It has the rim's control points, and in Blender the rim's curve object that
+drives them (``rim_curve``).
 
 A kind's topology must not depend on its parameters, so the half-twisted rim
 is a kind of its own rather than an even/odd switch on ``rim``: with an odd
