@@ -11,6 +11,7 @@ import numpy as np
 
 from .graph import relabel
 from .intersect import self_intersections
+from .thicken import patches
 
 
 @dataclass
@@ -152,10 +153,17 @@ def shell_genera(mesh, label, n):
     return (2 - (v - e2 / 2 + f)) / 2
 
 
-def check_solid(solid, surface, topology, *, intersections=True, progress=None):
-    """Run every print check on ``solid``, built from the subdivided
-    ``surface`` (a ``subdivide.Level``) of the control mesh whose
-    classification is ``topology``."""
+#: patches for the self-intersection test are faces of the level this many
+#: subdivision steps before the last (or the last level's faces)
+PATCH_STEPS = 2
+
+
+def check_solid(solid, surface, topology, *, levels=None, intersections=True, progress=None):
+    """Run every print check on ``solid``, built from the ``surface`` (a
+    ``subdivide.Level``) of the control mesh whose classification is
+    ``topology``, subdivided ``levels`` times. Knowing ``levels`` lets the
+    self-intersection test clear whole patches of the surface at once (once
+    manifold3d has confirmed that the solid is closed and oriented)."""
     positions, he, sides = surface.positions, surface.he, surface.sides
     problems = []
     mesh = solid.mesh
@@ -203,7 +211,11 @@ def check_solid(solid, surface, topology, *, intersections=True, progress=None):
     if intersections:
         if progress:
             progress("checking self-intersections", 0.6)
-        pairs = self_intersections(mesh.vertices, triangles)
+        groups = None
+        if levels is not None and status == "NoError":
+            block = 4 ** min(max(levels - 1, 0), PATCH_STEPS)
+            groups = patches(solid, he, surface.sides, block)
+        pairs = self_intersections(mesh.vertices, triangles, patches=groups)
         src = solid.source_face[tri_face[pairs]].reshape(-1, 2)
         inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}
         if len(pairs):

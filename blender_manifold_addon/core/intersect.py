@@ -34,6 +34,8 @@ other's plane. Zero-area triangles (height within the tolerance) have no
 plane and are skipped; validation rejects them on input (``ZeroAreaFaceError``).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .errors import BadFaceIndexError, NonFiniteVertexError
@@ -53,7 +55,7 @@ _NOISE = 64 * np.finfo(float).eps
 _AXIS_CELLS = 1 << 20
 
 
-def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL):
+def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, patches=None):
     """Pairs of triangles that intersect.
 
     ``vertices`` (V, 3) float, ``triangles`` (T, 3) int. Returns a sorted
@@ -66,11 +68,22 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL):
     exactly one vertex are reported only if they intersect somewhere other
     than that shared vertex. Triangles that touch without sharing vertices
     are reported; ``rel_tol`` (times the largest side of the bounding box)
-    is how close counts as touching."""
-    geo = _Geometry(vertices, triangles, rel_tol)
+    is how close counts as touching.
+
+    ``patches`` (a ``Patches``, for the boundary of a closed, consistently
+    oriented solid) lets whole groups of pairs be cleared at once; see
+    ``Patches`` for what is then not tested."""
+    vertices, triangles = _validated(vertices, triangles)
+    allowed = size = rows = None
+    if patches is not None and len(triangles):
+        rows, allowed, size = _unresolved(vertices, triangles, patches, rel_tol)
+    geo = _Geometry(vertices, triangles, rel_tol, rows=rows, size=size)
     found = []
     n_found = 0
     for i, j in _candidate_pairs(geo):
+        if allowed is not None:
+            keep = np.flatnonzero(allowed(geo.ids[i], geo.ids[j]))
+            i, j = i[keep], j[keep]
         i, j = _narrow_phase(geo, i, j)
         if i.size:
             i, j = geo.ids[i], geo.ids[j]
@@ -81,7 +94,7 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL):
     if not found:
         return np.empty((0, 2), dtype=np.int64)
     pairs = np.concatenate(found)
-    n = np.int64(geo.n_tri)
+    n = np.int64(len(triangles))
     keys = np.unique(pairs[:, 0] * n + pairs[:, 1])
     pairs = np.stack([keys // n, keys % n], axis=1)
     return pairs if max_pairs is None else pairs[:max_pairs]
@@ -93,86 +106,51 @@ def has_self_intersections(vertices, triangles, *, rel_tol=REL_TOL):
     return len(self_intersections(vertices, triangles, max_pairs=1, rel_tol=rel_tol)) > 0
 
 
-class _Geometry:
-    """Arrays for the triangles that have a plane, in the order of the grid
-    cell of their box's low corner: neighbours in space are then neighbours
-    in memory, which makes the pair tests' gathers cache-friendly. Row ``r``
-    is input triangle ``ids[r]``.
+def _validated(vertices, triangles):
+    """(V, 3) float64 vertices and (T, 3) int64 triangles; raises on indices
+    out of range and on non-finite vertices that a triangle uses."""
+    vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
+    tri = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    if len(tri) and (tri.min() < 0 or tri.max() >= len(vertices)):
+        bad = ((tri < 0) | (tri >= len(vertices))).any(axis=1)
+        raise BadFaceIndexError(np.flatnonzero(bad), len(vertices))
+    if not np.isfinite(vertices).all():
+        bad = ~np.isfinite(vertices).all(axis=1)
+        used = np.unique(tri)
+        if bad[used].any():
+            raise NonFiniteVertexError(used[bad[used]])
+    return vertices, tri
 
-    Arrays are (component, row): the pair tests gather columns and then work
-    on contiguous rows, several times faster than on the strided columns of
-    (row, component) arrays."""
 
-    def __init__(self, vertices, triangles, rel_tol):
-        vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
-        tri = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
-        self.n_tri = len(tri)
-        self.ids = np.arange(0)
-        if not len(tri):
-            return
-        tri = [np.ascontiguousarray(tri[:, c]) for c in range(3)]
-        if min(t.min() for t in tri) < 0 or max(t.max() for t in tri) >= len(vertices):
-            bad = np.zeros(len(tri[0]), dtype=bool)
-            for t in tri:
-                bad |= (t < 0) | (t >= len(vertices))
-            raise BadFaceIndexError(np.flatnonzero(bad), len(vertices))
-        xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
-        p = [[np.take(xyz[k], tri[c]) for k in range(3)] for c in range(3)]  # corner, axis
-        if not all(np.isfinite(x).all() for x in xyz):
-            bad = ~np.isfinite(vertices).all(axis=1)
-            used = np.unique(np.concatenate(tri))
-            if bad[used].any():
-                raise NonFiniteVertexError(used[bad[used]])
-        lo = [np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
-        hi = [np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
-        # Centring halves the coordinates' magnitude and so their rounding error.
-        size = 0.0
-        for k in range(3):
-            low, high = lo[k].min(), hi[k].max()
-            size = max(size, float(high - low))
-            for x in (p[0][k], p[1][k], p[2][k], lo[k], hi[k]):
-                x -= (low + high) / 2
-        self.eps = max(rel_tol, _NOISE) * size
-        self.noise = _NOISE * size
-        n, area2, longest = _normals(p)
-        # Only triangles with a well-defined plane: height above the tolerance.
-        keep = np.flatnonzero(area2 > self.eps * longest)
-        del longest
-        if not keep.size:
-            return
-        lo, hi = _gather(lo, keep), _gather(hi, keep)
+class _Grid:
+    """Boxes (3, M) ``lo`` to ``hi`` on a uniform grid, in the order of the
+    cell of their low corner: neighbours in space are then neighbours in
+    memory, which makes later gathers cache-friendly. Row ``r`` is box
+    ``ids[r]``; ``order`` is the permutation that sorted the input."""
+
+    def __init__(self, lo, hi, ids, size):
         # The grid's extent, with a margin for the rounding of float32 boxes.
         margin = size * 2.0 ** -20
         self.origin = lo.min(axis=1)[:, None] - margin
         self.span = float(np.max(hi.max(axis=1) - self.origin[:, 0])) + margin
-        # Cells a little larger than a typical triangle's box, so most boxes
-        # span at most two cells per axis (the fast case of _cell_entries) and
-        # a cell holds a few triangles; the median ignores the few large ones,
-        # which move to coarser levels. Never so small that a key overflows.
+        # Cells a little larger than a typical box, so most boxes span at
+        # most two cells per axis (the fast case of _cell_entries) and a cell
+        # holds a few boxes; the median ignores the few large ones, which
+        # move to coarser levels. Never so small that a key overflows.
         extent = hi - lo
         typical = np.median(np.maximum(np.maximum(extent[0], extent[1]), extent[2]))
         del extent
         self.cell = max(1.25 * float(typical), self.span / (_AXIS_CELLS - 2),
                         np.finfo(float).tiny)
         cells_lo, cells_hi = self.cell_range(lo, hi, self.cell)
-        order = np.argsort(self.keys(cells_lo, self.cell), kind="stable")
-        self.ids = ids = keep[order]
+        self.order = order = np.argsort(self.keys(cells_lo, self.cell), kind="stable")
+        self.ids = ids[order]
         self.cells_lo = np.take(cells_lo, order, axis=1)
         self.cells_hi = np.take(cells_hi, order, axis=1)
         # Conservative float32 boxes: half the memory traffic in the box filter.
         self.boxes = np.concatenate(
             [np.nextafter(np.take(lo, order, axis=1).astype(np.float32), np.float32(-np.inf)),
              np.nextafter(np.take(hi, order, axis=1).astype(np.float32), np.float32(np.inf))])
-        del lo, hi, cells_lo, cells_hi
-        # Gathers go straight into the final arrays: no stacked copies. Vertex
-        # indices are only compared, so int32 does when it can hold them.
-        self.tri = _gather(tri, ids, np.int32 if len(vertices) < 2 ** 31 else np.int64)
-        self.corners = _gather([p[c][k] for c in range(3) for k in range(3)], ids)
-        # unit normal and offset, so a signed distance is one dot product
-        # (row 3 holds twice the area until it becomes the offset)
-        self.plane = _gather([n[0], n[1], n[2], area2], ids)
-        self.plane[:3] /= self.plane[3]
-        self.plane[3] = _dot(self.plane, self.corners[:3])
 
     def cell_range(self, lo, hi, h):
         """Integer coordinates (3, M) of the cells of size h holding lo and hi."""
@@ -181,7 +159,7 @@ class _Geometry:
 
     def coarse_cell_range(self, rows, h):
         """Cell ranges (3, M) of ``rows`` on a coarser grid, from the boxes:
-        any box containing the triangle will do."""
+        any box containing the original one will do."""
         boxes = np.take(self.boxes, rows, axis=1)
         return self.cell_range(boxes[:3], boxes[3:], h)
 
@@ -192,6 +170,70 @@ class _Geometry:
         """Row-major keys of integer cell coordinates on the grid of size h."""
         n = self.n_axis(h)
         return (cells[0] * n + cells[1]) * n + cells[2]
+
+
+def box_pairs(lo, hi, size):
+    """Pairs ``(i, j)``, ``i < j``, of boxes (3, M) whose closed boxes overlap
+    (or miss by no more than the float32 rounding of their corners)."""
+    if lo.shape[1] < 2:
+        return np.empty((2, 0), dtype=np.int64)
+    grid = _Grid(lo, hi, np.arange(lo.shape[1]), size)
+    pairs = [grid.ids[np.stack(c)] for c in _candidate_pairs(grid)]
+    pairs = np.concatenate(pairs, axis=1) if pairs else np.empty((2, 0), dtype=np.int64)
+    return np.sort(pairs, axis=0)
+
+
+class _Geometry(_Grid):
+    """Arrays for the triangles that have a plane, on the grid of their
+    boxes (see ``_Grid``); ``rows``, where given, picks the triangles to
+    keep, and ``size`` then sets the tolerance (the whole model's size).
+
+    Arrays are (component, row): the pair tests gather columns and then work
+    on contiguous rows, several times faster than on the strided columns of
+    (row, component) arrays."""
+
+    def __init__(self, vertices, triangles, rel_tol, rows=None, size=None):
+        vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
+        tri = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+        if rows is not None:
+            tri = tri[rows]
+        self.ids = np.arange(0)
+        if not len(tri):
+            return
+        tri = [np.ascontiguousarray(tri[:, c]) for c in range(3)]
+        xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
+        p = [[np.take(xyz[k], tri[c]) for k in range(3)] for c in range(3)]  # corner, axis
+        lo = [np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
+        hi = [np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
+        # Centring halves the coordinates' magnitude and so their rounding error.
+        span = 0.0
+        for k in range(3):
+            low, high = lo[k].min(), hi[k].max()
+            span = max(span, float(high - low))
+            for x in (p[0][k], p[1][k], p[2][k], lo[k], hi[k]):
+                x -= (low + high) / 2
+        size = span if size is None else size
+        self.eps = max(rel_tol, _NOISE) * size
+        self.noise = _NOISE * size
+        n, area2, longest = _normals(p)
+        # Only triangles with a well-defined plane: height above the tolerance.
+        keep = np.flatnonzero(area2 > self.eps * longest)
+        del longest
+        if not keep.size:
+            return
+        super().__init__(_gather(lo, keep), _gather(hi, keep),
+                         keep if rows is None else rows[keep], size)
+        del lo, hi
+        rows = keep[self.order]
+        # Gathers go straight into the final arrays: no stacked copies. Vertex
+        # indices are only compared, so int32 does when it can hold them.
+        self.tri = _gather(tri, rows, np.int32 if len(vertices) < 2 ** 31 else np.int64)
+        self.corners = _gather([p[c][k] for c in range(3) for k in range(3)], rows)
+        # unit normal and offset, so a signed distance is one dot product
+        # (row 3 holds twice the area until it becomes the offset)
+        self.plane = _gather([n[0], n[1], n[2], area2], rows)
+        self.plane[:3] /= self.plane[3]
+        self.plane[3] = _dot(self.plane, self.corners[:3])
 
 
 def _normals(p):
@@ -278,7 +320,7 @@ def _cell_entries(geo, rows, h):
     if big.size:
         ex, ey, ez = np.take(ext, big, axis=1) + 1
         count = ex * ey * ez
-        local = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+        local = _ranks(count)
         ey, ez = np.repeat(ey, count), np.repeat(ez, count)
         dz = local % ez
         local //= ez
@@ -535,3 +577,212 @@ def _coplanar_edge(a, b, normal, shared_a, shared_b, eps):
     side_a = _cross(q - p, _corner(a, third_a) - p)
     side_b = _cross(q - p, _corner(b, np.argmin(shared_b, axis=0)) - p)
     return _dot(side_a, side_b) > 0
+
+
+# -------------------------------------------------------------------- patches
+
+# A region is certified only if every member triangle's unit normal has more
+# than this component along its axis ...
+_CONE_MARGIN = 0.01
+# ... and each boundary edge turns around its centre by more than this times
+# the lengths of its ends' projections (both far above rounding noise).
+_TURN_MARGIN = 1e-6
+
+
+@dataclass
+class Patches:
+    """The triangles of a closed, consistently oriented solid in patches,
+    and regions of patches that may be certified free of intersections as a
+    whole.
+
+    Patch ``p`` is triangles ``first[p]:first[p + 1]`` (never empty). Region
+    ``r`` is the patches ``member[region == r]``, to be seen along ``axis[r]``
+    (a unit vector) from ``center[r]``. Boundary edges: every edge of a
+    patch's triangles that a triangle of another patch shares, as
+    ``edge_verts`` (E, 2) in the patch's winding, with the patch
+    ``edge_patch`` and the one across ``edge_twin`` (-1 for none in a
+    region).
+
+    A region is certified (the criterion of Volino and Magnenat-Thalmann)
+    when (1) every member triangle's unit normal has a component above
+    ``_CONE_MARGIN`` along the axis and (2) seen along the axis, every edge
+    of the region's boundary (edges of members whose twin is no member)
+    turns strictly counter-clockwise around the centre, by 2π in all.
+    Projected along the axis, the triangles then all keep their winding, so
+    a point of the plane is covered as often as the boundary winds around
+    it; the boundary is one simple loop winding once around the centre, so
+    nothing is covered twice: the projection is one-to-one on the region.
+    Two member triangles then meet only where they share a vertex or an
+    edge, which is no intersection (a triangle folded flat onto a
+    neighbour would be turned over, against (1)). Pairs within a certified
+    region are not tested at all, so near misses within the tolerance are
+    not reported there either: at that scale they cannot be told from the
+    mesh's own joins."""
+    first: np.ndarray
+    region: np.ndarray
+    member: np.ndarray
+    axis: np.ndarray
+    center: np.ndarray
+    edge_patch: np.ndarray
+    edge_twin: np.ndarray
+    edge_verts: np.ndarray
+
+
+def _ranks(count):
+    """Position of every item within its group, for groups of ``count``
+    consecutive items."""
+    return np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+
+
+def _contains(sorted_keys, keys):
+    """Which ``keys`` occur in ``sorted_keys``."""
+    if not len(sorted_keys):
+        return np.zeros(len(keys), dtype=bool)
+    pos = np.searchsorted(sorted_keys, keys).clip(max=len(sorted_keys) - 1)
+    return sorted_keys[pos] == keys
+
+
+def _region_table(region, member, n_patches, keep=None):
+    """(patch, k) table of the regions each patch is a member of (those in
+    ``keep``, where given), padded with -1."""
+    if keep is not None:
+        region, member = region[keep[region]], member[keep[region]]
+    order = np.argsort(member, kind="stable")
+    count = np.bincount(member, minlength=n_patches)
+    table = np.full((n_patches, max(int(count.max(initial=0)), 1)), -1, dtype=np.int64)
+    table[member[order], _ranks(count)] = region[order]
+    return table
+
+
+def _certified(vertices, patches, normal, cone):
+    """Which regions pass the test in ``Patches``, given each patch's mean
+    unit normal and the least component of its triangles' unit normals
+    along it."""
+    reg, mem, axis = patches.region, patches.member, patches.axis
+    n_r = len(axis)
+    # (1) each member's cone of normals within the half-space of the axis
+    c = _dot(axis[reg].T, normal[:, mem])
+    m = cone[mem]
+    cos = c * m - np.sqrt(np.clip(1 - c * c, 0, 1)) * np.sqrt(np.clip(1 - m * m, 0, 1))
+    good = (c > 0) & (m > 0) & (cos > _CONE_MARGIN)
+    ok = np.bincount(reg, weights=~good, minlength=n_r) == 0
+    # (2) the boundary: member edges whose twin is no member of the region
+    table = _region_table(reg, mem, normal.shape[1])
+    r = table[patches.edge_patch]
+    twin = patches.edge_twin
+    twin_regions = np.where((twin >= 0)[:, None], table[twin], -1)
+    edge = (r >= 0) & ~(r[:, :, None] == twin_regions[:, None, :]).any(axis=2)
+    item, slot = np.nonzero(edge)
+    r = r[item, slot]
+    u, c = axis[r].T, patches.center[r].T
+    ends = patches.edge_verts[item]
+    a = vertices[ends[:, 0]].T - c
+    b = vertices[ends[:, 1]].T - c
+    au, bu = _dot(a, u), _dot(b, u)
+    turn = _dot(u, _cross(a, b))
+    along = _dot(a, b) - au * bu
+    positive = turn > _TURN_MARGIN * np.sqrt((_dot(a, a) - au * au) * (_dot(b, b) - bu * bu))
+    total = np.bincount(r, weights=np.arctan2(turn, along), minlength=n_r)
+    ok &= np.bincount(r, weights=~positive, minlength=n_r) == 0
+    return ok & (np.abs(total - 2 * np.pi) < np.pi) & (np.bincount(r, minlength=n_r) > 0)
+
+
+def _frames(normal, along):
+    """Orthonormal frames (3 axes, 3 components, M): the first axis is
+    ``normal`` (3, M), the second ``along`` (3, M) made perpendicular to it."""
+    along = along - _dot(along, normal) * normal
+    along /= np.sqrt(_dot(along, along))
+    return np.stack([normal, along, _cross(normal, along)])
+
+
+def _separated(p, first, normal, i, j, eps):
+    """Which patch pairs (i, j) a plane separates by more than ``eps``, from
+    boxes in each patch's own frame: planes across either's mean normal,
+    across the first one's frame or across the line between their centres.
+    ``p[corner][axis]`` are the triangles' corners."""
+    used = np.unique(np.concatenate([i, j]))
+    count = np.diff(first)[used]
+    rows = np.repeat(first[used], count) + _ranks(count)
+    starts = np.cumsum(count) - count
+    # each patch's own frame, along the first edge of its first triangle
+    frame = _frames(normal[:, used], [p[1][k][first[used]] - p[0][k][first[used]]
+                                      for k in range(3)])
+    corners = [[np.take(p[c][k], rows) for k in range(3)] for c in range(3)]
+    lo, hi = np.empty((3, len(used))), np.empty((3, len(used)))
+    for axis in range(3):
+        f = [np.repeat(frame[axis, k], count) for k in range(3)]
+        proj = [_dot(corners[c], f) for c in range(3)]
+        lo[axis] = np.minimum.reduceat(np.minimum(np.minimum(proj[0], proj[1]), proj[2]), starts)
+        hi[axis] = np.maximum.reduceat(np.maximum(np.maximum(proj[0], proj[1]), proj[2]), starts)
+    at = np.searchsorted(used, [i, j])
+    centre = np.einsum("ap,akp->kp", (lo + hi) / 2, frame)
+    half = (hi - lo) / 2
+    # the two mean normals, and the line between the centres as seen along
+    # the first (it parts neighbours on one sheet)
+    line = centre[:, at[1]] - centre[:, at[0]]
+    n0 = frame[0][:, at[0]]
+    line -= _dot(line, n0) * n0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        line /= np.sqrt(_dot(line, line))
+    apart = np.zeros(len(i), dtype=bool)
+    for u in (n0, frame[0][:, at[1]], line, frame[1][:, at[0]], frame[2][:, at[0]]):
+        reach = [_dot(np.abs(np.einsum("kp,akp->ap", u, frame[:, :, x])), half[:, x]) for x in at]
+        gap = np.abs(_dot(u, centre[:, at[0]] - centre[:, at[1]]))
+        apart |= gap - reach[0] - reach[1] > eps
+    return apart
+
+
+def _unresolved(vertices, tri, patches, rel_tol):
+    """What is left to test once certified regions and separated patch pairs
+    are cleared: (triangle rows, test of which of their pairs, model size)."""
+    first = patches.first
+    n_p = len(first) - 1
+    count = np.diff(first)
+    starts = first[:-1]
+    xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
+    tri = [np.ascontiguousarray(tri[:, c]) for c in range(3)]
+    p = [[np.take(xyz[k], tri[c]) for k in range(3)] for c in range(3)]  # corner, axis
+    lo = np.array([np.minimum.reduceat(np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]), starts)
+                   for k in range(3)])
+    hi = np.array([np.maximum.reduceat(np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]), starts)
+                   for k in range(3)])
+    size = float(np.max(hi.max(axis=1) - lo.min(axis=1)))
+    eps = max(rel_tol, _NOISE) * size
+    lo -= eps
+    hi += eps
+    cross = _cross([p[1][k] - p[0][k] for k in range(3)], [p[2][k] - p[0][k] for k in range(3)])
+    normal = np.add.reduceat(cross, starts, axis=1)
+    normal /= np.sqrt(_dot(normal, normal))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cone = np.minimum.reduceat(_dot(cross, [np.repeat(n, count) for n in normal])
+                                   / np.sqrt(_dot(cross, cross)), starts)
+    del cross
+    certified = _certified(vertices, patches, normal, cone)
+    table = _region_table(patches.region, patches.member, n_p, keep=certified)
+    i, j = box_pairs(lo, hi, size)
+    shared = ((table[i][:, :, None] == table[j][:, None, :]) & (table[i] >= 0)[:, :, None])
+    keep = np.flatnonzero(~shared.any(axis=(1, 2)))
+    i, j = i[keep], j[keep]
+    if len(i):
+        keep = np.flatnonzero(~_separated(p, first, normal, i, j, eps))
+        i, j = i[keep], j[keep]
+    alone = np.flatnonzero(table[:, 0] < 0)
+    # the triangles of each pair's patches that reach into the other's box
+    own, other = np.concatenate([i, j, alone]), np.concatenate([j, i, alone])
+    rows = np.repeat(first[own], count[own]) + _ranks(count[own])
+    o = np.repeat(other, count[own])
+    reach = np.ones(len(rows), dtype=bool)
+    for k in range(3):
+        x = [np.take(p[c][k], rows) for c in range(3)]
+        reach &= (np.minimum(np.minimum(x[0], x[1]), x[2]) <= hi[k, o])
+        reach &= (np.maximum(np.maximum(x[0], x[1]), x[2]) >= lo[k, o])
+    rows = np.unique(rows[reach])
+    keys = np.unique(np.concatenate([np.minimum(i, j) * n_p + np.maximum(i, j),
+                                     alone * (n_p + 1)]))
+    label = np.repeat(np.arange(n_p), count)
+
+    def allowed(a, b):
+        la, lb = label[a], label[b]
+        return _contains(keys, np.minimum(la, lb) * n_p + np.maximum(la, lb))
+
+    return rows, allowed, size

@@ -106,7 +106,7 @@ def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, crea
         def check_progress(stage, fraction):
             if progress:
                 progress(stage, 0.6 + 0.4 * fraction)
-        result.report = check_solid(result.solid, surface, topology,
+        result.report = check_solid(result.solid, surface, topology, levels=levels,
                                     intersections=intersections, progress=check_progress)
         lap("check")
     if progress:

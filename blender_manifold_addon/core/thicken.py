@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .intersect import Patches
 from .mesh import PolyMesh
 
 
@@ -87,3 +88,93 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
                             np.zeros(len(border), np.int8)])
     mesh = PolyMesh(points, corners, face_offsets)
     return Solid(mesh, source, sheet, normals, area_vec, thickness)
+
+
+def patches(solid, he, sides, block):
+    """The solid's triangles grouped for the self-intersection check
+    (``intersect.Patches``). On each sheet a run of ``block`` surface faces
+    is a patch, as are the rim quads along it; a region is a corner's star
+    of patches on one side, seen along that side's normal. ``block`` is 1 or
+    4^j for a surface subdivided more than j times: each run is then one
+    face of an earlier level, whose corners are the first corners of its
+    four quarters."""
+    n_f = he.n_faces
+    n_b = n_f // block
+    own = 2 * he.vert + (sides < 0)
+    other = own ^ 1
+    block_of = he.face // block
+    # patches in the order of the solid's faces: sheet as stored, reversed, rims
+    border = np.flatnonzero(he.twin < 0)
+    new_rim = np.r_[True, block_of[border][1:] != block_of[border][:-1]][:len(border)]
+    rim_patch = np.full(he.n_halfedges, -1)
+    rim_patch[border] = 2 * n_b + np.cumsum(new_rim) - 1
+    tri_first = np.r_[0, np.cumsum(solid.mesh.face_sizes - 2)]
+    first = tri_first[np.r_[np.arange(0, 2 * n_f, block), 2 * n_f + np.flatnonzero(new_rim),
+                            solid.mesh.n_faces]]
+    # the patch across each half-edge, on the sheet of the copy as stored:
+    # the twin's face on its copy that holds this corner's offset point
+    t = np.maximum(he.twin, 0)
+    same = (sides[np.where(he.same_dir, t, he.next[t])] < 0) == (sides < 0)
+    across = np.where(he.twin >= 0, block_of[t] + np.where(same, 0, n_b), rim_patch)
+    h = np.flatnonzero(across != block_of)
+    across_rev = np.where(he.twin[h] >= 0, (across[h] + n_b) % (2 * n_b), across[h])
+    nxt = he.next[h]
+    edge_verts = np.concatenate([np.stack([own[h], own[nxt]], axis=1),
+                                 np.stack([other[nxt], other[h]], axis=1)])
+    # regions: the offset points of the patches' corners; a rim quad joins
+    # the regions of the corners among its own (both sides of the border)
+    if block == 1:
+        corner = np.arange(he.n_halfedges)
+    else:
+        corner = (4 * block * np.arange(n_b)[:, None] + block * np.arange(4)).ravel()
+    q = np.concatenate([own[corner], other[corner]])
+    member = np.concatenate([block_of[corner], n_b + block_of[corner]])
+    points = solid.mesh.vertices
+    rim_q = solid.mesh.corner_verts[solid.mesh.face_offsets[2 * n_f]:]
+    rim_of = np.repeat(rim_patch[border], 4)
+    at_corner = np.isin(rim_q, q)
+    q = np.concatenate([q, rim_q[at_corner]])
+    member = np.concatenate([member, rim_of[at_corner]])
+    point, region = np.unique(q, return_inverse=True)
+    n_r = len(point)
+    # seen from halfway between the corner and its patches' corners ...
+    around = np.stack([np.bincount(member, weights=points[q, k], minlength=len(first) - 1)
+                       for k in range(3)], axis=1) / np.bincount(member)[:, None]
+    center = 0.5 * points[point] + 0.5 * np.stack(
+        [np.bincount(region, weights=around[member, k], minlength=n_r) for k in range(3)],
+        axis=1) / np.bincount(region, minlength=n_r)[:, None]
+    # ... along the side's normal, tilted by 45° outwards where rims join in
+    axis = solid.normals[point // 2] * np.where(point % 2, -1.0, 1.0)[:, None]
+    rim = rim_q.reshape(-1, 4)
+    p = points[rim]
+    outward = np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    outward /= np.maximum(np.linalg.norm(outward, axis=1), 1e-300)[:, None]
+    tilt = np.zeros((n_r, 3))
+    rim_region = np.searchsorted(point, rim_q[at_corner])
+    for k in range(3):
+        np.add.at(tilt[:, k], rim_region, np.repeat(outward[:, k], 4)[at_corner])
+    tilt /= np.maximum(np.linalg.norm(tilt, axis=1), 1e-300)[:, None]
+    axis += tilt
+    axis /= np.linalg.norm(axis, axis=1)[:, None]
+    # rim quads' edges onto the sheets, and onto the rim quad next along the
+    # border (the other one holding the same border vertex's offset points)
+    nb = he.next[border]
+    ends = np.concatenate([he.vert[border], he.vert[nb]])
+    quad = np.tile(np.arange(len(border)), 2)
+    order = np.argsort(ends, kind="stable")
+    partner = np.empty_like(order)
+    partner[order] = quad[order.reshape(-1, 2)[:, ::-1].ravel()]
+    rims = rim_patch[border]
+    side = rims[partner]
+    rim_edges = np.stack([np.stack([own[nb], own[border]], axis=1),
+                          np.stack([own[border], other[border]], axis=1),
+                          np.stack([other[border], other[nb]], axis=1),
+                          np.stack([other[nb], own[nb]], axis=1)])
+    rim_twins = np.stack([block_of[border], side[:len(border)], n_b + block_of[border],
+                          side[len(border):]])
+    out = rim_twins != rims
+    return Patches(first, region, member, axis, center,
+                   np.concatenate([block_of[h], n_b + block_of[h],
+                                   np.broadcast_to(rims, out.shape)[out]]),
+                   np.concatenate([across[h], across_rev, rim_twins[out]]),
+                   np.concatenate([edge_verts, rim_edges[out]]))
