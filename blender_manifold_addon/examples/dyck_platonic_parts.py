@@ -111,7 +111,11 @@ def tube(s, obj_a, port_a, dir_a, obj_b, port_b, dir_b):
     a, b = s.port_points(obj_a, port_a), s.port_points(obj_b, port_b)
     order = untwisted(a, b)
     ca, cb = a.mean(axis=0), b.mean(axis=0)
-    reach = np.linalg.norm(cb - ca)
+    # tangents of the length that makes the cubic a circular arc where the
+    # ends allow one: 2 tan(θ/4) / sin(θ/2) times the chord, θ the turn
+    turning = np.arccos(np.clip(dir_a @ -dir_b, -1.0, 1.0))
+    arc = 2 * np.tan(turning / 4) / np.sin(turning / 2) if turning > 1e-6 else 1.0
+    reach = arc * np.linalg.norm(cb - ca)
 
     def centre(t):
         h = np.array([2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2,
