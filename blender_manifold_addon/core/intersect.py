@@ -752,8 +752,9 @@ def _unresolved(vertices, tri, patches, rel_tol):
     hi += eps
     cross = _cross([p[1][k] - p[0][k] for k in range(3)], [p[2][k] - p[0][k] for k in range(3)])
     normal = np.add.reduceat(cross, starts, axis=1)
-    normal /= np.sqrt(_dot(normal, normal))
+    # (a patch without a mean normal gets none: nothing is cleared with it)
     with np.errstate(invalid="ignore", divide="ignore"):
+        normal /= np.sqrt(_dot(normal, normal))
         cone = np.minimum.reduceat(_dot(cross, [np.repeat(n, count) for n in normal])
                                    / np.sqrt(_dot(cross, cross)), starts)
     del cross
