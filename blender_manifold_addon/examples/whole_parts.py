@@ -1,0 +1,221 @@
+"""Shared construction of the section-5 sculptures (*Whole*, its one- and
+three-tunnel variants, *The Lighthouse*): cross-tunnels bridging the valleys
+of a saddle-shaped film spanned inside an undulating Gabo ribbon.
+
+The Gabo ribbon stands on its sphere (tilt 90°), so its inner edge is a
+Gabo curve a little inside the sphere; the film is at first the cone over
+that edge from the centre: its rays are the ribbon's own directions, so
+film and ribbon meet smoothly. Over the n periods the cone rises and falls
+n times; seen from above, each dip is a valley between two steep flanks
+(where the curve crosses the equator), and seen from below each rise is
+one. A cross-tunnel bridges a valley: its collar runs from one flank to the
+other, and each collar rim is joined to a hole cut in its flank. A tube
+whose two ends meet the film from the same side is a handle, so the surface
+stays two-sided.
+
+The film is a polar grid of quads: a square grid in the middle (or the top
+of a funnel, for *The Lighthouse*) with 24 vertices round its edge, one
+ring of pentagons doubling that to 48, then rings of 48 quads out to the
+ribbon. A hole is a 4 × 4 block of those quads taken out, whose 16 edge
+vertices are joined by 16 quads to the 16 of a collar rim. The free
+vertices are then smoothed (each moved towards the mean of its neighbours,
+the ribbon, funnel and rim vertices held), which bends the film round the
+holes.
+
+Topology: see ``topology``.
+"""
+
+import math
+
+import numpy as np
+
+from ..modeling import Sculpt
+
+#: spokes of the film's outer rings, and of the ribbon
+SPOKES = 48
+#: vertices round the film's middle (a 6 × 6 square grid, or a funnel's top)
+INNER = 24
+#: a hole is HOLE × HOLE quads: 2·(HOLE + HOLE) = 16 vertices, a collar rim's
+HOLE = 4
+#: the flange round a collar rim: this many times the rim's radius
+FLANGE = 1.5
+
+
+def topology(tunnels, funnels=0):
+    """EXPECT of a film with ``tunnels`` cross-tunnels and ``funnels`` funnels
+    inside a Gabo ribbon: the film has h = 1 + 2·tunnels + funnels holes,
+    χ = (2 - h) - 4·tunnels; borders are the ribbon's outer edge and the
+    funnels' bottoms; two-sided."""
+    holes = 1 + 2 * tunnels + funnels
+    euler = (2 - holes) - 4 * tunnels
+    borders = 1 + funnels
+    return {"borders": borders, "sides": 2, "euler": euler, "genus": (2 - euler - borders) // 2}
+
+
+def valley(periods, number, above):
+    """The two flank spokes of a valley: the ``number``-th dip of the Gabo
+    curve (seen from above) or rise (seen from below), z = sin(n·t)·c."""
+    quarter = SPOKES // (4 * periods)
+    centre = (3 if above else 1) * quarter + number * SPOKES // periods
+    return (centre - quarter) % SPOKES, (centre + quarter) % SPOKES
+
+
+def cone(edge, s, spoke):
+    return s * edge[spoke % SPOKES]
+
+
+def collar_frame(a, b):
+    """A cross-tunnel's matrix with its collar from rim point ``a`` (its
+    bottom port) to ``b`` (its top), the lower tunnel (local y) horizontal
+    and pointing away from the middle."""
+    z = (b - a) / np.linalg.norm(b - a)
+    y = np.cross((0.0, 0.0, 1.0), z)
+    y /= np.linalg.norm(y)
+    if np.dot(y, a + b) < 0:
+        y = -y
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = np.cross(y, z), y, z, (a + b) / 2
+    return m
+
+
+def cross_tunnel_margin(length, radius, flare):
+    """collar_margin that makes a cross-tunnel of ``radius`` ``length`` long
+    (its defaults otherwise: separation 0.9 radii)."""
+    separation = 0.9 * radius
+    half = min(0.35 * separation, radius * math.pi / 8)
+    return length / 2 - separation / 2 - half
+
+
+class Film:
+    """The film's grid: rings of vertex ids, faces, and the vertices held."""
+
+    def __init__(self, edge, radii, square=True):
+        """``edge``: the ribbon's inner edge, SPOKES points; ``radii``: the
+        cone fraction s of ring 0 (INNER vertices) and of the rings of
+        SPOKES after it; the last ring is the edge itself."""
+        self.rings, self.xyz, self.faces = [], [], []
+        for j, s in enumerate(radii):
+            count = INNER if j == 0 else SPOKES
+            step = SPOKES // count
+            self.rings.append(np.arange(count) + len(self.xyz))
+            self.xyz += [cone(edge, s, i * step) for i in range(count)]
+        self.xyz = np.array(self.xyz)
+        self.held = set(self.rings[-1].tolist())
+        self.cells = {}
+        inner, first = self.rings[0], self.rings[1]
+        for i in range(INNER):
+            self.faces.append([inner[i], inner[(i + 1) % INNER], first[(2 * i + 2) % SPOKES],
+                               first[2 * i + 1], first[2 * i]])
+        for j in range(1, len(self.rings) - 1):
+            a, b = self.rings[j], self.rings[j + 1]
+            for k in range(SPOKES):
+                self.cells[j, k] = len(self.faces)
+                self.faces.append([a[k], a[(k + 1) % SPOKES], b[(k + 1) % SPOKES], b[k]])
+        if square:
+            self._square()
+
+    def _square(self):
+        """A 6 × 6 grid inside ring 0, whose middle of the +x side is ring 0's
+        first vertex (so the grid keeps the mirror and 2-fold symmetries)."""
+        m = INNER // 4
+        walk = ([(m, b) for b in range(m)] + [(a, m) for a in range(m, 0, -1)]
+                + [(0, b) for b in range(m, 0, -1)] + [(a, 0) for a in range(m)])
+        walk = walk[m // 2:] + walk[:m // 2]
+        ids = {ab: self.rings[0][i] for i, ab in enumerate(walk)}
+        extra = []
+        for a in range(1, m):
+            for b in range(1, m):
+                ids[a, b] = len(self.xyz) + len(extra)
+                extra.append((0.0, 0.0, 0.0))
+        self.xyz = np.vstack([self.xyz, extra])
+        for a in range(m):
+            for b in range(m):
+                self.faces.append([ids[a, b], ids[a + 1, b], ids[a + 1, b + 1], ids[a, b + 1]])
+
+    def hole(self, ring, spoke, rim):
+        """Take out the HOLE × HOLE quads round vertex (ring, spoke) and join
+        the block's edge to ``rim`` (16 points), matched to it without twist."""
+        h = HOLE // 2
+        rows = range(ring - h, ring + h)
+        cols = [(spoke + d) % SPOKES for d in range(-h, h)]
+        for j in rows:
+            for k in cols:
+                self.faces[self.cells[j, k]] = None
+        r = lambda j, k: self.rings[j][k % SPOKES]  # noqa: E731
+        lo, hi = ring - h, ring + h
+        edge = ([r(lo, spoke + d) for d in range(-h, h)] + [r(j, spoke + h) for j in range(lo, hi)]
+                + [r(hi, spoke - d) for d in range(-h, h)] + [r(j, spoke - h) for j in range(hi, lo, -1)])
+        ids = np.arange(len(rim)) + len(self.xyz)
+        self.xyz = np.vstack([self.xyz, rim])
+        self.held |= set(ids.tolist())
+        best = None
+        for order in (ids, ids[::-1]):
+            for shift in range(len(rim)):
+                pair = np.roll(order, -shift)
+                cost = np.sum((self.xyz[edge] - self.xyz[pair]) ** 2)
+                if best is None or cost < best[0]:
+                    best = cost, pair
+        pair = best[1]
+        # the block's edge becomes a flat flange round the rim, continuing its
+        # flare; the film then bends to meet it
+        centre = rim.mean(axis=0)
+        self.xyz[edge] = centre + FLANGE * (self.xyz[pair] - centre)
+        self.held |= set(edge)
+        n = len(edge)
+        for i in range(n):
+            self.faces.append([edge[i], edge[(i + 1) % n], pair[(i + 1) % n], pair[i]])
+
+    def smooth(self, iterations, rate=0.5):
+        """Move the free vertices towards the mean of their neighbours."""
+        edges = np.array([(f[i], f[(i + 1) % len(f)]) for f in self.kept() for i in range(len(f))])
+        free = np.ones(len(self.xyz), bool)
+        free[list(self.held)] = False
+        count = np.bincount(edges[:, 0], minlength=len(self.xyz)).astype(float)
+        for _ in range(iterations):
+            total = np.zeros_like(self.xyz)
+            np.add.at(total, edges[:, 0], self.xyz[edges[:, 1]])
+            mean = total / np.maximum(count, 1)[:, None]
+            self.xyz[free] += rate * (mean[free] - self.xyz[free])
+
+    def kept(self):
+        return [f for f in self.faces if f is not None]
+
+    def used(self):
+        """Old ids of the vertices faces use, and the faces renumbered."""
+        faces = self.kept()
+        keep = np.unique(np.concatenate([np.asarray(f) for f in faces]))
+        new = np.full(len(self.xyz), -1)
+        new[keep] = np.arange(len(keep))
+        return keep, [[int(new[v]) for v in f] for f in faces]
+
+
+def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=10.0,
+               gabo_radius=6.4, amplitude=0.85, width=0.8, collar_radius=1.0, flare=0.15,
+               hole_ring=4, radii=(0.15, 0.27, 0.4, 0.53, 0.66, 0.79, 0.9, 1.0), smoothing=20):
+    """A Gabo ribbon of ``periods`` with cross-tunnels bridging ``valleys``
+    ((number, above) pairs, see ``valley``); returns the collection."""
+    s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit)
+    ribbon = s.feature("gabo", name="Gabo Ribbon", radius=gabo_radius, amplitude=amplitude,
+                       periods=periods, width=width, tilt=math.pi / 2, segments=SPOKES)
+    edge = s.port_points(ribbon, "edge_a")
+    film = Film(edge, radii)
+    rims = []
+    for number, (k_a, k_b) in enumerate(valley(periods, n, above) for n, above in valleys):
+        a, b = cone(edge, radii[hole_ring], k_a), cone(edge, radii[hole_ring], k_b)
+        length = float(np.linalg.norm(b - a))
+        tunnel = s.feature("cross_tunnel", name=f"Cross Tunnel {number + 1}",
+                           matrix=collar_frame(a, b), collar_radius=collar_radius,
+                           separation=0.9 * collar_radius, flare=flare,
+                           collar_margin=cross_tunnel_margin(length, collar_radius, flare))
+        for port, spoke in (("bottom", k_a), ("top", k_b)):
+            film.hole(hole_ring, spoke, s.port_points(tunnel, port))
+            rims.append((tunnel, port))
+    film.smooth(smoothing)
+    keep, faces = film.used()
+    held = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
+    first = len(film.xyz) - 16 * len(rims)
+    for r, (tunnel, port) in enumerate(rims):
+        for slot in range(16):
+            held[first + 16 * r + slot] = Sculpt.on_port(tunnel, port, slot)
+    s.patch([held.get(int(v), film.xyz[v]) for v in keep], faces)
+    return s.collection
