@@ -128,8 +128,8 @@ def tube(s, obj_a, port_a, dir_a, obj_b, port_b, dir_b):
     n = len(a)
     edge = np.linalg.norm(a - np.roll(a, 1, axis=0), axis=1).mean()
     length = sum(np.linalg.norm(centre((k + 1) / 32) - centre(k / 32)) for k in range(32))
-    # quads about as long as the loops' edges, at most half as long again
-    rows = max(3, round(length / (1.5 * edge)))
+    # square quads: rows as long as the loops' edges
+    rows = max(3, round(length / edge))
     points = [s.on_port(obj_a, port_a, k) for k in range(n)]
     points += [s.on_port(obj_b, port_b, int(k)) for k in order]
     for r in range(1, rows):
