@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .graph import relabel
-from .intersect import self_intersections
+from .intersect import corner_coordinates, self_intersections
 from .thicken import patches
 
 
@@ -53,26 +53,28 @@ def manifold_status(vertices, triangles):
     return manifold3d.Manifold(mesh).status().name
 
 
-def triangle_cross(vertices, triangles):
-    """(first corner, (p1 - p0) × (p2 - p0)) per triangle: twice the vector area,
-    and with the first corner six times the signed volume it spans with the origin."""
-    p = vertices[triangles]
-    return p[:, 0], np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+def face_products(mesh, p):
+    """Per face of ``mesh``, summed over its fan triangles (in face order,
+    corners ``p`` from ``intersect.corner_coordinates``): twice its vector
+    area (3, F), six times the signed volume it spans with the origin, and
+    twice its area."""
+    a = [p[1][k] - p[0][k] for k in range(3)]
+    b = [p[2][k] - p[0][k] for k in range(3)]
+    cross = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    six = p[0][0] * cross[0] + p[0][1] * cross[1] + p[0][2] * cross[2]
+    area2 = np.sqrt(cross[0] ** 2 + cross[1] ** 2 + cross[2] ** 2)
+    starts = np.r_[0, np.cumsum(mesh.face_sizes - 2)[:-1]]
+    return (np.array([np.add.reduceat(c, starts) for c in cross]),
+            np.add.reduceat(six, starts), np.add.reduceat(area2, starts))
 
 
-def signed_volumes(first, cross, labels, n):
-    """Signed volume enclosed by the triangles of each label."""
-    six = np.einsum("ij,ij->i", first, cross)
-    return np.bincount(labels, weights=six, minlength=n) / 6.0
-
-
-def folded_faces(solid, surface_area):
-    """Surface faces whose offset copy turned over: its normal no longer
+def folded_faces(solid, surface_area, face_area2):
+    """Surface faces whose offset copy turned over: its normal (from the
+    solid faces' doubled vector areas ``face_area2``, (3, F)) no longer
     points the way of the surface face it was offset from."""
-    offset_area = solid.mesh.vector_areas()
     sheet_faces = np.flatnonzero(solid.sheet != 0)
     expected = surface_area[solid.source_face[sheet_faces]] * solid.sheet[sheet_faces, None]
-    dot = np.einsum("ij,ij->i", offset_area[sheet_faces], expected)
+    dot = np.einsum("ki,ik->i", face_area2[:, sheet_faces], expected)
     return np.unique(solid.source_face[sheet_faces[dot <= 0]])
 
 
@@ -91,8 +93,8 @@ def curvature_radius(positions, he, normals):
         return 1.0 / k_v
 
 
-def fold_report(solid, positions, he, surface_area):
-    faces = folded_faces(solid, surface_area)
+def fold_report(solid, positions, he, surface_area, face_area2):
+    faces = folded_faces(solid, surface_area, face_area2)
     out = {"count": int(len(faces)), "faces": faces[:100].tolist()}
     if len(faces):
         radius = curvature_radius(positions, he, solid.normals)
@@ -153,9 +155,16 @@ def shell_genera(mesh, label, n):
     return (2 - (v - e2 / 2 + f)) / 2
 
 
-#: patches for the self-intersection test are faces of the level this many
-#: subdivision steps before the last (or the last level's faces)
-PATCH_STEPS = 2
+#: patches for the self-intersection test are faces of the level at most
+#: this many subdivision steps before the last
+PATCH_STEPS = 3
+
+
+def patch_block(surface, levels):
+    """Surface faces per patch: 4^j for the faces of the level j steps back,
+    which must be quads (so not the control mesh's unless all of them are)."""
+    quads = np.all(np.bincount(surface.control_face) == 4 ** levels)
+    return 4 ** min(levels if quads else max(levels - 1, 0), PATCH_STEPS)
 
 
 def check_solid(solid, surface, topology, *, levels=None, intersections=True, progress=None):
@@ -168,7 +177,6 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     problems = []
     mesh = solid.mesh
     triangles = mesh.triangles()
-    tri_face = np.repeat(np.arange(mesh.n_faces), mesh.face_sizes - 2)
     if progress:
         progress("checking watertightness", 0.0)
     status = manifold_status(mesh.vertices, triangles)
@@ -181,8 +189,9 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     shells = []
     expected = expected_shells(topology)
     label, comp_of_shell = shell_labels(solid, surface, topology, expected)
-    first, cross = triangle_cross(mesh.vertices, triangles)
-    volumes = signed_volumes(first, cross, label[tri_face], len(comp_of_shell))
+    corners = corner_coordinates(mesh.vertices, triangles)
+    face_area2, six, area2 = face_products(mesh, corners)
+    volumes = np.bincount(label, weights=six, minlength=len(comp_of_shell)) / 6.0
     shell_genus = shell_genera(mesh, label, len(comp_of_shell))
     genus = int(shell_genus.sum())
     for ci, (count, g) in enumerate(expected):
@@ -198,7 +207,7 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     surface_area = solid.surface_area
     if progress:
         progress("checking folds", 0.4)
-    folds = fold_report(solid, positions, he, surface_area)
+    folds = fold_report(solid, positions, he, surface_area, face_area2)
     if folds["count"]:
         w = folds["worst"]
         problems.append(f"{folds['count']} faces fold over: half the thickness "
@@ -213,10 +222,10 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
             progress("checking self-intersections", 0.6)
         groups = None
         if levels is not None and status == "NoError":
-            block = 4 ** min(max(levels - 1, 0), PATCH_STEPS)
-            groups = patches(solid, he, surface.sides, block)
-        pairs = self_intersections(mesh.vertices, triangles, patches=groups)
-        src = solid.source_face[tri_face[pairs]].reshape(-1, 2)
+            groups = patches(solid, he, surface.sides, patch_block(surface, levels))
+        pairs = self_intersections(mesh.vertices, triangles, patches=groups, corners=corners)
+        tri_face = np.searchsorted(np.cumsum(mesh.face_sizes - 2), pairs, side="right")
+        src = solid.source_face[tri_face].reshape(-1, 2)
         inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}
         if len(pairs):
             problems.append(f"{len(pairs)} pairs of triangles intersect, e.g. offsets of "
@@ -224,11 +233,10 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
             bad_faces.append(src.ravel())
 
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
-    tri_area = 0.5 * np.linalg.norm(cross, axis=1)
     volume = float(volumes.sum())
     exp_genus = sum(c * g for c, g in expected) if len(expected) else None
     return Report(valid=not problems, problems=problems, manifold=status, volume=volume,
-                  area=float(tri_area.sum()), bbox=[lo.tolist(), hi.tolist()], genus=genus,
+                  area=float(area2.sum() / 2), bbox=[lo.tolist(), hi.tolist()], genus=genus,
                   expected_genus=exp_genus, shells=shells, folds=folds,
                   self_intersections=inter, min_wall=wall,
                   bad_surface_faces=np.unique(np.concatenate(bad_faces)))

@@ -55,7 +55,8 @@ _NOISE = 64 * np.finfo(float).eps
 _AXIS_CELLS = 1 << 20
 
 
-def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, patches=None):
+def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, patches=None,
+                       corners=None):
     """Pairs of triangles that intersect.
 
     ``vertices`` (V, 3) float, ``triangles`` (T, 3) int. Returns a sorted
@@ -72,11 +73,12 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, 
 
     ``patches`` (a ``Patches``, for the boundary of a closed, consistently
     oriented solid) lets whole groups of pairs be cleared at once; see
-    ``Patches`` for what is then not tested."""
+    ``Patches`` for what is then not tested. ``corners``, where at hand, is
+    ``corner_coordinates(vertices, triangles)`` (only read)."""
     vertices, triangles = _validated(vertices, triangles)
     allowed = size = rows = None
     if patches is not None and len(triangles):
-        rows, allowed, size = _unresolved(vertices, triangles, patches, rel_tol)
+        rows, allowed, size = _unresolved(vertices, triangles, patches, rel_tol, corners)
     geo = _Geometry(vertices, triangles, rel_tol, rows=rows, size=size)
     found = []
     n_found = 0
@@ -104,6 +106,13 @@ def has_self_intersections(vertices, triangles, *, rel_tol=REL_TOL):
     """True if any pair of triangles intersects (see ``self_intersections``);
     stops at the first chunk of candidates with a hit."""
     return len(self_intersections(vertices, triangles, max_pairs=1, rel_tol=rel_tol)) > 0
+
+
+def corner_coordinates(vertices, triangles):
+    """The triangles' corners as contiguous arrays ``p[corner][axis]`` (T,):
+    per-coordinate work on them is several times faster than on (T, 3, 3)."""
+    xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
+    return [[np.take(xyz[k], triangles[:, c]) for k in range(3)] for c in range(3)]
 
 
 def _validated(vertices, triangles):
@@ -200,9 +209,8 @@ class _Geometry(_Grid):
         self.ids = np.arange(0)
         if not len(tri):
             return
+        p = corner_coordinates(vertices, tri)
         tri = [np.ascontiguousarray(tri[:, c]) for c in range(3)]
-        xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
-        p = [[np.take(xyz[k], tri[c]) for k in range(3)] for c in range(3)]  # corner, axis
         lo = [np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
         hi = [np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]) for k in range(3)]
         # Centring halves the coordinates' magnitude and so their rounding error.
@@ -732,16 +740,14 @@ def _separated(p, first, normal, i, j, eps):
     return apart
 
 
-def _unresolved(vertices, tri, patches, rel_tol):
+def _unresolved(vertices, tri, patches, rel_tol, corners=None):
     """What is left to test once certified regions and separated patch pairs
     are cleared: (triangle rows, test of which of their pairs, model size)."""
     first = patches.first
     n_p = len(first) - 1
     count = np.diff(first)
     starts = first[:-1]
-    xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
-    tri = [np.ascontiguousarray(tri[:, c]) for c in range(3)]
-    p = [[np.take(xyz[k], tri[c]) for k in range(3)] for c in range(3)]  # corner, axis
+    p = corner_coordinates(vertices, tri) if corners is None else corners
     lo = np.array([np.minimum.reduceat(np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]), starts)
                    for k in range(3)])
     hi = np.array([np.maximum.reduceat(np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]), starts)

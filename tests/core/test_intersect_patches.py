@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import blender_manifold_addon.core.intersect as intersect
-from blender_manifold_addon.core.checks import PATCH_STEPS
+from blender_manifold_addon.core.checks import patch_block
 from blender_manifold_addon.core.intersect import Patches, self_intersections
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
@@ -24,7 +24,7 @@ from .strategies import any_surfaces, face_flips
 
 def solid_patches(result, levels, block=None):
     if block is None:
-        block = 4 ** min(max(levels - 1, 0), PATCH_STEPS)
+        block = patch_block(result.surface, levels)
     return patches(result.solid, result.surface.he, result.surface.sides, block)
 
 
