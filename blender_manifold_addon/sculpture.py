@@ -288,7 +288,7 @@ def _locate(err, assembly):
 
 def _move_connector(connector, positions_world):
     """The rubber sheet: anchored connector vertices go where their feature
-    vertices are now (free ones are given back unchanged)."""
+    vertices are now, free ones where the sheet stretched them to."""
     to_local = np.array(connector.matrix_world.inverted(), dtype=np.float64)
     local = positions_world @ to_local[:3, :3].T + to_local[:3, 3]
     connector.data.vertices.foreach_set("co", local.astype(np.float32).ravel())

@@ -4,7 +4,8 @@ Features bring their evaluated meshes and ports; the connecting mesh brings
 its faces and, per vertex, an optional *anchor* (feature id, port, fraction
 along the port). An anchored connector vertex *is* the feature vertex it
 names, so the connecting mesh stays attached like a rubber sheet however the
-feature moves or changes resolution; free vertices keep their place. The
+feature moves or changes resolution; free vertices inside the sheet move
+with it (``sheet.follow``), free border vertices keep their place. The
 whole piece is then copied by each element of the symmetry group and the
 copies are welded where their borders meet.
 
@@ -20,6 +21,7 @@ import numpy as np
 from ..core.errors import MeshError, listing
 from ..core.mesh import PolyMesh
 from ..core.weld import merge_targets
+from .sheet import follow
 
 #: symmetry seams weld within this fraction of the sculpture's size
 SEAM_TOLERANCE = 1e-6
@@ -147,9 +149,16 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_
         c = connector.mesh
         target = resolve_anchors(features, connector, anchors) if anchors is not None \
             else np.full(c.n_vertices, -1, np.int64)
-        free = np.flatnonzero(target < 0)
+        anchored = target >= 0
+        free = np.flatnonzero(~anchored)
+        # the sheet stretches with its anchors; with symmetry its free border
+        # vertices may be seams where copies weld, so they stay put
+        feature_points = np.concatenate(points) if points else np.zeros((0, 3))
+        fixed = border_vertices(c) if len(symmetry) > 1 else np.zeros(c.n_vertices, bool)
+        moves = follow(c, anchored, feature_points[target[anchored]] - c.vertices[anchored],
+                       fixed)
         target[free] = n_feat + np.arange(len(free))
-        points.append(c.vertices[free])
+        points.append(c.vertices[free] + moves[free])
         connector_positions = np.concatenate(points)[target]
         corners.append(target[c.corner_verts])
         offsets.append(c.face_sizes)

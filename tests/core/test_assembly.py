@@ -2,8 +2,11 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from blender_manifold_addon.assembly.combine import AnchorError, Anchors, Part, combine
+from blender_manifold_addon.assembly.combine import (AnchorError, Anchors, Part, border_vertices,
+                                                     combine)
 from blender_manifold_addon.assembly.symmetry import group
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.topology import classify
@@ -149,3 +152,78 @@ def test_an_unanchored_gap_is_named():
         combine([a, b], conn, anchors)
     assert set(info.value.indices.tolist()) <= {4, 5, 6, 7}
     assert len(info.value.indices)
+
+
+def ring_part(name, uid, z, n=8, radius=1.0):
+    """A flat annulus in the plane z, its inner loop as port 1."""
+    t = 2 * np.pi * np.arange(n) / n
+    ring = np.stack([np.cos(t), np.sin(t), np.full(n, z)], axis=1)
+    pts = np.concatenate([radius * ring * [1, 1, 0] + [0, 0, z],
+                          2 * radius * ring * [1, 1, 0] + [0, 0, z]])
+    faces = [[k, (k + 1) % n, n + (k + 1) % n, n + k] for k in range(n)]
+    port = np.r_[np.ones(n, np.int64), np.zeros(n, np.int64)]
+    index = np.r_[np.arange(n), np.full(n, -1)]
+    return Part(name, PolyMesh.from_faces(pts, faces), uid, port, index)
+
+
+def tube_between(a, b, rows=4, arc=None):
+    """A connector band from port 1 of ``a`` to port 1 of ``b`` with free rows
+    in between (the Bridge tool's), every loop vertex anchored."""
+    from blender_manifold_addon.assembly.bridge import arc as slots, bridge, inner_points
+    n = int((a.port == 1).sum())
+    s = slots(n, *(arc or ()))
+    band = bridge(s, s, closed=arc is None, rows=rows)
+    loop_a = a.mesh.vertices[np.argsort(np.where(a.port == 1, a.port_index, 1 << 30))[:n]]
+    loop_b = b.mesh.vertices[np.argsort(np.where(b.port == 1, b.port_index, 1 << 30))[:n]]
+    on_a = band.side == 0
+    anchored = np.where(on_a[:, None], loop_a[band.slot], loop_b[band.slot])
+    inner = inner_points(anchored[on_a], anchored[~on_a], band.inner_t, band.inner_pair)
+    k = len(inner)
+    feat = np.r_[np.where(on_a, a.uid, b.uid), np.zeros(k, np.int64)]
+    frac = np.r_[band.slot / n, np.zeros(k)]
+    port = np.r_[np.ones(len(on_a), np.int64), np.zeros(k, np.int64)]
+    mesh = PolyMesh.from_faces(np.vstack([anchored, inner]), band.faces)
+    return Part("Connector", mesh), Anchors(feat, port, frac), len(on_a)
+
+
+def moved(part, by):
+    return Part(part.name, PolyMesh(part.mesh.vertices + by, part.mesh.corner_verts,
+                                    part.mesh.face_offsets), part.uid, part.port, part.port_index)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(-2, 2), min_size=6, max_size=6), st.integers(2, 6))
+def test_free_sheet_vertices_blend_the_moves_of_the_anchors(moves, rows):
+    a, b = ring_part("A", 1, 0.0), ring_part("B", 2, 3.0)
+    conn, anchors, n_anchored = tube_between(a, b, rows)
+    still = combine([a, b], conn, anchors).connector_positions
+    assert np.allclose(still, conn.mesh.vertices)  # nothing moved: nothing changes
+    da, db = np.array(moves[:3]), np.array(moves[3:])
+    now = combine([moved(a, da), moved(b, db)], conn, anchors).connector_positions
+    shift = (now - conn.mesh.vertices)[n_anchored:]
+    # harmonic: every free vertex moves by one blend λ·da + (1 − λ)·db, 0 ≤ λ ≤ 1
+    # (the two loops are symmetric, so λ depends only on the row)
+    if np.allclose(da, db):
+        assert np.allclose(shift, da)
+        return
+    lam = (shift - db) @ (da - db) / ((da - db) @ (da - db))
+    assert np.allclose(shift, lam[:, None] * da + (1 - lam[:, None]) * db, atol=1e-8)
+    assert (lam > -1e-9).all() and (lam < 1 + 1e-9).all()
+    by_row = lam.reshape(rows - 1, -1)
+    assert np.allclose(by_row, by_row[:, :1])
+    assert (np.diff(by_row[:, 0]) < 0).all()  # rows nearer b follow b more
+
+
+def test_with_symmetry_the_free_border_of_the_sheet_stays_on_its_seam():
+    a, b = ring_part("A", 1, 0.0), ring_part("B", 2, 3.0)
+    conn, anchors, n_anchored = tube_between(a, b, rows=3, arc=(0, 5))
+    lift = [0.0, 0.0, 0.5]
+    plain = combine([a, moved(b, lift)], conn, anchors).connector_positions
+    mirrored = combine([a, moved(b, lift)], conn, anchors, group("MIRROR")).connector_positions
+    free = np.arange(n_anchored, conn.mesh.n_vertices)
+    rim = free[np.isin(free, np.flatnonzero(border_vertices(conn.mesh)))]
+    inside = np.setdiff1d(free, rim)
+    assert len(rim) and len(inside)
+    assert np.array_equal(mirrored[rim], conn.mesh.vertices[rim])
+    assert not np.allclose(plain[rim], conn.mesh.vertices[rim])
+    assert (mirrored[inside, 2] > conn.mesh.vertices[inside, 2] + 1e-3).all()
