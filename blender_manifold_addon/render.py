@@ -12,33 +12,57 @@ import numpy as np
 from mathutils import Vector
 
 
-def _bounds(objects):
-    pts = []
+def _points(objects, limit=50000):
+    """World positions of the objects' evaluated vertices (an even sample of at
+    most ``limit``), so the camera fits the shape rather than its bounding box."""
     depsgraph = bpy.context.evaluated_depsgraph_get()
+    chunks = []
     for obj in objects:
         ev = obj.evaluated_get(depsgraph)
-        pts += [ev.matrix_world @ Vector(c) for c in ev.bound_box]
-    arr = np.array(pts)
-    return arr.min(axis=0), arr.max(axis=0)
+        mesh = ev.to_mesh()
+        try:
+            co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+            mesh.vertices.foreach_get("co", co)
+        finally:
+            ev.to_mesh_clear()
+        m = np.array(ev.matrix_world, dtype=np.float64)
+        pts = co.reshape(-1, 3).astype(np.float64)
+        if not len(pts):
+            pts = np.array([list(c) for c in ev.bound_box])
+        chunks.append(pts @ m[:3, :3].T + m[:3, 3])
+    pts = np.concatenate(chunks)
+    return pts[::max(1, len(pts) // limit)]
 
 
-def frame_camera(scene, objects, elevation=28.0, azimuth=-40.0, margin=0.85):
-    """A camera looking at the objects from the given angles, fitting them in view."""
-    lo, hi = _bounds(objects)
-    centre = Vector(((lo + hi) / 2).tolist())
-    radius = float(np.linalg.norm(hi - lo)) / 2 or 1.0
+def frame_camera(scene, objects, elevation=28.0, azimuth=-40.0, margin=0.9):
+    """A camera looking at the objects from the given angles (degrees), placed
+    so that they fill ``margin`` of the picture's width or height."""
+    pts = _points(objects)
     cam_data = bpy.data.cameras.new("Render Camera")
     cam_data.lens = 50.0
+    cam_data.sensor_fit = "AUTO"
     cam = bpy.data.objects.new("Render Camera", cam_data)
     scene.collection.objects.link(cam)
     el, az = math.radians(elevation), math.radians(azimuth)
-    direction = Vector((math.cos(el) * math.sin(az), -math.cos(el) * math.cos(az), math.sin(el)))
-    fov = cam_data.angle_y if scene.render.resolution_y < scene.render.resolution_x \
-        else cam_data.angle_x
-    distance = margin * radius / math.sin(fov / 2)
-    cam.location = centre + direction * distance
-    cam.rotation_euler = (centre - cam.location).to_track_quat("-Z", "Y").to_euler()
-    cam_data.clip_end = distance * 4
+    back = np.array([math.cos(el) * math.sin(az), -math.cos(el) * math.cos(az), math.sin(el)])
+    right = np.cross([0.0, 0.0, 1.0], back)
+    right /= np.linalg.norm(right)
+    up = np.cross(back, right)
+    # half field of view on each axis (the sensor fits the longer side)
+    aspect = scene.render.resolution_x / scene.render.resolution_y
+    half = math.atan(cam_data.sensor_width / 2 / cam_data.lens)
+    tan_x, tan_y = (math.tan(half), math.tan(half) / aspect) if aspect >= 1 else \
+        (math.tan(half) * aspect, math.tan(half))
+    x, y, z = pts @ right, pts @ up, pts @ back
+    # aim at the middle of the picture's extent, then back off until every point fits
+    cx, cy = (x.min() + x.max()) / 2, (y.min() + y.max()) / 2
+    distance = max(float(np.max(z + np.abs(x - cx) / (margin * tan_x))),
+                   float(np.max(z + np.abs(y - cy) / (margin * tan_y))))
+    target = cx * right + cy * up
+    cam.location = Vector((target + distance * back).tolist())
+    cam.rotation_euler = Vector((-back).tolist()).to_track_quat("-Z", "Y").to_euler()
+    cam_data.clip_start = max(1e-3, 0.01 * float(np.ptp(z)))
+    cam_data.clip_end = float(distance - z.min()) * 2 + 1.0
     scene.camera = cam
     return cam
 

@@ -17,7 +17,6 @@ import bpy
 from . import examples, features, sculpture
 from .core import io
 
-
 #: the camera angles (render.frame_camera keywords) an example asks for
 VIEW_PROPERTY = "bma_view"
 

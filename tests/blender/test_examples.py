@@ -137,6 +137,25 @@ def test_failed_print_check_exits_1_and_keeps_the_previous_file(tmp_path):
     assert stl.read_bytes() != b"a previous good file"
 
 
+def assert_fills_the_picture(png):
+    """The shape is framed: it spans most of the picture's width or height and
+    touches none of its edges."""
+    import bpy
+    image = bpy.data.images.load(str(png))
+    try:
+        w, h = image.size
+        px = np.empty(w * h * 4, dtype=np.float32)
+        image.pixels.foreach_get(px)
+    finally:
+        bpy.data.images.remove(image)
+    rgb = px.reshape(h, w, 4)[:, :, :3]
+    shape = np.abs(rgb - rgb[0, 0]).max(axis=2) > 0.02
+    rows, cols = np.flatnonzero(shape.any(axis=1)), np.flatnonzero(shape.any(axis=0))
+    assert len(rows) and len(cols)
+    assert rows[0] > 0 and cols[0] > 0 and rows[-1] < h - 1 and cols[-1] < w - 1
+    assert max((rows[-1] - rows[0]) / h, (cols[-1] - cols[0]) / w) > 0.8
+
+
 def test_a_build_script_by_path_and_the_saved_blend_rebuild_alike(tmp_path):
     script = tmp_path / "two_funnels.py"
     script.write_text(
@@ -153,7 +172,7 @@ def test_a_build_script_by_path_and_the_saved_blend_rebuild_alike(tmp_path):
     assert run.returncode == 0, run.stderr
     first = json.loads(run.stdout)
     assert first["components"] == 1 and first["solid"]["valid"], first["solid"]["problems"]
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert_fills_the_picture(png)
     again = batch(blend, "--json", "--quiet")
     assert again.returncode == 0, again.stderr
     second = json.loads(again.stdout)
