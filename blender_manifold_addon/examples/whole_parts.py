@@ -29,6 +29,8 @@ import math
 
 import numpy as np
 
+from ..generators import funnel, gabo
+from ..generators.expr import NumpyMath
 from ..modeling import Sculpt
 
 #: spokes of the film's outer rings, and of the ribbon
@@ -89,29 +91,35 @@ def cross_tunnel_margin(length, radius, flare):
 class Film:
     """The film's grid: rings of vertex ids, faces, and the vertices held."""
 
-    def __init__(self, edge, radii, square=True):
+    def __init__(self, edge, radii, inner=None):
         """``edge``: the ribbon's inner edge, SPOKES points; ``radii``: the
         cone fraction s of ring 0 (INNER vertices) and of the rings of
-        SPOKES after it; the last ring is the edge itself."""
-        self.rings, self.xyz, self.faces = [], [], []
+        SPOKES after it; the last ring is the edge itself. Ring 0 is
+        ``inner`` (INNER points, held) if given, else the edge of a square
+        grid."""
+        self.rings, self.xyz, self.faces, self.spoke = [], [], [], []
         for j, s in enumerate(radii):
             count = INNER if j == 0 else SPOKES
             step = SPOKES // count
             self.rings.append(np.arange(count) + len(self.xyz))
             self.xyz += [cone(edge, s, i * step) for i in range(count)]
+            self.spoke += [i * step for i in range(count)]
         self.xyz = np.array(self.xyz)
         self.held = set(self.rings[-1].tolist())
-        self.cells = {}
-        inner, first = self.rings[0], self.rings[1]
+        if inner is not None:
+            self.xyz[self.rings[0]] = inner
+            self.held |= set(self.rings[0].tolist())
+        self.cells, self.rims = {}, []
+        a, b = self.rings[0], self.rings[1]
         for i in range(INNER):
-            self.faces.append([inner[i], inner[(i + 1) % INNER], first[(2 * i + 2) % SPOKES],
-                               first[2 * i + 1], first[2 * i]])
+            self.faces.append([a[i], a[(i + 1) % INNER], b[(2 * i + 2) % SPOKES], b[2 * i + 1],
+                               b[2 * i]])
         for j in range(1, len(self.rings) - 1):
             a, b = self.rings[j], self.rings[j + 1]
             for k in range(SPOKES):
                 self.cells[j, k] = len(self.faces)
                 self.faces.append([a[k], a[(k + 1) % SPOKES], b[(k + 1) % SPOKES], b[k]])
-        if square:
+        if inner is None:
             self._square()
 
     def _square(self):
@@ -128,6 +136,7 @@ class Film:
                 ids[a, b] = len(self.xyz) + len(extra)
                 extra.append((0.0, 0.0, 0.0))
         self.xyz = np.vstack([self.xyz, extra])
+        self.spoke += [0] * len(extra)
         for a in range(m):
             for b in range(m):
                 self.faces.append([ids[a, b], ids[a + 1, b], ids[a + 1, b + 1], ids[a, b + 1]])
@@ -143,10 +152,14 @@ class Film:
                 self.faces[self.cells[j, k]] = None
         r = lambda j, k: self.rings[j][k % SPOKES]  # noqa: E731
         lo, hi = ring - h, ring + h
-        edge = ([r(lo, spoke + d) for d in range(-h, h)] + [r(j, spoke + h) for j in range(lo, hi)]
-                + [r(hi, spoke - d) for d in range(-h, h)] + [r(j, spoke - h) for j in range(hi, lo, -1)])
+        edge = ([r(lo, spoke + d) for d in range(-h, h)]
+                + [r(j, spoke + h) for j in range(lo, hi)]
+                + [r(hi, spoke - d) for d in range(-h, h)]
+                + [r(j, spoke - h) for j in range(hi, lo, -1)])
         ids = np.arange(len(rim)) + len(self.xyz)
         self.xyz = np.vstack([self.xyz, rim])
+        self.rims.append(spoke)
+        self.spoke += [spoke] * len(rim)
         self.held |= set(ids.tolist())
         best = None
         for order in (ids, ids[::-1]):
@@ -180,42 +193,122 @@ class Film:
     def kept(self):
         return [f for f in self.faces if f is not None]
 
-    def used(self):
-        """Old ids of the vertices faces use, and the faces renumbered."""
-        faces = self.kept()
-        keep = np.unique(np.concatenate([np.asarray(f) for f in faces]))
-        new = np.full(len(self.xyz), -1)
-        new[keep] = np.arange(len(keep))
-        return keep, [[int(new[v]) for v in f] for f in faces]
+    def rim(self, number):
+        """Ids of the ``number``-th hole's rim vertices, in rim order."""
+        first = len(self.xyz) - 16 * len(self.rims) + 16 * number
+        return range(first, first + 16)
 
 
-def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=10.0,
-               gabo_radius=6.4, amplitude=0.85, width=0.8, collar_radius=1.0, flare=0.15,
-               hole_ring=4, radii=(0.15, 0.27, 0.4, 0.53, 0.66, 0.79, 0.9, 1.0), smoothing=20):
+def add_patch(s, xyz, faces, anchors):
+    """The faces as connector faces: vertices in ``anchors`` (id -> port
+    vertex) anchored, the others free at ``xyz``; unused vertices left out."""
+    keep = np.unique(np.concatenate([np.asarray(f) for f in faces]))
+    new = np.full(len(xyz), -1)
+    new[keep] = np.arange(len(keep))
+    s.patch([anchors.get(int(v), xyz[v]) for v in keep],
+            [[int(new[v]) for v in f] for f in faces])
+
+
+def cross_tunnel(s, name, a, b, radius, flare):
+    """A cross-tunnel whose collar runs from rim point ``a`` to ``b``."""
+    length = float(np.linalg.norm(b - a))
+    return s.feature("cross_tunnel", name=name, matrix=collar_frame(a, b), collar_radius=radius,
+                     separation=0.9 * radius, flare=flare,
+                     collar_margin=cross_tunnel_margin(length, radius, flare))
+
+
+#: shared by both sculpture kinds: the ribbon, the collars and the film's rings
+SIZES = dict(gabo_radius=6.4, amplitude=0.85, width=0.8, collar_radius=1.0, flare=0.15,
+             hole_ring=4, radii=(0.15, 0.27, 0.4, 0.53, 0.66, 0.79, 0.9, 1.0), smoothing=20)
+
+
+def gabo_values(periods):
+    return dict(radius=SIZES["gabo_radius"], amplitude=SIZES["amplitude"], periods=periods,
+                width=SIZES["width"], tilt=math.pi / 2, segments=SPOKES)
+
+
+def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=10.0):
     """A Gabo ribbon of ``periods`` with cross-tunnels bridging ``valleys``
     ((number, above) pairs, see ``valley``); returns the collection."""
     s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit)
-    ribbon = s.feature("gabo", name="Gabo Ribbon", radius=gabo_radius, amplitude=amplitude,
-                       periods=periods, width=width, tilt=math.pi / 2, segments=SPOKES)
+    ribbon = s.feature("gabo", name="Gabo Ribbon", **gabo_values(periods))
     edge = s.port_points(ribbon, "edge_a")
+    radii, ring = SIZES["radii"], SIZES["hole_ring"]
     film = Film(edge, radii)
+    anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
     rims = []
     for number, (k_a, k_b) in enumerate(valley(periods, n, above) for n, above in valleys):
-        a, b = cone(edge, radii[hole_ring], k_a), cone(edge, radii[hole_ring], k_b)
-        length = float(np.linalg.norm(b - a))
-        tunnel = s.feature("cross_tunnel", name=f"Cross Tunnel {number + 1}",
-                           matrix=collar_frame(a, b), collar_radius=collar_radius,
-                           separation=0.9 * collar_radius, flare=flare,
-                           collar_margin=cross_tunnel_margin(length, collar_radius, flare))
+        tunnel = cross_tunnel(s, f"Cross Tunnel {number + 1}", cone(edge, radii[ring], k_a),
+                              cone(edge, radii[ring], k_b), SIZES["collar_radius"], SIZES["flare"])
         for port, spoke in (("bottom", k_a), ("top", k_b)):
-            film.hole(hole_ring, spoke, s.port_points(tunnel, port))
+            film.hole(ring, spoke, s.port_points(tunnel, port))
             rims.append((tunnel, port))
-    film.smooth(smoothing)
-    keep, faces = film.used()
-    held = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
-    first = len(film.xyz) - 16 * len(rims)
-    for r, (tunnel, port) in enumerate(rims):
-        for slot in range(16):
-            held[first + 16 * r + slot] = Sculpt.on_port(tunnel, port, slot)
-    s.patch([held.get(int(v), film.xyz[v]) for v in keep], faces)
+    film.smooth(SIZES["smoothing"])
+    for number, (tunnel, port) in enumerate(rims):
+        anchors.update({v: Sculpt.on_port(tunnel, port, slot)
+                        for slot, v in enumerate(film.rim(number))})
+    add_patch(s, film.xyz, film.kept(), anchors)
+    return s.collection
+
+
+def turned(points, turns):
+    """``points`` rotated by ``turns`` thirds of a turn about z."""
+    c, s = math.cos(2 * math.pi * turns / 3), math.sin(2 * math.pi * turns / 3)
+    return points @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def lighthouse_like(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funnel_height=6.0,
+                    funnel_bottom=3.2, funnel_flare=0.3, funnel_rings=4):
+    """Three cross-tunnels bridging the valleys of a 3-period Gabo ribbon's
+    saddle, a funnel below its middle as a stand, built as one third (from
+    30° to 150° round z) with CYCLIC symmetry of order 3.
+
+    The symmetry copies every feature of the piece, so only the third's
+    cross-tunnel is a feature; the ribbon and the funnel, which the
+    rotations map onto themselves, are evaluated by their own generators'
+    formulas, and their thirds go into the connector."""
+    s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit,
+               symmetry="CYCLIC", order=3)
+    m = NumpyMath()
+    u = np.arange(SPOKES) / SPOKES
+    centre, reach = (np.stack(v, axis=1) for v in
+                     gabo.frame(m, u, gabo.KIND.values(gabo_values(3))))
+    edge, outer = centre - reach, centre + reach
+    radii, ring = SIZES["radii"], SIZES["hole_ring"]
+    # the funnel's rows, bottom to top; its top is the film's ring 0
+    p = funnel.KIND.values(dict(bottom_radius=funnel_bottom,
+                                top_radius=radii[0] * np.linalg.norm(edge[0]),
+                                height=funnel_height, flare=funnel_flare, segments=INNER))
+    rows = np.array([np.stack(np.broadcast_arrays(
+        *funnel.position(m, np.arange(INNER) / INNER, j / funnel_rings, p)), axis=1)
+        for j in range(funnel_rings + 1)])
+    rows[..., 2] -= funnel_height
+    film = Film(edge, radii, inner=rows[-1])
+    k_a, k_b = valley(3, 0, True)
+    tunnel = cross_tunnel(s, "Cross Tunnel", cone(edge, radii[ring], k_a),
+                          cone(edge, radii[ring], k_b), SIZES["collar_radius"], SIZES["flare"])
+    for turns in range(3):
+        for port, spoke in (("bottom", k_a), ("top", k_b)):
+            film.hole(ring, spoke + turns * SPOKES // 3,
+                      turned(s.port_points(tunnel, port), turns))
+    film.smooth(SIZES["smoothing"])
+    # the third: spokes LOW..HIGH (of SPOKES); its edges weld to the copies'
+    low, high = SPOKES // 12, 5 * SPOKES // 12
+    spoke = np.array(film.spoke)
+    faces = [f for f in film.kept() if ((spoke[f] >= low) & (spoke[f] <= high)).all()]
+    xyz = [film.xyz]
+    top = film.rings[-1]
+    ribbon = np.arange(SPOKES) + len(film.xyz)
+    xyz.append(outer)
+    faces += [[top[k], top[k + 1], ribbon[k + 1], ribbon[k]] for k in range(low, high)]
+    base = len(film.xyz) + SPOKES
+    row_ids = [base + j * INNER + np.arange(INNER) for j in range(funnel_rings)] + [film.rings[0]]
+    xyz.append(rows[:-1].reshape(-1, 3))
+    faces += [[row_ids[j][i], row_ids[j][i + 1], row_ids[j + 1][i + 1], row_ids[j + 1][i]]
+              for j in range(funnel_rings) for i in range(low // 2, high // 2)]
+    anchors = {}
+    for number, port in enumerate(("bottom", "top")):
+        anchors.update({v: Sculpt.on_port(tunnel, port, slot)
+                        for slot, v in enumerate(film.rim(number))})
+    add_patch(s, np.vstack(xyz), faces, anchors)
     return s.collection
