@@ -8,6 +8,13 @@ length, so the grid's quads are about equally long all round. Where a tunnel
 ends on the wall a square block of cells is left out, and the block's border
 (4k vertices) is joined to the tunnel's end loop (4k vertices) by one row of
 quads: Séquin's "first quad faces" (Fig. 8c) around each passage.
+
+A Möbius rim has one edge loop that runs round the ribbon twice (see
+``moebius_top``): the wall hangs from half of it, and where the two halves
+meet the ribbon crosses over a notch in the wall's top row as a bridge, free
+on both edges. The wall's columns there are Hermite curves that leave the
+ribbon along its own surface, so the ribbon flows into the wall without a
+crease (a crease would fold when thickened).
 """
 
 import numpy as np
@@ -121,3 +128,61 @@ def join_tunnel_end(sheet, border, tunnel, port):
     positions = np.array([sheet.points[i] for i in border])
     slots = matching_slots(positions, sheet.sculpt.port_points(tunnel, port))
     sheet.quads(border, sheet.port(tunnel, port, slots))
+
+
+def hermite(start, start_dir, end, end_dir, at):
+    """Points of the cubic Hermite curves from ``start`` (rows of points,
+    leaving along ``start_dir``) to ``end`` (arriving along ``end_dir``) at
+    the parameters ``at``: an array (len(at), n, 3)."""
+    s = np.asarray(at, dtype=np.float64)[:, None, None]
+    return ((2 * s ** 3 - 3 * s ** 2 + 1) * start + (s ** 3 - 2 * s ** 2 + s) * start_dir
+            + (-2 * s ** 3 + 3 * s ** 2) * end + (s ** 3 - s ** 2) * end_dir)
+
+
+def moebius_top(sculpt, rim, bridge):
+    """The half of a Möbius rim's edge that a wall from below hangs from.
+
+    The edge port walks edge v0 (slots 0..n-1, u = slot/n) and then edge v1
+    (slots n..2n-1). With the rim turned 90° about x, its ribbon lies flat
+    across at u = 1/2 and turns by half a turn over the loop, so the wall
+    takes v0 from u = 1/2 + bridge/n round to v1 at u = 1/2 − bridge/n: the
+    ribbon stands on the wall there and flares out or curls in elsewhere,
+    never folding back onto it. Between those ends (2·bridge segments) the
+    ribbon is a bridge, free on both edges.
+
+    Returns the slots, their positions and the directions in which a wall
+    arriving from below continues into the ribbon (across it, from the
+    attached edge to the free one)."""
+    edge = sculpt.port_points(rim, "edge")
+    n = len(edge) // 2
+    slots = (n // 2 + bridge + np.arange(n + 1 - 2 * bridge)) % (2 * n)
+    across = edge[(slots + n) % (2 * n)] - edge[slots]
+    return slots, edge[slots], across / np.linalg.norm(across, axis=1)[:, None]
+
+
+def hang_from_moebius_rim(sheet, lower, rim, bridge, rows, notch_depth):
+    """Rows of free vertices from the ring ``lower`` (sheet indices of a
+    wall ring heading upwards) up to a Möbius rim, and their faces. The
+    ring's columns beyond the rim's attached half (``moebius_top``) run up to
+    the bridge's midline and stop ``notch_depth`` below it: the notch."""
+    below = np.array([sheet.points[i] for i in lower])
+    slots, arc, across = moebius_top(sheet.sculpt, rim, bridge)
+    notch = (np.arange(len(below) - len(arc)) + 1.0) / (len(below) - len(arc) + 1)
+    top = np.vstack([arc, np.outer(1 - notch, arc[-1]) + np.outer(notch, arc[0])])
+    up = np.tile((0.0, 0.0, 1.0), (len(notch), 1))
+    order = matching_slots(below, top)
+    top, arrive = top[order], np.vstack([across, up])[order]
+    reach = np.linalg.norm(top - below, axis=1)[:, None]
+    ring = hermite(below, reach * (0.0, 0.0, 1.0), top, reach * arrive,
+                   np.arange(1, rows) / rows)
+    in_notch = order >= len(arc)
+    ring[-1, in_notch, 2] -= notch_depth * np.sin(np.pi * notch[order[in_notch] - len(arc)])
+    rings = [lower] + [sheet.free(r) for r in ring]
+    for a, b in zip(rings, rings[1:]):
+        sheet.quads(a, b)
+    last, n = rings[-1], len(order)
+    attached = sheet.port(rim, "edge", slots)
+    for j in range(n):
+        k = (j + 1) % n
+        if not (in_notch[j] or in_notch[k]) and abs(order[j] - order[k]) == 1:
+            sheet.faces.append([last[j], last[k], attached[order[k]], attached[order[j]]])
