@@ -48,8 +48,10 @@ def manifold_status(vertices, triangles):
         import manifold3d
     except ImportError:
         return UNCHECKED
+    tri = np.ascontiguousarray(triangles)
+    tri = tri.view(np.uint32) if tri.dtype == np.int32 else tri.astype(np.uint32)
     mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
-                           tri_verts=np.ascontiguousarray(triangles, dtype=np.uint32))
+                           tri_verts=tri)
     return manifold3d.Manifold(mesh).status().name
 
 
@@ -176,7 +178,8 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     positions, he, sides = surface.positions, surface.he, surface.sides
     problems = []
     mesh = solid.mesh
-    triangles = mesh.triangles()
+    # int32 halves what is held while manifold3d runs, at the checks' peak
+    triangles = mesh.triangles().astype(np.int32 if mesh.n_vertices < 2 ** 31 else np.int64)
     if progress:
         progress("checking watertightness", 0.0)
     status = manifold_status(mesh.vertices, triangles)
