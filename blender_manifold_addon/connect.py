@@ -5,6 +5,7 @@ import bmesh
 import numpy as np
 
 from . import features, sculpture
+from .assembly import tube as tubes
 from .assembly.bridge import arc, bridge, inner_points
 from .assembly.combine import port_vertices
 from .blender_mesh import evaluated_feature
@@ -76,6 +77,37 @@ def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False
         fraction = np.r_[fraction, np.zeros(len(inner))]
     connector = sculpture.settings(collection).connector
     return append_faces(connector, points, band.faces, (uid, port, fraction))
+
+
+def port_direction(obj, number, depsgraph):
+    """The way out of a feature through its port: the port loop's normal,
+    turned away from the middle of all the feature's ports."""
+    fm = evaluated_feature(obj, depsgraph)
+    loop = fm.mesh.vertices[port_vertices(fm, number)]
+    return tubes.outward(loop, fm.mesh.vertices[fm.port > 0].mean(axis=0))
+
+
+def add_tube(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b=None, rows=None,
+             row_length=1.0, depsgraph=None):
+    """A curved tube of quads from port ``port_a`` of ``obj_a`` to ``port_b``
+    of ``obj_b`` (loops of equal length), leaving and entering each port along
+    its way out (``out_a``/``out_b`` override it); see ``assembly.tube``."""
+    import bpy
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    sculpture.ensure_uids(sculpture.feature_objects(collection))
+    na, nb = port_number(obj_a, port_a), port_number(obj_b, port_b)
+    loop_a, loop_b = port_loop(obj_a, na, depsgraph), port_loop(obj_b, nb, depsgraph)
+    out_a = port_direction(obj_a, na, depsgraph) if out_a is None else np.asarray(out_a, float)
+    out_b = port_direction(obj_b, nb, depsgraph) if out_b is None else np.asarray(out_b, float)
+    t = tubes.tube(loop_a, out_a, loop_b, out_b, rows=rows, row_length=row_length)
+    n, k = len(loop_a), len(t.inner)
+    points = np.vstack([loop_a, loop_b[t.order], t.inner])
+    uid = np.r_[np.full(n, obj_a[sculpture.UID_PROPERTY]), np.full(n, obj_b[sculpture.UID_PROPERTY]),
+                np.zeros(k, np.int64)]
+    port = np.r_[np.full(n, na), np.full(n, nb), np.zeros(k, np.int64)]
+    fraction = np.r_[np.arange(n) / n, t.order / n, np.zeros(k)]
+    connector = sculpture.settings(collection).connector
+    return append_faces(connector, points, t.faces, (uid, port, fraction))
 
 
 def anchor_nearest(collection, vertices, max_distance, depsgraph=None):

@@ -5,7 +5,8 @@ tools and symmetry an artist uses in the viewport (the example sculptures in
     s = Sculpt("Ring", levels=3, thickness_mm=2.0, mm_per_unit=25.0)
     a = s.feature("dyck_disk", location=(3, 0, 0), rotation=(0, 90, 0), stub_length=0.8)
     b = s.feature("dyck_disk", location=(-3, 0, 0))
-    s.band(a, "stub_1_up", b, "stub_2_down", rows=3)
+    s.band(a, "stub_1_up", b, "stub_2_down", rows=3)     # straight
+    s.tube(b, "stub_1_up", a, "stub_2_down")              # curved
     s.facet([s.on_port(a, "rim", 0), s.on_port(b, "rim", 0), (0, 0, 2)])
 
 Angles are in degrees, as in Blender's fields. Every connecting face goes into
@@ -86,11 +87,24 @@ class Sculpt:
         return connect.port_loop(obj, connect.port_number(obj, port),
                                  bpy.context.evaluated_depsgraph_get())
 
+    def port_direction(self, obj, port):
+        """The unit way out of the feature through a port (its loop's normal)."""
+        self.update()
+        return connect.port_direction(obj, connect.port_number(obj, port),
+                                      bpy.context.evaluated_depsgraph_get())
+
     def band(self, obj_a, port_a, obj_b, port_b, **options):
         """A band of faces from one port to another (see ``connect.add_band``:
         ``twist``, ``reverse``, ``arc_a``/``arc_b``, ``rows``)."""
         self.update()
         return connect.add_band(self.collection, obj_a, port_a, obj_b, port_b, **options)
+
+    def tube(self, obj_a, port_a, obj_b, port_b, **options):
+        """A curved tube between two ports of equal length, leaving and entering
+        each along its way out of its feature (see ``connect.add_tube``:
+        ``out_a``/``out_b``, ``rows``, ``row_length``)."""
+        self.update()
+        return connect.add_tube(self.collection, obj_a, port_a, obj_b, port_b, **options)
 
     @staticmethod
     def on_port(obj, port, slot):

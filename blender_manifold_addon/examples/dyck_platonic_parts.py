@@ -76,74 +76,6 @@ def page_frame(a, b):
     return np.column_stack([x, y, np.cross(x, y)])
 
 
-def untwisted(points_a, points_b):
-    """Loop b's points reordered to match each point of loop a with the one
-    across from it, so the tube between them does not twist: the cyclic
-    order, either way round, whose offsets from the loops' centres, seen
-    along the tube's axis, agree best. Returns the slots of loop b."""
-    ca, cb = points_a.mean(axis=0), points_b.mean(axis=0)
-    axis = unit(cb - ca)
-    oa = points_a - ca
-    oa -= np.outer(oa @ axis, axis)
-    ob = points_b - cb
-    ob -= np.outer(ob @ axis, axis)
-    n = len(points_b)
-    orders = [np.roll(np.arange(n)[::step], -shift) for step in (1, -1) for shift in range(n)]
-    return min(orders, key=lambda order: np.square(oa - ob[order]).sum())
-
-
-def turn(u, v):
-    """The smallest rotation taking unit vector u to unit vector v."""
-    axis = np.cross(u, v)
-    sin, cos = np.linalg.norm(axis), u @ v
-    if sin < 1e-12:
-        return np.eye(3)
-    k = np.cross(np.eye(3), axis / sin)
-    return np.eye(3) + sin * k + (1 - cos) * (k @ k)
-
-
-def tube(s, obj_a, port_a, dir_a, obj_b, port_b, dir_b):
-    """A curved tube from one stub end to another: its centre line is the
-    cubic that leaves each stub along the stub's axis (``dir_a``, ``dir_b``:
-    unit vectors out of the stubs), its cross-sections the two end circles
-    turned along with the line and blended. (A ``band`` runs straight from
-    end to end, which kinks at both stubs when they do not face each other.)"""
-    a, b = s.port_points(obj_a, port_a), s.port_points(obj_b, port_b)
-    order = untwisted(a, b)
-    ca, cb = a.mean(axis=0), b.mean(axis=0)
-    # tangents of the length that makes the cubic a circular arc where the
-    # ends allow one: 2 tan(θ/4) / sin(θ/2) times the chord, θ the turn
-    turning = np.arccos(np.clip(dir_a @ -dir_b, -1.0, 1.0))
-    arc = 2 * np.tan(turning / 4) / np.sin(turning / 2) if turning > 1e-6 else 1.0
-    reach = arc * np.linalg.norm(cb - ca)
-
-    def centre(t):
-        h = np.array([2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2,
-                      t**3 - t**2])
-        return h @ np.array([ca, reach * dir_a, cb, reach * -dir_b])
-
-    def tangent(t):
-        return unit(centre(t + 1e-4) - centre(t - 1e-4))
-
-    n = len(a)
-    edge = np.linalg.norm(a - np.roll(a, 1, axis=0), axis=1).mean()
-    length = sum(np.linalg.norm(centre((k + 1) / 32) - centre(k / 32)) for k in range(32))
-    # square quads: rows as long as the loops' edges
-    rows = max(3, round(length / edge))
-    points = [s.on_port(obj_a, port_a, k) for k in range(n)]
-    points += [s.on_port(obj_b, port_b, int(k)) for k in order]
-    for r in range(1, rows):
-        t = r / rows
-        ring = ((1 - t) * (a - ca) @ turn(dir_a, tangent(t)).T
-                + t * (b[order] - cb) @ turn(-dir_b, tangent(t)).T)
-        points += list(centre(t) + ring)
-    grid = [np.arange(n), *(2 * n + (r - 1) * n + np.arange(n) for r in range(1, rows)),
-            n + np.arange(n)]
-    faces = [[int(lo[k]), int(lo[(k + 1) % n]), int(hi[(k + 1) % n]), int(hi[k])]
-             for lo, hi in zip(grid, grid[1:]) for k in range(n)]
-    s.patch(points, faces)
-
-
 def cluster(name, vertices, *, levels, mm_per_unit, thickness_mm=2.0, **disk):
     """The sculpture: a ``dyck_disk4`` (parameters ``disk``) on every edge of
     the polyhedron with these vertices, and a ring of tubes round every
@@ -183,4 +115,4 @@ def ring(s, vertex, pages):
         facing.append((obj, forward, back, way))
     for (obj_a, forward, _, way_a), (obj_b, _, back, way_b) in zip(facing,
                                                                    facing[1:] + facing[:1]):
-        tube(s, obj_a, forward, way_a[forward], obj_b, back, way_b[back])
+        s.tube(obj_a, forward, obj_b, back, out_a=way_a[forward], out_b=way_b[back])

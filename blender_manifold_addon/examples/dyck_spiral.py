@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from ..modeling import Sculpt
-from .dyck_ring_parts import chain, disk_shape, odd_ring_topology, port_end, tube
+from .dyck_ring_parts import ROW_LENGTH, chain, disk_shape, odd_ring_topology
 
 TITLE = "Spiral of five Dyck disks"
 SECTION = 8
@@ -54,15 +54,21 @@ def spiral_placements():
     return out
 
 
+def stub_end(s, obj, port):
+    """Centre of a port's loop and the way out of the feature through it."""
+    return s.port_points(obj, port).mean(axis=0), s.port_direction(obj, port)
+
+
 def bulb_between(s, a, b, **params):
     """A bulb whose circular axis bends by ``BEND`` from ``GAP`` beyond end
     ``a`` to ``GAP`` before end ``b``, in the plane of that chord and a's
     normal, leaning from the chord towards a's normal by half the bend."""
-    qa, qb = a.centre + GAP * a.normal, b.centre + GAP * b.normal
+    (ca, na), (cb, nb) = a, b
+    qa, qb = ca + GAP * na, cb + GAP * nb
     chord = np.linalg.norm(qb - qa)
     along = (qb - qa) / chord
     bend = BEND
-    w = a.normal - (a.normal @ along) * along
+    w = na - (na @ along) * along
     w /= np.linalg.norm(w)
     # the bulb starts along its local z and curves towards local x
     z = math.cos(bend / 2) * along + math.sin(bend / 2) * w
@@ -77,10 +83,11 @@ def bulb_between(s, a, b, **params):
 def build():
     s = Sculpt("Dyck Spiral", levels=LEVELS, thickness_mm=1.6, mm_per_unit=16.0)
     disks = chain(s, spiral_placements())
-    last, first = port_end(s, disks[-1], "stub_1_up"), port_end(s, disks[0], "stub_2_down")
+    last, first = (disks[-1], "stub_1_up"), (disks[0], "stub_2_down")
     small, large = (disk_shape(SHRINK ** k)["stub_radius"] for k in (DISKS - 1, 0))
-    bulb = bulb_between(s, last, first, end_radius_a=small, end_radius_b=large,
-                        bulge_radius=0.75, segments=len(last.points), rings=12)
-    tube(s, last, port_end(s, bulb, "end_a"))
-    tube(s, port_end(s, bulb, "end_b"), first)
+    bulb = bulb_between(s, stub_end(s, *last), stub_end(s, *first), end_radius_a=small,
+                        end_radius_b=large, bulge_radius=0.75,
+                        segments=s.port_length(*last), rings=12)
+    s.tube(*last, bulb, "end_a", row_length=ROW_LENGTH)
+    s.tube(bulb, "end_b", *first, row_length=ROW_LENGTH)
     return s.collection

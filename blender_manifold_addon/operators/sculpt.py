@@ -115,6 +115,10 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
     rows: bpy.props.IntProperty(name="Rows", default=1, min=1, max=64,
                                 description="Quad rows across the band (more than one needs "
                                             "loops of equal length; a half twist needs 2+)")
+    curved: bpy.props.BoolProperty(
+        name="Curved Tube", default=False,
+        description="Curve out of each port along its way out of the feature, for ports "
+                    "that do not face each other (loops of equal length; rows 1 = automatic)")
     use_arcs: bpy.props.BoolProperty(name="Partial Arcs", default=False,
                                      description="Bridge only part of each loop")
     start_a: bpy.props.IntProperty(name="From Start", default=0, min=0)
@@ -133,9 +137,13 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
         arcs = dict(arc_a=(self.start_a, self.count_a), arc_b=(self.start_b, self.count_b)) \
             if self.use_arcs else {}
         try:
-            new = connect.add_band(coll, first, self.port_a, second, self.port_b,
-                                   twist=self.twist, reverse=self.reverse, rows=self.rows,
-                                   **arcs)
+            if self.curved:
+                new = connect.add_tube(coll, first, self.port_a, second, self.port_b,
+                                       rows=self.rows if self.rows > 1 else None)
+            else:
+                new = connect.add_band(coll, first, self.port_a, second, self.port_b,
+                                       twist=self.twist, reverse=self.reverse, rows=self.rows,
+                                       **arcs)
         except ValueError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}

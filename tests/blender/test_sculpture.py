@@ -299,3 +299,25 @@ def test_failed_print_check_points_select_problem_at_the_faces(mods):
         bpy.ops.object.mode_set(mode="OBJECT")
     sculpture.select_elements(conn, "face", [1, 3])
     assert [p.index for p in conn.data.polygons if p.select] == [1, 3]
+
+
+def test_curved_bridge_makes_a_handle_between_two_upward_ports(mods):
+    """Two funnels side by side, tops up: a straight band would lie flat
+    between the tops; the curved tube rises out of one and into the other."""
+    sculpture, _, features, kinds = mods
+    coll = sculpture.new("Handle")
+    s = sculpture.settings(coll)
+    s.levels, s.thickness_mm, s.mm_per_unit = 2, 1.0, 20.0
+    left, right = (funnel(features, kinds, coll, 0.0, segments=8, rings=2, bottom_radius=0.3,
+                          top_radius=0.5, height=1.0) for _ in range(2))
+    left.location.x, right.location.x = -1.5, 1.5
+    bpy.context.view_layer.update()
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(obj in (left, right))
+    bpy.context.view_layer.objects.active = right
+    assert bpy.ops.object.manifold_bridge(port_a="top", port_b="top", curved=True) == {"FINISHED"}
+    r = sculpture.build(coll).report
+    assert (r["components"], r["borders"], r["sides"], r["euler"]) == (1, 2, 2, 0)
+    assert r["solid"]["valid"], r["solid"]["problems"]
+    # the handle rises above both tops
+    assert r["solid"]["bbox"][1][2] > 1.0 + 1.0
