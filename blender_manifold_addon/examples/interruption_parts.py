@@ -118,7 +118,7 @@ def round_border(rings, border, pull):
     flat = offset - np.outer(along, normal)
     length = np.linalg.norm(flat, axis=1)
     scale = (1 - pull) + pull * length.mean() / length
-    for (r, c), o, a, f in zip(border, offset, along, flat * scale[:, None]):
+    for (r, c), a, f in zip(border, along, flat * scale[:, None]):
         rings[r][c] = centre + f + a * normal
     return centre
 
@@ -143,12 +143,13 @@ def moebius_top(sculpt, rim, bridge):
     """The half of a Möbius rim's edge that a wall from below hangs from.
 
     The edge port walks edge v0 (slots 0..n-1, u = slot/n) and then edge v1
-    (slots n..2n-1). With the rim turned 90° about x, its ribbon lies flat
-    across at u = 1/2 and turns by half a turn over the loop, so the wall
-    takes v0 from u = 1/2 + bridge/n round to v1 at u = 1/2 − bridge/n: the
-    ribbon stands on the wall there and flares out or curls in elsewhere,
-    never folding back onto it. Between those ends (2·bridge segments) the
-    ribbon is a bridge, free on both edges.
+    (slots n..2n-1). With the rim turned 90° about x its ribbon lies flat
+    across at u = 1/2 and stands upright at u = 0, turning half a turn over
+    the loop. A wall from below takes v0 from u = 1/2 + bridge/n round to v1
+    at u = 1/2 − bridge/n: there the ribbon curls inwards from v0, stands up
+    from the wall, and flares outwards from v1, never folding back onto the
+    wall. Between those ends (2·bridge segments) the ribbon is a bridge, free
+    on both edges.
 
     Returns the slots, their positions and the directions in which a wall
     arriving from below continues into the ribbon (across it, from the
@@ -186,3 +187,62 @@ def hang_from_moebius_rim(sheet, lower, rim, bridge, rows, notch_depth):
         k = (j + 1) % n
         if not (in_notch[j] or in_notch[k]) and abs(order[j] - order[k]) == 1:
             sheet.faces.append([last[j], last[k], attached[order[k]], attached[order[j]]])
+
+
+#: the vessel of *Interruption*: quads around its wall (the neck has half)
+COLUMNS = 40
+STEP = 0.24           # the wall's row spacing, about its column width
+HOLE = 4              # cells across a tunnel's hole; its tunnel has 4·HOLE quads around
+#: holes on the front face (+y): (first column, first row of the straight
+#: part); the back face's are their mirror images (column c ↔ COLUMNS − c)
+HOLES = ((4, 0), (12, 0), (8, 5))
+STRAIGHT_FROM = 1.95  # height of the wall's first straight ring
+STRAIGHT_ROWS = 10
+
+
+def vessel_rings():
+    """The wall's rings from above the neck up to its last straight one (a
+    flattened vessel, bulging a little at mid-height), and the index of the
+    first straight one; the first two have the neck's count."""
+    bottom = [(1.15, 0.8, 0.75, 2.0), (1.35, 1.05, 0.8, 2.2)]
+    widening = [(1.6, 1.45, 0.82, 2.5), (STRAIGHT_FROM - STEP, 1.65, 0.78, 2.8)]
+    straight = [(STRAIGHT_FROM + STEP * k, 1.7 + 0.1 * np.sin(np.pi * k / (STRAIGHT_ROWS - 1)),
+                 0.75, 3.0) for k in range(STRAIGHT_ROWS)]
+    rings = [superellipse(a, b, p, COLUMNS // 2, z) for z, a, b, p in bottom]
+    rings += [superellipse(a, b, p, COLUMNS, z) for z, a, b, p in widening + straight]
+    return rings, len(bottom) + len(widening)
+
+
+def tunnelled_vessel(sculpt):
+    """*Interruption*'s foot funnel and flattened vessel with three tunnels
+    joining its front and back faces (two low, one high between them), as
+    the start of a connecting sheet. Returns the sheet and the sheet indices
+    of the vessel's last ring, for a rim to be joined on."""
+    funnel = sculpt.feature("funnel", name="Foot", bottom_radius=1.4, top_radius=0.6,
+                            height=1.0, flare=0.5, segments=COLUMNS // 2, rings=4)
+    rings, first_straight = vessel_rings()
+    holes, skip = [], set()
+    for number, (col, row) in enumerate(HOLES, 1):
+        ends = []
+        for c in (col, COLUMNS - col - HOLE):
+            border = block_border(c, first_straight + row, HOLE, COLUMNS)
+            ends.append((border, round_border(rings, border, pull=0.7)))
+            skip |= block_cells(c, first_straight + row, HOLE, COLUMNS)
+        (front, centre), (back, _) = ends
+        tunnel = sculpt.feature("tunnel", name=f"Tunnel {number}",
+                                location=(centre[0], 0.0, centre[2]), rotation=(-90.0, 0.0, 0.0),
+                                waist_radius=0.33, end_radius_a=0.43, end_radius_b=0.43,
+                                length=2 * (centre[1] - 0.15), segments=4 * HOLE, rings=6)
+        holes += [(front, tunnel, "end_b"), (back, tunnel, "end_a")]
+    sheet = Sheet(sculpt)
+    neck = matching_slots(rings[0], sculpt.port_points(funnel, "top"))
+    rows = [sheet.port(funnel, "top", neck)] + [sheet.free(r) for r in rings]
+    sheet.quads(rows[0], rows[1])
+    sheet.quads(rows[1], rows[2])
+    sheet.widen(rows[2], rows[3])
+    for r in range(3, len(rows) - 1):
+        # cells are numbered by the ring below them, rings from 0 above the neck
+        sheet.quads(rows[r], rows[r + 1], skip={c for k, c in skip if k == r - 1})
+    for border, tunnel, port in holes:
+        join_tunnel_end(sheet, [rows[r + 1][c] for r, c in border], tunnel, port)
+    return sheet, rows[-1]
