@@ -7,7 +7,8 @@ names, so the connecting mesh stays attached like a rubber sheet however the
 feature moves or changes resolution; free vertices inside the sheet move
 with it (``sheet.follow``), free border vertices keep their place. The
 whole piece is then copied by each element of the symmetry group and the
-copies are welded where their borders meet.
+copies are welded where their borders meet; a feature the group maps onto
+itself (on the axis) is kept once, and every copy of the sheet joins it.
 
 Every vertex and face of the result remembers where it came from, so an
 error in the combined mesh can be reported (and selected) on the artist's
@@ -177,7 +178,8 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_
         _check_gaps(piece, vorigin, len(features), connector.name)
     if weld_features:
         piece, vorigin = weld(piece, vorigin, border_vertices(piece) & (vorigin[:, 0] < len(features)))
-    mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry)
+    shared = [k for k, f in enumerate(features) if is_invariant(f.mesh.vertices, symmetry)]
+    mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry, shared)
     return Assembly(mesh, vorigin, forigin, parts,
                     connector_positions if connector is not None else None)
 
@@ -222,18 +224,42 @@ def weld(mesh, vorigin, selected):
                      mesh.face_offsets), vorigin[keep])
 
 
-def replicate(piece, vorigin, forigin, symmetry):
-    """The piece under every matrix in ``symmetry``, welded along shared borders."""
+def is_invariant(points, symmetry):
+    """Whether every element of the group maps these points onto themselves
+    (a funnel or a ribbon on the axis of a C_n, say)."""
+    if len(symmetry) == 1 or not len(points):
+        return False
+    size = max(np.ptp(points, axis=0).max(), 1e-12)
+    n = len(points)
+    for g in symmetry[1:]:
+        both = np.concatenate([points, points @ np.asarray(g).T])
+        target = merge_targets(both, np.ones(2 * n, bool), SEAM_TOLERANCE * size)
+        if (target[n:] >= n).any():
+            return False
+    return True
+
+
+def replicate(piece, vorigin, forigin, symmetry, shared=()):
+    """The piece under every matrix in ``symmetry``, welded along shared
+    borders. Parts in ``shared`` (features the group maps onto themselves)
+    are kept once: their copies' faces are dropped and their copies'
+    vertices welded onto the original's, where the connector's copies are
+    anchored."""
     if len(symmetry) == 1:
         return piece, vorigin, forigin
     n, copies = piece.n_vertices, len(symmetry)
     points = np.concatenate([piece.vertices @ np.asarray(g).T for g in symmetry])
-    corners = np.concatenate([piece.corner_verts + c * n for c in range(copies)])
-    sizes = np.tile(piece.face_sizes, copies)
-    copies_mesh = PolyMesh(points, corners, np.concatenate([[0], np.cumsum(sizes)]))
+    keep_face = np.ones((copies, piece.n_faces), bool)
+    keep_face[1:] = ~np.isin(forigin[:, 0], list(shared))
+    sizes = piece.face_sizes
+    corners = np.concatenate([(piece.corner_verts + c * n)[np.repeat(keep_face[c], sizes)]
+                              for c in range(copies)])
+    kept = np.concatenate([sizes[keep_face[c]] for c in range(copies)])
+    copies_mesh = PolyMesh(points, corners, np.concatenate([[0], np.cumsum(kept)]))
     v = np.tile(vorigin, (copies, 1))
     v[:, 2] = np.repeat(np.arange(copies), n)
     f = np.tile(forigin, (copies, 1))
     f[:, 2] = np.repeat(np.arange(copies), piece.n_faces)
-    mesh, v = weld(copies_mesh, v, np.tile(border_vertices(piece), copies))
-    return mesh, v, f
+    selected = border_vertices(piece) | np.isin(vorigin[:, 0], list(shared))
+    mesh, v = weld(copies_mesh, v, np.tile(selected, copies))
+    return mesh, v, f[keep_face.ravel()]

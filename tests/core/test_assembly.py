@@ -227,3 +227,26 @@ def test_with_symmetry_the_free_border_of_the_sheet_stays_on_its_seam():
     assert np.array_equal(mirrored[rim], conn.mesh.vertices[rim])
     assert not np.allclose(plain[rim], conn.mesh.vertices[rim])
     assert (mirrored[inside, 2] > conn.mesh.vertices[inside, 2] + 1e-3).all()
+
+
+@pytest.mark.parametrize("order", [2, 3, 4, 6])
+def test_features_on_the_axis_are_kept_once_under_symmetry(order):
+    """A third (say) of a band between two rings on the axis, copied by C_n,
+    is the whole band: the rings, which C_n maps onto themselves, are not
+    copied, and the copies of the band are anchored to them."""
+    n = 12
+    a, b = ring_part("A", 1, 0.0, n=n), ring_part("B", 2, 3.0, n=n)
+    full_conn, full_anchors, _ = tube_between(a, b, rows=3)
+    full = combine([a, b], full_conn, full_anchors).mesh
+    piece_conn, piece_anchors, _ = tube_between(a, b, rows=3, arc=(0, n // order + 1))
+    sym = combine([a, b], piece_conn, piece_anchors, group("CYCLIC", order)).mesh
+    assert (sym.n_vertices, sym.n_faces) == (full.n_vertices, full.n_faces)
+    assert topology(sym) == topology(full)
+    assert np.allclose(np.sort(sym.vertices, axis=0), np.sort(full.vertices, axis=0))
+
+
+def test_a_feature_off_the_axis_is_still_copied():
+    a = ring_part("A", 1, 0.0, n=12)
+    off = moved(a, [2.0, 0.0, 0.0])
+    copies = combine([off], None, None, group("CYCLIC", 3)).mesh
+    assert copies.n_faces == 3 * off.mesh.n_faces
