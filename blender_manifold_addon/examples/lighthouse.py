@@ -12,8 +12,10 @@ bridges each, its collar tangential and its lower tunnel radial. The
 funnel's narrow top is the film's middle. The modelled third runs from 30°
 to 150° round the vertical axis, with one cross-tunnel; the sculpture's
 CYCLIC symmetry of order 3 copies it (and its cross-tunnel) and welds the
-copies along the seams at 30°, 150° and 270°. Each third is symmetric in
-the vertical plane through its valley, so the whole has C3v.
+copies along the seams at 30°, 150° and 270°. The ribbon and the funnel are
+features on the axis, which the symmetry keeps once, and every copy of the
+third joins them. Each third is symmetric in the vertical plane through its
+valley, so the whole has C3v.
 
 Topology: the film is a sphere with eight holes (the ribbon's inner edge,
 the funnel's top and six collar rims), χ = -6; three cross-tunnels χ = -12;

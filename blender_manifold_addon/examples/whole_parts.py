@@ -29,8 +29,6 @@ import math
 
 import numpy as np
 
-from ..generators import funnel, gabo
-from ..generators.expr import NumpyMath
 from ..modeling import Sculpt
 
 #: spokes of the film's outer rings, and of the ribbon
@@ -261,29 +259,21 @@ def lighthouse_like(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funnel_
                     funnel_bottom=3.2, funnel_flare=0.3, funnel_rings=4):
     """Three cross-tunnels bridging the valleys of a 3-period Gabo ribbon's
     saddle, a funnel below its middle as a stand, built as one third (from
-    30° to 150° round z) with CYCLIC symmetry of order 3.
-
-    The symmetry copies every feature of the piece, so only the third's
-    cross-tunnel is a feature; the ribbon and the funnel, which the
-    rotations map onto themselves, are evaluated by their own generators'
-    formulas, and their thirds go into the connector."""
+    30° to 150° round z) with CYCLIC symmetry of order 3. The ribbon and the
+    funnel lie on the axis, so the symmetry keeps them once; the third's
+    cross-tunnel and film are copied."""
     s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit,
                symmetry="CYCLIC", order=3)
-    m = NumpyMath()
-    u = np.arange(SPOKES) / SPOKES
-    centre, reach = (np.stack(v, axis=1) for v in
-                     gabo.frame(m, u, gabo.KIND.values(gabo_values(3))))
-    edge, outer = centre - reach, centre + reach
+    ribbon = s.feature("gabo", name="Gabo Ribbon", **gabo_values(3))
+    edge = s.port_points(ribbon, "edge_a")
     radii, ring = SIZES["radii"], SIZES["hole_ring"]
-    # the funnel's rows, bottom to top; its top is the film's ring 0
-    p = funnel.KIND.values(dict(bottom_radius=funnel_bottom,
-                                top_radius=radii[0] * np.linalg.norm(edge[0]),
-                                height=funnel_height, flare=funnel_flare, segments=INNER))
-    rows = np.array([np.stack(np.broadcast_arrays(
-        *funnel.position(m, np.arange(INNER) / INNER, j / funnel_rings, p)), axis=1)
-        for j in range(funnel_rings + 1)])
-    rows[..., 2] -= funnel_height
-    film = Film(edge, radii, inner=rows[-1])
+    # the funnel's top is the film's middle ring
+    stand = s.feature("funnel", name="Funnel", location=(0.0, 0.0, -funnel_height),
+                      bottom_radius=funnel_bottom,
+                      top_radius=radii[0] * float(np.linalg.norm(edge[0])),
+                      height=funnel_height, flare=funnel_flare, segments=INNER,
+                      rings=funnel_rings)
+    film = Film(edge, radii, inner=s.port_points(stand, "top"))
     k_a, k_b = valley(3, 0, True)
     tunnel = cross_tunnel(s, "Cross Tunnel", cone(edge, radii[ring], k_a),
                           cone(edge, radii[ring], k_b), SIZES["collar_radius"], SIZES["flare"])
@@ -296,19 +286,10 @@ def lighthouse_like(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funnel_
     low, high = SPOKES // 12, 5 * SPOKES // 12
     spoke = np.array(film.spoke)
     faces = [f for f in film.kept() if ((spoke[f] >= low) & (spoke[f] <= high)).all()]
-    xyz = [film.xyz]
-    top = film.rings[-1]
-    ribbon = np.arange(SPOKES) + len(film.xyz)
-    xyz.append(outer)
-    faces += [[top[k], top[k + 1], ribbon[k + 1], ribbon[k]] for k in range(low, high)]
-    base = len(film.xyz) + SPOKES
-    row_ids = [base + j * INNER + np.arange(INNER) for j in range(funnel_rings)] + [film.rings[0]]
-    xyz.append(rows[:-1].reshape(-1, 3))
-    faces += [[row_ids[j][i], row_ids[j][i + 1], row_ids[j + 1][i + 1], row_ids[j + 1][i]]
-              for j in range(funnel_rings) for i in range(low // 2, high // 2)]
-    anchors = {}
+    anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
+    anchors.update({int(v): Sculpt.on_port(stand, "top", k) for k, v in enumerate(film.rings[0])})
     for number, port in enumerate(("bottom", "top")):
         anchors.update({v: Sculpt.on_port(tunnel, port, slot)
                         for slot, v in enumerate(film.rim(number))})
-    add_patch(s, np.vstack(xyz), faces, anchors)
+    add_patch(s, film.xyz, faces, anchors)
     return s.collection
