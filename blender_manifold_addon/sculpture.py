@@ -198,6 +198,10 @@ def build(collection, depsgraph=None, progress=None):
     except MeshError as err:
         _fail(s, _locate(err, assembly))
     report = result.as_dict()
+    # a feature that builds but is not what the artist sees (a rim held back
+    # from its curve): said, not fatal
+    report["warnings"] = [w for obj in feature_objects(collection)
+                          for w in features.problems(obj)]
     if assembly.connector_positions is not None:
         _move_connector(s.connector, assembly.connector_positions)
     _write_result(collection, result.solid.mesh)

@@ -7,6 +7,7 @@ place, and only after the build passed its checks (or ``--allow-invalid``),
 so a failed build never clobbers an earlier good file."""
 
 import contextlib
+import json
 import os
 import sys
 import time
@@ -193,10 +194,17 @@ def build_all(args, progress=None):
         report = {"sculpture": coll.name, **outcome.report}
         report["timings"] = {**report["timings"], "model": round(modelling, 4),
                              "build": round(outcome.seconds, 4)}
+        for warning in report["warnings"]:
+            print(f"warning: {coll.name}: {warning}", file=sys.stderr)
         solid = report.get("solid", {})
         if not solid.get("valid"):
             for problem in solid.get("problems", []):
                 print(f"check failed: {coll.name}: {problem}", file=sys.stderr)
+            where = json.loads(s.last_problem) if s.last_problem else None
+            if where:
+                print(f"check failed: {coll.name}: at {where['object']} {where['element']}s "
+                      f"{', '.join(map(str, where['indices'][:12]))}"
+                      f"{' …' if len(where['indices']) > 12 else ''}", file=sys.stderr)
             status = 0 if args.allow_invalid else 1
         if solid.get("valid") or args.allow_invalid:
             write_outputs(coll, args, many)

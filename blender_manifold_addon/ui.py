@@ -212,6 +212,8 @@ class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):
             _message(box, s.last_error, "ERROR")
         elif s.last_report:
             layout.label(text=f"Last build: {s.last_build_ms:,.0f} ms", icon="TIME")
+            for warning in report_of(coll).get("warnings", []):
+                _message(layout.box(), warning, "ERROR")
 
 
 class VIEW3D_PT_manifold_connect(SculpturePanel, bpy.types.Panel):

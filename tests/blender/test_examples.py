@@ -127,7 +127,10 @@ def test_failed_print_check_exits_1_and_keeps_the_previous_file(tmp_path):
     # a wall far thicker than the tubes are wide folds the offset sheets
     run = batch(SMALLEST, "--levels", 1, "--thickness", 40, "--stl", stl, "--json", "--quiet")
     assert run.returncode == 1, run.stderr
-    assert [line for line in run.stderr.splitlines() if line.startswith("check failed:")]
+    failed = [line for line in run.stderr.splitlines() if line.startswith("check failed:")]
+    # the problem is said on the artist's objects, as Select Problem selects it
+    assert any(" at Dyck Ring 5 Connector faces " in line or " at Disk " in line
+               for line in failed), failed
     assert not json.loads(run.stdout)["solid"]["valid"]
     assert stl.read_bytes() == b"a previous good file"
     run = batch(SMALLEST, "--levels", 1, "--thickness", 40, "--stl", stl, "--allow-invalid",
