@@ -275,3 +275,14 @@ def test_batch_sets_a_rims_control_points():
     assert run.returncode == 0, run.stderr
     report = json.loads(run.stdout)
     assert (report["borders"], report["sides"], report["solid"]["valid"]) == (1, 1, True)
+
+
+def test_a_sculpture_build_reports_a_rim_that_does_not_follow_its_curve(m):
+    sculpture = load("sculpture")
+    coll = sculpture.new("Rimmed")
+    obj = m.features.create(m.kinds["rim"], {}, collection=coll)
+    sculpture.settings(coll).levels = 1
+    assert sculpture.build(coll).report["warnings"] == []
+    m.rim_curve.curve_object(obj).data.splines[0].points[3].co[3] = 2.0
+    warnings = sculpture.build(coll).report["warnings"]
+    assert warnings == ["Rim: point 4 has weight 2; the rim takes every weight as 1"]
