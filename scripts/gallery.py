@@ -34,11 +34,12 @@ def build(name):
     mod = examples.module(name)
     png = GALLERY / f"{name}.png"
     command = [sys.executable, "-m", "blender_manifold_addon.batch", name,
-               "--levels", str(mod.LEVELS), "--png", str(png), "--json"]
+               "--levels", str(mod.LEVELS), "--png", str(png), "--json", "--quiet"]
     print(f"==> {name} (level {mod.LEVELS})", flush=True)
     run = subprocess.run(command, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
-                         stdout=subprocess.PIPE, text=True)
+                         capture_output=True, text=True)
     if run.returncode != 0:
+        sys.stderr.write(run.stderr)
         raise SystemExit(f"{name}: the batch build exited with {run.returncode}")
     report = json.loads(run.stdout)
     return {"name": name, **examples.summary(mod), "paper": getattr(mod, "PAPER", {}),
@@ -71,9 +72,11 @@ def section(record):
     by_name = {e["name"]: e for e in record}
     lines += [row(by_name[n]) for n in examples.NAMES if n in by_name]
     lines += ["", "b borders, s sides (1 = single-sided), χ Euler characteristic, genus "
-              "(2 − χ − b)/s; counts of the control mesh, the solid as printed. Build time: "
-              "gather, subdivide, thicken and check, on the machine that last ran the "
-              "gallery.", END]
+              "(2 − χ − b)/s (the paper's formula (1)); counts of the control mesh, the solid "
+              "as printed. *paper*: what the reference paper states; for the Dyck clusters it "
+              "counts handles, (2 − χ − b)/2, which for a single-sided surface is half the "
+              "genus of formula (1). Build time: gather, subdivide, thicken and check, on the "
+              "machine that last ran the gallery.", END]
     return "\n".join(lines)
 
 

@@ -1,0 +1,35 @@
+"""The README gallery is generated from the recorded gallery builds and covers
+every example (rebuild it with ``python3.11 dev.py gallery``)."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+from blender_manifold_addon import examples
+
+ROOT = Path(__file__).resolve().parents[1]
+_spec = importlib.util.spec_from_file_location("gallery", ROOT / "scripts" / "gallery.py")
+gallery = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(gallery)
+
+
+def recorded():
+    return json.loads(gallery.RECORD.read_text())
+
+
+def test_every_example_has_a_recorded_valid_build_and_a_picture():
+    """(That the records match each example's EXPECT is tested with bpy, in
+    tests/blender/test_examples.py.)"""
+    record = {e["name"]: e for e in recorded()}
+    assert sorted(record) == sorted(examples.available())
+    for name, entry in record.items():
+        assert entry["solid"]["valid"], name
+        picture = ROOT / entry["picture"]
+        assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
+def test_readme_gallery_is_the_generated_section():
+    readme = (ROOT / "README.md").read_text()
+    assert gallery.section(recorded()) in readme
+    for name in examples.available():
+        assert f"`{name}`" in readme
