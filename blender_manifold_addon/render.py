@@ -78,6 +78,10 @@ def render(objects, path, size=(640, 480), engine="BLENDER_WORKBENCH", **view):
     scene.render.resolution_percentage = 100
     scene.render.film_transparent = False
     scene.render.image_settings.file_format = "PNG"
+    # no date, time or file name in the PNG's metadata: the same scene gives
+    # the same file, byte for byte
+    for stamp in ("date", "time", "render_time", "filename", "frame", "memory", "hostname"):
+        setattr(scene.render, f"use_stamp_{stamp}", False)
     if engine == "BLENDER_WORKBENCH":
         shading = scene.display.shading
         shading.light = "STUDIO"

@@ -21,6 +21,9 @@ TITLE = "Ring of five Dyck disks"
 SECTION = 8
 DISKS = 5
 EXPECT = odd_ring_topology(DISKS)
+#: "any such loop formed by an odd number of disks will result in a single-sided
+#: 2-manifold"
+PAPER = {"sides": 1}
 LEVELS = 3
 VIEW = RING_VIEW
 

@@ -15,6 +15,8 @@ TITLE = "Ring of seven Dyck disks"
 SECTION = 8
 DISKS = 7
 EXPECT = odd_ring_topology(DISKS)
+#: an odd loop of disks is single-sided (section 8)
+PAPER = {"sides": 1}
 LEVELS = 3
 VIEW = RING_VIEW
 

@@ -24,6 +24,8 @@ from .interruption_parts import COLUMNS, matching_slots, tunnelled_vessel
 TITLE = "Interruption"
 SECTION = 4
 EXPECT = {"borders": 2, "sides": 2, "euler": -6, "genus": 3}
+#: Hild's sculptures "are all double-sided" (section 3)
+PAPER = {"sides": 2}
 LEVELS = 3
 VIEW = {"elevation": 12.0, "azimuth": -20.0}
 

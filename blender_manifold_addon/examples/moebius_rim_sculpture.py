@@ -29,6 +29,8 @@ from .interruption_parts import Sheet, hang_from_moebius_rim, matching_slots, mo
 TITLE = "Möbius rim sculpture"
 SECTION = 7
 EXPECT = {"borders": 2, "sides": 1, "euler": -1, "genus": 1}
+#: "the resulting smooth, single-sided surface" (Fig. 16d)
+PAPER = {"sides": 1}
 LEVELS = 3
 VIEW = {"elevation": 25.0, "azimuth": 150.0}
 

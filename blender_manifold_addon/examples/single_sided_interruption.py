@@ -26,6 +26,8 @@ from .interruption_parts import COLUMNS, hang_from_moebius_rim, tunnelled_vessel
 TITLE = "Single-Sided Interruption"
 SECTION = 7
 EXPECT = {"borders": 2, "sides": 1, "euler": -7, "genus": 7}
+#: made to be single-sided (section 7)
+PAPER = {"sides": 1}
 LEVELS = 3
 VIEW = {"elevation": 20.0, "azimuth": 160.0}
 

@@ -41,6 +41,8 @@ from ..modeling import Sculpt
 TITLE = "Wholly"
 SECTION = 6
 EXPECT = {"borders": 1, "sides": 2, "euler": -7, "genus": 4}
+#: "an orientable surface of genus 4 with a single border"
+PAPER = {"genus": 4, "borders": 1, "sides": 2}
 LEVELS = 3
 VIEW = {"elevation": 35.0, "azimuth": -20.0}
 SPACING = 1.0

@@ -61,6 +61,10 @@ def test_example_builds_a_valid_solid_with_the_topology_of_its_construction(name
     report = json.loads(run.stdout)
     got = {k: report[k] for k in mod.EXPECT}
     assert got == mod.EXPECT
+    # what the paper states; it counts the genus as handles, (2 - χ - b)/2
+    handles = (2 - report["euler"] - report["borders"]) / 2
+    stated = {"genus": handles, "borders": report["borders"], "sides": report["sides"]}
+    assert {k: stated[k] for k in getattr(mod, "PAPER", {})} == getattr(mod, "PAPER", {})
     # formula (1) holds for what the classifier found
     assert report["genus"] * report["sides"] == 2 - report["euler"] - report["borders"]
     assert report["components"] == 1
@@ -73,6 +77,19 @@ def test_example_builds_a_valid_solid_with_the_topology_of_its_construction(name
     # the STL is in millimetres: the solid's volume scaled by mm per unit cubed
     assert m.volume() > 0
     assert m.genus() == solid["genus"]
+
+
+def test_obj_output_and_progress_on_stderr(tmp_path):
+    obj = tmp_path / "ring.obj"
+    run = batch(SMALLEST, "--levels", 1, "--obj", obj)
+    assert run.returncode == 0, run.stderr
+    stages = [line for line in run.stderr.splitlines() if line.startswith("[")]
+    assert any("modelling" in line for line in stages) and "done" in stages[-1]
+    assert run.stdout == ""
+    faces = [line for line in obj.read_text().splitlines() if line.startswith("f ")]
+    stl = tmp_path / "ring.stl"
+    batch(SMALLEST, "--levels", 1, "--stl", stl, "--quiet")
+    assert len(faces) * 2 == manifold_of(stl).num_tri()
 
 
 def test_set_changes_a_feature_and_the_connector_follows(tmp_path):
@@ -251,3 +268,10 @@ def test_a_file_with_two_sculptures_builds_both_into_named_outputs(tmp_path):
     assert right["solid"]["volume"] != pytest.approx(left["solid"]["volume"], rel=1e-3)
     for name in ("Left", "Right"):
         assert manifold_of(tmp_path / f"out-{name}.stl").status() == manifold3d.Error.NoError
+
+
+def test_pictures_are_reproducible_byte_for_byte(tmp_path):
+    first, second = tmp_path / "a.png", tmp_path / "b.png"
+    for png in (first, second):
+        assert batch(SMALLEST, "--levels", 1, "--png", png, "--quiet").returncode == 0
+    assert first.read_bytes() == second.read_bytes()
