@@ -62,26 +62,16 @@ class BadInput(ValueError):
 def parse_settings(kind, items):
     """NAME=VALUE strings into clamped values; BadInput names the culprit."""
     out = {}
-    names = [p.name for p in kind.params]
     for item in items:
         name, eq, text = item.partition("=")
         if not eq:
             raise BadInput(f"--set {item!r}: expected NAME=VALUE")
-        if name not in names:
-            raise BadInput(f"--set {name}: {kind.name} has no parameter {name!r} "
-                           f"(it has {', '.join(names)})")
         try:
-            value = float(text)
-        except ValueError:
-            raise BadInput(f"--set {name}={text}: {text!r} is not a number") from None
-        param = kind.param(name)
-        if param.integer and value != int(value):
-            raise BadInput(f"--set {name}={text}: {name} takes a whole number")
-        clamped = param.clamp(value)
-        if clamped != value:
-            print(f"warning: {name}={text} is outside {param.min}..{param.max}; "
-                  f"using {clamped}", file=sys.stderr)
-        out[name] = clamped
+            out[name], warning = kind.parse(name, text)
+        except ValueError as err:
+            raise BadInput(f"--set {item}: {err}") from None
+        if warning:
+            print(f"warning: {warning}", file=sys.stderr)
     return out
 
 

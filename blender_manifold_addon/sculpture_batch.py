@@ -102,21 +102,13 @@ def apply_settings(collections, items):
         if obj is None:
             raise BadInput(f"--set {item}: no feature named {name!r} (features: "
                            f"{', '.join(sorted(by_name))})")
-        kind = features.kind_of(obj)
-        if param not in {p.name for p in kind.params}:
-            raise BadInput(f"--set {item}: {name} ({kind.name}) has no parameter {param!r} "
-                           f"(it has {', '.join(p.name for p in kind.params)})")
         try:
-            value = float(text)
-        except ValueError:
-            raise BadInput(f"--set {item}: {text!r} is not a number") from None
-        p = kind.param(param)
-        if p.integer and value != int(value):
-            raise BadInput(f"--set {item}: {param} takes a whole number")
-        if p.clamp(value) != value:
-            print(f"warning: {item} is outside {p.min}..{p.max}; using {p.clamp(value)}",
-                  file=sys.stderr)
-        features.set_params(obj, {param: p.clamp(value)})
+            value, warning = features.kind_of(obj).parse(param, text)
+        except ValueError as err:
+            raise BadInput(f"--set {item}: {name}: {err}") from None
+        if warning:
+            print(f"warning: {name}.{warning}", file=sys.stderr)
+        features.set_params(obj, {param: value})
     bpy.context.view_layer.update()
 
 

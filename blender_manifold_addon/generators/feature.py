@@ -109,6 +109,25 @@ class Kind:
                 return p
         raise KeyError(name)
 
+    def parse(self, name, text):
+        """The clamped value of parameter ``name`` written as ``text`` (a
+        command-line setting), and a warning if it was clamped; ValueError
+        says what is wrong."""
+        names = [p.name for p in self.params]
+        if name not in names:
+            raise ValueError(f"{self.name} has no parameter {name!r} (it has {', '.join(names)})")
+        try:
+            value = float(text)
+        except ValueError:
+            raise ValueError(f"{text!r} is not a number") from None
+        param = self.param(name)
+        if param.integer and value != int(value):
+            raise ValueError(f"{name} takes a whole number")
+        clamped = param.clamp(value)
+        warning = None if clamped == value else \
+            f"{name}={text} is outside {param.min}..{param.max}; using {clamped}"
+        return clamped, warning
+
     def values(self, overrides=None):
         """Every parameter's value: defaults, then clamped overrides.
         Raises KeyError for an unknown name."""

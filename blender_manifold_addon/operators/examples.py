@@ -4,6 +4,7 @@
 import bpy
 
 from .. import examples, sculpture
+from .sculpt import build_with_progress
 
 # Blender keeps only pointers to enum strings: the items must outlive the call
 EXAMPLE_ITEMS = []
@@ -35,16 +36,11 @@ class OBJECT_OT_manifold_add_example(bpy.types.Operator):
             context.view_layer.active_layer_collection = layer
         if not self.build:
             return {"FINISHED"}
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
         try:
-            outcome = sculpture.build(coll, context.evaluated_depsgraph_get(),
-                                      progress=lambda stage, f: wm.progress_update(int(100 * f)))
+            outcome = build_with_progress(context, coll)
         except sculpture.BuildError as err:
             self.report({"WARNING"}, f"Modelled {coll.name}, but the build stopped: {err}")
             return {"FINISHED"}
-        finally:
-            wm.progress_end()
         self.report({"INFO"}, f"Built {coll.name} in {1e3 * outcome.seconds:.0f} ms")
         return {"FINISHED"}
 

@@ -47,6 +47,19 @@ class OBJECT_OT_manifold_sculpture_new(bpy.types.Operator):
         return {"FINISHED"}
 
 
+def build_with_progress(context, coll):
+    """``sculpture.build`` with progress in the status bar; raises BuildError."""
+    wm = context.window_manager
+    wm.progress_begin(0, 100)
+    try:
+        outcome = sculpture.build(coll, context.evaluated_depsgraph_get(),
+                                  progress=lambda stage, f: wm.progress_update(int(100 * f)))
+    finally:
+        wm.progress_end()
+    live.remember(coll)  # so live rebuild takes this build's writes for its own
+    return outcome
+
+
 class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
     bl_idname = "object.manifold_build"
     bl_label = "Build Printable Solid"
@@ -55,17 +68,11 @@ class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
 
     def execute(self, context):
         coll = active_sculpture(context)
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
         try:
-            outcome = sculpture.build(coll, context.evaluated_depsgraph_get(),
-                                      progress=lambda stage, f: wm.progress_update(int(100 * f)))
+            outcome = build_with_progress(context, coll)
         except sculpture.BuildError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
-        finally:
-            wm.progress_end()
-        live.remember(coll)  # so live rebuild takes this build's writes for its own
         solid = outcome.report.get("solid", {})
         if solid.get("valid"):
             self.report({"INFO"}, f"Built in {1e3 * outcome.seconds:.0f} ms: "
