@@ -29,7 +29,8 @@ DISKS = 24
 EXPECT = parts.expect(DISKS, sides=1)
 #: the paper's genus counts handles, (2 - χ - b) / 2 = 25: half of EXPECT's
 PAPER = parts.paper(DISKS, sides=1)
-LEVELS = 2
+#: the gallery builds it like the others, at 3 (about 1.5 GB, 20 s); tests at 1
+LEVELS = 3
 TEST_LEVELS = 1
 SIZE = 2.6
 CORNERS = ([tuple(SIZE * c for c in p) for p in itertools.product((1.0, -1.0), repeat=3)]
