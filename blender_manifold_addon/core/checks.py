@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .graph import relabel
-from .intersect import corner_coordinates, self_intersections
+from .intersect import corner_coordinates, self_intersections, triangle_normals
 from .thicken import patches
 
 
@@ -55,19 +55,20 @@ def manifold_status(vertices, triangles):
     return manifold3d.Manifold(mesh).status().name
 
 
-def face_products(mesh, p):
+def face_products(mesh, p, normals):
     """Per face of ``mesh``, summed over its fan triangles (in face order,
-    corners ``p`` from ``intersect.corner_coordinates``): twice its vector
-    area (3, F), six times the signed volume it spans with the origin, and
-    twice its area."""
-    a = [p[1][k] - p[0][k] for k in range(3)]
-    b = [p[2][k] - p[0][k] for k in range(3)]
-    cross = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    corners ``p`` from ``intersect.corner_coordinates``, ``normals`` from
+    ``intersect.triangle_normals`` of them): twice its vector area (3, F),
+    six times the signed volume it spans with the origin, and twice its
+    area."""
+    cross, area2 = normals
     six = p[0][0] * cross[0] + p[0][1] * cross[1] + p[0][2] * cross[2]
-    area2 = np.sqrt(cross[0] ** 2 + cross[1] ** 2 + cross[2] ** 2)
+    if mesh.is_uniform(4):
+        # two triangles per face: add neighbours instead of a reduceat
+        return cross[:, 0::2] + cross[:, 1::2], six[0::2] + six[1::2], area2[0::2] + area2[1::2]
     starts = np.r_[0, np.cumsum(mesh.face_sizes - 2)[:-1]]
-    return (np.array([np.add.reduceat(c, starts) for c in cross]),
-            np.add.reduceat(six, starts), np.add.reduceat(area2, starts))
+    return (np.add.reduceat(cross, starts, axis=1), np.add.reduceat(six, starts),
+            np.add.reduceat(area2, starts))
 
 
 def folded_faces(solid, surface_area, face_area2):
@@ -193,7 +194,8 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     expected = expected_shells(topology)
     label, comp_of_shell = shell_labels(solid, surface, topology, expected)
     corners = corner_coordinates(mesh.vertices, triangles)
-    face_area2, six, area2 = face_products(mesh, corners)
+    normals = triangle_normals(corners)
+    face_area2, six, area2 = face_products(mesh, corners, normals)
     volumes = np.bincount(label, weights=six, minlength=len(comp_of_shell)) / 6.0
     shell_genus = shell_genera(mesh, label, len(comp_of_shell))
     genus = int(shell_genus.sum())
@@ -226,7 +228,8 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
         groups = None
         if levels is not None and status == "NoError":
             groups = patches(solid, he, surface.sides, patch_block(surface, levels))
-        pairs = self_intersections(mesh.vertices, triangles, patches=groups, corners=corners)
+        pairs = self_intersections(mesh.vertices, triangles, patches=groups, corners=corners,
+                                   normals=normals)
         tri_face = np.searchsorted(np.cumsum(mesh.face_sizes - 2), pairs, side="right")
         src = solid.source_face[tri_face].reshape(-1, 2)
         inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}

@@ -56,7 +56,7 @@ _AXIS_CELLS = 1 << 20
 
 
 def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, patches=None,
-                       corners=None):
+                       corners=None, normals=None):
     """Pairs of triangles that intersect.
 
     ``vertices`` (V, 3) float, ``triangles`` (T, 3) int. Returns a sorted
@@ -73,12 +73,14 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, 
 
     ``patches`` (a ``Patches``, for the boundary of a closed, consistently
     oriented solid) lets whole groups of pairs be cleared at once; see
-    ``Patches`` for what is then not tested. ``corners``, where at hand, is
-    ``corner_coordinates(vertices, triangles)`` (only read)."""
+    ``Patches`` for what is then not tested. ``corners`` and ``normals``,
+    where at hand, are ``corner_coordinates(vertices, triangles)`` and
+    ``triangle_normals`` of it (only read)."""
     vertices, triangles = _validated(vertices, triangles)
     allowed = size = rows = None
     if patches is not None and len(triangles):
-        rows, allowed, size = _unresolved(vertices, triangles, patches, rel_tol, corners)
+        rows, allowed, size = _unresolved(vertices, triangles, patches, rel_tol, corners,
+                                          normals)
     geo = _Geometry(vertices, triangles, rel_tol, rows=rows, size=size)
     found = []
     n_found = 0
@@ -244,15 +246,19 @@ class _Geometry(_Grid):
         self.plane[3] = _dot(self.plane, self.corners[:3])
 
 
-def _normals(p):
-    """Normals (twice the area long), twice the areas and the longest edges of
+def triangle_normals(p):
+    """Normals (3, T), twice the area long, and twice the areas (T,) of
     triangles with corners ``p[corner][axis]``."""
-    e01 = [p[1][k] - p[0][k] for k in range(3)]
-    e02 = [p[2][k] - p[0][k] for k in range(3)]
-    e12 = [p[2][k] - p[1][k] for k in range(3)]
-    n = _cross(e01, e02)
-    longest = np.sqrt(np.maximum(np.maximum(_dot(e01, e01), _dot(e02, e02)), _dot(e12, e12)))
-    return n, np.sqrt(_dot(n, n)), longest
+    n = _cross([p[1][k] - p[0][k] for k in range(3)], [p[2][k] - p[0][k] for k in range(3)])
+    return n, np.sqrt(_dot(n, n))
+
+
+def _normals(p):
+    """``triangle_normals`` and the longest edges of the triangles."""
+    length2 = [_dot(d, d) for d in ([p[b][k] - p[a][k] for k in range(3)]
+                                    for a, b in ((0, 1), (0, 2), (1, 2)))]
+    return (*triangle_normals(p), np.sqrt(np.maximum(np.maximum(length2[0], length2[1]),
+                                                     length2[2])))
 
 
 def _gather(arrays, index, dtype=np.float64):
@@ -662,32 +668,39 @@ def _region_table(region, member, n_patches, keep=None):
     return table
 
 
-def _certified(vertices, patches, normal, cone):
-    """Which regions pass the test in ``Patches``, given each patch's mean
-    unit normal and the least component of its triangles' unit normals
-    along it."""
-    reg, mem, axis = patches.region, patches.member, patches.axis
-    n_r = len(axis)
+def _certified(xyz, patches, normal, cone):
+    """Which regions pass the test in ``Patches``, given the vertices'
+    coordinates ``xyz[axis]``, each patch's mean unit normal and the least
+    component of its triangles' unit normals along it."""
+    reg, mem = patches.region, patches.member
+    n_r = len(patches.axis)
+    axis = [np.ascontiguousarray(patches.axis[:, k]) for k in range(3)]
+    center = [np.ascontiguousarray(patches.center[:, k]) for k in range(3)]
     # (1) each member's cone of normals within the half-space of the axis
-    c = _dot(axis[reg].T, normal[:, mem])
+    c = _dot([np.take(x, reg) for x in axis], np.take(normal, mem, axis=1))
     m = cone[mem]
     cos = c * m - np.sqrt(np.clip(1 - c * c, 0, 1)) * np.sqrt(np.clip(1 - m * m, 0, 1))
     good = (c > 0) & (m > 0) & (cos > _CONE_MARGIN)
     ok = np.bincount(reg, weights=~good, minlength=n_r) == 0
     # (2) the boundary: member edges whose twin is no member of the region
+    # (the table's last row, all -1, stands for "no twin")
     table = _region_table(reg, mem, normal.shape[1])
+    table = np.concatenate([table, np.full((1, table.shape[1]), -1, table.dtype)])
     r = table[patches.edge_patch]
-    twin = patches.edge_twin
-    twin_regions = np.where((twin >= 0)[:, None], table[twin], -1)
-    edge = (r >= 0) & ~(r[:, :, None] == twin_regions[:, None, :]).any(axis=2)
-    item, slot = np.nonzero(edge)
-    r = r[item, slot]
-    u, c = axis[r].T, patches.center[r].T
-    ends = patches.edge_verts[item]
-    a = vertices[ends[:, 0]].T - c
-    b = vertices[ends[:, 1]].T - c
+    twin_regions = table[patches.edge_twin]
+    shared = np.zeros(r.shape, dtype=bool)
+    for slot in range(table.shape[1]):
+        shared |= r == twin_regions[:, slot, None]
+    flat = np.flatnonzero((r >= 0) & ~shared)
+    item = flat // r.shape[1]
+    r = np.take(r, flat)
+    u = [np.take(x, r) for x in axis]
+    c = [np.take(x, r) for x in center]
+    a, b = ([np.take(xyz[k], ends) - c[k] for k in range(3)]
+            for ends in (np.take(patches.edge_verts[:, e], item) for e in (0, 1)))
     au, bu = _dot(a, u), _dot(b, u)
-    turn = _dot(u, _cross(a, b))
+    turn = (u[0] * (a[1] * b[2] - a[2] * b[1]) + u[1] * (a[2] * b[0] - a[0] * b[2])
+            + u[2] * (a[0] * b[1] - a[1] * b[0]))
     along = _dot(a, b) - au * bu
     positive = turn > _TURN_MARGIN * np.sqrt((_dot(a, a) - au * au) * (_dot(b, b) - bu * bu))
     total = np.bincount(r, weights=np.arctan2(turn, along), minlength=n_r)
@@ -703,44 +716,72 @@ def _frames(normal, along):
     return np.stack([normal, along, _cross(normal, along)])
 
 
-def _separated(p, first, normal, i, j, eps):
+def _separated(p, first, normal, along, box, i, j, eps):
     """Which patch pairs (i, j) a plane separates by more than ``eps``, from
-    boxes in each patch's own frame: planes across either's mean normal,
-    across the first one's frame or across the line between their centres.
-    ``p[corner][axis]`` are the triangles' corners."""
-    used = np.unique(np.concatenate([i, j]))
-    count = np.diff(first)[used]
-    rows = np.repeat(first[used], count) + _ranks(count)
-    starts = np.cumsum(count) - count
-    # each patch's own frame, along the first edge of its first triangle
-    frame = _frames(normal[:, used], [p[1][k][first[used]] - p[0][k][first[used]]
-                                      for k in range(3)])
-    corners = [[np.take(p[c][k], rows) for k in range(3)] for c in range(3)]
-    lo, hi = np.empty((3, len(used))), np.empty((3, len(used)))
-    for axis in range(3):
-        f = [np.repeat(frame[axis, k], count) for k in range(3)]
-        proj = [_dot(corners[c], f) for c in range(3)]
-        lo[axis] = np.minimum.reduceat(np.minimum(np.minimum(proj[0], proj[1]), proj[2]), starts)
-        hi[axis] = np.maximum.reduceat(np.maximum(np.maximum(proj[0], proj[1]), proj[2]), starts)
-    at = np.searchsorted(used, [i, j])
+    boxes in each patch's own frame (its mean normal, then its first edge):
+    planes across either's mean normal, across the first one's frame or
+    across the line between their centres. ``p[corner][axis]`` are the
+    triangles' corners, ``along`` (3, T) each triangle's patch normal.
+
+    A first pass bounds each box across the normal by the patch's ordinary
+    bounding box ``box`` (lo, hi); only the pairs it leaves get the exact
+    extents from the corners (the normal's is exact from the start)."""
+    starts = first[:-1]
+    frame = _frames(normal, [p[1][k][starts] - p[0][k][starts] for k in range(3)])
+    # the box across the normal contains the bounding box's projection
+    centre, half = (box[0] + box[1]) / 2, (box[1] - box[0]) / 2
+    mid = np.einsum("akp,kp->ap", frame, centre)
+    reach = np.einsum("akp,kp->ap", np.abs(frame), half)
+    lo, hi = mid - reach, mid + reach
+    lo[:1], hi[:1] = _extent(p, [along], starts)
+    apart = _apart(frame, lo, hi, i, j, eps)
+    rest = np.flatnonzero(~apart)
+    if rest.size:
+        used = np.unique(np.concatenate([i[rest], j[rest]]))
+        count = np.diff(first)[used]
+        rows = np.repeat(first[used], count) + _ranks(count)
+        corners = [[np.take(p[c][k], rows) for k in range(3)] for c in range(3)]
+        axes = [[np.repeat(frame[a, k, used], count) for k in range(3)] for a in (1, 2)]
+        lo[1:, used], hi[1:, used] = _extent(corners, axes, np.cumsum(count) - count)
+        apart[rest] = _apart(frame, lo, hi, i[rest], j[rest], eps)
+    return apart
+
+
+def _extent(p, axes, starts):
+    """Least and greatest projections (len(axes), runs) of the triangles'
+    corners ``p[corner][axis]`` onto each of ``axes`` (per-triangle
+    directions, (3, T) each), over the runs of triangles from ``starts``."""
+    lo, hi = np.empty((2, len(axes), len(starts)))
+    for a, u in enumerate(axes):
+        proj = [_dot(p[c], u) for c in range(3)]
+        lo[a] = np.minimum.reduceat(np.minimum(np.minimum(proj[0], proj[1]), proj[2]), starts)
+        hi[a] = np.maximum.reduceat(np.maximum(np.maximum(proj[0], proj[1]), proj[2]), starts)
+    return lo, hi
+
+
+def _apart(frame, lo, hi, i, j, eps):
+    """The test of ``_separated`` on boxes ``lo`` to ``hi`` (3, patches) in
+    the patches' ``frame``s."""
     centre = np.einsum("ap,akp->kp", (lo + hi) / 2, frame)
     half = (hi - lo) / 2
     # the two mean normals, and the line between the centres as seen along
     # the first (it parts neighbours on one sheet)
-    line = centre[:, at[1]] - centre[:, at[0]]
-    n0 = frame[0][:, at[0]]
+    line = centre[:, j] - centre[:, i]
+    n0 = frame[0][:, i]
     line -= _dot(line, n0) * n0
     with np.errstate(invalid="ignore", divide="ignore"):
         line /= np.sqrt(_dot(line, line))
     apart = np.zeros(len(i), dtype=bool)
-    for u in (n0, frame[0][:, at[1]], line, frame[1][:, at[0]], frame[2][:, at[0]]):
-        reach = [_dot(np.abs(np.einsum("kp,akp->ap", u, frame[:, :, x])), half[:, x]) for x in at]
-        gap = np.abs(_dot(u, centre[:, at[0]] - centre[:, at[1]]))
+    gap_vector = centre[:, i] - centre[:, j]
+    for u in (n0, frame[0][:, j], line, frame[1][:, i], frame[2][:, i]):
+        reach = [_dot(np.abs(np.einsum("kp,akp->ap", u, frame[:, :, x])), half[:, x])
+                 for x in (i, j)]
+        gap = np.abs(_dot(u, gap_vector))
         apart |= gap - reach[0] - reach[1] > eps
     return apart
 
 
-def _unresolved(vertices, tri, patches, rel_tol, corners=None):
+def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     """What is left to test once certified regions and separated patch pairs
     are cleared: (triangle rows, test of which of their pairs, model size)."""
     first = patches.first
@@ -756,22 +797,22 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None):
     eps = max(rel_tol, _NOISE) * size
     lo -= eps
     hi += eps
-    cross = _cross([p[1][k] - p[0][k] for k in range(3)], [p[2][k] - p[0][k] for k in range(3)])
+    cross, area2 = triangle_normals(p) if normals is None else normals
     normal = np.add.reduceat(cross, starts, axis=1)
     # (a patch without a mean normal gets none: nothing is cleared with it)
     with np.errstate(invalid="ignore", divide="ignore"):
         normal /= np.sqrt(_dot(normal, normal))
-        cone = np.minimum.reduceat(_dot(cross, [np.repeat(n, count) for n in normal])
-                                   / np.sqrt(_dot(cross, cross)), starts)
-    del cross
-    certified = _certified(vertices, patches, normal, cone)
+        along = [np.repeat(n, count) for n in normal]
+        cone = np.minimum.reduceat(_dot(cross, along) / area2, starts)
+    certified = _certified([np.ascontiguousarray(vertices[:, k]) for k in range(3)], patches,
+                           normal, cone)
     table = _region_table(patches.region, patches.member, n_p, keep=certified)
     i, j = box_pairs(lo, hi, size)
     shared = ((table[i][:, :, None] == table[j][:, None, :]) & (table[i] >= 0)[:, :, None])
     keep = np.flatnonzero(~shared.any(axis=(1, 2)))
     i, j = i[keep], j[keep]
     if len(i):
-        keep = np.flatnonzero(~_separated(p, first, normal, i, j, eps))
+        keep = np.flatnonzero(~_separated(p, first, normal, along, (lo, hi), i, j, eps))
         i, j = i[keep], j[keep]
     alone = np.flatnonzero(table[:, 0] < 0)
     # the triangles of each pair's patches that reach into the other's box

@@ -19,6 +19,7 @@ from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
 from blender_manifold_addon.core.thicken import patches
 
+from . import surfaces
 from .strategies import any_surfaces, face_flips
 
 
@@ -189,3 +190,55 @@ def test_a_triangle_folded_over_is_not_cleared():
     groups = one_region(v, t, center=(2.0, 2.0, 0.0))
     assert not cleared_everything(v, t, groups)
     assert np.array_equal(self_intersections(v, t, patches=groups), plain)
+
+
+def own_regions(vertices, triangles, first):
+    """Patches ``first`` (triangle offsets), each its own region seen along
+    +z from its centroid, none sharing an edge with another."""
+    parts = [one_region(vertices, triangles[a:b], center=vertices[np.unique(triangles[a:b])]
+                        .mean(axis=0)) for a, b in zip(first[:-1], first[1:])]
+    return Patches(first=np.array(first), region=np.arange(len(parts)),
+                   member=np.arange(len(parts)), axis=np.concatenate([p.axis for p in parts]),
+                   center=np.concatenate([p.center for p in parts]),
+                   edge_patch=np.repeat(np.arange(len(parts)), [len(p.edge_patch) for p in parts]),
+                   edge_twin=np.concatenate([p.edge_twin for p in parts]),
+                   edge_verts=np.concatenate([p.edge_verts for p in parts]))
+
+
+def strips(offset, direction=(1.0, 1.0), width=0.1, length=4.0):
+    """Two flat strips of two triangles facing up, along ``direction`` in the
+    xy plane, the second moved ``offset`` across it."""
+    d = np.array([*direction, 0.0]) / np.hypot(*direction)
+    across = np.array([-d[1], d[0], 0.0])
+    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * [length / 2, width / 2]
+    strip = corners[:, :1] * d + corners[:, 1:] * across
+    vertices = np.concatenate([strip, strip + offset * across])
+    triangles = np.array([[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]])
+    return vertices, triangles
+
+
+@pytest.mark.parametrize("direction", [(1.0, 0.0), (1.0, 1.0), (1.0, 3.0)])
+def test_patches_apart_across_their_plane_are_cleared_and_overlapping_ones_not(direction):
+    # Slanted strips' bounding boxes overlap far beyond their gap: only their
+    # own frames show the gap. Overlapping ones must never be cleared.
+    for offset, apart in ((0.3, True), (0.101, True), (0.099, False), (0.05, False)):
+        v, t = strips(offset, direction)
+        assert cleared_everything(v, t, own_regions(v, t, [0, 2, 4])) == apart, offset
+        assert len(self_intersections(v, t, patches=own_regions(v, t, [0, 2, 4]))) == \
+            len(self_intersections(v, t))
+
+
+def test_patches_apart_along_their_normal_are_cleared():
+    v, t = strips(0.0)
+    for lift, apart in ((0.01, True), (0.0, False)):
+        v[4:, 2] = lift
+        assert cleared_everything(v, t, own_regions(v, t, [0, 2, 4])) == apart, lift
+
+
+@pytest.mark.parametrize("levels", [1, 2])
+def test_a_smooth_thin_solid_is_cleared_whole(levels):
+    # every region of patches is certified and every pair of patches across
+    # the wall is separated, so no triangle pair is left to test
+    result = build(surfaces.torus(50, 30).mesh, levels, 0.05, check=False)
+    mesh = result.solid.mesh
+    assert cleared_everything(mesh.vertices, mesh.triangles(), solid_patches(result, levels))
