@@ -76,8 +76,9 @@ def folded_faces(solid, surface_area, face_area2):
     solid faces' doubled vector areas ``face_area2``, (3, F)) no longer
     points the way of the surface face it was offset from."""
     sheet_faces = np.flatnonzero(solid.sheet != 0)
-    expected = surface_area[solid.source_face[sheet_faces]] * solid.sheet[sheet_faces, None]
-    dot = np.einsum("ki,ik->i", face_area2[:, sheet_faces], expected)
+    expected = np.take(surface_area, solid.source_face[sheet_faces], axis=0) \
+        * solid.sheet[sheet_faces, None]
+    dot = np.einsum("ki,ik->i", np.take(face_area2, sheet_faces, axis=1), expected)
     return np.unique(solid.source_face[sheet_faces[dot <= 0]])
 
 
@@ -117,7 +118,8 @@ def wall_report(solid, he, surface_area, sides):
     measured along each of its faces' normals."""
     unit = surface_area / np.maximum(np.linalg.norm(surface_area, axis=1), 1e-300)[:, None]
     gap = solid.mesh.vertices[0::2] - solid.mesh.vertices[1::2]
-    wall = sides * np.einsum("ij,ij->i", gap[he.vert], unit[he.face])
+    wall = sides * np.einsum("ij,ij->i", np.take(gap, he.vert, axis=0),
+                             np.take(unit, he.face, axis=0))
     i = int(np.argmin(wall))
     return {"value": float(wall[i]), "vertex": int(he.vert[i]), "target": float(solid.thickness)}
 
@@ -180,7 +182,7 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     problems = []
     mesh = solid.mesh
     # int32 halves what is held while manifold3d runs, at the checks' peak
-    triangles = mesh.triangles().astype(np.int32 if mesh.n_vertices < 2 ** 31 else np.int64)
+    triangles = mesh.triangles(np.int32 if mesh.n_vertices < 2 ** 31 else np.int64)
     if progress:
         progress("checking watertightness", 0.0)
     status = manifold_status(mesh.vertices, triangles)
@@ -238,11 +240,13 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
                             f"surface faces {src[0].tolist()}")
             bad_faces.append(src.ravel())
 
-    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    # per coordinate: several times faster than along axis 0 of (V, 3)
+    lo = [float(mesh.vertices[:, k].min()) for k in range(3)]
+    hi = [float(mesh.vertices[:, k].max()) for k in range(3)]
     volume = float(volumes.sum())
     exp_genus = sum(c * g for c, g in expected) if len(expected) else None
     return Report(valid=not problems, problems=problems, manifold=status, volume=volume,
-                  area=float(area2.sum() / 2), bbox=[lo.tolist(), hi.tolist()], genus=genus,
+                  area=float(area2.sum() / 2), bbox=[lo, hi], genus=genus,
                   expected_genus=exp_genus, shells=shells, folds=folds,
                   self_intersections=inter, min_wall=wall,
                   bad_surface_faces=np.unique(np.concatenate(bad_faces)))

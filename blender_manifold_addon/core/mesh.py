@@ -78,14 +78,18 @@ class PolyMesh:
         nxt[self.face_offsets[1:] - 1] = self.face_offsets[:-1]
         return nxt
 
-    def triangles(self):
-        """Fan triangulation ``(T, 3)`` keeping each face's winding."""
+    def triangles(self, dtype=np.int64):
+        """Fan triangulation ``(T, 3)`` keeping each face's winding, as
+        ``dtype`` (which must hold the vertex indices)."""
         if self.is_uniform(3):
-            return self.corner_verts.reshape(-1, 3)
+            return self.corner_verts.reshape(-1, 3).astype(dtype, copy=False)
         if self.is_uniform(4):
             q = self.corner_verts.reshape(-1, 4)
-            return np.concatenate([q[:, [0, 1, 2]], q[:, [0, 2, 3]]]).reshape(2, -1, 3) \
-                .transpose(1, 0, 2).reshape(-1, 3)
+            out = np.empty((len(q), 2, 3), dtype=dtype)
+            out[:, 0] = q[:, :3]
+            out[:, 1, 0] = q[:, 0]
+            out[:, 1, 1:] = q[:, 2:]
+            return out.reshape(-1, 3)
         sizes = self.face_sizes
         n_tri = sizes - 2
         first = np.repeat(self.face_offsets[:-1], n_tri)
@@ -93,7 +97,8 @@ class PolyMesh:
         step = np.arange(int(n_tri.sum()), dtype=np.int64) - np.repeat(
             np.cumsum(n_tri) - n_tri, n_tri)
         cv = self.corner_verts
-        return np.stack([cv[first], cv[first + step + 1], cv[first + step + 2]], axis=1)
+        return np.stack([cv[first], cv[first + step + 1], cv[first + step + 2]],
+                        axis=1).astype(dtype, copy=False)
 
     def vector_areas(self):
         """Vector area of every face: half the sum of corner cross products,
@@ -101,8 +106,16 @@ class PolyMesh:
         meshes are all quads."""
         p = self.vertices
         if self.is_uniform(4):
-            q = p[self.corner_verts.reshape(-1, 4)]
-            return 0.5 * np.cross(q[:, 2] - q[:, 0], q[:, 3] - q[:, 1])
+            # per coordinate: contiguous gathers, no (F, 4, 3) copy
+            q = self.corner_verts.reshape(-1, 4)
+            xyz = [np.ascontiguousarray(p[:, k]) for k in range(3)]
+            d = [[np.take(x, q[:, a]) - np.take(x, q[:, b]) for x in xyz]
+                 for a, b in ((2, 0), (3, 1))]
+            out = np.empty((len(q), 3))
+            for k in range(3):
+                i, j = (k + 1) % 3, (k + 2) % 3
+                out[:, k] = 0.5 * (d[0][i] * d[1][j] - d[0][j] * d[1][i])
+            return out
         cross = np.cross(p[self.corner_verts], p[self.corner_verts[self.next_corner()]])
         faces = self.corner_faces
         return 0.5 * np.stack([np.bincount(faces, weights=cross[:, k], minlength=self.n_faces)
@@ -110,6 +123,8 @@ class PolyMesh:
 
     def reversed_corners(self):
         """Corner permutation that reverses every face, keeping its first corner."""
+        if self.is_uniform(4):
+            return (4 * np.arange(self.n_faces, dtype=np.int64)[:, None] + [0, 3, 2, 1]).ravel()
         sizes = self.face_sizes
         start = np.repeat(self.face_offsets[:-1], sizes)
         size = np.repeat(sizes, sizes)
@@ -187,12 +202,11 @@ class HalfEdges:
 
     def _finish(self):
         """Derived arrays shared by ``build`` and subdivision."""
-        has_twin = self.twin >= 0
-        self.same_dir = np.zeros(len(self.vert), dtype=bool)
-        t = self.twin[has_twin]
-        self.same_dir[has_twin] = self.vert[t] == self.vert[has_twin]
+        self.same_dir = (self.twin >= 0) & (np.take(self.vert, np.maximum(self.twin, 0))
+                                            == self.vert)
         c = self.edge_canon
-        self.edge_verts = np.stack([self.vert[c], self.vert[self.next[c]]], axis=1)
+        self.edge_verts = np.stack([np.take(self.vert, c),
+                                    np.take(self.vert, np.take(self.next, c))], axis=1)
         self.edge_border = self.twin[c] < 0
 
     @property

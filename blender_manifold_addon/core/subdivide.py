@@ -47,20 +47,22 @@ def _sum_by(index, values, n):
 
 
 def _face_points(p, he):
+    corners = np.take(p, he.vert, axis=0)
     if he.n_halfedges == 4 * he.n_faces:
-        return p[he.vert].reshape(-1, 4, 3).mean(axis=1)
+        return corners.reshape(-1, 4, 3).mean(axis=1)
     size = np.bincount(he.face, minlength=he.n_faces)
-    return _sum_by(he.face, p[he.vert], he.n_faces) / size[:, None]
+    return _sum_by(he.face, corners, he.n_faces) / size[:, None]
 
 
 def _edge_points(p, he, fp, sharp):
     ev = he.edge_verts
-    mid = 0.5 * (p[ev[:, 0]] + p[ev[:, 1]])
+    mid = 0.5 * (np.take(p, ev[:, 0], axis=0) + np.take(p, ev[:, 1], axis=0))
     c = he.edge_canon
     inner = ~he.edge_border
     out = mid.copy()
     t = he.twin[c[inner]]
-    smooth = 0.5 * mid[inner] + 0.25 * (fp[he.face[c[inner]]] + fp[he.face[t]])
+    smooth = 0.5 * mid[inner] + 0.25 * (np.take(fp, he.face[c[inner]], axis=0)
+                                        + np.take(fp, he.face[t], axis=0))
     # semi-sharp creases blend the smooth and sharp rules; sharpness >= 1 is fully sharp
     w = np.clip(sharp[inner], 0.0, 1.0)[:, None]
     out[inner] = (1.0 - w) * smooth + w * mid[inner]
@@ -72,8 +74,8 @@ def _vertex_points(p, he, fp, sharp, keep_corners):
     ev = he.edge_verts
     a, b = ev[:, 0], ev[:, 1]
     valence = np.bincount(a, minlength=n_v) + np.bincount(b, minlength=n_v)
-    nb_sum = _sum_by(a, p[b], n_v) + _sum_by(b, p[a], n_v)
-    fp_sum = _sum_by(he.vert, fp[he.face], n_v)
+    nb_sum = _sum_by(a, np.take(p, b, axis=0), n_v) + _sum_by(b, np.take(p, a, axis=0), n_v)
+    fp_sum = _sum_by(he.vert, np.take(fp, he.face, axis=0), n_v)
     n = np.maximum(valence, 1)[:, None].astype(np.float64)
     out = ((n - 2.0) * p + (nb_sum + fp_sum) / n) / n
 
@@ -118,11 +120,9 @@ def _refine_topology(he):
     vert[:, 2] = n_v + n_e + he.face
     vert[:, 3] = n_v + he.edge[prv]
     child.vert = vert.ravel()
-    base = 4 * np.repeat(h, 4)
-    local = np.tile(np.arange(4, dtype=np.int64), n_h)
-    child.next = base + (local + 1) % 4
-    child.prev = base + (local + 3) % 4
-    child.face = base // 4
+    child.next = (4 * h[:, None] + np.array([1, 2, 3, 0])).ravel()
+    child.prev = (4 * h[:, None] + np.array([3, 0, 1, 2])).ravel()
+    child.face = np.repeat(h, 4)
 
     twin = np.empty((n_h, 4), dtype=np.int64)
     twin[:, 1] = 4 * nxt + 2

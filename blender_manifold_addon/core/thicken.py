@@ -34,9 +34,9 @@ class Solid:
 
 def vertex_normals(positions, he, sides, face_area):
     """Area-weighted normals, each face counted on its corner's side."""
-    contrib = face_area[he.face] * sides[:, None]
-    n = np.stack([np.bincount(he.vert, weights=contrib[:, k], minlength=len(positions))
-                  for k in range(3)], axis=1)
+    side = sides.astype(np.float64)
+    n = np.stack([np.bincount(he.vert, weights=np.take(face_area[:, k], he.face) * side,
+                              minlength=len(positions)) for k in range(3)], axis=1)
     length = np.linalg.norm(n, axis=1)
     return n / np.maximum(length, 1e-300)[:, None]
 
@@ -59,9 +59,9 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     n_v = len(positions)
     if even:
         area = np.linalg.norm(area_vec, axis=1)
-        cos = sides * np.einsum("ij,ij->i", area_vec[he.face], normals[corner_verts]) \
-            / np.maximum(area[he.face], 1e-300)
-        w = area[he.face]
+        w = np.take(area, he.face)
+        cos = sides * np.einsum("ij,ij->i", np.take(area_vec, he.face, axis=0),
+                                np.take(normals, corner_verts, axis=0)) / np.maximum(w, 1e-300)
         stretch = np.bincount(corner_verts, weights=w * cos, minlength=n_v) \
             / np.maximum(np.bincount(corner_verts, weights=w * cos * cos, minlength=n_v), 1e-300)
         dist = half * np.clip(stretch, 1.0, max_stretch)
