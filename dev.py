@@ -140,7 +140,8 @@ def cmd_example(args):
             run(python, "-m", "blender_manifold_addon.core", samples[name].relative_to(ROOT), "--levels", 3,
                 "--thickness", 2, "--stl", f"{out}/{name}.stl", "--json", cwd=ROOT)
         else:
-            run(python, "-m", "blender_manifold_addon.batch", name, "--stl", f"{out}/{name}.stl", cwd=ROOT)
+            run(python, "-m", "blender_manifold_addon.batch", name, "--stl", f"{out}/{name}.stl", "--json",
+                cwd=ROOT)
 
 
 def cmd_gallery(args):
