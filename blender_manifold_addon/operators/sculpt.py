@@ -178,12 +178,18 @@ class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
 
     def execute(self, context):
         obj = context.edit_object
-        bpy.ops.object.mode_set(mode="OBJECT")
+        bpy.ops.object.mode_set(mode="OBJECT")  # the selection reaches the mesh data
         picked = [v.index for v in obj.data.vertices if v.select]
-        count = connect.anchor_nearest(active_sculpture(context), picked, self.max_distance)
-        bpy.ops.object.mode_set(mode="EDIT")
+        count = _anchor_and_edit(context, picked, self.max_distance)
         self.report({"INFO"}, f"Anchored {count} of {len(picked)} vertices")
         return {"FINISHED"}
+
+
+def _anchor_and_edit(context, picked, distance):
+    """Anchor the picked connector vertices (in object mode), then back to Edit Mode."""
+    count = connect.anchor_nearest(active_sculpture(context), picked, distance)
+    bpy.ops.object.mode_set(mode="EDIT")
+    return count
 
 
 class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
@@ -215,9 +221,8 @@ class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
         bm.verts.index_update()  # vertices made in this edit have no index yet
         picked = [v.index for v in order]
         bmesh.update_edit_mesh(obj.data)
-        bpy.ops.object.mode_set(mode="OBJECT")
-        count = connect.anchor_nearest(active_sculpture(context), picked, self.snap_distance)
-        bpy.ops.object.mode_set(mode="EDIT")
+        bpy.ops.object.mode_set(mode="OBJECT")  # the new face reaches the mesh data
+        count = _anchor_and_edit(context, picked, self.snap_distance)
         self.report({"INFO"}, f"Facet with {len(picked)} corners, {count} anchored")
         return {"FINISHED"}
 

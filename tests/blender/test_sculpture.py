@@ -260,6 +260,31 @@ def test_make_facet_anchors_picked_vertices_on_feature_ports(mods):
     assert zs == [1.5, 1.5, 3.5, 3.5]
 
 
+def test_anchor_selected_attaches_only_the_vertices_near_a_port(mods):
+    """A quad drawn by hand: two corners near the funnel's top loop get
+    anchored to it, the two far ones stay free."""
+    sculpture, connect, features, kinds = mods
+    coll = sculpture.new("Anchor")
+    low = funnel(features, kinds, coll, 0.0, segments=8, rings=1)
+    bpy.context.view_layer.update()
+    top = connect.port_loop(low, connect.port_number(low, "top"),
+                            bpy.context.evaluated_depsgraph_get())
+    conn = sculpture.settings(coll).connector
+    near = top[:2] + [0.0, 0.0, 0.01]
+    far = top[1::-1] + [0.0, 0.0, 1.0]
+    conn.data.from_pydata(np.vstack([near, far]).tolist(), [], [[0, 1, 2, 3]])
+    bpy.context.view_layer.objects.active = conn
+    conn.select_set(True)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    assert bpy.ops.object.manifold_anchor_selected(max_distance=0.05) == {"FINISHED"}
+    assert conn.mode == "EDIT"
+    bpy.ops.object.mode_set(mode="OBJECT")
+    anchors = sculpture.read_anchors(conn.data)
+    assert anchors.feature.tolist() == [low["bma_uid"]] * 2 + [0, 0]
+    assert anchors.port.tolist()[:2] == [connect.port_number(low, "top")] * 2
+
+
 def test_bow_tie_in_the_connector_is_named_and_keeps_the_result(mods):
     """Two connector triangles meeting at one vertex only: a bow-tie."""
     sculpture, connect, _, _ = mods
