@@ -23,6 +23,8 @@ TITLE = "Whole with one cross-tunnel"
 SECTION = 5
 EXPECT = topology(tunnels=1)
 LEVELS = 3
+#: from above the side its cross-tunnel bridges, so the tunnel and collar show
+VIEW = {"elevation": 45.0, "azimuth": 110.0}
 
 
 def build():
