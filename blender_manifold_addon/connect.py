@@ -79,12 +79,13 @@ def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False
     return append_faces(connector, points, band.faces, (uid, port, fraction))
 
 
-def port_direction(obj, number, depsgraph):
-    """The way out of a feature through its port: the port loop's normal,
-    turned away from the middle of all the feature's ports."""
+def port_end(obj, number, depsgraph):
+    """A port's loop (world positions, port order) and the way out of the
+    feature through it: the loop's normal, turned away from the middle of all
+    the feature's ports. One evaluation of the feature for both."""
     fm = evaluated_feature(obj, depsgraph)
     loop = fm.mesh.vertices[port_vertices(fm, number)]
-    return tubes.outward(loop, fm.mesh.vertices[fm.port > 0].mean(axis=0))
+    return loop, tubes.outward(loop, fm.mesh.vertices[fm.port > 0].mean(axis=0))
 
 
 def add_tube(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b=None, rows=None,
@@ -96,9 +97,10 @@ def add_tube(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b=None
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     sculpture.ensure_uids(sculpture.feature_objects(collection))
     na, nb = port_number(obj_a, port_a), port_number(obj_b, port_b)
-    loop_a, loop_b = port_loop(obj_a, na, depsgraph), port_loop(obj_b, nb, depsgraph)
-    out_a = port_direction(obj_a, na, depsgraph) if out_a is None else np.asarray(out_a, float)
-    out_b = port_direction(obj_b, nb, depsgraph) if out_b is None else np.asarray(out_b, float)
+    (loop_a, way_a), (loop_b, way_b) = port_end(obj_a, na, depsgraph), port_end(obj_b, nb,
+                                                                              depsgraph)
+    out_a = way_a if out_a is None else np.asarray(out_a, float)
+    out_b = way_b if out_b is None else np.asarray(out_b, float)
     t = tubes.tube(loop_a, out_a, loop_b, out_b, rows=rows, row_length=row_length)
     n, k = len(loop_a), len(t.inner)
     points = np.vstack([loop_a, loop_b[t.order], t.inner])

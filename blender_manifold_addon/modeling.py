@@ -90,8 +90,8 @@ class Sculpt:
     def port_direction(self, obj, port):
         """The unit way out of the feature through a port (its loop's normal)."""
         self.update()
-        return connect.port_direction(obj, connect.port_number(obj, port),
-                                      bpy.context.evaluated_depsgraph_get())
+        return connect.port_end(obj, connect.port_number(obj, port),
+                                bpy.context.evaluated_depsgraph_get())[1]
 
     def band(self, obj_a, port_a, obj_b, port_b, **options):
         """A band of faces from one port to another (see ``connect.add_band``:
