@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import memo
 from .graph import relabel
 from .intersect import corner_coordinates, self_intersections, triangle_normals
 from .thicken import patches
@@ -49,7 +50,9 @@ def manifold_status(vertices, triangles):
     except ImportError:
         return UNCHECKED
     tri = np.ascontiguousarray(triangles)
-    tri = tri.view(np.uint32) if tri.dtype == np.int32 else tri.astype(np.uint32)
+    # the binding takes writable arrays only (it copies them anyway)
+    tri = tri.view(np.uint32) if tri.dtype == np.int32 and tri.flags.writeable \
+        else tri.astype(np.uint32)
     mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
                            tri_verts=tri)
     return manifold3d.Manifold(mesh).status().name
@@ -160,6 +163,12 @@ def shell_genera(mesh, label, n):
     return (2 - (v - e2 / 2 + f)) / 2
 
 
+def shell_structure(solid, surface, topology, expected):
+    """``shell_labels`` and the genus of each shell."""
+    label, comp_of_shell = shell_labels(solid, surface, topology, expected)
+    return label, comp_of_shell, shell_genera(solid.mesh, label, len(comp_of_shell))
+
+
 #: patches for the self-intersection test are faces of the level at most
 #: this many subdivision steps before the last
 PATCH_STEPS = 3
@@ -182,7 +191,9 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     problems = []
     mesh = solid.mesh
     # int32 halves what is held while manifold3d runs, at the checks' peak
-    triangles = mesh.triangles(np.int32 if mesh.n_vertices < 2 ** 31 else np.int64)
+    triangles = memo.cached(
+        he, "triangles", (mesh.corner_verts, mesh.face_offsets),
+        lambda: mesh.triangles(np.int32 if mesh.n_vertices < 2 ** 31 else np.int64))
     if progress:
         progress("checking watertightness", 0.0)
     status = manifold_status(mesh.vertices, triangles)
@@ -194,12 +205,13 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
 
     shells = []
     expected = expected_shells(topology)
-    label, comp_of_shell = shell_labels(solid, surface, topology, expected)
+    label, comp_of_shell, shell_genus = memo.cached(
+        he, "shells", (solid.source_face, solid.sheet, mesh.corner_verts, surface.control_face,
+                       topology), lambda: shell_structure(solid, surface, topology, expected))
     corners = corner_coordinates(mesh.vertices, triangles)
     normals = triangle_normals(corners)
     face_area2, six, area2 = face_products(mesh, corners, normals)
     volumes = np.bincount(label, weights=six, minlength=len(comp_of_shell)) / 6.0
-    shell_genus = shell_genera(mesh, label, len(comp_of_shell))
     genus = int(shell_genus.sum())
     for ci, (count, g) in enumerate(expected):
         own = np.flatnonzero(comp_of_shell == ci)

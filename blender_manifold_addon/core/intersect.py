@@ -640,6 +640,8 @@ class Patches:
     edge_patch: np.ndarray
     edge_twin: np.ndarray
     edge_verts: np.ndarray
+    #: ``region_boundaries`` of the above, where already at hand
+    boundary: tuple = None
 
 
 def _ranks(count):
@@ -668,6 +670,21 @@ def _region_table(region, member, n_patches, keep=None):
     return table
 
 
+def region_boundaries(patches, n_patches):
+    """The edges of each region's boundary, as (region, edge) pairs: member
+    edges whose twin is no member of the region."""
+    table = _region_table(patches.region, patches.member, n_patches)
+    # the table's last row, all -1, stands for "no twin"
+    table = np.concatenate([table, np.full((1, table.shape[1]), -1, table.dtype)])
+    r = table[patches.edge_patch]
+    twin_regions = table[patches.edge_twin]
+    shared = np.zeros(r.shape, dtype=bool)
+    for slot in range(table.shape[1]):
+        shared |= r == twin_regions[:, slot, None]
+    flat = np.flatnonzero((r >= 0) & ~shared)
+    return np.take(r, flat), flat // r.shape[1]
+
+
 def _certified(xyz, patches, normal, cone):
     """Which regions pass the test in ``Patches``, given the vertices'
     coordinates ``xyz[axis]``, each patch's mean unit normal and the least
@@ -682,18 +699,8 @@ def _certified(xyz, patches, normal, cone):
     cos = c * m - np.sqrt(np.clip(1 - c * c, 0, 1)) * np.sqrt(np.clip(1 - m * m, 0, 1))
     good = (c > 0) & (m > 0) & (cos > _CONE_MARGIN)
     ok = np.bincount(reg, weights=~good, minlength=n_r) == 0
-    # (2) the boundary: member edges whose twin is no member of the region
-    # (the table's last row, all -1, stands for "no twin")
-    table = _region_table(reg, mem, normal.shape[1])
-    table = np.concatenate([table, np.full((1, table.shape[1]), -1, table.dtype)])
-    r = table[patches.edge_patch]
-    twin_regions = table[patches.edge_twin]
-    shared = np.zeros(r.shape, dtype=bool)
-    for slot in range(table.shape[1]):
-        shared |= r == twin_regions[:, slot, None]
-    flat = np.flatnonzero((r >= 0) & ~shared)
-    item = flat // r.shape[1]
-    r = np.take(r, flat)
+    # (2) the boundary
+    r, item = patches.boundary or region_boundaries(patches, normal.shape[1])
     u = [np.take(x, r) for x in axis]
     c = [np.take(x, r) for x in center]
     a, b = ([np.take(xyz[k], ends) - c[k] for k in range(3)]

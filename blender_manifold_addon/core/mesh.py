@@ -15,6 +15,13 @@ import numpy as np
 from .errors import NonManifoldEdgeError
 
 
+def _flat(a):
+    """``a`` as a flat int64 array; the array itself when it is one already,
+    so connectivity cached on it is found again (see ``memo``)."""
+    a = np.ascontiguousarray(a, dtype=np.int64)
+    return a if a.ndim == 1 else a.ravel()
+
+
 class PolyMesh:
     """Vertices ``(V, 3)`` float64 and n-gon faces.
 
@@ -25,8 +32,8 @@ class PolyMesh:
 
     def __init__(self, vertices, corner_verts, face_offsets):
         self.vertices = np.ascontiguousarray(vertices, dtype=np.float64).reshape(-1, 3)
-        self.corner_verts = np.ascontiguousarray(corner_verts, dtype=np.int64).ravel()
-        self.face_offsets = np.ascontiguousarray(face_offsets, dtype=np.int64).ravel()
+        self.corner_verts = _flat(corner_verts)
+        self.face_offsets = _flat(face_offsets)
 
     @classmethod
     def from_faces(cls, vertices, faces):
@@ -159,7 +166,7 @@ class HalfEdges:
     unless named ``edge_*`` (indexed by edge)."""
 
     __slots__ = ("n_vertices", "n_faces", "vert", "next", "prev", "face", "edge", "twin",
-                 "same_dir", "edge_verts", "edge_canon", "edge_border")
+                 "same_dir", "edge_verts", "edge_canon", "edge_border", "_memo")
 
     @classmethod
     def build(cls, mesh):

@@ -4,15 +4,19 @@
 fraction in [0, 1]; the CLI prints it, Blender shows it in the status bar."""
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import memo
 from .checks import check_solid
+from .errors import UnreferencedVertexWarning
+from .mesh import PolyMesh
 from .subdivide import subdivide
 from .thicken import thicken
 from .topology import classify
-from .validate import validate
+from .validate import validate, validate_positions
 
 
 @dataclass
@@ -40,6 +44,49 @@ class Build:
             out["solid"] = solid
         out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
         return out
+
+
+@dataclass
+class Faces:
+    """What a control mesh's faces alone decide (see ``memo``)."""
+    he: object
+    sides: np.ndarray
+    topology: object
+    #: vertices no face uses (warned about, and dropped), and the corners
+    #: renumbered without them
+    unused: np.ndarray
+    corner_verts: np.ndarray
+
+
+#: the faces of the last control meshes built
+recent = memo.Recent(2)
+
+
+def connectivity(mesh):
+    """Validate ``mesh`` and return it without unused vertices, with its
+    ``Faces``. Faces seen in a recent build are not analysed again: only the
+    checks that depend on the positions run."""
+    key = (mesh.n_vertices, mesh.corner_verts, mesh.face_offsets)
+    faces = recent.get(key)
+    if faces is None:
+        # its own face arrays: the cache freezes them
+        mesh = PolyMesh(mesh.vertices, mesh.corner_verts.copy(), mesh.face_offsets.copy())
+        he, sides = validate(mesh)
+        unused = np.flatnonzero(np.bincount(mesh.corner_verts, minlength=mesh.n_vertices) == 0)
+        if unused.size:
+            # validate warned; drop them so no stray points reach the output
+            mesh = mesh.without_unused()
+            he, sides = validate(mesh)
+        faces = memo.frozen(Faces(he, sides, classify(he), unused, mesh.corner_verts))
+        recent.put(key, faces)
+        return mesh, faces
+    validate_positions(mesh)
+    if faces.unused.size:
+        warnings.warn(UnreferencedVertexWarning(faces.unused), stacklevel=3)
+        keep = np.ones(mesh.n_vertices, dtype=bool)
+        keep[faces.unused] = False
+        mesh = PolyMesh(mesh.vertices[keep], faces.corner_verts, mesh.face_offsets)
+    return mesh, faces
 
 
 def crease_sharpness(he, edges, sharpness):
@@ -77,12 +124,8 @@ def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, crea
 
     if progress:
         progress("validating", 0.0)
-    he, sides = validate(mesh)
-    if np.bincount(mesh.corner_verts, minlength=mesh.n_vertices).min(initial=1) == 0:
-        # validate warned; drop them so no stray points reach the output
-        mesh = mesh.without_unused()
-        he, sides = validate(mesh)
-    topology = classify(he)
+    mesh, faces = connectivity(mesh)
+    he, sides, topology = faces.he, faces.sides, faces.topology
     lap("validate")
     sharp = None if creases is None else crease_sharpness(he, *creases)
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import memo
 from .mesh import HalfEdges, PolyMesh
 
 
@@ -184,8 +185,11 @@ def refine(level, keep_corners=False):
     child_sharp = np.zeros(2 * he.n_edges + he.n_halfedges)
     child_sharp[:2 * he.n_edges] = np.repeat(np.maximum(sharp - 1.0, 0.0), 2)
     # child face h is the quad at parent half-edge h
-    return Level(np.concatenate([vp, ep, fp]), _refine_topology(he), child_sharp,
-                 _refine_sides(he, level.sides), level.control_face[he.face])
+    child, sides, control_face = memo.cached(
+        he, "refine", (level.sides, level.control_face),
+        lambda: (_refine_topology(he), _refine_sides(he, level.sides),
+                 level.control_face[he.face]))
+    return Level(np.concatenate([vp, ep, fp]), child, child_sharp, sides, control_face)
 
 
 def subdivide(mesh, he, sides, levels, *, creases=None, keep_corners=False, progress=None):
@@ -193,8 +197,9 @@ def subdivide(mesh, he, sides, levels, *, creases=None, keep_corners=False, prog
     (array of length ``he.n_edges``; >= 1 fully sharp for one level, larger
     values stay sharp for more levels). Returns the last ``Level``."""
     sharp = np.zeros(he.n_edges) if creases is None else np.asarray(creases, dtype=np.float64)
-    level = Level(mesh.vertices, he, sharp, np.asarray(sides, dtype=np.int8),
-                  np.arange(mesh.n_faces, dtype=np.int64))
+    control_face = memo.cached(he, "control_face", (),
+                               lambda: np.arange(mesh.n_faces, dtype=np.int64))
+    level = Level(mesh.vertices, he, sharp, np.asarray(sides, dtype=np.int8), control_face)
     for i in range(levels):
         if progress:
             progress(f"subdividing level {i + 1}/{levels}", i / max(levels, 1))

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .intersect import Patches
+from . import memo
+from .intersect import Patches, region_boundaries
 from .mesh import PolyMesh
 
 
@@ -51,8 +52,8 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     90° gets d = t/2 · √2 instead of thinning the wall. ``max_stretch`` caps
     d / (t/2) at sharp spikes."""
     corner_verts = he.vert
-    offsets = he.face_offsets()
-    surface = PolyMesh(positions, corner_verts, offsets)
+    faces = solid_faces(he, sides)
+    surface = PolyMesh(positions, corner_verts, faces.surface_offsets)
     area_vec = surface.vector_areas()
     normals = vertex_normals(positions, he, sides, area_vec)
     half = 0.5 * thickness
@@ -71,12 +72,36 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     points = np.empty((2 * n_v, 3))
     points[0::2] = positions + shift
     points[1::2] = positions - shift
+    mesh = PolyMesh(points, faces.corners, faces.offsets)
+    return Solid(mesh, faces.source, faces.sheet, normals, area_vec, thickness)
 
+
+@dataclass
+class SolidFaces:
+    """The solid's faces, which connectivity alone decides: corners (as
+    offset points: 2v on vertex v's reference side, 2v + 1 on the other),
+    face offsets, source faces and sheets (see ``Solid``); and the surface's
+    face offsets."""
+    corners: np.ndarray
+    offsets: np.ndarray
+    source: np.ndarray
+    sheet: np.ndarray
+    surface_offsets: np.ndarray
+
+
+def solid_faces(he, sides):
+    """``SolidFaces`` of the surface ``he`` with corner ``sides``, once per
+    connectivity (see ``memo``)."""
+    return memo.cached(he, "solid faces", (sides,), lambda: _solid_faces(he, sides))
+
+
+def _solid_faces(he, sides):
+    offsets = he.face_offsets()
     # offset point of each corner on its own side (+) and on the other (-)
-    own = 2 * corner_verts + (sides < 0)
-    other = 2 * corner_verts + (sides > 0)
+    own = 2 * he.vert + (sides < 0)
+    other = 2 * he.vert + (sides > 0)
     n_f = he.n_faces
-    rev = surface.reversed_corners()
+    rev = PolyMesh(np.zeros((0, 3)), he.vert, offsets).reversed_corners()
     border = np.flatnonzero(he.twin < 0)
     nb = he.next[border]
     rims = np.stack([own[nb], own[border], other[border], other[nb]], axis=1).ravel()
@@ -86,8 +111,7 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     source = np.concatenate([np.arange(n_f), np.arange(n_f), he.face[border]])
     sheet = np.concatenate([np.ones(n_f, np.int8), -np.ones(n_f, np.int8),
                             np.zeros(len(border), np.int8)])
-    mesh = PolyMesh(points, corners, face_offsets)
-    return Solid(mesh, source, sheet, normals, area_vec, thickness)
+    return SolidFaces(corners, face_offsets, source, sheet, offsets)
 
 
 def patches(solid, he, sides, block):
@@ -98,6 +122,53 @@ def patches(solid, he, sides, block):
     4^j for a surface subdivided more than j times: each run is then one
     face of an earlier level, whose corners are the first corners of its
     four quarters."""
+    lay = memo.cached(he, f"patches of {block}", (sides, solid.mesh.corner_verts),
+                      lambda: _patch_layout(solid, he, sides, block))
+    points = solid.mesh.vertices
+    n_r = len(lay.point)
+    # seen from halfway between the corner and its patches' corners ...
+    around = np.stack([np.bincount(lay.member, weights=points[lay.q, k],
+                                   minlength=len(lay.first) - 1) for k in range(3)],
+                      axis=1) / np.bincount(lay.member)[:, None]
+    center = 0.5 * points[lay.point] + 0.5 * np.stack(
+        [np.bincount(lay.region, weights=around[lay.member, k], minlength=n_r)
+         for k in range(3)], axis=1) / np.bincount(lay.region, minlength=n_r)[:, None]
+    # ... along the side's normal, tilted by 45° outwards where rims join in
+    axis = solid.normals[lay.point // 2] * np.where(lay.point % 2, -1.0, 1.0)[:, None]
+    p = points[lay.rim_q]
+    outward = np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    outward /= np.maximum(np.linalg.norm(outward, axis=1), 1e-300)[:, None]
+    tilt = np.zeros((n_r, 3))
+    for k in range(3):
+        np.add.at(tilt[:, k], lay.rim_region, np.repeat(outward[:, k], 4)[lay.rim_at_corner])
+    tilt /= np.maximum(np.linalg.norm(tilt, axis=1), 1e-300)[:, None]
+    axis += tilt
+    axis /= np.linalg.norm(axis, axis=1)[:, None]
+    return Patches(lay.first, lay.region, lay.member, axis, center, lay.edge_patch,
+                   lay.edge_twin, lay.edge_verts, lay.boundary)
+
+
+@dataclass
+class _PatchLayout:
+    """The connectivity part of ``Patches``, and what places its regions:
+    the corner offset points ``q`` of the members (region ``region``, patch
+    ``member``), each region's corner point, the rim quads (R, 4) and which
+    of their corners are region corners (of region ``rim_region``)."""
+    first: np.ndarray
+    region: np.ndarray
+    member: np.ndarray
+    q: np.ndarray
+    point: np.ndarray
+    rim_q: np.ndarray
+    rim_at_corner: np.ndarray
+    rim_region: np.ndarray
+    edge_patch: np.ndarray
+    edge_twin: np.ndarray
+    edge_verts: np.ndarray
+    boundary: tuple = None
+
+
+def _patch_layout(solid, he, sides, block):
     n_f = he.n_faces
     n_b = n_f // block
     own = 2 * he.vert + (sides < 0)
@@ -129,33 +200,13 @@ def patches(solid, he, sides, block):
         corner = (4 * block * np.arange(n_b)[:, None] + block * np.arange(4)).ravel()
     q = np.concatenate([own[corner], other[corner]])
     member = np.concatenate([block_of[corner], n_b + block_of[corner]])
-    points = solid.mesh.vertices
     rim_q = solid.mesh.corner_verts[solid.mesh.face_offsets[2 * n_f]:]
     rim_of = np.repeat(rim_patch[border], 4)
     at_corner = np.isin(rim_q, q)
     q = np.concatenate([q, rim_q[at_corner]])
     member = np.concatenate([member, rim_of[at_corner]])
     point, region = np.unique(q, return_inverse=True)
-    n_r = len(point)
-    # seen from halfway between the corner and its patches' corners ...
-    around = np.stack([np.bincount(member, weights=points[q, k], minlength=len(first) - 1)
-                       for k in range(3)], axis=1) / np.bincount(member)[:, None]
-    center = 0.5 * points[point] + 0.5 * np.stack(
-        [np.bincount(region, weights=around[member, k], minlength=n_r) for k in range(3)],
-        axis=1) / np.bincount(region, minlength=n_r)[:, None]
-    # ... along the side's normal, tilted by 45° outwards where rims join in
-    axis = solid.normals[point // 2] * np.where(point % 2, -1.0, 1.0)[:, None]
-    rim = rim_q.reshape(-1, 4)
-    p = points[rim]
-    outward = np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
-    outward /= np.maximum(np.linalg.norm(outward, axis=1), 1e-300)[:, None]
-    tilt = np.zeros((n_r, 3))
     rim_region = np.searchsorted(point, rim_q[at_corner])
-    for k in range(3):
-        np.add.at(tilt[:, k], rim_region, np.repeat(outward[:, k], 4)[at_corner])
-    tilt /= np.maximum(np.linalg.norm(tilt, axis=1), 1e-300)[:, None]
-    axis += tilt
-    axis /= np.linalg.norm(axis, axis=1)[:, None]
     # rim quads' edges onto the sheets, and onto the rim quad next along the
     # border (the other one holding the same border vertex's offset points)
     nb = he.next[border]
@@ -173,8 +224,10 @@ def patches(solid, he, sides, block):
     rim_twins = np.stack([block_of[border], side[:len(border)], n_b + block_of[border],
                           side[len(border):]])
     out = rim_twins != rims
-    return Patches(first, region, member, axis, center,
-                   np.concatenate([block_of[h], n_b + block_of[h],
-                                   np.broadcast_to(rims, out.shape)[out]]),
-                   np.concatenate([across[h], across_rev, rim_twins[out]]),
-                   np.concatenate([edge_verts, rim_edges[out]]))
+    lay = _PatchLayout(
+        first, region, member, q, point, rim_q.reshape(-1, 4), at_corner, rim_region,
+        np.concatenate([block_of[h], n_b + block_of[h], np.broadcast_to(rims, out.shape)[out]]),
+        np.concatenate([across[h], across_rev, rim_twins[out]]),
+        np.concatenate([edge_verts, rim_edges[out]]))
+    lay.boundary = region_boundaries(lay, len(first) - 1)
+    return lay

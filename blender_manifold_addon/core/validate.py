@@ -41,13 +41,30 @@ def _duplicate_faces(mesh):
     return np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=np.int64)
 
 
+def _check_finite(mesh):
+    bad = np.flatnonzero(~np.isfinite(mesh.vertices).all(axis=1))
+    if bad.size:
+        raise errors.NonFiniteVertexError(bad)
+
+
+def _check_areas(mesh):
+    bad = _zero_area_faces(mesh)
+    if bad.size:
+        raise errors.ZeroAreaFaceError(bad)
+
+
+def validate_positions(mesh):
+    """The checks of ``validate`` that depend on the vertex positions, for a
+    mesh whose faces have passed ``validate`` before (same errors, same order)."""
+    _check_finite(mesh)
+    _check_areas(mesh)
+
+
 def validate(mesh):
     """Raise the matching ``MeshError`` subclass for the first kind of defect
     found; warn about unreferenced vertices. Returns ``(halfedges, sides)`` so
     callers do not rebuild the connectivity."""
-    bad = np.flatnonzero(~np.isfinite(mesh.vertices).all(axis=1))
-    if bad.size:
-        raise errors.NonFiniteVertexError(bad)
+    _check_finite(mesh)
     cv = mesh.corner_verts
     out = (cv < 0) | (cv >= mesh.n_vertices)
     if out.any():
@@ -58,9 +75,7 @@ def validate(mesh):
     bad = _repeated_vertex_faces(mesh)
     if bad.size:
         raise errors.RepeatedVertexError(bad)
-    bad = _zero_area_faces(mesh)
-    if bad.size:
-        raise errors.ZeroAreaFaceError(bad)
+    _check_areas(mesh)
     bad = _duplicate_faces(mesh)
     if bad.size:
         raise errors.DuplicateFaceError(bad)
