@@ -119,10 +119,18 @@ def fold_report(solid, positions, he, surface_area, face_area2):
 def wall_report(solid, he, surface_area, sides):
     """Thinnest wall: the distance between a vertex's two offset points,
     measured along each of its faces' normals."""
-    unit = surface_area / np.maximum(np.linalg.norm(surface_area, axis=1), 1e-300)[:, None]
-    gap = solid.mesh.vertices[0::2] - solid.mesh.vertices[1::2]
-    wall = sides * np.einsum("ij,ij->i", np.take(gap, he.vert, axis=0),
-                             np.take(unit, he.face, axis=0))
+    a = surface_area
+    inv = 1.0 / np.maximum(np.sqrt(a[:, 0] ** 2 + a[:, 1] ** 2 + a[:, 2] ** 2), 1e-300)
+    points = solid.mesh.vertices
+    quads = he.n_halfedges == 4 * he.n_faces
+    wall = np.zeros(he.n_halfedges)
+    # per coordinate: contiguous gathers instead of rows of (n, 3) arrays
+    for k in range(3):
+        gap = np.take(points[0::2, k] - points[1::2, k], he.vert)
+        unit = a[:, k] * inv
+        gap *= np.repeat(unit, 4) if quads else np.take(unit, he.face)
+        wall += gap
+    wall *= sides
     i = int(np.argmin(wall))
     return {"value": float(wall[i]), "vertex": int(he.vert[i]), "target": float(solid.thickness)}
 

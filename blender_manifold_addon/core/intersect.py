@@ -121,7 +121,9 @@ def _validated(vertices, triangles):
     """(V, 3) float64 vertices and (T, 3) int64 triangles; raises on indices
     out of range and on non-finite vertices that a triangle uses."""
     vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
-    tri = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    tri = np.asarray(triangles).reshape(-1, 3)
+    if tri.dtype not in (np.int32, np.int64):
+        tri = tri.astype(np.int64)
     if len(tri) and (tri.min() < 0 or tri.max() >= len(vertices)):
         bad = ((tri < 0) | (tri >= len(vertices))).any(axis=1)
         raise BadFaceIndexError(np.flatnonzero(bad), len(vertices))
@@ -205,9 +207,8 @@ class _Geometry(_Grid):
 
     def __init__(self, vertices, triangles, rel_tol, rows=None, size=None):
         vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
-        tri = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
-        if rows is not None:
-            tri = tri[rows]
+        tri = np.asarray(triangles).reshape(-1, 3)
+        tri = (tri if rows is None else tri[rows]).astype(np.int64, copy=False)
         self.ids = np.arange(0)
         if not len(tri):
             return

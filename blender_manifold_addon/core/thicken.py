@@ -33,12 +33,18 @@ class Solid:
     thickness: float
 
 
-def vertex_normals(positions, he, sides, face_area):
-    """Area-weighted normals, each face counted on its corner's side."""
-    side = sides.astype(np.float64)
-    n = np.stack([np.bincount(he.vert, weights=np.take(face_area[:, k], he.face) * side,
-                              minlength=len(positions)) for k in range(3)], axis=1)
-    length = np.linalg.norm(n, axis=1)
+def _per_corner(he, values):
+    """Per-face ``values`` at every corner."""
+    if he.n_halfedges == 4 * he.n_faces:
+        return np.repeat(values, 4)
+    return np.take(values, he.face)
+
+
+def vertex_normals(he, corner_area, n_v):
+    """Area-weighted normals from ``corner_area`` (3, corners): each face's
+    vector area at its corners, counted on the corner's side."""
+    n = np.stack([np.bincount(he.vert, weights=a, minlength=n_v) for a in corner_area], axis=1)
+    length = np.sqrt(n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2)
     return n / np.maximum(length, 1e-300)[:, None]
 
 
@@ -53,18 +59,20 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     d / (t/2) at sharp spikes."""
     corner_verts = he.vert
     faces = solid_faces(he, sides)
-    surface = PolyMesh(positions, corner_verts, faces.surface_offsets)
-    area_vec = surface.vector_areas()
-    normals = vertex_normals(positions, he, sides, area_vec)
-    half = 0.5 * thickness
+    area_vec = PolyMesh(positions, corner_verts, faces.surface_offsets).vector_areas()
     n_v = len(positions)
+    # per coordinate: contiguous arrays instead of rows of (n, 3) ones
+    corner_area = [_per_corner(he, area_vec[:, k]) * sides for k in range(3)]
+    normals = vertex_normals(he, corner_area, n_v)
+    half = 0.5 * thickness
     if even:
-        area = np.linalg.norm(area_vec, axis=1)
-        w = np.take(area, he.face)
-        cos = sides * np.einsum("ij,ij->i", np.take(area_vec, he.face, axis=0),
-                                np.take(normals, corner_verts, axis=0)) / np.maximum(w, 1e-300)
-        stretch = np.bincount(corner_verts, weights=w * cos, minlength=n_v) \
-            / np.maximum(np.bincount(corner_verts, weights=w * cos * cos, minlength=n_v), 1e-300)
+        # per corner: face area w times cos, the cosine between face and
+        # vertex normal, and w cos² = (w cos)² / w
+        w_cos = sum(a * np.take(normals[:, k], corner_verts) for k, a in enumerate(corner_area))
+        w = _per_corner(he, np.sqrt(area_vec[:, 0] ** 2 + area_vec[:, 1] ** 2
+                                    + area_vec[:, 2] ** 2))
+        stretch = np.bincount(corner_verts, weights=w_cos, minlength=n_v) / np.maximum(
+            np.bincount(corner_verts, weights=w_cos * w_cos / w, minlength=n_v), 1e-300)
         dist = half * np.clip(stretch, 1.0, max_stretch)
     else:
         dist = np.full(n_v, half)
