@@ -9,9 +9,14 @@ it times, in the same run:
   - Blender: the same control mesh with a Subdivision Surface modifier (limit surface
     off) and a Solidify modifier in Complex mode (the mode that handles single-sided
     input), evaluated through the depsgraph.
-Each figure is the median of --repeat runs. Peak memory is measured per case in a fresh
-subprocess (peak RSS during the build minus RSS just before it). Results are printed
-and written to pipeline_vs_blender.md beside this script.
+Each run first moves every control vertex (a scale by a factor new to the run), as a
+live edit does, so neither side can reuse a result: both keep only what the faces alone
+decide (Blender's Subdivision Surface its OpenSubdiv topology, ours the arrays in
+``core/memo.py``). The cold columns time the first build of faces new to each side (a
+fresh Blender object; our cache emptied). Each figure is the median of --repeat runs.
+Peak memory is measured per case in a fresh subprocess (peak RSS during the build minus
+RSS just before it). Results are printed and written to pipeline_vs_blender.md beside
+this script.
 """
 
 import argparse
@@ -51,13 +56,24 @@ def peak_mb():
     return int(line.split()[1]) / 1024
 
 
+def scale(run):
+    """The control vertices' scale in run number ``run``."""
+    return 1.0 + 1e-3 * run
+
+
 class Ours:
     def __init__(self, case):
-        from blender_manifold_addon.core.pipeline import build
-        self.build, self.mesh = build, control_mesh(case)
+        from blender_manifold_addon.core import pipeline
+        self.pipeline, self.mesh, self.runs = pipeline, control_mesh(case), 0
 
-    def run(self, levels, check=True):
-        result = self.build(self.mesh, levels, THICKNESS, check=check)
+    def run(self, levels, check=True, cold=False):
+        from blender_manifold_addon.core.mesh import PolyMesh
+        self.runs += 1
+        mesh = PolyMesh(self.mesh.vertices * scale(self.runs), self.mesh.corner_verts,
+                        self.mesh.face_offsets)
+        if cold:
+            self.pipeline.recent.clear()
+        result = self.pipeline.build(mesh, levels, THICKNESS, check=check)
         t = result.timings
         return {"build": t["validate"] + t["subdivide"] + t["thicken"],
                 "check": t.get("check", 0.0), "faces": result.solid.mesh.n_faces,
@@ -71,10 +87,19 @@ class Blender:
         from blender_manifold_addon.core.validate import validate
         mesh = control_mesh(case)
         he, _ = validate(mesh)
-        mesh = mesh.flipped(orientation_flips(he))  # as an artist's mesh would be
-        data = bpy.data.meshes.new(case)
-        data.from_pydata(mesh.vertices.tolist(), [], mesh.faces())
-        self.obj = bpy.data.objects.new(case, data)
+        self.mesh = mesh.flipped(orientation_flips(he))  # as an artist's mesh would be
+        self.case, self.bpy, self.runs, self.obj = case, bpy, 0, None
+
+    def new_object(self):
+        """A fresh object with the modifiers: nothing of it evaluated yet."""
+        bpy = self.bpy
+        if self.obj is not None:
+            data = self.obj.data
+            bpy.data.objects.remove(self.obj)
+            bpy.data.meshes.remove(data)
+        data = bpy.data.meshes.new(self.case)
+        data.from_pydata(self.mesh.vertices.tolist(), [], self.mesh.faces())
+        self.obj = bpy.data.objects.new(self.case, data)
         bpy.context.scene.collection.objects.link(self.obj)
         self.sub = self.obj.modifiers.new("subdivision", "SUBSURF")
         self.sub.use_limit_surface = False
@@ -83,9 +108,14 @@ class Blender:
         solid.thickness = THICKNESS
         solid.offset = 0.0
         solid.use_even_offset = True
-        self.bpy = bpy
 
-    def run(self, levels, check=False):
+    def run(self, levels, check=False, cold=False):
+        if cold or self.obj is None:
+            self.new_object()
+        self.runs += 1
+        data = self.obj.data
+        data.vertices.foreach_set("co", (self.mesh.vertices * scale(self.runs)).ravel())
+        data.update()
         self.sub.levels = levels
         self.obj.update_tag()
         start = time.perf_counter()
@@ -127,8 +157,8 @@ def memory(tool, case, levels):
     return json.loads(out.stdout.strip().splitlines()[-1])["peak_mb"]
 
 
-def median_runs(runner, levels, repeat):
-    runs = [runner.run(levels) for _ in range(repeat)]
+def median_runs(runner, levels, repeat, cold=False):
+    runs = [runner.run(levels, cold=cold) for _ in range(repeat)]
     return {k: statistics.median(r[k] for r in runs) for k in ("build", "check")} | {
         "faces": runs[0]["faces"], "valid": runs[0]["valid"]}
 
@@ -151,11 +181,16 @@ def main():
             o = median_runs(ours, levels, repeat)
             b = median_runs(blender, levels, repeat)
             b_valid = blender.run(levels, check=True)["valid"]
+            oc = median_runs(ours, levels, repeat, cold=True)
+            bc = median_runs(blender, levels, repeat, cold=True)
             row = {"case": case, "levels": levels, "our_faces": o["faces"],
                    "blender_faces": b["faces"], "ours_build_ms": 1e3 * o["build"],
                    "ours_check_ms": 1e3 * o["check"], "blender_ms": 1e3 * b["build"],
                    "ratio_build": o["build"] / b["build"],
                    "ratio_checked": (o["build"] + o["check"]) / b["build"],
+                   "ours_cold_ms": 1e3 * (oc["build"] + oc["check"]),
+                   "blender_cold_ms": 1e3 * bc["build"],
+                   "ratio_cold": (oc["build"] + oc["check"]) / bc["build"],
                    "ours_valid": o["valid"], "blender_manifold_ok": b_valid,
                    "ours_mb": memory("ours", case, levels),
                    "ours_checked_mb": memory("ours+checks", case, levels),
@@ -177,18 +212,23 @@ def write_results(rows, args):
         "",
         "*build* = validate + subdivide + thicken; *checks* = manifold3d, shells and genus, "
         "folds, walls, self-intersections. Ratios are ours / Blender (below 1: we are faster). "
-        "Memory is the peak RSS growth of one build in a fresh process.",
+        "Every run moves all control vertices first, as a live edit does; both sides keep "
+        "only what the faces decide (Blender its OpenSubdiv topology, ours `core/memo.py`). "
+        "*Cold*: the first build of faces new to each side (ours with checks). "
+        "Memory is the peak RSS growth of one (cold) build in a fresh process.",
         "",
         "| case | levels | solid faces (ours / Blender) | ours build ms | ours checks ms "
-        "| Blender ms | ratio build | ratio build+checks | ours MB (build / +checks) "
-        "| Blender MB | Blender result accepted by manifold3d |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| Blender ms | ratio build | ratio build+checks | cold: ours ms | cold: Blender ms "
+        "| cold ratio | ours MB (build / +checks) | Blender MB "
+        "| Blender result accepted by manifold3d |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['case']} | {r['levels']} | {r['our_faces']} / {r['blender_faces']} "
             f"| {r['ours_build_ms']:.1f} | {r['ours_check_ms']:.1f} | {r['blender_ms']:.1f} "
             f"| {r['ratio_build']:.2f} | {r['ratio_checked']:.2f} "
+            f"| {r['ours_cold_ms']:.1f} | {r['blender_cold_ms']:.1f} | {r['ratio_cold']:.2f} "
             f"| {r['ours_mb']:.0f} / {r['ours_checked_mb']:.0f} "
             f"| {r['blender_mb']:.0f} | {'yes' if r['blender_manifold_ok'] else 'no'} |")
     (HERE / "pipeline_vs_blender.md").write_text("\n".join(lines) + "\n")

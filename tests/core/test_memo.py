@@ -1,0 +1,147 @@
+"""Reusing what the faces decide between builds (core/memo.py): a build
+that reuses it must equal, to the bit, a build from nothing; new faces
+must never be served old connectivity; the checks that depend on the
+positions still run; nothing cached can be changed by accident."""
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from blender_manifold_addon.core import errors, memo, pipeline
+from blender_manifold_addon.core.mesh import PolyMesh
+from blender_manifold_addon.core.pipeline import build
+
+from . import surfaces
+from .strategies import any_surfaces, face_flips
+
+THIN = 0.04
+
+
+def moved(mesh, rng, amount=1e-3):
+    """The same faces with every vertex moved a little."""
+    size = np.ptp(mesh.vertices, axis=0).max()
+    return PolyMesh(mesh.vertices + amount * size * rng.standard_normal(mesh.vertices.shape),
+                    mesh.corner_verts.copy(), mesh.face_offsets.copy())
+
+
+def cold(mesh, levels):
+    pipeline.recent.clear()
+    return build(mesh, levels, THIN)
+
+
+def assert_same(a, b):
+    assert np.array_equal(a.solid.mesh.vertices, b.solid.mesh.vertices)
+    assert np.array_equal(a.solid.mesh.corner_verts, b.solid.mesh.corner_verts)
+    assert np.array_equal(a.solid.mesh.face_offsets, b.solid.mesh.face_offsets)
+    assert np.array_equal(a.surface.positions, b.surface.positions)
+    da, db = a.as_dict(), b.as_dict()
+    da.pop("timings"), db.pop("timings")
+    assert da == db
+
+
+@settings(max_examples=20, deadline=None)
+@given(any_surfaces(), st.integers(1, 2), st.data())
+def test_a_build_that_reuses_the_faces_equals_one_from_nothing(surface, levels, data):
+    rng = np.random.default_rng(data.draw(st.integers(0, 2 ** 32 - 1)))
+    first = cold(surface.mesh, levels)
+    # the next mesh: the same faces moved, or some of them wound the other way
+    flips = data.draw(face_flips(surface.mesh.n_faces))
+    mesh = moved(surface.mesh.flipped(flips), rng)
+    warm = build(mesh, levels, THIN)
+    assert (warm.surface.he is first.surface.he) == (not flips.any())
+    assert_same(warm, cold(mesh, levels))
+
+
+def test_moved_vertices_reuse_every_level_and_the_solid_faces():
+    mesh = surfaces.twisted_ring(1, around=24).mesh
+    a = cold(mesh, 2)
+    b = build(moved(mesh, np.random.default_rng(1)), 2, THIN)
+    assert b.surface.he is a.surface.he
+    assert b.solid.mesh.corner_verts is a.solid.mesh.corner_verts
+    assert b.topology is a.topology
+    assert not np.array_equal(b.solid.mesh.vertices, a.solid.mesh.vertices)
+
+
+def test_same_counts_other_faces_are_analysed_afresh():
+    # an annulus, then a Möbius band: as many vertices and faces, glued otherwise
+    annulus, band = surfaces.twisted_ring(0, around=24).mesh, surfaces.twisted_ring(1, around=24).mesh
+    assert (annulus.n_vertices, annulus.n_faces) == (band.n_vertices, band.n_faces)
+    first = cold(annulus, 1)
+    warm = build(band, 1, THIN)
+    assert warm.surface.he is not first.surface.he
+    assert (warm.topology.components[0].sides, warm.topology.components[0].borders) == (1, 1)
+    assert_same(warm, cold(band, 1))
+
+
+@pytest.mark.parametrize("spoil,error", [
+    (lambda v, f: v.__setitem__((5, 1), np.nan), errors.NonFiniteVertexError),
+    (lambda v, f: v.__setitem__(list(f[3]), v[f[3][0]]), errors.ZeroAreaFaceError),
+])
+def test_the_position_checks_run_on_reused_faces(spoil, error):
+    mesh = surfaces.torus(8, 6).mesh
+    cold(mesh, 1)
+    vertices = mesh.vertices.copy()
+    faces = mesh.faces()
+    spoil(vertices, faces)
+    bad = PolyMesh(vertices, mesh.corner_verts, mesh.face_offsets)
+    with pytest.raises(error) as warm:
+        build(bad, 1, THIN)
+    pipeline.recent.clear()
+    with pytest.raises(error) as fresh:
+        build(bad, 1, THIN)
+    assert str(warm.value) == str(fresh.value)
+
+
+def test_unreferenced_vertices_are_warned_about_and_dropped_every_time():
+    base = surfaces.torus(8, 6).mesh
+    mesh = PolyMesh(np.vstack([base.vertices, [[9.0, 9.0, 9.0]]]), base.corner_verts,
+                    base.face_offsets)
+    pipeline.recent.clear()
+    results = []
+    for _ in range(2):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            results.append(build(mesh, 1, THIN))
+        assert [type(w.message) for w in caught] == [errors.UnreferencedVertexWarning]
+        assert "48" in str(caught[0].message)
+    assert results[1].surface.he is results[0].surface.he
+    assert_same(results[0], results[1])
+    assert len(results[1].surface.positions) == len(results[0].surface.positions)
+
+
+def test_cached_arrays_are_read_only_and_the_input_is_not():
+    mesh = surfaces.torus(8, 6).mesh
+    result = cold(mesh, 1)
+    for array in (result.surface.he.vert, result.solid.mesh.corner_verts,
+                  result.surface.control_face, result.surface.sides):
+        with pytest.raises(ValueError):
+            array[0] = 1
+    mesh.corner_verts[0] = mesh.corner_verts[0]
+    mesh.face_offsets[0] = 0
+    # positions are never cached
+    result.solid.mesh.vertices[0] += 0.0
+
+
+def test_only_the_most_recent_faces_are_kept():
+    meshes = [surfaces.torus(8 + k, 6).mesh for k in range(pipeline.recent.size + 1)]
+    pipeline.recent.clear()
+    first = [build(m, 1, None).surface.he for m in meshes]
+    assert len(pipeline.recent.entries) == pipeline.recent.size
+    again = [build(m, 1, None).surface.he for m in reversed(meshes)]
+    # the oldest was dropped; the others were found again
+    assert again[-1] is not first[0]
+    assert all(a is b for a, b in zip(again[:-1], reversed(first[1:])))
+
+
+def test_recent_compares_keys_by_content():
+    recent = memo.Recent(2)
+    key = (3, np.arange(4))
+    recent.put(key, "a")
+    assert recent.get((3, np.arange(4))) == "a"
+    assert recent.get((3, np.arange(4).astype(np.int32))) is None
+    assert recent.get((4, np.arange(4))) is None
+    assert recent.get((3, np.arange(5))) is None
+    key[1][0] = 7  # the stored key is a copy
+    assert recent.get((3, np.arange(4))) == "a"
