@@ -178,6 +178,7 @@ def main():
         ours.run(1), blender.run(1)  # warm up imports and caches
         for levels in args.levels:
             repeat = max(1, args.repeat if levels < 4 else args.repeat // 2)
+            ours.run(levels), blender.run(levels)  # the faces of this level seen once
             o = median_runs(ours, levels, repeat)
             b = median_runs(blender, levels, repeat)
             b_valid = blender.run(levels, check=True)["valid"]
