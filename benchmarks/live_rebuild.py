@@ -40,9 +40,10 @@ addon.register()
 
 from blender_manifold_addon import connect, features, sculpture  # noqa: E402
 from blender_manifold_addon.blender_mesh import write_polymesh  # noqa: E402
-from blender_manifold_addon.core.checks import manifold_status  # noqa: E402
+from blender_manifold_addon.core.checks import manifold_status, patch_block  # noqa: E402
 from blender_manifold_addon.core.intersect import self_intersections  # noqa: E402
 from blender_manifold_addon.core.pipeline import build as core_build  # noqa: E402
+from blender_manifold_addon.core.thicken import patches  # noqa: E402
 from blender_manifold_addon.core.topology import orientation_flips  # noqa: E402
 from blender_manifold_addon.core.validate import validate  # noqa: E402
 from blender_manifold_addon.generators import KINDS  # noqa: E402
@@ -120,7 +121,10 @@ class Ours:
         lap()
         manifold_status(solid.vertices, triangles)
         out["manifold3d"] = lap()
-        self_intersections(solid.vertices, triangles)
+        # as the build runs it: patches certified free of crossings skipped
+        groups = patches(result.solid, result.surface.he, result.surface.sides,
+                         patch_block(result.surface, s.levels))
+        self_intersections(solid.vertices, triangles, patches=groups)
         out["self_intersections"] = lap()
         return out
 
