@@ -1,8 +1,8 @@
 """Command line: ``python -m blender_manifold_addon.core INPUT.obj [options]``.
 
 Exit status: 0 success, 1 a print check failed (nothing written; with
---allow-invalid the output is written and the status is 0), 2 bad input (one ``error:`` line on stderr, nothing
-written)."""
+--allow-invalid the output is written and the status is 0), 2 bad input (one
+``error:`` line on stderr, nothing written)."""
 
 import argparse
 import json

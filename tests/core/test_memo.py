@@ -66,7 +66,8 @@ def test_moved_vertices_reuse_every_level_and_the_solid_faces():
 
 def test_same_counts_other_faces_are_analysed_afresh():
     # an annulus, then a Möbius band: as many vertices and faces, glued otherwise
-    annulus, band = surfaces.twisted_ring(0, around=24).mesh, surfaces.twisted_ring(1, around=24).mesh
+    annulus = surfaces.twisted_ring(0, around=24).mesh
+    band = surfaces.twisted_ring(1, around=24).mesh
     assert (annulus.n_vertices, annulus.n_faces) == (band.n_vertices, band.n_faces)
     first = cold(annulus, 1)
     warm = build(band, 1, THIN)
