@@ -146,8 +146,9 @@ def expected_shells(topology):
 def shell_labels(solid, surface, topology, expected):
     """Shell of every solid face, as the construction made them: one per
     surface component, two (outer and inner) for a closed two-sided one.
-    Returns (label per face, surface component per shell). The genus and volume checks catch a construction that went wrong;
-    manifold3d confirms the shells are closed."""
+    Returns (label per face, surface component per shell). The genus and
+    volume checks catch a construction that went wrong; manifold3d confirms
+    the shells are closed."""
     control = surface.control_face[solid.source_face]
     comp = topology.face_component[control]
     two = np.array([count == 2 for count, _ in expected], dtype=bool)
