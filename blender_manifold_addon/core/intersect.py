@@ -610,6 +610,10 @@ _CONE_MARGIN = 0.01
 # ... and each boundary edge turns around its centre by more than this times
 # the lengths of its ends' projections (both far above rounding noise).
 _TURN_MARGIN = 1e-6
+# Patch pairs left unseparated are cut into quarters this many times at most,
+# down to runs of this many triangles.
+_SPLITS = 3
+_MIN_SPLIT = 8
 
 
 @dataclass
@@ -797,6 +801,64 @@ def _apart(frame, lo, hi, i, j, eps):
     return apart
 
 
+def _run_boxes(p, starts, eps):
+    """Bounding boxes (lo, hi), (3, runs), grown by ``eps``, of the runs of
+    triangles (corners ``p[corner][axis]``) from ``starts``."""
+    lo = np.array([np.minimum.reduceat(np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]), starts)
+                   for k in range(3)])
+    hi = np.array([np.maximum.reduceat(np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]), starts)
+                   for k in range(3)])
+    return lo - eps, hi + eps
+
+
+def _mean_normals(cross, starts, count):
+    """Unit mean normal (3, runs) of the runs of triangles from ``starts``,
+    and it repeated for each of their triangles (a run without a mean
+    normal gets none: nothing is cleared with it)."""
+    normal = np.add.reduceat(cross, starts, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        normal /= np.sqrt(_dot(normal, normal))
+    return normal, [np.repeat(n, count) for n in normal]
+
+
+def _split(p, cross, i, j, runs, split, eps):
+    """One refinement of the run pairs ``(i, j)`` that ``_separated`` left:
+    every run that may ``split`` is cut into quarters (a block of subdivided
+    faces is numbered so that its quarters are the blocks of its children),
+    and of the pairs of parts only those are kept whose boxes meet and that
+    no plane separates. ``runs`` is (start, count) per run; returns the kept
+    pairs, the parts as (start, count, lo, hi) and which of them may split."""
+    start, count = runs[:2]
+    used, inv = np.unique(np.concatenate([i, j]), return_inverse=True)
+    parts = np.where(split[used] & (count[used] >= _MIN_SPLIT), 4, 1)
+    owner = np.repeat(np.arange(len(used)), parts)
+    k, n = _ranks(parts), parts[owner]
+    s0, c0 = start[used][owner], count[used][owner]
+    sub_start = s0 + c0 * k // n
+    sub_count = s0 + c0 * (k + 1) // n - sub_start
+    # every part of one run against every part of the other
+    a, b = inv[:len(i)], inv[len(i):]
+    m = parts[a] * parts[b]
+    pair = np.repeat(np.arange(len(a)), m)
+    r, across = _ranks(m), parts[b][pair]
+    base = np.cumsum(parts) - parts
+    si, sj = base[a][pair] + r // across, base[b][pair] + r % across
+    # the parts' triangles gathered one run after another
+    rows = np.repeat(sub_start, sub_count) + _ranks(sub_count)
+    q = [[np.take(p[c][x], rows) for x in range(3)] for c in range(3)]
+    offsets = np.cumsum(sub_count) - sub_count
+    lo, hi = _run_boxes(q, offsets, eps)
+    meet = np.ones(len(si), dtype=bool)
+    for x in range(3):
+        meet &= (lo[x, si] <= hi[x, sj]) & (lo[x, sj] <= hi[x, si])
+    si, sj = si[meet], sj[meet]
+    if len(si):
+        normal, along = _mean_normals(np.take(cross, rows, axis=1), offsets, sub_count)
+        keep = ~_separated(q, np.r_[offsets, len(rows)], normal, along, (lo, hi), si, sj, eps)
+        si, sj = si[keep], sj[keep]
+    return si, sj, (sub_start, sub_count, lo, hi), split[used][owner]
+
+
 def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     """What is left to test once certified regions and separated patch pairs
     are cleared: (triangle rows, test of which of their pairs, model size)."""
@@ -805,20 +867,14 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     count = np.diff(first)
     starts = first[:-1]
     p = corner_coordinates(vertices, tri) if corners is None else corners
-    lo = np.array([np.minimum.reduceat(np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]), starts)
-                   for k in range(3)])
-    hi = np.array([np.maximum.reduceat(np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]), starts)
-                   for k in range(3)])
+    lo, hi = _run_boxes(p, starts, 0.0)
     size = float(np.max(hi.max(axis=1) - lo.min(axis=1)))
     eps = max(rel_tol, _NOISE) * size
     lo -= eps
     hi += eps
     cross, area2 = triangle_normals(p) if normals is None else normals
-    normal = np.add.reduceat(cross, starts, axis=1)
-    # (a patch without a mean normal gets none: nothing is cleared with it)
+    normal, along = _mean_normals(cross, starts, count)
     with np.errstate(invalid="ignore", divide="ignore"):
-        normal /= np.sqrt(_dot(normal, normal))
-        along = [np.repeat(n, count) for n in normal]
         cone = np.minimum.reduceat(_dot(cross, along) / area2, starts)
     certified = _certified([np.ascontiguousarray(vertices[:, k]) for k in range(3)], patches,
                            normal, cone)
@@ -830,23 +886,37 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     if len(i):
         keep = np.flatnonzero(~_separated(p, first, normal, along, (lo, hi), i, j, eps))
         i, j = i[keep], j[keep]
+    # a patch in no certified region keeps all pairs within itself: it stays whole
     alone = np.flatnonzero(table[:, 0] < 0)
-    # the triangles of each pair's patches that reach into the other's box
-    own, other = np.concatenate([i, j, alone]), np.concatenate([j, i, alone])
-    rows = np.repeat(first[own], count[own]) + _ranks(count[own])
-    o = np.repeat(other, count[own])
+    runs, split = (starts, count, lo, hi), table[:, 0] >= 0
+    for _ in range(_SPLITS):
+        if not len(i):
+            break
+        i, j, runs, split = _split(p, cross, i, j, runs, split, eps)
+    # runs: the pairs' parts, then the lone patches
+    start, run_count = np.concatenate([runs[0], starts[alone]]), np.concatenate([runs[1],
+                                                                                 count[alone]])
+    lo, hi = (np.concatenate([r, b[:, alone]], axis=1) for r, b in ((runs[2], lo), (runs[3], hi)))
+    lone = len(runs[0]) + np.arange(len(alone))
+    # the triangles of each pair's runs that reach into the other's box
+    own, other = np.concatenate([i, j, lone]), np.concatenate([j, i, lone])
+    rows = np.repeat(start[own], run_count[own]) + _ranks(run_count[own])
+    o = np.repeat(other, run_count[own])
     reach = np.ones(len(rows), dtype=bool)
     for k in range(3):
         x = [np.take(p[c][k], rows) for c in range(3)]
         reach &= (np.minimum(np.minimum(x[0], x[1]), x[2]) <= hi[k, o])
         reach &= (np.maximum(np.maximum(x[0], x[1]), x[2]) >= lo[k, o])
     rows = np.unique(rows[reach])
-    keys = np.unique(np.concatenate([np.minimum(i, j) * n_p + np.maximum(i, j),
-                                     alone * (n_p + 1)]))
-    label = np.repeat(np.arange(n_p), count)
+    # runs are disjoint, so a triangle's run is the last one starting at or before it
+    n_t = np.int64(len(tri))
+    a, b = start[own], start[other]
+    keys = np.unique(np.minimum(a, b) * n_t + np.maximum(a, b))
+    run_starts = np.unique(a)
 
     def allowed(a, b):
-        la, lb = label[a], label[b]
-        return _contains(keys, np.minimum(la, lb) * n_p + np.maximum(la, lb))
+        la = run_starts[np.searchsorted(run_starts, a, side="right") - 1]
+        lb = run_starts[np.searchsorted(run_starts, b, side="right") - 1]
+        return _contains(keys, np.minimum(la, lb) * n_t + np.maximum(la, lb))
 
     return rows, allowed, size

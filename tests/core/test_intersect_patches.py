@@ -242,3 +242,28 @@ def test_a_smooth_thin_solid_is_cleared_whole(levels):
     result = build(surfaces.torus(50, 30).mesh, levels, 0.05, check=False)
     mesh = result.solid.mesh
     assert cleared_everything(mesh.vertices, mesh.triangles(), solid_patches(result, levels))
+
+
+def test_strongly_curved_patches_are_cleared_by_their_quarters(monkeypatch):
+    # twelve control faces around: each patch bends further across its own
+    # normal than the wall is thick, so a patch and the one opposite it on
+    # the other sheet are apart only quarter by quarter
+    result = build(surfaces.torus(12, 8).mesh, 3, 0.02, check=False)
+    mesh = result.solid.mesh
+    groups = solid_patches(result, 3)
+    assert cleared_everything(mesh.vertices, mesh.triangles(), groups)
+    monkeypatch.setattr(intersect, "_SPLITS", 0)
+    assert not cleared_everything(mesh.vertices, mesh.triangles(), groups)
+
+
+@pytest.mark.parametrize("splits", [0, 1, 3])
+def test_quartered_patches_report_exactly_what_the_plain_test_reports(monkeypatch, splits):
+    # a wall thicker than the spiral's gap: crossings that only the
+    # triangle test finds, after any number of quarterings
+    monkeypatch.setattr(intersect, "_SPLITS", splits)
+    result = build(spiral_strip(gap=0.08), 3, 0.1, check=False)
+    mesh = result.solid.mesh
+    plain = self_intersections(mesh.vertices, mesh.triangles())
+    assert len(plain)
+    fast = self_intersections(mesh.vertices, mesh.triangles(), patches=solid_patches(result, 3))
+    assert np.array_equal(fast, plain)
