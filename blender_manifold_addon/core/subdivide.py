@@ -50,31 +50,55 @@ def _sum_by(index, values, n):
 def _face_points(p, he):
     corners = np.take(p, he.vert, axis=0)
     if he.n_halfedges == 4 * he.n_faces:
-        return corners.reshape(-1, 4, 3).mean(axis=1)
+        q = corners.reshape(-1, 4, 3)
+        return (q[:, 0] + q[:, 1] + q[:, 2] + q[:, 3]) * 0.25
     size = np.bincount(he.face, minlength=he.n_faces)
     return _sum_by(he.face, corners, he.n_faces) / size[:, None]
 
 
+@dataclass
+class _Stencil:
+    """The index arrays of the edge and vertex rules, which connectivity
+    alone decides: each edge's ends, its interior edges (all, or the
+    indices of those not on a border) and the faces either side of them,
+    and each vertex's valence."""
+    ends: tuple
+    inner: object
+    faces: tuple
+    valence: np.ndarray
+
+
+def _stencil(he):
+    def compute():
+        ends = tuple(np.ascontiguousarray(he.edge_verts[:, k]) for k in range(2))
+        inner = np.flatnonzero(~he.edge_border) if he.edge_border.any() else slice(None)
+        c = he.edge_canon[inner]
+        valence = np.bincount(ends[0], minlength=he.n_vertices) \
+            + np.bincount(ends[1], minlength=he.n_vertices)
+        return _Stencil(ends, inner, (he.face[c], he.face[he.twin[c]]), valence)
+    return memo.cached(he, "stencil", (), compute)
+
+
 def _edge_points(p, he, fp, sharp):
-    ev = he.edge_verts
-    mid = 0.5 * (np.take(p, ev[:, 0], axis=0) + np.take(p, ev[:, 1], axis=0))
-    c = he.edge_canon
-    inner = ~he.edge_border
+    st = _stencil(he)
+    mid = 0.5 * (np.take(p, st.ends[0], axis=0) + np.take(p, st.ends[1], axis=0))
+    inner = st.inner
     out = mid.copy()
-    t = he.twin[c[inner]]
-    smooth = 0.5 * mid[inner] + 0.25 * (np.take(fp, he.face[c[inner]], axis=0)
-                                        + np.take(fp, he.face[t], axis=0))
-    # semi-sharp creases blend the smooth and sharp rules; sharpness >= 1 is fully sharp
-    w = np.clip(sharp[inner], 0.0, 1.0)[:, None]
-    out[inner] = (1.0 - w) * smooth + w * mid[inner]
+    smooth = 0.5 * mid[inner] + 0.25 * (np.take(fp, st.faces[0], axis=0)
+                                        + np.take(fp, st.faces[1], axis=0))
+    if sharp.any():
+        # semi-sharp creases blend the smooth and sharp rules; sharpness >= 1 is fully sharp
+        w = np.clip(sharp[inner], 0.0, 1.0)[:, None]
+        smooth = (1.0 - w) * smooth + w * mid[inner]
+    out[inner] = smooth
     return out
 
 
 def _vertex_points(p, he, fp, sharp, keep_corners):
     n_v = len(p)
-    ev = he.edge_verts
-    a, b = ev[:, 0], ev[:, 1]
-    valence = np.bincount(a, minlength=n_v) + np.bincount(b, minlength=n_v)
+    st = _stencil(he)
+    a, b = st.ends
+    valence = st.valence
     nb_sum = _sum_by(a, np.take(p, b, axis=0), n_v) + _sum_by(b, np.take(p, a, axis=0), n_v)
     fp_sum = _sum_by(he.vert, np.take(fp, he.face, axis=0), n_v)
     n = np.maximum(valence, 1)[:, None].astype(np.float64)
