@@ -684,8 +684,9 @@ def _region_table(region, member, n_patches, keep=None):
 
 
 def region_boundaries(patches, n_patches):
-    """The edges of each region's boundary, as (region, edge) pairs: member
-    edges whose twin is no member of the region."""
+    """The edges of each region's boundary — member edges whose twin is no
+    member of the region — in the order of their regions: the number of
+    edges of each region, and the start and end vertex of each edge."""
     table = _region_table(patches.region, patches.member, n_patches)
     # the table's last row, all -1, stands for "no twin"
     table = np.concatenate([table, np.full((1, table.shape[1]), -1, table.dtype)])
@@ -695,7 +696,11 @@ def region_boundaries(patches, n_patches):
     for slot in range(table.shape[1]):
         shared |= r == twin_regions[:, slot, None]
     flat = np.flatnonzero((r >= 0) & ~shared)
-    return np.take(r, flat), flat // r.shape[1]
+    r, item = np.take(r, flat), flat // r.shape[1]
+    order = np.argsort(r, kind="stable")
+    item = item[order]
+    count = np.bincount(r, minlength=int(patches.region.max(initial=-1)) + 1)
+    return count, patches.edge_verts[item, 0], patches.edge_verts[item, 1]
 
 
 def _certified(xyz, patches, normal, cone):
@@ -713,11 +718,11 @@ def _certified(xyz, patches, normal, cone):
     good = (c > 0) & (m > 0) & (cos > _CONE_MARGIN)
     ok = np.bincount(reg, weights=~good, minlength=n_r) == 0
     # (2) the boundary
-    r, item = patches.boundary or region_boundaries(patches, normal.shape[1])
-    u = [np.take(x, r) for x in axis]
-    c = [np.take(x, r) for x in center]
-    a, b = ([np.take(xyz[k], ends) - c[k] for k in range(3)]
-            for ends in (np.take(patches.edge_verts[:, e], item) for e in (0, 1)))
+    count, start, end = patches.boundary or region_boundaries(patches, normal.shape[1])
+    r = np.repeat(np.arange(len(count)), count)
+    u = [np.repeat(x, count) for x in axis]
+    c = [np.repeat(x, count) for x in center]
+    a, b = ([np.take(xyz[k], ends) - c[k] for k in range(3)] for ends in (start, end))
     au, bu = _dot(a, u), _dot(b, u)
     turn = (u[0] * (a[1] * b[2] - a[2] * b[1]) + u[1] * (a[2] * b[0] - a[0] * b[2])
             + u[2] * (a[0] * b[1] - a[1] * b[0]))
@@ -725,7 +730,7 @@ def _certified(xyz, patches, normal, cone):
     positive = turn > _TURN_MARGIN * np.sqrt((_dot(a, a) - au * au) * (_dot(b, b) - bu * bu))
     total = np.bincount(r, weights=np.arctan2(turn, along), minlength=n_r)
     ok &= np.bincount(r, weights=~positive, minlength=n_r) == 0
-    return ok & (np.abs(total - 2 * np.pi) < np.pi) & (np.bincount(r, minlength=n_r) > 0)
+    return ok & (np.abs(total - 2 * np.pi) < np.pi) & (count > 0)
 
 
 def _frames(normal, along):
