@@ -146,3 +146,16 @@ def test_recent_compares_keys_by_content():
     assert recent.get((3, np.arange(5))) is None
     key[1][0] = 7  # the stored key is a copy
     assert recent.get((3, np.arange(4))) == "a"
+
+
+@pytest.mark.parametrize("sharpness", [0.5, 1.0, 3.0])
+def test_creases_and_kept_corners_on_reused_faces(sharpness):
+    # the rules' index arrays are reused; the crease blend and corners are not
+    band = surfaces.twisted_ring(1, around=24).mesh
+    edges = np.array([band.corner_verts[:2], band.corner_verts[4:6]])
+    options = dict(creases=(edges, sharpness), keep_corners=True)
+    cold(band, 2)  # the same faces built before without creases
+    mesh = moved(band, np.random.default_rng(3))
+    warm = build(mesh, 2, THIN, **options)
+    pipeline.recent.clear()
+    assert_same(warm, build(mesh, 2, THIN, **options))
