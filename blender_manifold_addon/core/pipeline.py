@@ -47,7 +47,7 @@ class Build:
 
 
 @dataclass
-class Faces:
+class Connectivity:
     """What a control mesh's faces alone decide (see ``memo``)."""
     he: object
     sides: np.ndarray
@@ -64,11 +64,11 @@ recent = memo.Recent(2)
 
 def connectivity(mesh):
     """Validate ``mesh`` and return it without unused vertices, with its
-    ``Faces``. Faces seen in a recent build are not analysed again: only the
-    checks that depend on the positions run."""
+    ``Connectivity``. Faces seen in a recent build are not analysed again:
+    only the checks that depend on the positions run."""
     key = (mesh.n_vertices, mesh.corner_verts, mesh.face_offsets)
-    faces = recent.get(key)
-    if faces is None:
+    known = recent.get(key)
+    if known is None:
         # its own face arrays: the cache freezes them
         mesh = PolyMesh(mesh.vertices, mesh.corner_verts.copy(), mesh.face_offsets.copy())
         he, sides = validate(mesh)
@@ -77,16 +77,16 @@ def connectivity(mesh):
             # validate warned; drop them so no stray points reach the output
             mesh = mesh.without_unused()
             he, sides = validate(mesh)
-        faces = memo.frozen(Faces(he, sides, classify(he), unused, mesh.corner_verts))
-        recent.put(key, faces)
-        return mesh, faces
+        known = memo.frozen(Connectivity(he, sides, classify(he), unused, mesh.corner_verts))
+        recent.put(key, known)
+        return mesh, known
     validate_positions(mesh)
-    if faces.unused.size:
-        warnings.warn(UnreferencedVertexWarning(faces.unused), stacklevel=3)
+    if known.unused.size:
+        warnings.warn(UnreferencedVertexWarning(known.unused), stacklevel=3)
         keep = np.ones(mesh.n_vertices, dtype=bool)
-        keep[faces.unused] = False
-        mesh = PolyMesh(mesh.vertices[keep], faces.corner_verts, mesh.face_offsets)
-    return mesh, faces
+        keep[known.unused] = False
+        mesh = PolyMesh(mesh.vertices[keep], known.corner_verts, mesh.face_offsets)
+    return mesh, known
 
 
 def crease_sharpness(he, edges, sharpness):
@@ -124,8 +124,8 @@ def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, crea
 
     if progress:
         progress("validating", 0.0)
-    mesh, faces = connectivity(mesh)
-    he, sides, topology = faces.he, faces.sides, faces.topology
+    mesh, known = connectivity(mesh)
+    he, sides, topology = known.he, known.sides, known.topology
     lap("validate")
     sharp = None if creases is None else crease_sharpness(he, *creases)
 
