@@ -9,7 +9,7 @@ borders, two-sided, χ = 0, genus 0."""
 
 import math
 
-from .feature import Kind, Param, Patch, Port, Side
+from .feature import Param, tube_kind
 
 #: the bend is capped so that the arc's radius stays this many times the bulge:
 #: the tube then never reaches the arc's centre line and cannot fold onto itself
@@ -61,7 +61,8 @@ def position(m, u, v, p):
     return x, r * m.sin(a), z
 
 
-KIND = Kind(
+KIND = tube_kind(
+    position,
     name="bulb",
     label="Bulb",
     description="A bulbous swelling between two tubular stubs of different diameters",
@@ -78,10 +79,6 @@ KIND = Kind(
         Param("segments", 16, 3, 128, "COUNT", description="Quads around"),
         Param("rings", 8, 2, 64, "COUNT", description="Quads from end to end"),
     ),
-    patches=[Patch(counts=lambda p: (p["segments"], p["rings"]), position=position,
-                   weld=("u0", "u1"))],
-    ports=(Port("end_a", (Side(0, "v0"),)), Port("end_b", (Side(0, "v1"),))),
     size=lambda m, p: m.max(bulge(m, p), p["length"]),
-    topology={"borders": 2, "sides": 2, "euler": 0},
     icon="MESH_UVSPHERE",
 )

@@ -137,6 +137,17 @@ class Kind:
         return values
 
 
+def tube_kind(position, ends=("end_a", "end_b"), **fields):
+    """A Kind of one tube: a grid of "segments" quads around (welded into a
+    loop) by "rings" along, ``position(m, u, v, p)``, with a port at each
+    end loop (named ``ends``) — an annulus. ``fields`` are the Kind's own."""
+    patch = Patch(counts=lambda p: (p["segments"], p["rings"]), position=position,
+                  weld=("u0", "u1"))
+    return Kind(patches=[patch], ports=(Port(ends[0], (Side(0, "v0"),)),
+                                        Port(ends[1], (Side(0, "v1"),))),
+                topology={"borders": 2, "sides": 2, "euler": 0}, **fields)
+
+
 #: the grid corners each side runs between, walking forwards
 SIDE_ENDS = {"u0": ("00", "01"), "u1": ("10", "11"), "v0": ("00", "10"), "v1": ("01", "11")}
 

@@ -1,7 +1,7 @@
 """Funnel: a surface of revolution flaring from one radius to another, open at
 both ends (two border loops, an annulus: χ = 0, two-sided)."""
 
-from .feature import Kind, Param, Patch, Port, Side
+from .feature import Param, tube_kind
 
 
 def position(m, u, v, p):
@@ -11,7 +11,8 @@ def position(m, u, v, p):
     return r * m.cos(a), r * m.sin(a), p["height"] * v
 
 
-KIND = Kind(
+KIND = tube_kind(
+    position, ends=("bottom", "top"),
     name="funnel",
     label="Funnel",
     description="A funnel between two circular border loops, with a flaring profile",
@@ -24,10 +25,6 @@ KIND = Kind(
         Param("segments", 16, 3, 128, "COUNT", description="Quads around"),
         Param("rings", 4, 1, 64, "COUNT", description="Quads from bottom to top"),
     ),
-    patches=[Patch(counts=lambda p: (p["segments"], p["rings"]), position=position,
-                   weld=("u0", "u1"))],
-    ports=(Port("bottom", (Side(0, "v0"),)), Port("top", (Side(0, "v1"),))),
     size=lambda m, p: m.max(m.max(p["bottom_radius"], p["top_radius"]), p["height"]),
-    topology={"borders": 2, "sides": 2, "euler": 0},
     icon="MESH_CONE",
 )

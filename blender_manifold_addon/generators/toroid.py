@@ -21,7 +21,7 @@ along the ring (from +x) and ``a`` around the tube (0 on the outer equator).
 
 import math
 
-from .feature import Kind, Param, Patch, Port, Side
+from .feature import Kind, Param, Patch, Port, Side, tube_kind
 
 #: the minor radius is held below this fraction of the major one, so the
 #: tube never reaches the axis and the hole in the middle stays open
@@ -57,7 +57,8 @@ def segment_position(m, u, v, p):
     return torus_point(m, p, TURN * u, p["sweep"] * (v - 0.5))
 
 
-SEGMENT = Kind(
+SEGMENT = tube_kind(
+    segment_position,
     name="toroid_segment",
     label="Toroid Segment",
     description="A partial torus: a circular tube swept through part of a turn",
@@ -67,11 +68,7 @@ SEGMENT = Kind(
         Param("segments", 8, 3, 128, "COUNT", description="Quads around the tube"),
         Param("rings", 14, 1, 256, "COUNT", description="Quads along the sweep"),
     ),
-    patches=[Patch(counts=lambda p: (p["segments"], p["rings"]), position=segment_position,
-                   weld=("u0", "u1"))],
-    ports=(Port("end_a", (Side(0, "v0"),)), Port("end_b", (Side(0, "v1"),))),
     size=torus_size,
-    topology={"borders": 2, "sides": 2, "euler": 0},
     icon="MESH_TORUS",
 )
 

@@ -4,7 +4,7 @@ narrows from one end loop to a waist and widens again to the other.
 Topology: one grid closed around (u0 welded to u1) is an annulus, a sphere
 with two holes: two borders, two-sided, χ = 2 − 2 = 0, genus 0."""
 
-from .feature import Kind, Param, Patch, Port, Side
+from .feature import Param, tube_kind
 
 
 def radius(m, v, p):
@@ -24,7 +24,8 @@ def position(m, u, v, p):
     return r * m.cos(a), r * m.sin(a), p["length"] * (v - 0.5)
 
 
-KIND = Kind(
+KIND = tube_kind(
+    position,
     name="tunnel",
     label="Tunnel",
     description="A passage narrowing to a waist between two circular border loops",
@@ -40,10 +41,6 @@ KIND = Kind(
         Param("segments", 16, 3, 128, "COUNT", description="Quads around"),
         Param("rings", 6, 2, 64, "COUNT", description="Quads from end to end"),
     ),
-    patches=[Patch(counts=lambda p: (p["segments"], p["rings"]), position=position,
-                   weld=("u0", "u1"))],
-    ports=(Port("end_a", (Side(0, "v0"),)), Port("end_b", (Side(0, "v1"),))),
     size=lambda m, p: m.max(m.max(p["end_radius_a"], p["end_radius_b"]), p["length"]),
-    topology={"borders": 2, "sides": 2, "euler": 0},
     icon="MESH_CYLINDER",
 )
