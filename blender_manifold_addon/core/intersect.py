@@ -831,8 +831,9 @@ def _split(p, cross, i, j, runs, split, eps):
     every run that may ``split`` is cut into quarters (a block of subdivided
     faces is numbered so that its quarters are the blocks of its children),
     and of the pairs of parts only those are kept whose boxes meet and that
-    no plane separates. ``runs`` is (start, count) per run; returns the kept
-    pairs, the parts as (start, count, lo, hi) and which of them may split."""
+    no plane separates. ``runs`` is (start, count, ...) per run; returns the
+    kept pairs, the parts as (start, count, lo, hi) and which of them may
+    split."""
     start, count = runs[:2]
     used, inv = np.unique(np.concatenate([i, j]), return_inverse=True)
     parts = np.where(split[used] & (count[used] >= _MIN_SPLIT), 4, 1)
@@ -899,10 +900,12 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
             break
         i, j, runs, split = _split(p, cross, i, j, runs, split, eps)
     # runs: the pairs' parts, then the lone patches
-    start, run_count = np.concatenate([runs[0], starts[alone]]), np.concatenate([runs[1],
-                                                                                 count[alone]])
-    lo, hi = (np.concatenate([r, b[:, alone]], axis=1) for r, b in ((runs[2], lo), (runs[3], hi)))
-    lone = len(runs[0]) + np.arange(len(alone))
+    part_start, part_count, part_lo, part_hi = runs
+    start = np.concatenate([part_start, starts[alone]])
+    run_count = np.concatenate([part_count, count[alone]])
+    lo = np.concatenate([part_lo, lo[:, alone]], axis=1)
+    hi = np.concatenate([part_hi, hi[:, alone]], axis=1)
+    lone = len(part_start) + np.arange(len(alone))
     # the triangles of each pair's runs that reach into the other's box
     own, other = np.concatenate([i, j, lone]), np.concatenate([j, i, lone])
     rows = np.repeat(start[own], run_count[own]) + _ranks(run_count[own])
