@@ -4,7 +4,7 @@ comes with a curve object that drives its control points (``rim_curve``)."""
 
 import bpy
 
-from . import rim_curve
+from . import node_inputs, rim_curve
 from .generators import KINDS
 from .generators.rim import CURVE_PARAMS
 from .generators.nodes import group_for
@@ -22,16 +22,11 @@ def modifier(obj):
     return obj.modifiers.get(MODIFIER_NAME)
 
 
-def _identifiers(tree):
-    return {item.name: item.identifier for item in tree.interface.items_tree
-            if item.item_type == "SOCKET" and item.in_out == "INPUT"}
-
-
 def input_paths(obj):
     """Each parameter's data path on the object (its modifier input)."""
     kind, mod = kind_of(obj), modifier(obj)
-    ids = _identifiers(mod.node_group)
-    return {p.name: f'modifiers["{mod.name}"]["{ids[p.label]}"]' for p in kind.params}
+    ids = node_inputs.identifiers(mod.node_group)
+    return {p.name: node_inputs.data_path(mod, ids[p.label]) for p in kind.params}
 
 
 def set_params(obj, values):
@@ -39,9 +34,9 @@ def set_params(obj, values):
     rim whose curve drives its control points, setting them or the radius
     moves the curve's points there, and the drivers take them from it."""
     kind, mod = kind_of(obj), modifier(obj)
-    ids = _identifiers(mod.node_group)
+    ids = node_inputs.identifiers(mod.node_group)
     for name, value in values.items():
-        mod[ids[kind.param(name).label]] = value
+        node_inputs.write(mod, ids[kind.param(name).label], value)
     if rim_curve.curve_data(obj) is not None and not CURVE_PARAMS.isdisjoint(values):
         rim_curve.write(obj, get_params(obj))
     obj.update_tag()
@@ -49,8 +44,8 @@ def set_params(obj, values):
 
 def get_params(obj):
     kind, mod = kind_of(obj), modifier(obj)
-    ids = _identifiers(mod.node_group)
-    return {p.name: mod[ids[p.label]] for p in kind.params}
+    ids = node_inputs.identifiers(mod.node_group)
+    return {p.name: node_inputs.read(mod, ids[p.label]) for p in kind.params}
 
 
 def create(kind, values, *, location=(0.0, 0.0, 0.0), collection=None):

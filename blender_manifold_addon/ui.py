@@ -1,7 +1,8 @@
 """The Manifold tab in the 3D viewport's sidebar (N panel).
 
 Panels only lay out; what they show is computed by the plain functions above
-them (``topology_rows``, ``solid_rows``, ``check_rows``, ``modifier_inputs``),
+them (``topology_rows``, ``solid_rows``, ``check_rows``; a feature's inputs come from
+``node_inputs.shown``),
 which tests call directly, since a real UILayout exists only in a window.
 """
 
@@ -11,7 +12,7 @@ import textwrap
 
 import bpy
 
-from . import features, live, rim_curve, sculpture
+from . import features, live, node_inputs, rim_curve, sculpture
 from .generators import KINDS
 from .operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
 from .operators.export import OPERATORS as EXPORT_OPERATORS
@@ -88,17 +89,6 @@ def check_rows(report, mm_per_unit):
     ]
 
 
-def modifier_inputs(modifier):
-    """(label, property path) of each input a Geometry Nodes modifier shows, in
-    interface order; ``layout.prop(modifier, path)`` draws it."""
-    if modifier is None or modifier.node_group is None:
-        return []
-    keys = set(modifier.keys())
-    return [(item.name, f'["{item.identifier}"]')
-            for item in modifier.node_group.interface.items_tree
-            if item.item_type == "SOCKET" and item.in_out == "INPUT" and item.identifier in keys]
-
-
 def _rows(layout, rows):
     col = layout.column(align=True)
     for label, value, *icon in rows:
@@ -164,8 +154,8 @@ class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
         col.use_property_split = True
         col.use_property_decorate = False
         modifier = features.modifier(obj)
-        for label, path in modifier_inputs(modifier):
-            col.prop(modifier, path, text=label)
+        for label, struct, prop in node_inputs.shown(modifier):
+            col.prop(struct, prop, text=label)
         if sculpture.of_object(obj) is None:
             box.label(text="Not in a sculpture: New Sculpture takes it in", icon="INFO")
 

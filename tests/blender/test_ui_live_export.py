@@ -54,6 +54,11 @@ class Layout:
         return call
 
 
+def value_of(data, path):
+    """What ``layout.prop(data, path)`` shows: an ID property or an RNA one."""
+    return data[path[2:-2]] if path.startswith('["') else getattr(data, path)
+
+
 def draw(panel):
     log = []
     panel.draw(SimpleNamespace(layout=Layout(log)), bpy.context)
@@ -123,10 +128,9 @@ def test_every_panel_draws_a_built_sculpture(ui, mods):
     assert all(shown(p) for p in ui.classes)
     logs = {p.bl_label: draw(p) for p in ui.classes}
 
-    drawn = [(kw["text"], kw["property"]) for name, kw in logs["Features"] if name == "prop"]
-    assert [label for label, _ in drawn] == [p.label for p in kinds["funnel"].params]
-    modifier = features.modifier(low)
-    assert {label: modifier[path[2:-2]] for label, path in drawn}["Segments"] == 12
+    drawn = [(kw["text"], kw["data"], kw["property"]) for name, kw in logs["Features"] if name == "prop"]
+    assert [label for label, *_ in drawn] == [p.label for p in kinds["funnel"].params]
+    assert {label: value_of(*held) for label, *held in drawn}["Segments"] == 12
 
     s = sculpture.settings(coll)
     settings = [kw["property"] for name, kw in logs["Sculpture"] if name == "prop"]
@@ -209,16 +213,16 @@ def test_the_report_is_parsed_once_per_build(ui, mods):
     assert second is not first and second["faces"] == first["faces"] + 8
 
 
-def test_modifier_inputs_are_the_feature_parameters(ui, mods):
+def test_the_inputs_shown_are_the_feature_parameters(mods):
     _, _, features, kinds = mods
+    node_inputs = load("node_inputs")
     coll, low, _ = built_tube(mods)
-    modifier = features.modifier(low)
-    inputs = ui.modifier_inputs(modifier)
-    assert [label for label, _ in inputs] == [p.label for p in kinds["funnel"].params]
-    values = {label: modifier[path[2:-2]] for label, path in inputs}
+    inputs = node_inputs.shown(features.modifier(low))
+    assert [label for label, *_ in inputs] == [p.label for p in kinds["funnel"].params]
+    values = {label: value_of(*held) for label, *held in inputs}
     params = features.get_params(low)
     assert values == {p.label: params[p.name] for p in kinds["funnel"].params}
-    assert ui.modifier_inputs(None) == []
+    assert node_inputs.shown(None) == []
 
 
 # ---------------------------------------------------------------- live rebuild
