@@ -21,7 +21,9 @@ CLI: 0 success, 1 a print check failed (nothing written; with
 """
 
 import argparse
+import contextlib
 import json
+import os
 import sys
 
 if __package__ in (None, ""):
@@ -92,18 +94,28 @@ def feature_mesh(kind, values):
     return evaluated_feature(obj)
 
 
+def write_json(value, report):
+    json.dump(value, report, indent=1)
+    print(file=report)
+
+
 def main(argv=None):
     args = parser().parse_args(argv)
+    with report_on_stdout() as report:
+        return run(args, report)
+
+
+def run(args, report):
+    """The batch's work for parsed ``args``; JSON goes to ``report`` (the real stdout)."""
     if args.list_features or args.list_examples:
         listing = list_features() if args.list_features else \
             [examples.summary(examples.module(n)) for n in examples.available()]
-        json.dump(listing, sys.stdout, indent=1)
-        print()
+        write_json(listing, report)
         return 0
     if args.feature and args.sculpture:
         return cli.fail("give a sculpture or --feature KIND, not both")
     if not args.feature:
-        return build_sculptures(args)
+        return build_sculptures(args, report)
     if args.blend or args.png:
         return cli.fail("--blend and --png are for sculptures, not --feature test pieces")
     if args.levels is None:
@@ -122,10 +134,11 @@ def main(argv=None):
     mesh = feature_mesh(kind, values).mesh
     # a test piece is always thickened, by default with the kind's test wall
     thickness = args.thickness or kind.test_thickness(values)
-    return cli.run_build(mesh, args, thickness, source=f"feature {kind.name}")
+    with contextlib.redirect_stdout(report):
+        return cli.run_build(mesh, args, thickness, source=f"feature {kind.name}")
 
 
-def build_sculptures(args):
+def build_sculptures(args, report):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
     from . import sculpture_batch as sb
 
@@ -135,17 +148,32 @@ def build_sculptures(args):
         return cli.fail(f"--thickness must be positive, got {args.thickness}")
     progress = None if args.quiet else cli.StderrProgress()
     try:
-        # Blender's own messages would spoil the JSON on stdout
-        with sb.stdout_to_stderr():
-            status, reports = sb.build_all(args, progress)
+        status, reports = sb.build_all(args, progress)
     except sb.BadInput as err:
         return cli.fail(str(err))
     except OSError as err:
         return cli.fail(f"cannot write output: {err}")
     if args.json:
-        json.dump(reports[0] if len(reports) == 1 else reports, sys.stdout, indent=1)
-        print()
+        write_json(reports[0] if len(reports) == 1 else reports, report)
     return status
+
+
+@contextlib.contextmanager
+def report_on_stdout():
+    """A stream on the real stdout for the JSON report, while everything else
+    written to stdout goes to stderr: Blender's messages come both from C (from
+    5.2 on, a colour-management line as bpy is imported when OCIO is set) and
+    through ``sys.stdout`` (operator reports such as "Saved copy as")."""
+    sys.stdout.flush()
+    report = os.fdopen(os.dup(1), "w")
+    os.dup2(2, 1)
+    try:
+        yield report
+    finally:
+        sys.stdout.flush()
+        report.flush()
+        os.dup2(report.fileno(), 1)
+        report.close()
 
 
 def blender_argv():

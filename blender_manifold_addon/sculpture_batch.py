@@ -6,7 +6,6 @@ Every output is written to a temporary file in its folder and renamed into
 place, and only after the build passed its checks (or ``--allow-invalid``),
 so a failed build never clobbers an earlier good file."""
 
-import contextlib
 import json
 import os
 import sys
@@ -130,21 +129,6 @@ def replace_into(path, write):
         os.replace(tmp, p)
     finally:
         tmp.unlink(missing_ok=True)
-
-
-@contextlib.contextmanager
-def stdout_to_stderr():
-    """Blender's own messages (render and save lines) go to stderr, so that
-    stdout carries only the JSON report."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
-        yield
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
 
 
 def save_blend(path):
