@@ -1,20 +1,23 @@
-"""Task runner for a fresh machine that has Python 3.11 and nothing else (stdlib only).
+"""Task runner for a fresh machine that has Python 3.11 and 3.13 and nothing else (stdlib only).
 
-    python3.11 dev.py test      set up both venvs, build the zips, run every test
+    python3.11 dev.py test      set up every venv, build the zips, run every test
     python3.11 dev.py example   set up .venv, build the example sculptures and samples into out/
     python3.11 dev.py gallery   set up .venv, rebuild the examples' pictures and the README gallery
     python3.11 dev.py build     set up .venv, build the extension zips into dist/
     python3.11 dev.py docs      set up .venv, render the pictures in docs/
-    python3.11 dev.py setup     set up both venvs only
+    python3.11 dev.py setup     set up every venv only
 
-.venv holds bpy 5.0.1 (Blender 5.0 as a module) and the test tools; .venv-blender42 holds
-bpy 4.2 LTS for a second run of the integration tests. A venv is reinstalled only when its
-requirements file changes (a hash stamp inside it says what it holds).
+.venv holds bpy 5.0.1 (Blender 5.0 as a module) and the test tools; it builds, renders and
+runs the examples. The test matrix adds one venv per further Blender (``BLENDERS``): 4.2 LTS,
+4.5 LTS (Python 3.11), 5.2 LTS and 5.3 (Python 3.13, numpy 2). A venv is reinstalled only
+when its requirements file changes (a hash stamp inside it says what it holds).
 """
 
 import argparse
+import glob
 import hashlib
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -22,8 +25,21 @@ import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent
-MAIN = (ROOT / ".venv", ROOT / "requirements-dev.txt")
-LTS = (ROOT / ".venv-blender42", ROOT / "requirements-blender42.txt")
+# Blender version: (venv, requirements, Python it runs on). The first is the development venv.
+BLENDERS = {
+    "5.0": (ROOT / ".venv", ROOT / "requirements-dev.txt", "3.11"),
+    "4.2 LTS": (ROOT / ".venv-blender42", ROOT / "requirements-blender42.txt", "3.11"),
+    "4.5 LTS": (ROOT / ".venv-blender45", ROOT / "requirements-blender45.txt", "3.11"),
+    "5.2 LTS": (ROOT / ".venv-blender52", ROOT / "requirements-blender52.txt", "3.13"),
+    "5.3": (ROOT / ".venv-blender53", ROOT / "requirements-blender53.txt", "3.13"),
+}
+MAIN = BLENDERS["5.0"]
+# On 4.5 and 5.0, between the full runs on 4.2, 5.2 and 5.3: installing the zip, the
+# compatibility layer, every feature kind built, and one example.
+SMOKE = ["tests/blender/test_install.py", "tests/blender/test_registration.py",
+         "tests/blender/test_node_inputs.py", "tests/blender/test_features.py",
+         "tests/blender/test_examples.py::test_example_builds_a_valid_solid_with_the_topology_of_its_construction"
+         "[dyck_ring_5]"]
 DIST = ROOT / "dist"
 EXAMPLES = ROOT / "examples"
 OUT = ROOT / "out"
@@ -41,7 +57,22 @@ def venv_python(venv):
     return venv / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
 
 
-def ensure_venv(venv, requirements):
+def interpreter(version):
+    """A Python of that version to create a venv with: this one, one on PATH, or pyenv's."""
+    if f"{sys.version_info.major}.{sys.version_info.minor}" == version:
+        return sys.executable
+    root = os.environ.get("PYENV_ROOT") or os.path.expanduser("~/.pyenv")
+    found = sorted(glob.glob(os.path.join(root, "versions", f"{version}.*", "bin", f"python{version}")))
+    found += [p for p in [shutil.which(f"python{version}")] if p]
+    for candidate in found:
+        check = subprocess.run([candidate, "-c", "import sys; print('%d.%d' % sys.version_info[:2])"],
+                               capture_output=True, text=True)
+        if check.stdout.strip() == version:
+            return candidate
+    sys.exit(f"Python {version} is needed for a test venv and was not found (on PATH or under {root})")
+
+
+def ensure_venv(venv, requirements, version):
     """The venv's Python, after installing the requirements if they changed since last time."""
     python = venv_python(venv)
     stamp = venv / "requirements.sha256"
@@ -51,7 +82,7 @@ def ensure_venv(venv, requirements):
         return python
     if not python.exists():
         step(f"creating {venv.name}")
-        run(sys.executable, "-m", "venv", venv)
+        run(interpreter(version), "-m", "venv", venv)
     step(f"installing {requirements.name} into {venv.name} (bpy is large: a few minutes the first time)")
     run(python, "-m", "pip", "install", "--disable-pip-version-check", "--progress-bar", "off",
         "-r", requirements)
@@ -88,8 +119,8 @@ def pytest_run(python, args, env, report):
 
 
 def cmd_setup(_args):
-    ensure_venv(*MAIN)
-    ensure_venv(*LTS)
+    for venv in BLENDERS.values():
+        ensure_venv(*venv)
 
 
 def cmd_build(_args):
@@ -97,14 +128,18 @@ def cmd_build(_args):
 
 
 def cmd_test(_args):
-    main, lts = ensure_venv(*MAIN), ensure_venv(*LTS)
-    build(main)
-    # The install tests install these very zips, on both Blender versions.
+    python = {name: ensure_venv(*venv) for name, venv in BLENDERS.items()}
+    build(python["5.0"])
+    # The install tests install these very zips, on every Blender version.
     env = os.environ | {"MANIFOLD_DIST": str(DIST)}
+    core = ["tests", "--ignore=tests/blender"]
     runs = [
-        ("core and package tests (no Blender needed)", main, ["tests", "--ignore=tests/blender"]),
-        ("integration tests on Blender 5.0", main, ["tests/blender"]),
-        ("integration tests on Blender 4.2 LTS", lts, ["tests/blender"]),
+        ("core and package tests on numpy 1.26 (no Blender needed)", python["5.0"], core),
+        ("core and package tests on Python 3.13 and numpy 2", python["5.3"], core),
+        *((f"integration tests on Blender {name}", python[name], ["tests/blender"])
+          for name in ("4.2 LTS", "5.2 LTS", "5.3")),
+        *((f"install, feature and example tests on Blender {name}", python[name], SMOKE)
+          for name in ("4.5 LTS", "5.0")),
     ]
     totals = [0, 0, 0]
     with tempfile.TemporaryDirectory() as reports:
@@ -161,13 +196,13 @@ def main():
         sys.exit(f"run dev.py with Python 3.11 (the bpy wheels are built for it), not {sys.version.split()[0]}")
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest="command", required=True)
-    commands.add_parser("test", help="set up both venvs, build the zips, run every test").set_defaults(fn=cmd_test)
+    commands.add_parser("test", help="set up every venv, build the zips, run every test").set_defaults(fn=cmd_test)
     example = commands.add_parser("example", help="build the sample sculptures into out/")
     example.add_argument("names", nargs="*", help="example sculptures (see batch --list-examples) or samples in "
                          "examples/ without .obj (default: all)")
     example.set_defaults(fn=cmd_example)
     commands.add_parser("build", help="build the extension zips into dist/").set_defaults(fn=cmd_build)
-    commands.add_parser("setup", help="set up both venvs only").set_defaults(fn=cmd_setup)
+    commands.add_parser("setup", help="set up every venv only").set_defaults(fn=cmd_setup)
     commands.add_parser("docs", help="render the pictures in docs/").set_defaults(fn=cmd_docs)
     gallery = commands.add_parser("gallery", help="rebuild the example pictures and the README gallery")
     gallery.add_argument("names", nargs="*", help="examples to rebuild (default: all)")

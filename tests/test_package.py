@@ -61,11 +61,20 @@ def pins(requirements):
     return dict(line.split("==") for line in lines if line)
 
 
-def test_blender42_venv_pins_the_same_packages_but_bpy():
-    dev, lts = pins("requirements-dev.txt"), pins("requirements-blender42.txt")
+def test_every_blender_venv_pins_the_same_packages_but_bpy_and_numpy():
+    """One venv per tested Blender; they differ only in bpy, and in numpy where bpy needs 2."""
+    dev = pins("requirements-dev.txt")
     assert dev.pop("bpy") == "5.0.1"
-    assert lts.pop("bpy").startswith("4.2.")
-    assert dev == lts
+    numpy1 = dev.pop("numpy")
+    assert numpy1.startswith("1.")
+    versions = {}
+    for path in sorted(ROOT.glob("requirements-blender*.txt")):
+        other = pins(path.name)
+        versions[path.name] = other.pop("bpy")
+        numpy = other.pop("numpy")
+        assert numpy == numpy1 or numpy.startswith("2."), path.name
+        assert other == dev, path.name
+    assert sorted(v.rpartition(".")[0] for v in versions.values()) == ["4.2", "4.5", "5.2", "5.3"]
 
 
 def test_bundled_wheels_are_the_pinned_manifold3d():
