@@ -15,9 +15,59 @@ def port_number(obj, name):
     kind = features.kind_of(obj)
     names = [p.name for p in kind.ports]
     if name not in names:
-        raise ValueError(f"{obj.name} ({kind.label}) has no port {name!r}; it has "
+        raise ValueError(f"{obj.name} ({kind.label}) has no port {name!r}: it has "
                          f"{', '.join(names)}")
     return names.index(name) + 1
+
+
+def port_edges_in_use(connector, uid, number, length):
+    """The edges (slot pairs, smaller first) of port ``number`` of the feature
+    with ``uid`` that a connector face already runs along: a port edge takes
+    one connector face, the feature's face is on its other side."""
+    mesh = connector.data
+    anchors = sculpture.read_anchors(mesh)
+    on = (anchors.feature == uid) & (anchors.port == number)
+    slot = np.rint(anchors.fraction * length).astype(np.int64) % length
+    used = set()
+    for poly in mesh.polygons:
+        ring = list(poly.vertices)
+        for u, v in zip(ring, ring[1:] + ring[:1]):
+            if on[u] and on[v] and (slot[u] - slot[v]) % length in (1, length - 1):
+                used.add((min(slot[u], slot[v]), max(slot[u], slot[v])))
+    return used
+
+
+def _arc_edges(slots, closed):
+    pairs = zip(slots, np.roll(slots, -1)) if closed else zip(slots[:-1], slots[1:])
+    return {(min(a, b), max(a, b)) for a, b in pairs}
+
+
+def check_bridge(collection, obj_a, port_a, obj_b, port_b, arc_a=None, arc_b=None,
+                 depsgraph=None):
+    """Raise ValueError, saying what to do, for a bridge that could never build:
+    a port bridged to itself, an arc beyond its loop, or a port edge that
+    already has a band."""
+    import bpy
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    if obj_a == obj_b and port_a == port_b:
+        raise ValueError(f"Port {port_a} of {obj_a.name} cannot be bridged to itself: "
+                         f"pick another port")
+    sculpture.ensure_uids({*sculpture.feature_objects(collection), obj_a, obj_b})
+    connector = sculpture.settings(collection).connector
+    closed = arc_a is None and arc_b is None
+    for obj, port, part in ((obj_a, port_a, arc_a), (obj_b, port_b, arc_b)):
+        number = port_number(obj, port)
+        length = len(port_loop(obj, number, depsgraph))
+        start, count = part or (0, length)
+        if not 0 <= start < length or count > length:
+            raise ValueError(f"Port {port} of {obj.name} has {length} vertices: an arc there "
+                             f"starts below {length} and has at most {length}")
+        taken = _arc_edges(arc(length, start, count).tolist(), closed) & port_edges_in_use(
+            connector, obj[sculpture.UID_PROPERTY], number, length)
+        if taken:
+            raise ValueError(f"Port {port} of {obj.name} already has a band along "
+                             f"{len(taken)} of these edges: delete those faces of "
+                             f"{connector.name} first, or bridge another arc")
 
 
 def port_loop(obj, number, depsgraph):

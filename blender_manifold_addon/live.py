@@ -16,27 +16,24 @@ that must not start another build. Features are never written by a build, so a
 geometry or transform update of one always counts. An update of the connector
 or of the sculpture collection counts only when what a build reads of them
 (``inputs``) differs from what the last build saw.
+
+While the connector is in Edit Mode its mesh data lags behind the edit data,
+so live rebuild waits: the sculpture forgets what its last build saw, and the
+update that leaving Edit Mode brings rebuilds it.
 """
 
-import hashlib
 import time
 
 import bpy
-import numpy as np
 from bpy.app.handlers import persistent
 
 from . import sculpture
-from .blender_mesh import to_polymesh
 
 #: seconds after the last change before the rebuild starts
 DEBOUNCE = 0.15
 
-#: the settings a build reads (the status properties it writes are left out)
-BUILD_SETTINGS = ("levels", "thickness_mm", "mm_per_unit", "even", "keep_corners", "symmetry",
-                  "symmetry_order", "weld_features")
-
 #: every settings property whose change may call for a rebuild
-WATCHED = (*BUILD_SETTINGS, "live", "connector")
+WATCHED = (*sculpture.BUILD_SETTINGS, "live", "connector")
 _OWNER = object()  # of the message bus subscriptions, to drop them all at once
 
 # keyed by Collection.session_uid, which survives renames within a session
@@ -52,27 +49,13 @@ def enabled():
     return addon is not None and addon.preferences.live_rebuild
 
 
-def _connector_digest(obj):
-    """A digest of what a build reads of the connector: placement, mesh, anchors
-    (nothing of one without vertices)."""
-    if obj is None or obj.type != "MESH" or not len(obj.data.vertices):
-        return None
-    h = hashlib.blake2b(np.array(obj.matrix_world, dtype=np.float64).tobytes())
-    poly = to_polymesh(obj.data)
-    anchors = sculpture.read_anchors(obj.data)
-    for array in (poly.vertices, poly.corner_verts, poly.face_offsets, anchors.feature,
-                  anchors.port, anchors.fraction):
-        h.update(np.ascontiguousarray(array).tobytes())
-    return h.digest()
-
-
 def inputs(collection):
     """What a build reads of a sculpture besides its features' geometry and
     placement, as one comparable value."""
     s = sculpture.settings(collection)
-    return (tuple(getattr(s, name) for name in BUILD_SETTINGS),
+    return (tuple(getattr(s, name) for name in sculpture.BUILD_SETTINGS),
             tuple(sorted(o.name for o in sculpture.feature_objects(collection))),
-            _connector_digest(s.connector))
+            sculpture.connector_digest(s.connector))
 
 
 def remember(collection):
@@ -102,12 +85,14 @@ def dirty_sculptures(objects, collections=()):
         feature_names = {o.name for o in sculpture.feature_objects(coll)}
         if not feature_names:
             continue  # nothing to build yet: a fresh sculpture must not show an error
-        if feature_names & objects:
-            changed = True
-        else:
-            touched = coll.name in collections or (s.connector is not None
-                                                   and s.connector.name in objects)
-            changed = touched and inputs(coll) != _built.get(coll.session_uid)
+        touched = coll.name in collections or (s.connector is not None
+                                               and s.connector.name in objects)
+        if sculpture.connector_in_edit_mode(coll):
+            if touched or feature_names & objects:
+                _built.pop(coll.session_uid, None)  # leaving Edit Mode rebuilds it
+            continue
+        changed = bool(feature_names & objects) or (
+            touched and inputs(coll) != _built.get(coll.session_uid))
         if not changed:
             continue
         if live_everywhere and s.live:
@@ -149,6 +134,9 @@ def rebuild_pending():
     bpy.context.evaluated_depsgraph_get()
     todo = [c for c in pending() if sculpture.is_sculpture(c) and sculpture.settings(c).live]
     _pending.clear()
+    for coll in [c for c in todo if sculpture.connector_in_edit_mode(c)]:
+        todo.remove(coll)  # changed before Edit Mode began: built when it ends
+        _built.pop(coll.session_uid, None)
     _building = True
     try:
         for coll in todo:

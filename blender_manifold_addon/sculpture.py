@@ -8,6 +8,7 @@ never changes the artist's objects; on any error the previous result stays
 and the error says which object and which vertices are at fault.
 """
 
+import hashlib
 import json
 import random
 import time
@@ -30,6 +31,11 @@ UID_PROPERTY = "bma_uid"
 ANCHOR_FEATURE = "bma_anchor_feature"
 ANCHOR_PORT = "bma_anchor_port"
 ANCHOR_FRACTION = "bma_anchor_fraction"
+
+
+#: the settings a build reads (the status properties it writes are left out)
+BUILD_SETTINGS = ("levels", "thickness_mm", "mm_per_unit", "even", "keep_corners", "symmetry",
+                  "symmetry_order", "weld_features")
 
 
 class BuildError(Exception):
@@ -65,13 +71,20 @@ class SculptureSettings(bpy.types.PropertyGroup):
         description="Weld feature border vertices that lie on top of each other")
     live: bpy.props.BoolProperty(name="Live Rebuild", default=False,
                                  description="Rebuild when a feature or the connector changes")
-    connector: bpy.props.PointerProperty(name="Connector", type=bpy.types.Object)
+    connector: bpy.props.PointerProperty(
+        name="Connector", type=bpy.types.Object,
+        description="The mesh of connecting faces between the features; its vertices on "
+                    "ports are anchored and follow them")
+    #: the connector's mesh, kept so that a deleted connector comes back with its anchors
+    connector_mesh: bpy.props.PointerProperty(type=bpy.types.Mesh)
     result: bpy.props.PointerProperty(name="Result", type=bpy.types.Object)
     last_build_ms: bpy.props.FloatProperty(name="Last Build (ms)", default=0.0)
     last_report: bpy.props.StringProperty(default="")
     last_error: bpy.props.StringProperty(default="")
     #: JSON {object, element, indices} of the last failed build, for Select Problem
     last_problem: bpy.props.StringProperty(default="")
+    #: ``fingerprint`` of what the result was built from, to tell a stale one
+    built_from: bpy.props.StringProperty(default="")
 
 
 def settings(collection):
@@ -101,17 +114,41 @@ def new(name="Sculpture", parent=None):
         s.levels = prefs.subdivision_levels
         s.thickness_mm = prefs.thickness_mm
         s.live = prefs.live_rebuild
-    mesh = bpy.data.meshes.new(f"{name} Connector")
-    conn = bpy.data.objects.new(f"{name} Connector", mesh)
-    conn[CONNECTOR_PROPERTY] = True
-    coll.objects.link(conn)
-    s.connector = conn
+    ensure_connector(coll)
     return coll
+
+
+def ensure_connector(collection):
+    """The sculpture's connector, made again (from its kept mesh, anchors and
+    all) if it was deleted, and linked into the sculpture if it was taken out.
+    Returns (connector, what was done or "")."""
+    s = settings(collection)
+    conn = s.connector
+    if conn is not None and conn.name in collection.objects:
+        return conn, ""
+    if conn is None:
+        name = f"{collection.name} Connector"
+        mesh = s.connector_mesh or bpy.data.meshes.new(name)
+        conn = bpy.data.objects.new(name, mesh)
+        conn[CONNECTOR_PROPERTY] = True
+        done = f"made {conn.name} again" + (" with its anchors" if len(mesh.vertices) else "")
+    else:
+        done = f"put {conn.name} back into {collection.name}"
+    collection.objects.link(conn)
+    s.connector, s.connector_mesh = conn, conn.data
+    return conn, done
 
 
 def _preferences():
     addon = bpy.context.preferences.addons.get(__package__)
     return addon.preferences if addon is not None else None
+
+
+def connector_in_edit_mode(collection):
+    """Whether the sculpture's connector is in Edit Mode, where its mesh data
+    lags behind what the artist sees: nothing reads it then."""
+    conn = settings(collection).connector
+    return conn is not None and conn.mode == "EDIT"
 
 
 def feature_objects(collection):
@@ -175,6 +212,38 @@ def gather(collection, depsgraph):
     return combine(parts, conn, anchors, sym, weld_features=s.weld_features)
 
 
+def _digest(h, poly):
+    for array in (poly.vertices, poly.corner_verts, poly.face_offsets):
+        h.update(np.ascontiguousarray(array).tobytes())
+
+
+def connector_digest(obj):
+    """A digest of what a build reads of the connector: placement, mesh, anchors
+    (nothing of one without vertices). Not for a connector in Edit Mode, whose
+    mesh data lags behind its edit data."""
+    if obj is None or obj.type != "MESH" or not len(obj.data.vertices):
+        return None
+    h = hashlib.blake2b(np.array(obj.matrix_world, dtype=np.float64).tobytes())
+    _digest(h, to_polymesh(obj.data))
+    anchors = read_anchors(obj.data)
+    for array in (anchors.feature, anchors.port, anchors.fraction):
+        h.update(np.ascontiguousarray(array).tobytes())
+    return h.digest()
+
+
+def fingerprint(collection, depsgraph=None):
+    """A digest of everything a build of the sculpture reads: its settings, its
+    features' evaluated geometry in world space, its connector."""
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    s = settings(collection)
+    h = hashlib.blake2b(repr([getattr(s, name) for name in BUILD_SETTINGS]).encode())
+    for obj in sorted(feature_objects(collection), key=lambda o: o.name):
+        h.update(obj.name.encode())
+        _digest(h, evaluated_feature(obj, depsgraph).mesh)
+    h.update(connector_digest(s.connector) or b"")
+    return h.hexdigest()
+
+
 @dataclass
 class Outcome:
     report: dict
@@ -185,6 +254,9 @@ def build(collection, depsgraph=None, progress=None):
     """Build the sculpture into its result object; raises ``BuildError``."""
     start = time.perf_counter()
     s = settings(collection)
+    if connector_in_edit_mode(collection):
+        _fail(s, BuildError(f"{s.connector.name} is in Edit Mode: leave it (Tab) to build "
+                            f"{collection.name}", s.connector.name))
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     try:
         assembly = gather(collection, depsgraph)
@@ -211,6 +283,7 @@ def build(collection, depsgraph=None, progress=None):
     s.last_report = json.dumps(report)
     s.last_error = ""
     s.last_problem = json.dumps(problem) if problem else ""
+    s.built_from = fingerprint(collection, depsgraph)
     return Outcome(report, seconds)
 
 
@@ -228,6 +301,25 @@ def printable_mesh(collection):
         raise ExportError(f"{collection.name} has no printable result yet: build it first")
     mesh = to_polymesh(obj.data)
     return PolyMesh(mesh.vertices * s.mm_per_unit, mesh.corner_verts, mesh.face_offsets)
+
+
+def export_refusals(collection, depsgraph=None):
+    """Why the sculpture's result is not the truth to print, in sentences naming
+    the sculpture and what to do; empty when it is current and passed its checks."""
+    s = settings(collection)
+    if s.result is None or not s.last_report:
+        return []  # printable_mesh says: build it first
+    if s.last_error:
+        return [f"The last build of {collection.name} failed ({s.last_error}); the result "
+                f"is from an earlier build: fix the problem and build again"]
+    out = []
+    if s.built_from != fingerprint(collection, depsgraph):
+        out.append(f"{collection.name} changed since its result was built: build it again")
+    solid = json.loads(s.last_report).get("solid", {})
+    if not solid.get("valid"):
+        out.append(f"The result of {collection.name} failed its print checks: "
+                   + "; ".join(solid.get("problems", [])))
+    return out
 
 
 def _check_problem(result, assembly):

@@ -7,6 +7,7 @@ import bpy
 
 from .. import features, rim_curve
 from ..generators import KINDS
+from .modes import to_object_mode
 
 SUBTYPES = {"LENGTH": "DISTANCE", "ANGLE": "ANGLE", "FACTOR": "FACTOR", "NONE": "NONE"}
 
@@ -36,6 +37,7 @@ class AddFeature:
     def execute(self, context):
         kind = KINDS[self.kind_name]
         values = {p.name: getattr(self, p.name) for p in kind.params}
+        to_object_mode(context)
         obj = features.create(kind, values, location=context.scene.cursor.location.copy(),
                               collection=context.collection)
         select_only(context, obj)
@@ -94,11 +96,6 @@ class RimCurveOperator:
         return curve_rim(context) is not None
 
 
-def _to_object_mode(context):
-    if context.mode != "OBJECT":
-        bpy.ops.object.mode_set(mode="OBJECT")
-
-
 class OBJECT_OT_manifold_edit_rim_curve(RimCurveOperator, bpy.types.Operator):
     bl_idname = "object.manifold_edit_rim_curve"
     bl_label = "Edit Rim Curve"
@@ -107,7 +104,7 @@ class OBJECT_OT_manifold_edit_rim_curve(RimCurveOperator, bpy.types.Operator):
 
     def execute(self, context):
         obj = curve_rim(context)
-        _to_object_mode(context)
+        to_object_mode(context)
         curve = rim_curve.link(obj, features.get_params(obj), features.input_paths(obj),
                                context.collection)
         select_only(context, curve)
@@ -142,7 +139,7 @@ class OBJECT_OT_manifold_free_rim_curve(RimCurveOperator, bpy.types.Operator):
 
     def execute(self, context):
         obj = curve_rim(context)
-        _to_object_mode(context)
+        to_object_mode(context)
         rim_curve.free(obj, features.input_paths(obj))
         select_only(context, obj)
         return {"FINISHED"}

@@ -1,6 +1,11 @@
 """File → Export: the active sculpture's printable solid as binary STL or OBJ,
 in millimetres. Files are written through ``core.io``, which writes a temporary
-file and renames it, so a failed export leaves any previous file intact."""
+file and renames it, so a failed export leaves any previous file intact.
+
+Export writes only the truth: a result that is out of date (its sculpture
+changed since the build, or the last build failed) or that failed its print
+checks is refused unless Export Anyway is ticked, as the command line refuses
+one without ``--allow-invalid``."""
 
 import os
 
@@ -9,7 +14,8 @@ from bpy_extras.io_utils import ExportHelper
 
 from .. import sculpture
 from ..core import io
-from .sculpt import active_sculpture
+from .modes import in_object_mode
+from .sculpt import NO_SCULPTURE, active_sculpture, refuse
 
 
 def export(collection, path, write):
@@ -23,9 +29,14 @@ class ExportSolid(ExportHelper):
     """Shared behaviour; each format sets ``filename_ext``, ``filter_glob`` and ``write``."""
     bl_options = {"REGISTER"}
 
+    anyway: bpy.props.BoolProperty(
+        name="Export Anyway", default=False,
+        description="Write the solid even if it is out of date or failed its print checks "
+                    "(the command line's --allow-invalid)")
+
     @classmethod
     def poll(cls, context):
-        return active_sculpture(context) is not None
+        return active_sculpture(context) is not None or refuse(cls, NO_SCULPTURE)
 
     def invoke(self, context, event):
         if not self.filepath:
@@ -36,12 +47,23 @@ class ExportSolid(ExportHelper):
 
     def execute(self, context):
         coll = active_sculpture(context)
+        with in_object_mode(context):  # the connector's edits count
+            refusals = sculpture.export_refusals(coll)
+        if refusals and not self.anyway:
+            self.report({"ERROR"}, f"Nothing written: {'; '.join(refusals)} (or tick Export "
+                                   f"Anyway)")
+            return {"CANCELLED"}
         try:
             mesh = export(coll, self.filepath, self.write)
         except (sculpture.ExportError, OSError, ValueError) as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Wrote {mesh.n_faces} faces of {coll.name} to {self.filepath}")
+        if refusals:
+            self.report({"WARNING"}, f"Wrote {coll.name} to {self.filepath} anyway: "
+                                     + "; ".join(refusals))
+        else:
+            self.report({"INFO"}, f"Wrote {mesh.n_faces:,} faces of {coll.name} to "
+                                  f"{self.filepath}")
         return {"FINISHED"}
 
 

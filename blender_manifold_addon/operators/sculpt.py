@@ -6,7 +6,11 @@ import json
 import bmesh
 import bpy
 
-from .. import connect, features, live, sculpture
+from .. import connect, features, live, rim_curve, sculpture
+from ..assembly.combine import AnchorError
+from .modes import in_object_mode, to_object_mode
+
+NO_SCULPTURE = "Select an object of a sculpture, or make one with New Sculpture"
 
 
 def active_sculpture(context):
@@ -17,12 +21,28 @@ def active_sculpture(context):
     return coll
 
 
+def refuse(cls, reason):
+    """False, with the reason Blender shows on the disabled button."""
+    cls.poll_message_set(reason)
+    return False
+
+
 class SculptureOperator:
     bl_options = {"REGISTER", "UNDO"}
 
     @classmethod
     def poll(cls, context):
-        return active_sculpture(context) is not None
+        return active_sculpture(context) is not None or refuse(cls, NO_SCULPTURE)
+
+
+def move_into(obj, collection):
+    """Move a feature (and a rim's curve with it) into ``collection`` only."""
+    for item in (obj, rim_curve.curve_object(obj)):
+        if item is None:
+            continue
+        for old in list(item.users_collection):
+            old.objects.unlink(item)
+        collection.objects.link(item)
 
 
 class OBJECT_OT_manifold_sculpture_new(bpy.types.Operator):
@@ -32,18 +52,27 @@ class OBJECT_OT_manifold_sculpture_new(bpy.types.Operator):
                       "the printable result; selected features move into it")
     bl_options = {"REGISTER", "UNDO"}
 
-    name: bpy.props.StringProperty(name="Name", default="Sculpture")
+    name: bpy.props.StringProperty(name="Name", default="Sculpture",
+                                   description="Name of the new sculpture collection")
 
     def execute(self, context):
+        to_object_mode(context)
         coll = sculpture.new(self.name, context.scene.collection)
+        kept = []
         for obj in context.selected_objects:
-            if features.kind_of(obj) is not None:
-                for old in list(obj.users_collection):
-                    old.objects.unlink(obj)
-                coll.objects.link(obj)
+            if features.kind_of(obj) is None:
+                continue
+            other = sculpture.of_object(obj)
+            if other is None:
+                move_into(obj, coll)
+            else:
+                kept.append(f"{obj.name} (in {other.name})")
         layer = context.view_layer.layer_collection.children.get(coll.name)
         if layer is not None:
             context.view_layer.active_layer_collection = layer
+        if kept:
+            self.report({"WARNING"}, f"Left {', '.join(kept)} where they are, as their "
+                                     f"sculptures use them: move one with M to take it")
         return {"FINISHED"}
 
 
@@ -69,16 +98,17 @@ class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
     def execute(self, context):
         coll = active_sculpture(context)
         try:
-            outcome = build_with_progress(context, coll)
+            with in_object_mode(context):  # the connector's edits reach its mesh
+                outcome = build_with_progress(context, coll)
         except sculpture.BuildError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
         solid = outcome.report.get("solid", {})
         if solid.get("valid"):
-            self.report({"INFO"}, f"Built in {1e3 * outcome.seconds:.0f} ms: "
-                                  f"{solid['faces']} faces, volume {solid['volume']:.4g}")
+            self.report({"INFO"}, f"Built {coll.name} in {1e3 * outcome.seconds:.0f} ms: "
+                                  f"{solid['faces']:,} faces")
         else:
-            self.report({"WARNING"}, "Built, but print checks failed: "
+            self.report({"WARNING"}, f"Built {coll.name}, but print checks failed: "
                                      + "; ".join(solid.get("problems", [])))
         return {"FINISHED"}
 
@@ -105,6 +135,12 @@ def _bridge_pair(context):
     return (others[0] if others else active), active
 
 
+def _bridge_sculpture(context):
+    """The sculpture a bridge goes into: the active feature's, else the other's."""
+    first, second = _bridge_pair(context)
+    return sculpture.of_object(second) or sculpture.of_object(first) or active_sculpture(context)
+
+
 class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
     bl_idname = "object.manifold_bridge"
     bl_label = "Bridge Ports"
@@ -112,8 +148,10 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
                       "a band of faces anchored at both ends; reverse it for a Möbius twist")
 
     port_a: bpy.props.EnumProperty(name="From Port",
+                                   description="Port of the selected feature the band starts at",
                                    items=lambda self, c: _port_items(_bridge_pair(c)[0]))
     port_b: bpy.props.EnumProperty(name="To Port",
+                                   description="Port of the active feature the band ends at",
                                    items=lambda self, c: _port_items(_bridge_pair(c)[1]))
     twist: bpy.props.IntProperty(name="Twist Offset", default=0,
                                  description="Shift where the second loop starts")
@@ -128,22 +166,49 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
                     "that do not face each other (loops of equal length; rows 1 = automatic)")
     use_arcs: bpy.props.BoolProperty(name="Partial Arcs", default=False,
                                      description="Bridge only part of each loop")
-    start_a: bpy.props.IntProperty(name="From Start", default=0, min=0)
-    count_a: bpy.props.IntProperty(name="From Count", default=4, min=2)
-    start_b: bpy.props.IntProperty(name="To Start", default=0, min=0)
-    count_b: bpy.props.IntProperty(name="To Count", default=4, min=2)
+    start_a: bpy.props.IntProperty(name="From Start", default=0, min=0,
+                                   description="Port vertex the arc on the first loop starts at")
+    count_a: bpy.props.IntProperty(name="From Count", default=4, min=2,
+                                   description="Port vertices in the arc on the first loop")
+    start_b: bpy.props.IntProperty(name="To Start", default=0, min=0,
+                                   description="Port vertex the arc on the second loop starts at")
+    count_b: bpy.props.IntProperty(name="To Count", default=4, min=2,
+                                   description="Port vertices in the arc on the second loop")
+    move_in: bpy.props.BoolProperty(
+        name="Move Features In", default=False,
+        description="Move a feature that is in no sculpture into this one, to bridge it")
 
     @classmethod
     def poll(cls, context):
-        return (super().poll(context) and context.mode == "OBJECT"
-                and features.kind_of(context.active_object) is not None)
+        if context.mode != "OBJECT":
+            return refuse(cls, "Bridge Ports works in Object Mode: press Tab to leave Edit Mode")
+        if features.kind_of(context.active_object) is None:
+            return refuse(cls, "Make a feature active (and select a second one to bridge "
+                               "two features)")
+        return _bridge_sculpture(context) is not None or refuse(cls, NO_SCULPTURE)
 
     def execute(self, context):
         first, second = _bridge_pair(context)
-        coll = active_sculpture(context)
+        coll = _bridge_sculpture(context)
+        outside = [o for o in dict.fromkeys((first, second)) if sculpture.of_object(o) is not coll]
+        for obj in outside:
+            other = sculpture.of_object(obj)
+            if other is not None:
+                self.report({"ERROR"}, f"{obj.name} belongs to {other.name}, not {coll.name}: "
+                                       f"bridge features of one sculpture")
+                return {"CANCELLED"}
+            if not self.move_in:
+                self.report({"ERROR"}, f"{obj.name} is in no sculpture: tick Move Features In "
+                                       f"to move it into {coll.name}")
+                return {"CANCELLED"}
         arcs = dict(arc_a=(self.start_a, self.count_a), arc_b=(self.start_b, self.count_b)) \
             if self.use_arcs else {}
+        _, remade = sculpture.ensure_connector(coll)
         try:
+            connect.check_bridge(coll, first, self.port_a, second, self.port_b,
+                                 **({} if self.curved else arcs))
+            for obj in outside:
+                move_into(obj, coll)
             if self.curved:
                 new = connect.add_tube(coll, first, self.port_a, second, self.port_b,
                                        rows=self.rows if self.rows > 1 else None)
@@ -154,13 +219,17 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
         except ValueError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Added {len(new)} anchored connector vertices")
+        self.report({"INFO"}, f"Added {len(new)} connector vertices"
+                              + (f" ({remade})" if remade else ""))
         return {"FINISHED"}
 
 
-def _connector_edit(context):
+def _connector_edit(cls, context):
+    """Whether the connector is in Edit Mode (else says why not)."""
     obj = context.edit_object
-    return obj is not None and obj.get(sculpture.CONNECTOR_PROPERTY)
+    if obj is None or not obj.get(sculpture.CONNECTOR_PROPERTY):
+        return refuse(cls, "Edit the sculpture's connector: select it and press Tab")
+    return True
 
 
 class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
@@ -169,12 +238,13 @@ class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
     bl_description = ("Attach the selected connector vertices to the nearest feature port "
                       "vertices, so they follow the features")
 
-    max_distance: bpy.props.FloatProperty(name="Max Distance", default=0.1, min=0.0,
-                                          subtype="DISTANCE")
+    max_distance: bpy.props.FloatProperty(
+        name="Max Distance", default=0.1, min=0.0, subtype="DISTANCE",
+        description="Anchor a vertex only to a port vertex at most this far away")
 
     @classmethod
     def poll(cls, context):
-        return super().poll(context) and _connector_edit(context)
+        return super().poll(context) and _connector_edit(cls, context)
 
     def execute(self, context):
         obj = context.edit_object
@@ -199,24 +269,26 @@ class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
                       "they were picked, anchoring those that sit on feature port vertices "
                       "(snap them there first)")
 
-    snap_distance: bpy.props.FloatProperty(name="Anchor Within", default=1e-4, min=0.0,
-                                           subtype="DISTANCE")
+    snap_distance: bpy.props.FloatProperty(
+        name="Anchor Within", default=1e-4, min=0.0, subtype="DISTANCE",
+        description="Anchor a corner to a port vertex at most this far away (snapped onto it)")
 
     @classmethod
     def poll(cls, context):
-        return super().poll(context) and _connector_edit(context)
+        return super().poll(context) and _connector_edit(cls, context)
 
     def execute(self, context):
         obj = context.edit_object
         bm = bmesh.from_edit_mesh(obj.data)
         order = [e for e in bm.select_history if isinstance(e, bmesh.types.BMVert)]
         if len(order) < 3:
-            self.report({"ERROR"}, "pick at least 3 vertices, in order around the facet")
+            self.report({"ERROR"}, f"Pick at least 3 vertices of {obj.name}, in order around "
+                                   f"the facet")
             return {"CANCELLED"}
         try:
             bm.faces.new(order)
         except ValueError as err:
-            self.report({"ERROR"}, f"cannot make that facet: {err}")
+            self.report({"ERROR"}, f"Cannot make that facet in {obj.name}: {err}")
             return {"CANCELLED"}
         bm.verts.index_update()  # vertices made in this edit have no index yet
         picked = [v.index for v in order]
@@ -235,16 +307,19 @@ class OBJECT_OT_manifold_select_problem(SculptureOperator, bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         coll = active_sculpture(context)
-        return coll is not None and bool(sculpture.settings(coll).last_problem)
+        if coll is None:
+            return refuse(cls, NO_SCULPTURE)
+        return bool(sculpture.settings(coll).last_problem) or refuse(
+            cls, "The last build found nothing to select")
 
     def execute(self, context):
         problem = json.loads(sculpture.settings(active_sculpture(context)).last_problem)
         obj = bpy.data.objects.get(problem["object"] or "")
-        if obj is None:
-            self.report({"WARNING"}, "the object at fault no longer exists")
+        if obj is None or obj.name not in context.view_layer.objects:
+            self.report({"WARNING"}, f"{problem['object'] or 'The object at fault'} is no "
+                                     f"longer in the scene: build again to find the problem")
             return {"CANCELLED"}
-        if context.mode != "OBJECT":
-            bpy.ops.object.mode_set(mode="OBJECT")
+        to_object_mode(context)
         sculpture.select_elements(obj, problem["element"], problem["indices"])
         for other in context.selected_objects:
             other.select_set(False)
@@ -264,12 +339,17 @@ class OBJECT_OT_manifold_merge_features(SculptureOperator, bpy.types.Operator):
     def execute(self, context):
         coll = active_sculpture(context)
         s = sculpture.settings(coll)
-        depsgraph = context.evaluated_depsgraph_get()
-        s.weld_features = False
-        apart = sculpture.gather(coll, depsgraph).mesh.n_vertices
-        s.weld_features = True
-        merged = apart - sculpture.gather(coll, depsgraph).mesh.n_vertices
-        self.report({"INFO"}, f"{merged} border vertices merged")
+        try:
+            with in_object_mode(context):  # the connector's edits reach its mesh
+                depsgraph = context.evaluated_depsgraph_get()
+                s.weld_features = False
+                apart = sculpture.gather(coll, depsgraph).mesh.n_vertices
+                s.weld_features = True
+                merged = apart - sculpture.gather(coll, depsgraph).mesh.n_vertices
+        except AnchorError as err:
+            self.report({"ERROR"}, str(err))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"{merged} border vertices of {coll.name} merged")
         return {"FINISHED"}
 
 

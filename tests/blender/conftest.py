@@ -5,6 +5,9 @@ Before bpy is imported, BLENDER_USER_RESOURCES points at a fresh temporary folde
 test reads or writes a real user's Blender settings. The source package is linked into
 that folder's "user_default" extension repository and enabled with Blender's own
 addon_enable operator, which imports it as bl_ext.user_default.blender_manifold_addon.
+
+Every test fails if anything it ran printed a Python traceback or a handler error
+(``no_errors_printed``).
 """
 
 import atexit
@@ -78,3 +81,42 @@ def empty_scene(addon):
     """A new empty file, as File → New would give, with the add-on still enabled."""
     assert bpy.ops.wm.read_homefile(use_empty=True) == {"FINISHED"}
     return bpy.context.scene
+
+
+
+
+#: what Blender or Python print when code raised where nobody could catch it
+ERROR_MARKS = ("Traceback (most recent call last)", "Error in bpy.app.handlers")
+
+
+class PrintedErrors:
+    """What the test printed to standard error so far, read through ``capfd``:
+    Blender prints "Error in bpy.app.handlers..." from C, straight to file
+    descriptor 2, so capturing ``sys.stderr`` alone would miss it."""
+
+    def __init__(self, capfd):
+        self.capfd, self.text = capfd, ""
+
+    def found(self):
+        """The error marks printed so far."""
+        out, err = self.capfd.readouterr()
+        sys.stdout.write(out)  # back into the capture, for pytest's report
+        self.text += err
+        return [mark for mark in ERROR_MARKS if mark in self.text]
+
+    def forget(self):
+        """Drop what was printed so far (a test that printed an error on purpose)."""
+        self.found()
+        self.text = ""
+
+
+@pytest.fixture(autouse=True)
+def no_errors_printed(capfd):
+    """Fail the test if its process printed a traceback or handler error."""
+    printed = PrintedErrors(capfd)
+    yield printed
+    found = printed.found()
+    sys.stderr.write(printed.text)
+    if found:
+        pytest.fail(f"the test printed {' and '.join(map(repr, found))}:\n{printed.text}",
+                    pytrace=False)
