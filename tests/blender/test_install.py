@@ -10,6 +10,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from bl_pkg import bl_extension_cli
 from bl_pkg.cli import blender_ext
 
 from conftest import MANIFEST, ROOT
@@ -76,10 +77,21 @@ def test_installed_preferences_have_their_defaults(probe):
     assert probe["prefs"] == {"thickness_mm": 2.0, "subdivision_levels": 3, "live_rebuild": True}
 
 
-def test_bundled_manifold3d_wheel_is_unpacked(probe):
+def test_bundled_manifold3d_wheel_is_unpacked_for_this_python(probe):
+    """Blender 4.2-5.0 take the cp311 wheel, 5.1 and later the cp313 one."""
     version = {Path(w).name.split("-")[1] for w in MANIFEST["wheels"]}.pop()
     assert f"manifold3d-{version}.dist-info" in probe["wheel_files"]
-    assert any(name.startswith("manifold3d.") and name.endswith((".so", ".pyd")) for name in probe["wheel_files"])
+    tag = f"cpython-{sys.version_info.major}{sys.version_info.minor}"
+    libraries = [n for n in probe["wheel_files"] if n.startswith("manifold3d.") and n.endswith((".so", ".pyd"))]
+    assert len(libraries) == 1 and tag in libraries[0], libraries
+
+
+def test_blender_validates_every_built_zip(dist, capfd):
+    zips = sorted(dist.glob(f"{MANIFEST['id']}-{MANIFEST['version']}-*.zip"))
+    assert len(zips) == len(MANIFEST["platforms"])
+    for path in zips:
+        assert bl_extension_cli.cli_extension_handler(["validate", str(path)]) == 0, path.name
+    assert capfd.readouterr().out.count("Success") == len(zips)
 
 
 def test_disable_leaves_nothing_registered(probe):
