@@ -39,6 +39,7 @@ _OWNER = object()  # of the message bus subscriptions, to drop them all at once
 # keyed by Collection.session_uid, which survives renames within a session
 _pending = set()
 _built = {}
+_changed = set()  # changed since their last build
 _last_change = 0.0
 _building = False
 
@@ -60,10 +61,16 @@ def inputs(collection):
 
 def remember(collection):
     """Note what a build just saw, so its own writes are not taken for changes
-    and changes it already took in are not built again. Every build calls it:
-    live ones here, the Build operator after its build."""
+    and changes it already took in are not built again. Every successful build
+    calls it (``sculpture.on_built``), a failed live one too."""
     _built[collection.session_uid] = inputs(collection)
     _pending.discard(collection.session_uid)
+    _changed.discard(collection.session_uid)
+
+
+def changed_since_build(collection):
+    """Whether the sculpture changed (in this session) since its last build."""
+    return collection.session_uid in _changed
 
 
 def dirty_sculptures(objects, collections=()):
@@ -90,11 +97,13 @@ def dirty_sculptures(objects, collections=()):
         if sculpture.connector_in_edit_mode(coll):
             if touched or feature_names & objects:
                 _built.pop(coll.session_uid, None)  # leaving Edit Mode rebuilds it
+                _changed.add(coll.session_uid)
             continue
         changed = bool(feature_names & objects) or (
             touched and inputs(coll) != _built.get(coll.session_uid))
         if not changed:
             continue
+        _changed.add(coll.session_uid)
         if live_everywhere and s.live:
             out.append(coll)
         else:
@@ -154,10 +163,10 @@ def _build(collection):
     try:
         sculpture.build(collection)
     except sculpture.BuildError:
-        pass  # build() has put the message in last_error and kept the previous result
+        remember(collection)  # build() has put the message in last_error, kept the result
     except Exception as err:  # a timer must not raise into Blender's event loop
         sculpture.settings(collection).last_error = f"{type(err).__name__}: {err}"
-    remember(collection)
+        remember(collection)
 
 
 def on_settings_change():
@@ -196,10 +205,12 @@ HANDLERS = ((bpy.app.handlers.depsgraph_update_post, on_depsgraph_update),
 def register():
     for handlers, fn in HANDLERS:
         handlers.append(fn)
+    sculpture.on_built.append(remember)
     subscribe()
 
 
 def unregister():
+    sculpture.on_built.remove(remember)
     bpy.msgbus.clear_by_owner(_OWNER)
     for handlers, fn in HANDLERS:
         if fn in handlers:
@@ -208,3 +219,4 @@ def unregister():
         bpy.app.timers.unregister(_tick)
     _pending.clear()
     _built.clear()
+    _changed.clear()

@@ -38,6 +38,11 @@ BUILD_SETTINGS = ("levels", "thickness_mm", "mm_per_unit", "even", "keep_corners
                   "symmetry_order", "weld_features")
 
 
+#: called with the collection after every successful build, however started
+#: (live rebuild notes what the build saw)
+on_built = []
+
+
 class BuildError(Exception):
     """A build that stopped; ``object`` and ``indices`` (of ``element``s) say
     where, so the offending region can be selected."""
@@ -284,6 +289,8 @@ def build(collection, depsgraph=None, progress=None):
     s.last_error = ""
     s.last_problem = json.dumps(problem) if problem else ""
     s.built_from = fingerprint(collection, depsgraph)
+    for fn in on_built:
+        fn(collection)
     return Outcome(report, seconds)
 
 

@@ -69,17 +69,23 @@ def _found(count, things):
     return (f"{count:,} {things}", "ERROR") if count else ("None", "CHECKMARK")
 
 
-def check_rows(report, mm_per_unit):
-    """(label, value, icon) rows of the print checks, lengths in millimetres."""
+def check_rows(report, mm_per_unit, current=True):
+    """(label, value, icon) rows of the print checks, lengths in millimetres;
+    a report that is not ``current`` (of an older build) says nothing of what
+    is printable now."""
     solid = report.get("solid")
     if solid is None or "valid" not in solid:
         return []
     low, high = solid["bbox"]
     size = " × ".join(f"{mm_per_unit * (b - a):.1f}" for a, b in zip(low, high))
     wall = solid["min_wall"]
+    if not current:
+        printable = ("Printable", "Not checked", "QUESTION")
+    else:
+        printable = ("Printable", "Yes", "CHECKMARK") if solid["valid"] else \
+            ("Printable", "No", "ERROR")
     return [
-        ("Printable", "Yes" if solid["valid"] else "No",
-         "CHECKMARK" if solid["valid"] else "ERROR"),
+        printable,
         ("Size", f"{size} mm", "NONE"),
         ("Volume", f"{solid['volume'] * mm_per_unit ** 3 / 1000:.3g} cm³", "NONE"),
         ("Minimum Wall",
@@ -224,15 +230,30 @@ class VIEW3D_PT_manifold_connect(SculpturePanel, bpy.types.Panel):
         layout.label(text="Edit the connector to anchor or add facets", icon="INFO")
 
 
+def build_state(collection):
+    """(line, icon) saying how the last build's figures relate to the sculpture
+    now, or None when they are of it."""
+    s = sculpture.settings(collection)
+    if s.last_error:
+        return "From an earlier build: the last one failed", "ERROR"
+    if live.changed_since_build(collection):
+        return "Changed since this build: build to check it", "QUESTION"
+    return None
+
+
 class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
     bl_label = "Topology"
 
     def draw(self, context):
         layout = self.layout
-        report = report_of(active_sculpture(context))
+        coll = active_sculpture(context)
+        report = report_of(coll)
         if report is None:
             layout.label(text="Not built yet", icon="INFO")
             return
+        state = build_state(coll)
+        if state is not None:
+            layout.label(text=state[0], icon=state[1])
         layout.label(text="Control Mesh", icon="MESH_DATA")
         _rows(layout, topology_rows(report))
         solid = solid_rows(report)
@@ -250,9 +271,16 @@ class VIEW3D_PT_manifold_checks(SculpturePanel, bpy.types.Panel):
         s = sculpture.settings(coll)
         report = report_of(coll)
         if s.last_error:
-            layout.label(text="The last build failed: this is the one before", icon="ERROR")
-        if report is not None:
-            _rows(layout, check_rows(report, s.mm_per_unit))
+            box = layout.box()
+            box.alert = True
+            _message(box, f"The last build failed: {s.last_error}", "ERROR")
+        if report is None:
+            layout.label(text="Not built yet: nothing checked", icon="INFO")
+        else:
+            state = build_state(coll)
+            if state is not None:
+                layout.label(text=state[0], icon=state[1])
+            _rows(layout, check_rows(report, s.mm_per_unit, current=state is None))
             for problem in report.get("solid", {}).get("problems", []):
                 box = layout.box()
                 box.alert = True
@@ -265,9 +293,15 @@ class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
 
     def draw(self, context):
         layout = self.layout
-        s = sculpture.settings(active_sculpture(context))
-        if s.result is None:
+        coll = active_sculpture(context)
+        s = sculpture.settings(coll)
+        report = report_of(coll)
+        if s.result is None or report is None:
             layout.label(text="Build the sculpture to export it", icon="INFO")
+        elif build_state(coll) is not None:
+            layout.label(text="Out of date: build before exporting", icon="ERROR")
+        elif not report.get("solid", {}).get("valid"):
+            layout.label(text="Print checks failed: export refuses it", icon="ERROR")
         row = layout.row(align=True)
         for op in EXPORT_OPERATORS:
             row.operator(op.bl_idname, text=op.filename_ext[1:].upper(), icon="EXPORT")

@@ -6,7 +6,7 @@ import json
 import bmesh
 import bpy
 
-from .. import connect, features, live, rim_curve, sculpture
+from .. import connect, features, rim_curve, sculpture
 from ..assembly.combine import AnchorError
 from .modes import in_object_mode, to_object_mode
 
@@ -85,7 +85,6 @@ def build_with_progress(context, coll):
                                   progress=lambda stage, f: wm.progress_update(int(100 * f)))
     finally:
         wm.progress_end()
-    live.remember(coll)  # so live rebuild takes this build's writes for its own
     return outcome
 
 
