@@ -1,0 +1,254 @@
+"""The artist's workflow in states the happy path never reaches (issue 11):
+Edit Mode, bad bridges, deleted objects, stale or failing results, other
+sculptures' features. Each test is one defect that once printed a traceback,
+wrote an untrue file or left Blender in an inconsistent mode."""
+
+import bmesh
+import bpy
+import numpy as np
+import pytest
+
+from test_sculpture import funnel, load, tube
+from test_ui_live_export import draw, texts
+
+
+@pytest.fixture
+def mods(empty_scene):
+    return load("sculpture"), load("connect"), load("features"), load("generators").KINDS
+
+
+@pytest.fixture
+def live(mods):
+    module = load("live")
+    module.rebuild_pending()
+    return module
+
+
+def select(active, *others):
+    bpy.context.view_layer.update()  # new objects get their bases (selection) here
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(obj is active or obj in others)
+    bpy.context.view_layer.objects.active = active
+
+
+def built(mods):
+    coll, low, high = tube(mods)
+    mods[0].build(coll)
+    select(low)
+    return coll, low, high
+
+
+def edit(obj):
+    select(obj)
+    bpy.ops.object.mode_set(mode="EDIT")
+    return bmesh.from_edit_mesh(obj.data)
+
+
+def modes():
+    return {o.name: o.mode for o in bpy.data.objects if o.mode != "OBJECT"}
+
+
+# ---------------------------------------------------------------- 1, 2: Edit Mode
+
+def test_live_rebuild_waits_while_the_connector_is_edited(live, mods):
+    sculpture, _, features, _ = mods
+    coll, low, _ = built(mods)
+    conn = sculpture.settings(coll).connector
+    bm = edit(conn)
+    bm.verts.ensure_lookup_table()
+    bm.verts[0].co.z += 0.1
+    bmesh.update_edit_mesh(conn.data)
+    bpy.context.view_layer.update()
+    features.set_params(low, {"top_radius": 1.1})  # a feature changed meanwhile too
+    bpy.context.view_layer.update()
+    assert live.pending() == [] and live.rebuild_pending() == []
+    bpy.ops.object.mode_set(mode="OBJECT")
+    bpy.context.view_layer.update()
+    assert live.rebuild_pending() == [coll]
+    assert sculpture.settings(coll).last_error == ""
+
+
+def test_a_build_of_an_edited_connector_refuses_outside_the_operator(mods):
+    sculpture = mods[0]
+    coll, _, _ = built(mods)
+    edit(sculpture.settings(coll).connector)
+    with pytest.raises(sculpture.BuildError, match="is in Edit Mode: leave it"):
+        sculpture.build(coll)
+    bpy.ops.object.mode_set(mode="OBJECT")
+
+
+def test_build_and_merge_in_connector_edit_mode_take_the_edits_in(mods):
+    sculpture = mods[0]
+    coll, _, _ = built(mods)
+    conn = sculpture.settings(coll).connector
+    faces = len(conn.data.polygons)
+    bm = edit(conn)
+    bm.faces.ensure_lookup_table()
+    bm.faces.remove(bm.faces[0])
+    bmesh.update_edit_mesh(conn.data)
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    assert conn.mode == "EDIT"
+    report = load("ui").report_of(coll)
+    assert report["faces"] == 2 * 12 * 2 + faces - 1  # two funnels' faces, the band's less one
+    assert bpy.ops.object.manifold_merge_features() == {"FINISHED"}
+    assert conn.mode == "EDIT"
+    bpy.ops.object.mode_set(mode="OBJECT")
+
+
+# ---------------------------------------------------------------- 3, 7: bridges
+
+def test_bridging_a_feature_outside_the_sculpture_asks_to_move_it_in(mods):
+    sculpture, _, features, kinds = mods
+    coll = sculpture.new("Pair")
+    low = funnel(features, kinds, coll, 0.0, segments=8, rings=1)
+    loose = funnel(features, kinds, None, 2.5, segments=8, rings=1, bottom_radius=1.5)
+    select(low, loose)
+    with pytest.raises(RuntimeError, match="is in no sculpture: tick Move Features In"):
+        bpy.ops.object.manifold_bridge(port_a="bottom", port_b="top")
+    assert sculpture.of_object(loose) is None
+    assert bpy.ops.object.manifold_bridge(port_a="bottom", port_b="top", move_in=True) == \
+        {"FINISHED"}
+    assert sculpture.of_object(loose) == coll
+    assert sculpture.build(coll).report["components"] == 1
+
+
+def test_bridging_after_the_connector_was_deleted_makes_it_again_with_its_anchors(mods):
+    sculpture = mods[0]
+    coll, low, high = tube(mods)
+    s = sculpture.settings(coll)
+    band = len(s.connector.data.vertices)
+    bpy.data.objects.remove(s.connector)
+    assert s.connector is None
+    select(high, low)
+    assert bpy.ops.object.manifold_bridge(port_a="bottom", port_b="top", use_arcs=True,
+                                          start_a=0, count_a=2, start_b=0,
+                                          count_b=2) == {"FINISHED"}
+    conn = s.connector
+    assert conn is not None and conn.name in coll.objects
+    assert len(conn.data.vertices) == band + 4
+    anchors = sculpture.read_anchors(conn.data)
+    assert set(anchors.feature[:band].tolist()) == {low["bma_uid"], high["bma_uid"]}
+
+
+@pytest.mark.parametrize("options, message", [
+    (dict(port_a="top", port_b="top"), "cannot be bridged to itself"),
+    (dict(port_a="bottom", port_b="top", use_arcs=True, count_a=13), "has 12 vertices"),
+    (dict(port_a="bottom", port_b="top", use_arcs=True, start_b=12), "has 12 vertices"),
+])
+def test_a_bridge_that_could_never_build_is_refused(mods, options, message):
+    sculpture = mods[0]
+    coll, low, high = built(mods)
+    select(high, low) if options["port_a"] == "bottom" else select(low)
+    before = len(sculpture.settings(coll).connector.data.vertices)
+    with pytest.raises(RuntimeError, match=message):
+        bpy.ops.object.manifold_bridge(**options)
+    assert len(sculpture.settings(coll).connector.data.vertices) == before
+
+
+def test_a_second_band_between_the_same_ports_is_refused(mods):
+    sculpture = mods[0]
+    coll, low, high = built(mods)
+    select(high, low)  # the tube's band joins low's top to high's bottom already
+    with pytest.raises(RuntimeError, match="already has a band along 12 of these edges"):
+        bpy.ops.object.manifold_bridge(port_a="top", port_b="bottom")
+    with pytest.raises(RuntimeError, match="already has a band along 2 of these edges"):
+        bpy.ops.object.manifold_bridge(port_a="bottom", port_b="bottom", use_arcs=True,
+                                       count_a=3, count_b=3)
+    # arcs of ports that are still free are fine
+    assert bpy.ops.object.manifold_bridge(port_a="bottom", port_b="top", use_arcs=True,
+                                          count_a=3, count_b=3) == {"FINISHED"}
+
+
+# ---------------------------------------------------------------- 4, 5: the truth
+
+@pytest.fixture
+def stl(tmp_path):
+    return tmp_path / "out.stl"
+
+
+def export(stl, **options):
+    return bpy.ops.export_mesh.manifold_stl(filepath=str(stl), **options)
+
+
+def test_export_refuses_the_result_of_an_earlier_build_after_a_failed_one(mods, stl):
+    sculpture, connect, _, _ = mods
+    coll, _, _ = built(mods)
+    conn = sculpture.settings(coll).connector
+    pts = np.array([(5.0, 0, 0), (6.0, 0, 0), (5.0, 1, 0), (4.0, 0, 0), (5.0, -1, 0)])
+    connect.append_faces(conn, pts, [[0, 1, 2], [0, 3, 4]],
+                         (np.zeros(5, np.int64), np.zeros(5, np.int64), np.zeros(5)))
+    with pytest.raises(RuntimeError, match="Build Printable Solid|NonManifoldVertex"):
+        bpy.ops.object.manifold_build()
+    with pytest.raises(RuntimeError, match="The last build of Tube failed"):
+        export(stl)
+    assert not stl.exists()
+    assert export(stl, anyway=True) == {"FINISHED"} and stl.exists()
+
+
+def test_export_refuses_a_result_that_failed_its_print_checks(mods, stl):
+    sculpture = mods[0]
+    coll, _, _ = built(mods)
+    sculpture.settings(coll).thickness_mm = 40.0
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    with pytest.raises(RuntimeError, match="failed its print checks"):
+        export(stl)
+    assert not stl.exists()
+
+
+def test_export_refuses_a_result_its_sculpture_changed_since(mods, stl):
+    _, _, features, _ = mods
+    coll, low, _ = built(mods)
+    assert export(stl) == {"FINISHED"}
+    stl.unlink()
+    features.set_params(low, {"top_radius": 1.1})
+    with pytest.raises(RuntimeError, match="Tube changed since its result was built"):
+        export(stl)
+    assert not stl.exists()
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    assert export(stl) == {"FINISHED"}
+
+
+def test_the_checks_panel_claims_printable_only_for_what_was_checked(mods, live):
+    sculpture, _, features, _ = mods
+    ui = load("ui")
+    coll, low, high = tube(mods)
+    select(low)
+    never = texts(draw(ui.VIEW3D_PT_manifold_checks))
+    assert "Not built yet: nothing checked" in never and "Yes" not in never
+    assert not bpy.ops.object.manifold_select_problem.poll()
+
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    assert texts(draw(ui.VIEW3D_PT_manifold_checks))[:2] == ["Printable", "Yes"]
+
+    features.set_params(low, {"top_radius": 1.1})
+    bpy.context.view_layer.update()
+    changed = texts(draw(ui.VIEW3D_PT_manifold_checks))
+    assert changed[0].startswith("Changed since this build") and "Yes" not in changed
+
+    bpy.data.objects.remove(high)
+    with pytest.raises(RuntimeError):
+        bpy.ops.object.manifold_build()
+    failed = texts(draw(ui.VIEW3D_PT_manifold_checks))
+    assert failed[0].startswith("The last build failed") and "Yes" not in failed
+    assert "From an earlier build: the last one failed" in failed
+
+
+# ---------------------------------------------------------------- 6, 10: modes, membership
+
+def test_adding_a_feature_from_edit_mode_leaves_edit_mode_first(mods):
+    sculpture = mods[0]
+    coll, _, _ = built(mods)
+    edit(sculpture.settings(coll).connector)
+    assert bpy.ops.object.manifold_add_funnel() == {"FINISHED"}
+    assert bpy.context.mode == "OBJECT" and modes() == {}
+
+
+def test_new_sculpture_leaves_another_sculptures_features_where_they_are(mods):
+    sculpture = mods[0]
+    coll, low, high = built(mods)
+    loose = funnel(mods[2], mods[3], None, 6.0, segments=8, rings=1)
+    select(loose, low)
+    assert bpy.ops.object.manifold_sculpture_new(name="Second") == {"FINISHED"}
+    second = bpy.data.collections["Second"]
+    assert sculpture.of_object(low) == coll and sculpture.of_object(loose) == second
+    assert sculpture.build(coll).report["components"] == 1
