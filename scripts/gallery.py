@@ -7,7 +7,8 @@ rewrites the README's gallery section from them.
 Each example is built by the batch entry in its own process, the way a user
 runs it. With names, only those are rebuilt; the others keep their recorded
 results. ``--readme-only`` rewrites the README section from the recorded
-results without building anything.
+results without building anything (with the examples' titles, figures and
+symmetries as their modules say them now).
 """
 
 import argparse
@@ -54,11 +55,13 @@ def build(name):
 def row(entry):
     t, s = entry["topology"], entry["solid"]
     paper = ", ".join(f"{k} {v}" for k, v in entry["paper"].items())
-    title = f"**{entry['title']}** (§{entry['section']})<br>`{entry['name']}`"
+    title = (f"**{entry['title']}** (§{entry['section']}, Fig. {entry['figure']})"
+             f"<br>`{entry['name']}`")
     if paper:
         title += f"<br>paper: {paper}"
     return (f"| <img src=\"{entry['picture']}\" width=\"220\"> | {title}<br>{entry['description']} "
-            f"| {t['borders']} | {t['sides']} | {t['euler']} | {t['genus']} | {t['faces']} "
+            f"| {entry['symmetry']} | {t['borders']} | {t['sides']} | {t['euler']} | {t['genus']} "
+            f"| {t['faces']} "
             f"| {entry['levels']} | {s['faces']} | {'yes' if s['valid'] else '**no**'} "
             f"| {entry['build_seconds']:.2f} s |")
 
@@ -66,12 +69,14 @@ def row(entry):
 def section(record):
     """The README's gallery section for the recorded results, in gallery order."""
     lines = [BEGIN, "",
-             "| picture | example | b | s | χ | genus | control faces | levels | solid faces "
-             "| checks pass | build time |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| picture | example | symmetry | b | s | χ | genus | control faces | levels "
+             "| solid faces | checks pass | build time |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     by_name = {e["name"]: e for e in record}
     lines += [row(by_name[n]) for n in examples.NAMES if n in by_name]
-    lines += ["", "b borders, s sides (1 = single-sided), χ Euler characteristic, genus "
+    lines += ["", "Symmetry: the point group of the built solid (Schönflies; tested), "
+              "where the paper's differs the example's docstring says why. "
+              "b borders, s sides (1 = single-sided), χ Euler characteristic, genus "
               "(2 − χ − b)/s (the paper's formula (1)); counts of the control mesh, the solid "
               "as printed. *paper*: what the reference paper states; for the Dyck clusters it "
               "counts handles, (2 − χ − b)/2, which for a single-sided surface is half the "
@@ -105,7 +110,10 @@ def main(argv=None):
         fresh = {n: build(n) for n in names}
         record = [fresh.get(e["name"], e) for e in record if e["name"] in examples.available()]
         record += [e for n, e in fresh.items() if n not in {r["name"] for r in record}]
-        RECORD.write_text(json.dumps(record, indent=1) + "\n")
+    # what the example modules say (title, figure, symmetry, ...) is not a build result
+    record = [{**e, **examples.summary(examples.module(e["name"]))} for e in record
+              if e["name"] in examples.available()]
+    RECORD.write_text(json.dumps(record, indent=1) + "\n")
     write_readme(record)
     print(f"wrote {README.relative_to(ROOT)} gallery ({len(record)} examples)")
 

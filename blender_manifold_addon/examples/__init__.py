@@ -4,7 +4,9 @@ blender_manifold_addon.batch --list-examples``).
 An example is a module here with:
 
 - a docstring whose first line is its one-line description;
-- ``TITLE`` and ``SECTION`` (of the reference paper);
+- ``TITLE``, ``SECTION`` and ``FIGURE`` (of the reference paper, e.g. "11");
+- ``SYMMETRY``: its point group in Schönflies notation (e.g. "C3"), oriented
+  as ``symmetry`` says, which the tests check on the built solid;
 - ``EXPECT``: the topology its construction implies — ``borders``,
   ``sides``, ``euler``, ``genus`` (formula (1), the core's) — checked by the
   tests and shown in the gallery;
@@ -65,8 +67,10 @@ def load_script(path):
 
 
 def summary(mod):
-    """Its name, title and one-line description, as --list-examples prints them."""
+    """Its name, title, one-line description, figure and symmetry, as
+    --list-examples prints them."""
     doc = (mod.__doc__ or "").strip().splitlines()
     return {"name": mod.__name__.rsplit(".", 1)[-1], "title": getattr(mod, "TITLE", ""),
-            "section": getattr(mod, "SECTION", None), "description": doc[0] if doc else "",
+            "section": getattr(mod, "SECTION", None), "figure": getattr(mod, "FIGURE", None),
+            "symmetry": getattr(mod, "SYMMETRY", None), "description": doc[0] if doc else "",
             "expect": getattr(mod, "EXPECT", {}), "levels": getattr(mod, "LEVELS", 3)}

@@ -17,6 +17,8 @@ from . import dyck_platonic_parts as parts
 
 TITLE = "Cubic Dyck cluster"
 SECTION = 9
+FIGURE = "22a"
+SYMMETRY = "O"
 DISKS = 12
 EXPECT = parts.expect(DISKS, sides=1)
 #: the paper's genus counts handles, (2 - χ - b) / 2 = 13: half of EXPECT's,

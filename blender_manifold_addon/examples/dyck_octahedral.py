@@ -20,6 +20,8 @@ from . import dyck_platonic_parts as parts
 
 TITLE = "Octahedral Dyck cluster"
 SECTION = 9
+FIGURE = "21b"
+SYMMETRY = "O"
 DISKS = 12
 EXPECT = parts.expect(DISKS, sides=2)
 #: two-sided, so the paper's count of handles is formula (1)'s genus

@@ -25,6 +25,8 @@ from . import dyck_platonic_parts as parts
 
 TITLE = "Rhombic dodecahedral Dyck cluster"
 SECTION = 9
+FIGURE = "22b"
+SYMMETRY = "O"
 DISKS = 24
 EXPECT = parts.expect(DISKS, sides=1)
 #: the paper's genus counts handles, (2 - χ - b) / 2 = 25: half of EXPECT's

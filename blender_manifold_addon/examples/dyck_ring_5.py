@@ -19,6 +19,8 @@ from .dyck_ring_parts import RING_VIEW, odd_ring_topology, ring
 
 TITLE = "Ring of five Dyck disks"
 SECTION = 8
+FIGURE = "18c"
+SYMMETRY = "C5"
 DISKS = 5
 EXPECT = odd_ring_topology(DISKS)
 #: "any such loop formed by an odd number of disks will result in a single-sided

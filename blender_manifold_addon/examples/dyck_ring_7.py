@@ -13,6 +13,8 @@ from .dyck_ring_parts import RING_VIEW, odd_ring_topology, ring
 
 TITLE = "Ring of seven Dyck disks"
 SECTION = 8
+FIGURE = "18d"
+SYMMETRY = "C7"
 DISKS = 7
 EXPECT = odd_ring_topology(DISKS)
 #: an odd loop of disks is single-sided (section 8)

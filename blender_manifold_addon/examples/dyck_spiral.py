@@ -26,6 +26,8 @@ from .dyck_ring_parts import ROW_LENGTH, chain, disk_shape, odd_ring_topology
 
 TITLE = "Spiral of five Dyck disks"
 SECTION = 8
+FIGURE = "19"
+SYMMETRY = "C1"
 DISKS = 5
 EXPECT = odd_ring_topology(DISKS)
 LEVELS = 3

@@ -15,6 +15,8 @@ from . import dyck_platonic_parts as parts
 
 TITLE = "Tetrahedral Dyck cluster"
 SECTION = 9
+FIGURE = "21a"
+SYMMETRY = "T"
 DISKS = 6
 EXPECT = parts.expect(DISKS, sides=1)
 #: the paper's genus counts handles, (2 - χ - b) / 2 = 7: half of EXPECT's,

@@ -23,6 +23,8 @@ from .interruption_parts import COLUMNS, matching_slots, tunnelled_vessel
 
 TITLE = "Interruption"
 SECTION = 4
+FIGURE = "8"
+SYMMETRY = "C2v"
 EXPECT = {"borders": 2, "sides": 2, "euler": -6, "genus": 3}
 #: Hild's sculptures "are all double-sided" (section 3)
 PAPER = {"sides": 2}

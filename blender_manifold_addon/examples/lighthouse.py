@@ -4,7 +4,7 @@ Section 5, Fig. 11: three cross-tunnels in a circular arrangement, their
 lower tunnels pointing radially, surrounded by a 3-period Gabo curve, with a
 large funnel at the bottom as a stand; one third of the control surface is
 modelled and two copies rotated by ±120° complete it. The paper's model has
-C3v symmetry.
+C3v symmetry; this one has C3.
 
 Construction (``whole_parts``): the film spanned inside the ribbon's inner
 edge is a monkey saddle, three valleys seen from above; a cross-tunnel
@@ -14,8 +14,8 @@ to 150° round the vertical axis, with one cross-tunnel; the sculpture's
 CYCLIC symmetry of order 3 copies it (and its cross-tunnel) and welds the
 copies along the seams at 30°, 150° and 270°. The ribbon and the funnel are
 features on the axis, which the symmetry keeps once, and every copy of the
-third joins them. Each third is symmetric in the vertical plane through its
-valley, so the whole has C3v.
+third joins them. A mirror through a valley would swap that collar's rims,
+which a cross-tunnel does not allow (see ``whole``), so the whole has C3.
 
 Topology: the film is a sphere with eight holes (the ribbon's inner edge,
 the funnel's top and six collar rims), χ = -6; three cross-tunnels χ = -12;
@@ -28,6 +28,8 @@ from .whole_parts import lighthouse_like, topology
 
 TITLE = "The Lighthouse"
 SECTION = 5
+FIGURE = "11"
+SYMMETRY = "C3"
 EXPECT = topology(tunnels=3, funnels=1)
 LEVELS = 3
 VIEW = {"elevation": 15.0, "azimuth": -40.0}

@@ -28,6 +28,8 @@ from .interruption_parts import Sheet, hang_from_moebius_rim, matching_slots, mo
 
 TITLE = "Möbius rim sculpture"
 SECTION = 7
+FIGURE = "16c"
+SYMMETRY = "C1"
 EXPECT = {"borders": 2, "sides": 1, "euler": -1, "genus": 1}
 #: "the resulting smooth, single-sided surface" (Fig. 16d)
 PAPER = {"sides": 1}

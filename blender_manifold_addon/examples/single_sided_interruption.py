@@ -25,6 +25,8 @@ from .interruption_parts import COLUMNS, hang_from_moebius_rim, tunnelled_vessel
 
 TITLE = "Single-Sided Interruption"
 SECTION = 7
+FIGURE = "17"
+SYMMETRY = "C1"
 EXPECT = {"borders": 2, "sides": 1, "euler": -7, "genus": 7}
 #: made to be single-sided (section 7)
 PAPER = {"sides": 1}

@@ -7,8 +7,10 @@ seam of a baseball.
 Construction (``whole_parts``): the film spanned inside the ribbon's inner
 edge is a saddle, two valleys seen from above and two from below; the
 cross-tunnel bridges one of the valleys seen from above, its collar running
-from flank to flank. The mirror through that valley maps the sculpture onto
-itself.
+from flank to flank. The mirror through that valley would swap the collar's
+rims, which a cross-tunnel's crossed tunnels do not allow (see ``whole``),
+and no other symmetry of the ribbon keeps the valley: the sculpture has no
+symmetry (C1).
 
 Topology: the film is a sphere with three holes (the ribbon's inner edge and
 the two collar rims), χ = -1; the cross-tunnel has χ = -4, the ribbon χ = 0:
@@ -21,6 +23,8 @@ from .whole_parts import topology, whole_like
 
 TITLE = "Whole with one cross-tunnel"
 SECTION = 5
+FIGURE = "10a"
+SYMMETRY = "C1"
 EXPECT = topology(tunnels=1)
 LEVELS = 3
 #: from above the side its cross-tunnel bridges, so the tunnel and collar show

@@ -7,7 +7,8 @@ Construction (``whole_parts``): the film spanned inside the ribbon's inner
 edge has four valleys seen from above and four from below; the three
 cross-tunnels bridge three neighbouring valleys seen from above (valleys
 seen from above and from below alternate, so no two of these share a
-flank). The mirror through the middle one maps the sculpture onto itself.
+flank). The mirror through the middle one would swap that collar's rims,
+which a cross-tunnel does not allow (see ``whole``): no symmetry (C1).
 
 Topology: the film is a sphere with seven holes (the ribbon's inner edge and
 six collar rims), χ = -5; three cross-tunnels χ = -12; the ribbon χ = 0:
@@ -19,6 +20,8 @@ from .whole_parts import topology, whole_like
 
 TITLE = "Whole with three cross-tunnels"
 SECTION = 5
+FIGURE = "10c"
+SYMMETRY = "C1"
 EXPECT = topology(tunnels=3)
 LEVELS = 3
 

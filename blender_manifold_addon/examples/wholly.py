@@ -40,6 +40,8 @@ from ..modeling import Sculpt
 
 TITLE = "Wholly"
 SECTION = 6
+FIGURE = "12b"
+SYMMETRY = "C1"
 EXPECT = {"borders": 1, "sides": 2, "euler": -7, "genus": 4}
 #: "an orientable surface of genus 4 with a single border"
 PAPER = {"genus": 4, "borders": 1, "sides": 2}

@@ -49,6 +49,7 @@ def test_list_examples_names_every_script_with_a_description():
     for entry in listing:
         assert entry["title"] and entry["description"], entry["name"]
         assert set(entry["expect"]) == {"borders", "sides", "euler", "genus"}, entry["name"]
+        assert entry["figure"] and entry["symmetry"], entry["name"]
 
 
 @pytest.mark.parametrize("name", examples.available())
