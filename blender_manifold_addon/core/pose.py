@@ -1,0 +1,132 @@
+"""Print orientation: as modelled, standing, or automatic, placed on the bed.
+
+A pose turns the model's ``down`` direction (a unit vector in model space)
+to −z, then moves the piece onto the bed (its lowest point at z = 0) and
+centres its bounding box on the bed. Candidate downs are the outward normals
+of the convex hull's facets (a rigid piece comes to rest on one of them),
+coplanar facets merged, and the six directions of the principal axes.
+
+- ``stand``: the stable candidate closest to the model's own down (−z): the
+  piece upright, on its lowest stable base, such as a foot funnel;
+- ``auto``: the stable candidate with the least support area (ties: the
+  larger stability margin); the ``stand`` candidate is always among those
+  compared, so ``auto`` never needs more support than ``stand``.
+
+Where no candidate is stable, both take the one with the largest margin and
+the stability finding says so."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .overhang import face_frames, support_areas
+from .printer import PrinterSettings
+from .stability import footprint_margin, mass_properties
+
+MODES = ("model", "stand", "auto")
+
+#: candidate bases examined for stability (the largest hull planes first)
+MAX_BASES = 512
+#: stable candidates whose support area is computed (each costs a pass over the faces)
+MAX_COMPARED = 48
+#: facet normals closer than this (radians, about) are one plane
+_PLANE_ANGLE = 1e-4
+DOWN = np.array([0.0, 0.0, -1.0])
+
+
+@dataclass
+class Pose:
+    mode: str
+    rotation: np.ndarray
+    translation: np.ndarray
+    #: the model-space direction that points at the bed
+    down: np.ndarray
+
+    def apply(self, vertices: np.ndarray) -> np.ndarray:
+        return vertices @ self.rotation.T + self.translation
+
+    def as_dict(self) -> dict:
+        return {"mode": self.mode, "rotation": self.rotation.tolist(),
+                "translation_mm": self.translation.tolist(), "down": self.down.tolist()}
+
+
+def rotation_down(down: np.ndarray) -> np.ndarray:
+    """The smallest rotation taking the unit vector ``down`` to −z."""
+    d = np.asarray(down, float) / np.linalg.norm(down)
+    c = float(d @ DOWN)
+    if c < -1 + 1e-12:  # straight up: half a turn about x
+        return np.diag([1.0, -1.0, -1.0])
+    v = np.cross(d, DOWN)
+    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + k + k @ k / (1 + c)
+
+
+def placement(rotated: np.ndarray, settings: PrinterSettings) -> np.ndarray:
+    """The move that puts ``rotated`` on the bed, centred."""
+    lo, hi = rotated.min(axis=0), rotated.max(axis=0)
+    bed = np.asarray(settings.bed_size, float)
+    return np.array([bed[0] / 2 - (lo[0] + hi[0]) / 2, bed[1] / 2 - (lo[1] + hi[1]) / 2, -lo[2]])
+
+
+def posed(mode: str, down: np.ndarray, vertices: np.ndarray, settings: PrinterSettings) -> Pose:
+    rotation = rotation_down(down)
+    return Pose(mode, rotation, placement(vertices @ rotation.T, settings), np.asarray(down, float))
+
+
+def candidate_bases(vertices: np.ndarray, covariance: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Candidate downs (k, 3), the area of the hull plane each lies flat on
+    (0 for the principal axes of ``covariance``), and the hull's vertices."""
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(vertices)
+    normals = hull.equations[:, :3]
+    p = vertices[hull.simplices]
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    _, plane = np.unique(np.round(normals / _PLANE_ANGLE), axis=0, return_inverse=True)
+    plane = plane.ravel()
+    n_planes = plane.max() + 1
+    summed = np.stack([np.bincount(plane, area * normals[:, k], n_planes) for k in range(3)], 1)
+    plane_area = np.bincount(plane, area, n_planes)
+    downs = summed / np.linalg.norm(summed, axis=1)[:, None]
+    axes = np.linalg.eigh(covariance)[1].T
+    downs = np.concatenate([downs, axes, -axes])
+    return downs, np.r_[plane_area, np.zeros(6)], hull.vertices
+
+
+def _margins(downs: np.ndarray, points: np.ndarray, centre: np.ndarray,
+             settings: PrinterSettings) -> np.ndarray:
+    """Stability margin of resting along each of ``downs``, from the hull's
+    ``points`` (the only ones that can touch the bed)."""
+    out = np.empty(len(downs))
+    for i, d in enumerate(downs):  # one small 2-D hull per candidate, at most MAX_BASES
+        r = rotation_down(d)
+        q = points @ r.T
+        touch = q[:, 2] <= q[:, 2].min() + settings.bed_tolerance
+        out[i] = footprint_margin(q[touch, :2], (r @ centre)[:2])[0]
+    return out
+
+
+def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
+           settings: PrinterSettings) -> Pose:
+    """The pose ``mode`` (one of ``MODES``) gives ``vertices`` (millimetres)."""
+    if mode not in MODES:
+        raise ValueError(f"unknown pose {mode!r}: one of {', '.join(MODES)}")
+    if mode == "model":
+        return posed(mode, DOWN, vertices, settings)
+    _, centre, covariance = mass_properties(vertices, triangles)
+    downs, area, hull_points = candidate_bases(vertices, covariance)
+    downs = downs[np.argsort(-area, kind="stable")[:MAX_BASES]]
+    margin = _margins(downs, vertices[hull_points], centre, settings)
+    stable = np.flatnonzero(margin >= settings.stability_margin)
+    if not len(stable):
+        return posed(mode, downs[np.argmax(margin)], vertices, settings)
+    stand = stable[np.argmax(downs[stable] @ DOWN)]
+    if mode == "stand":
+        return posed(mode, downs[stand], vertices, settings)
+    compared = np.unique(np.r_[stand, stable[np.argsort(-margin[stable], kind="stable")]
+                               [:MAX_COMPARED - 1]])
+    support = support_areas(vertices, triangles, downs[compared], settings,
+                            face_frames(vertices, triangles))
+    best = compared[np.lexsort((-margin[compared], support))[0]]
+    return posed(mode, downs[best], vertices, settings)

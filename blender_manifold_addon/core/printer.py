@@ -1,0 +1,48 @@
+"""Printer settings: what the print checks hold a solid to, in millimetres and
+degrees.
+
+The defaults are those of a hobby FDM printer with a 0.4 mm nozzle:
+
+- ``min_wall`` 0.8 mm: two extrusion lines of a 0.4 mm nozzle, the common rule
+  that a wall needs at least twice the nozzle width to print solid;
+- ``min_gap`` 0.5 mm: walls closer than about one extrusion line (plus the
+  squish) fuse; print-in-place clearances are usually 0.3 to 0.5 mm;
+- ``min_bore`` 5 mm: support printed inside a narrower tunnel is hard to reach
+  and pull out with pliers or a hook;
+- ``overhang_angle`` 45°: the usual threshold of slicers' support settings,
+  measured from the vertical (a wall is 0°, a ceiling 90°);
+- ``bed_size`` 220 × 220 × 250 mm: the build volume of the common 220 mm class
+  of bed slingers;
+- ``bed_tolerance`` 0.1 mm: points that close to the bed count as touching it
+  (half of a 0.2 mm first layer);
+- ``stability_margin`` 1 mm: how far inside the footprint the centre of mass
+  must stand for the piece not to tip when the nozzle nudges it."""
+
+from dataclasses import asdict, dataclass
+
+
+@dataclass(frozen=True)
+class PrinterSettings:
+    min_wall: float = 0.8
+    min_gap: float = 0.5
+    min_bore: float = 5.0
+    overhang_angle: float = 45.0
+    bed_size: tuple[float, float, float] = (220.0, 220.0, 250.0)
+    bed_tolerance: float = 0.1
+    stability_margin: float = 1.0
+
+    def __post_init__(self):
+        lengths = {"min_wall": self.min_wall, "min_gap": self.min_gap,
+                   "min_bore": self.min_bore, "bed_tolerance": self.bed_tolerance}
+        bad = [f"{k}={v}" for k, v in lengths.items() if not v > 0]
+        if not 0 < self.overhang_angle < 90:
+            bad.append(f"overhang_angle={self.overhang_angle} (0 to 90 degrees)")
+        if len(self.bed_size) != 3 or not all(s > 0 for s in self.bed_size):
+            bad.append(f"bed_size={self.bed_size} (three positive sizes)")
+        if not self.stability_margin >= 0:
+            bad.append(f"stability_margin={self.stability_margin}")
+        if bad:
+            raise ValueError("bad printer settings: " + ", ".join(bad))
+
+    def as_dict(self) -> dict:
+        return asdict(self)
