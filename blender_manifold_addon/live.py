@@ -46,8 +46,8 @@ _building = False
 
 def enabled():
     """The add-on preference that switches live rebuild on and off everywhere."""
-    addon = bpy.context.preferences.addons.get(__package__)
-    return addon is not None and addon.preferences.live_rebuild
+    prefs = sculpture.preferences()
+    return prefs is not None and prefs.live_rebuild
 
 
 def inputs(collection):
@@ -160,8 +160,9 @@ def rebuild_pending():
 
 
 def _build(collection):
+    prefs = sculpture.preferences()
     try:
-        sculpture.build(collection)
+        sculpture.build(collection, max_faces=prefs.live_face_limit if prefs else None)
     except sculpture.BuildError:
         remember(collection)  # build() has put the message in last_error, kept the result
     except Exception as err:  # a timer must not raise into Blender's event loop

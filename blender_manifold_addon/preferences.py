@@ -7,8 +7,8 @@ class ManifoldPreferences(bpy.types.AddonPreferences):
     bl_idname = __package__
 
     thickness_mm: bpy.props.FloatProperty(
-        name="Print Thickness (mm)",
-        description="Wall thickness of the printed solid, in millimetres",
+        name="Thickness (mm)",
+        description="Printed wall thickness of new sculptures, in millimetres",
         default=2.0,
         min=0.01,
         soft_min=0.2,
@@ -16,17 +16,27 @@ class ManifoldPreferences(bpy.types.AddonPreferences):
         precision=2,
     )
     subdivision_levels: bpy.props.IntProperty(
-        name="Subdivision Levels",
-        description="Catmull-Clark levels applied before thickening; each level quadruples the faces",
+        name="Levels",
+        description="Catmull-Clark levels of new sculptures before thickening; each level "
+                    "quadruples the faces",
         default=3,
         min=0,
         soft_max=5,
-        max=8,
+        max=7,
     )
     live_rebuild: bpy.props.BoolProperty(
         name="Live Rebuild",
-        description="Rebuild the printable mesh whenever a feature parameter changes",
+        description="Rebuild a live sculpture whenever a feature, the connector or a build "
+                    "setting changes",
         default=True,
+    )
+    live_face_limit: bpy.props.IntProperty(
+        name="Live Rebuild Face Limit",
+        description="Live rebuild skips a sculpture whose solid would have more faces than "
+                    "this (the Build button builds it), so the viewport stays responsive",
+        default=300_000,
+        min=1000,
+        soft_max=2_000_000,
     )
 
     def draw(self, context):
@@ -35,6 +45,7 @@ class ManifoldPreferences(bpy.types.AddonPreferences):
         layout.prop(self, "thickness_mm")
         layout.prop(self, "subdivision_levels")
         layout.prop(self, "live_rebuild")
+        layout.prop(self, "live_face_limit")
 
 
 classes = (ManifoldPreferences,)

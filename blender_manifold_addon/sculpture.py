@@ -58,9 +58,11 @@ SYMMETRY_ITEMS = [(k, k.replace("_", " ").title(), v) for k, v in GROUPS.items()
 class SculptureSettings(bpy.types.PropertyGroup):
     is_sculpture: bpy.props.BoolProperty(default=False)
     levels: bpy.props.IntProperty(name="Levels", default=3, min=0, soft_max=5, max=7,
-                                  description="Catmull-Clark levels before thickening")
+                                  description="Catmull-Clark levels before thickening; each "
+                                              "level quadruples the faces")
     thickness_mm: bpy.props.FloatProperty(name="Thickness (mm)", default=2.0, min=0.01,
-                                          soft_max=20.0, description="Printed wall thickness")
+                                          soft_max=20.0,
+                                          description="Printed wall thickness, in millimetres")
     mm_per_unit: bpy.props.FloatProperty(
         name="Scale (mm per unit)", default=25.0, min=1e-3, soft_max=1000.0,
         description="Printed size of one Blender unit, for the wall thickness and exports")
@@ -68,7 +70,10 @@ class SculptureSettings(bpy.types.PropertyGroup):
                                  description="Keep the wall thickness measured across the wall")
     keep_corners: bpy.props.BoolProperty(name="Keep Corners", default=False,
                                          description="Border vertices with one face stay put")
-    symmetry: bpy.props.EnumProperty(name="Symmetry", items=SYMMETRY_ITEMS)
+    symmetry: bpy.props.EnumProperty(
+        name="Symmetry", items=SYMMETRY_ITEMS,
+        description="The group whose copies of the features and connector make the whole "
+                    "sculpture from the part modelled")
     symmetry_order: bpy.props.IntProperty(name="Order", default=3, min=1, max=24,
                                           description="n of C_n, D_n and C_nv")
     weld_features: bpy.props.BoolProperty(
@@ -114,7 +119,7 @@ def new(name="Sculpture", parent=None):
     (parent or bpy.context.scene.collection).children.link(coll)
     s = settings(coll)
     s.is_sculpture = True
-    prefs = _preferences()
+    prefs = preferences()
     if prefs is not None:
         s.levels = prefs.subdivision_levels
         s.thickness_mm = prefs.thickness_mm
@@ -144,7 +149,8 @@ def ensure_connector(collection):
     return conn, done
 
 
-def _preferences():
+def preferences():
+    """The add-on's preferences, or None where it is not enabled (a bare import)."""
     addon = bpy.context.preferences.addons.get(__package__)
     return addon.preferences if addon is not None else None
 
@@ -255,8 +261,15 @@ class Outcome:
     seconds: float
 
 
-def build(collection, depsgraph=None, progress=None):
-    """Build the sculpture into its result object; raises ``BuildError``."""
+def solid_faces(mesh, levels):
+    """About how many faces the solid of ``mesh`` at ``levels`` gets: each level
+    makes one quad per corner of the last; the wall has two sides."""
+    return 2 * (mesh.n_faces if levels == 0 else mesh.n_corners * 4 ** (levels - 1))
+
+
+def build(collection, depsgraph=None, progress=None, max_faces=None):
+    """Build the sculpture into its result object; raises ``BuildError``, also
+    for a solid of more than ``max_faces`` faces (before building it)."""
     start = time.perf_counter()
     s = settings(collection)
     if connector_in_edit_mode(collection):
@@ -269,6 +282,11 @@ def build(collection, depsgraph=None, progress=None):
         _fail(s, BuildError(str(err), err.object, "vertex", err.indices.tolist()))
     if not assembly.mesh.n_faces:
         _fail(s, BuildError(f"{collection.name} has nothing to build: add features first"))
+    faces = solid_faces(assembly.mesh, s.levels)
+    if max_faces is not None and faces > max_faces:
+        _fail(s, BuildError(f"{collection.name} would have about {faces:,} faces, more than "
+                            f"live rebuild makes ({max_faces:,}, an add-on preference): "
+                            f"press Build, or lower its levels"))
     try:
         result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
                             even=s.even, keep_corners=s.keep_corners, progress=progress)

@@ -15,7 +15,7 @@ from .expr import MathBase
 from .feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, port_fields, side_mask
 
 #: bump when the emitted graphs change, so saved files get fresh groups
-GROUP_VERSION = 4
+GROUP_VERSION = 5
 TAG = "bma_kind"
 #: marks the per-patch groups a kind's group is made of
 PART_TAG = "bma_kind_part"
@@ -202,7 +202,10 @@ def _new_tree(kind, name):
     _interface(tree, kind)
     m = NodeMath(tree)
     group_in = m.node("NodeGroupInput")
-    return tree, m, group_in, {prm.name: Expr(m, group_in.outputs[prm.label])
+    # Blender holds modifier inputs to a socket's range only softly (a typed
+    # value goes past it): clamped here, a value past the range acts as its end
+    return tree, m, group_in, {prm.name: m.min(m.max(Expr(m, group_in.outputs[prm.label]),
+                                                     prm.min), prm.max)
                                for prm in kind.params}
 
 

@@ -4,6 +4,7 @@
 import bpy
 
 from .. import examples, sculpture
+from .modes import to_object_mode
 from .sculpt import build_with_progress
 
 # Blender keeps only pointers to enum strings: the items must outlive the call
@@ -29,7 +30,14 @@ class OBJECT_OT_manifold_add_example(bpy.types.Operator):
     build: bpy.props.BoolProperty(name="Build", default=True,
                                   description="Build the printable solid right away")
 
+    @classmethod
+    def description(cls, context, properties):
+        """Each example's menu entry tells what that example is."""
+        return next((text for name, _, text in _items() if name == properties.example),
+                    cls.bl_description)
+
     def execute(self, context):
+        to_object_mode(context)
         coll = examples.module(self.example).build()
         layer = context.view_layer.layer_collection.children.get(coll.name)
         if layer is not None:

@@ -3,6 +3,8 @@ Edit Mode, bad bridges, deleted objects, stale or failing results, other
 sculptures' features. Each test is one defect that once printed a traceback,
 wrote an untrue file or left Blender in an inconsistent mode."""
 
+from types import SimpleNamespace
+
 import bmesh
 import bpy
 import numpy as np
@@ -252,3 +254,51 @@ def test_new_sculpture_leaves_another_sculptures_features_where_they_are(mods):
     second = bpy.data.collections["Second"]
     assert sculpture.of_object(low) == coll and sculpture.of_object(loose) == second
     assert sculpture.build(coll).report["components"] == 1
+
+
+# ---------------------------------------------------------------- 8, 11: limits, tooltips
+
+def evaluated_points(obj):
+    fm = load("blender_mesh").evaluated_feature(obj)
+    return fm.mesh.vertices
+
+
+@pytest.mark.parametrize("name, beyond, end", [("top_radius", -3.0, 0.05),
+                                                ("segments", 1000, 128)])
+def test_a_feature_input_past_its_range_acts_as_the_end_of_the_range(mods, name, beyond, end):
+    _, _, features, kinds = mods
+    at_end, past = (funnel(features, kinds, None, segments=12, rings=1) for _ in range(2))
+    features.set_params(at_end, {name: end})
+    features.set_params(past, {name: beyond})  # as a typed slider value does
+    assert features.get_params(past)[name] == beyond
+    assert np.array_equal(evaluated_points(past), evaluated_points(at_end))
+
+
+def test_live_rebuild_skips_a_build_past_the_face_limit(live, mods, prefs):
+    sculpture, _, features, _ = mods
+    coll, low, _ = built(mods)
+    faces = load("ui").report_of(coll)["solid"]["faces"]
+    prefs.live_face_limit = 1000
+    features.set_params(low, {"top_radius": 1.1})
+    bpy.context.view_layer.update()
+    assert live.rebuild_pending() == [coll]
+    error = sculpture.settings(coll).last_error
+    assert "would have about" in error and "press Build" in error
+    assert load("ui").report_of(coll)["solid"]["faces"] == faces  # nothing built
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    assert sculpture.settings(coll).last_error == ""
+
+
+def test_preferences_and_sculptures_name_and_bound_their_settings_alike(prefs, mods):
+    settings = mods[0].SculptureSettings.bl_rna.properties
+    mine = prefs.bl_rna.properties
+    for pref, setting in (("subdivision_levels", "levels"), ("thickness_mm", "thickness_mm")):
+        assert mine[pref].name == settings[setting].name
+        assert mine[pref].hard_max == settings[setting].hard_max
+
+
+def test_each_example_menu_entry_tells_its_own_example(mods):
+    op = load("operators.examples").OBJECT_OT_manifold_add_example
+    items = load("operators.examples").EXAMPLE_ITEMS
+    texts = {op.description(bpy.context, SimpleNamespace(example=name)) for name, _, _ in items}
+    assert texts == {description for _, _, description in items} and len(texts) == len(items)
