@@ -42,22 +42,27 @@ def edge_neighbours(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return face[same], face[same + 1]
 
 
-def regions(triangles: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
-    """Label ``faces`` (indices into ``triangles``) by the edge-connected
-    region of them they lie in: (label per face, number of regions)."""
+def regions(triangles: np.ndarray, faces: np.ndarray, linked=None) -> tuple[np.ndarray, int]:
+    """Label ``faces`` (indices into ``triangles``) by the region of them they
+    lie in, connected through shared edges and the face pairs ``linked``
+    (two arrays): (label per face, number of regions)."""
     mask = np.zeros(len(triangles), bool)
     mask[faces] = True
     fa, fb = edge_neighbours(triangles)
+    if linked is not None:
+        fa, fb = np.r_[fa, linked[0]], np.r_[fb, linked[1]]
     keep = mask[fa] & mask[fb]
     local = np.full(len(triangles), -1, np.int64)
     local[faces] = np.arange(len(faces))
     return relabel(components(len(faces), local[fa[keep]], local[fb[keep]]))
 
 
-def worst_per_region(triangles: np.ndarray, faces: np.ndarray, values: np.ndarray):
-    """Per region of ``faces``: its faces and the index (into ``faces``) of the
-    smallest of ``values``; regions in order of their smallest value."""
-    label, n = regions(triangles, faces)
+def worst_per_region(triangles: np.ndarray, faces: np.ndarray, values: np.ndarray,
+                     linked=None):
+    """Per region of ``faces`` (see ``regions``): its faces and the index
+    (into ``faces``) of the smallest of ``values``; regions in order of their
+    smallest value."""
+    label, n = regions(triangles, faces, linked)
     order = np.lexsort((values, label))
     first = order[np.r_[0, np.flatnonzero(np.diff(label[order])) + 1]]
     by_label = np.argsort(label, kind="stable")

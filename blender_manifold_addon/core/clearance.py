@@ -1,0 +1,218 @@
+"""Clearance: walls that come too close, and passages too narrow to clear.
+
+Both are measured on the air side of the surface, from points sampled over
+it (each triangle cut into k² similar pieces, k chosen so a piece is no
+longer than the sampling spacing; a piece's centroid is a sample) and held
+in a scipy ``cKDTree``:
+
+- **gaps**: at every sample ``p`` with outward normal ``n`` a ball of radius
+  ``min_gap`` touches the surface from outside, centred at ``p + n·min_gap``.
+  The own surface stays outside that ball unless it bends tighter than the
+  ball; another part of the wall that comes within it is closer than
+  2·``min_gap``. Such a sample counts when its triangle shares no vertex with
+  ``p``'s (not neighbours on the surface), the two faces face each other
+  (normals more than 90° apart) and the exact closest point of that triangle
+  lies on the air side of both: the gap is the exact distance from ``p`` to
+  that triangle. Walls closer than ``min_gap`` would fuse (an error).
+- **bores**: from each sample a ray runs along the outward normal across the
+  air (sphere tracing: step by the distance to the nearest sample) until it
+  comes within one spacing of a sample on a face that looks back at it; the
+  distance to that face's plane along the ray is the passage's width there.
+  Through a tunnel, a stub or a funnel throat this is the bore; between two
+  walls it is the gap between them (a passage as hard to clear of support).
+  This is an approximation: the width is measured along normals only (exact
+  for parallel walls and round bores, an over-estimate where the walls meet
+  at an angle), passages narrower than two spacings are left to the gap check,
+  and the spacing (``min_bore``/10) bounds the accuracy of curved walls.
+
+The number of samples is bounded: beyond ``MAX_SAMPLES`` the spacing grows
+until they fit, and a warning says how coarse it got."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .findings import ERROR, WARNING, Finding, worst_per_region
+from .printer import PrinterSettings
+
+MAX_SAMPLES = 2_000_000
+#: sphere-tracing steps per ray, at most
+MAX_STEPS = 64
+#: samples queried at once
+_CHUNK = 1 << 17
+
+
+@dataclass
+class Samples:
+    points: np.ndarray
+    face: np.ndarray
+    spacing: float
+    tree: object
+
+
+def _pieces(p: np.ndarray, spacing: float) -> np.ndarray:
+    longest = np.sqrt(np.max([((p[:, i] - p[:, j]) ** 2).sum(1)
+                              for i, j in ((0, 1), (1, 2), (2, 0))], axis=0))
+    return np.maximum(1, np.ceil(longest / spacing)).astype(np.int64)
+
+
+def _barycentric(k: int) -> np.ndarray:
+    """(u, v) of the centroids of the k² pieces of a triangle cut k times."""
+    i, j = np.triu_indices(k)
+    up = np.stack([j - i, i], 1) + 1 / 3            # i + j <= k - 1
+    i, j = np.triu_indices(k - 1)
+    down = np.stack([j - i, i], 1) + 2 / 3          # i + j <= k - 2
+    return np.concatenate([up, down]) / k
+
+
+def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
+                    max_samples: int = MAX_SAMPLES) -> Samples:
+    """Samples at most ``spacing`` apart (coarser if more than ``max_samples``)."""
+    from scipy.spatial import cKDTree
+
+    p = vertices[triangles]
+    k = _pieces(p, spacing)
+    while (k * k).sum() > max_samples:
+        spacing *= 1.05 * np.sqrt((k * k).sum() / max_samples)
+        k = _pieces(p, spacing)
+    points, face = [], []
+    for size in np.unique(k):  # one pass per cut count, few in practice
+        rows = np.flatnonzero(k == size)
+        uv = _barycentric(int(size))
+        a = p[rows, 0][:, None]
+        points.append((a + uv[:, :1] * (p[rows, 1][:, None] - a)
+                       + uv[:, 1:] * (p[rows, 2][:, None] - a)).reshape(-1, 3))
+        face.append(np.repeat(rows, len(uv)))
+    points, face = np.concatenate(points), np.concatenate(face)
+    return Samples(points, face, float(spacing), cKDTree(points))
+
+
+def closest_on_triangles(x: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """The point of each triangle ``corners[i]`` (3, 3) closest to ``x[i]``."""
+    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+    e0, e1 = b - a, c - a
+    n = np.cross(e0, e1)
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    q = x - np.einsum("ij,ij->i", x - a, n)[:, None] * n
+    d = q - a
+    g = np.einsum("ij,ij->i", e0, e0), np.einsum("ij,ij->i", e0, e1), np.einsum("ij,ij->i", e1, e1)
+    h0, h1 = np.einsum("ij,ij->i", d, e0), np.einsum("ij,ij->i", d, e1)
+    det = g[0] * g[2] - g[1] ** 2
+    v, w = (g[2] * h0 - g[1] * h1) / det, (g[0] * h1 - g[1] * h0) / det
+    inside = (v >= 0) & (w >= 0) & (v + w <= 1)
+    best = np.where(inside[:, None], q, np.nan)
+    dist = np.where(inside, np.linalg.norm(x - q, axis=1), np.inf)
+    for s, e in ((a, b), (b, c), (c, a)):
+        t = np.clip(np.einsum("ij,ij->i", x - s, e - s) / np.einsum("ij,ij->i", e - s, e - s), 0, 1)
+        y = s + t[:, None] * (e - s)
+        dy = np.linalg.norm(x - y, axis=1)
+        closer = dy < dist
+        best[closer], dist[closer] = y[closer], dy[closer]
+    return best
+
+
+def _neighbours(triangles: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    """Whether triangles ``fa[i]`` and ``fb[i]`` share a vertex."""
+    return (triangles[fa][:, :, None] == triangles[fb][:, None, :]).any(axis=(1, 2))
+
+
+@dataclass
+class Clearance:
+    #: per sample: the width measured there (inf: nothing within reach)
+    width: np.ndarray
+    samples: Samples
+    #: the far point of each measure, and the face it lies on
+    other: np.ndarray
+    other_face: np.ndarray
+
+    @property
+    def narrowest(self) -> float | None:
+        return float(self.width.min()) if np.isfinite(self.width).any() else None
+
+    def findings(self, check: str, severity: str, limit: float, floor: float,
+                 triangles: np.ndarray, message: str) -> list[Finding]:
+        """One finding per region of faces where the width is in [floor, limit),
+        the faces across joined to the region."""
+        bad = np.flatnonzero((self.width < limit) & (self.width >= floor))
+        if not len(bad):
+            return []
+        near, far = self.samples.face[bad], self.other_face[bad]
+        face = np.r_[near, far]
+        bad = np.r_[bad, bad]
+        order = np.lexsort((self.width[bad], face))
+        first = order[np.r_[True, face[order][1:] != face[order][:-1]]]
+        faces, worst = face[first], bad[first]
+        out = []
+        for group, i in worst_per_region(triangles, faces, self.width[worst], (near, far)):
+            j = worst[i]
+            where = (0.5 * (self.samples.points[j] + self.other[j])).tolist()
+            out.append(Finding(check, severity, message.format(width=self.width[j], limit=limit),
+                               group, location=where, value=float(self.width[j])))
+        return out
+
+
+def coarse_finding(check: str, samples: Samples, wanted: float) -> list[Finding]:
+    if samples.spacing <= wanted * (1 + 1e-9):
+        return []
+    return [Finding(check, WARNING, f"sampled every {samples.spacing:.3g} mm instead of "
+                    f"{wanted:.3g} mm (more than {MAX_SAMPLES:,} samples otherwise): "
+                    f"narrow places may be missed", element="none")]
+
+
+def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
+         settings: PrinterSettings, max_samples: int = MAX_SAMPLES) -> Clearance:
+    """Gaps narrower than 2·``min_gap`` between walls that are not neighbours."""
+    r = settings.min_gap
+    s = surface_samples(vertices, triangles, r / 2, max_samples)
+    n = len(s.points)
+    width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
+    for lo in range(0, n, _CHUNK):
+        idx = np.arange(lo, min(lo + _CHUNK, n))
+        nrm = normals[s.face[idx]]
+        _, near = s.tree.query(s.points[idx] + r * nrm, k=4, distance_upper_bound=r * (1 - 1e-9))
+        rows, cols = np.nonzero(near < n)
+        i, j = idx[rows], near[rows, cols]
+        fa, fb = s.face[i], s.face[j]
+        ok = ~_neighbours(triangles, fa, fb) & (np.einsum("ij,ij->i", normals[fa], normals[fb]) < 0)
+        i, fa, fb = i[ok], fa[ok], fb[ok]
+        q = closest_on_triangles(s.points[i], vertices[triangles[fb]])
+        step = q - s.points[i]
+        air = (np.einsum("ij,ij->i", step, normals[fa]) > 0) & \
+              (np.einsum("ij,ij->i", step, normals[fb]) < 0)
+        i, fb, q, dist = i[air], fb[air], q[air], np.linalg.norm(step[air], axis=1)
+        order = np.lexsort((dist, i))
+        first = order[np.r_[True, i[order][1:] != i[order][:-1]]] if len(i) else order
+        width[i[first]], other[i[first]], other_face[i[first]] = dist[first], q[first], fb[first]
+    return Clearance(width, s, other, other_face)
+
+
+def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
+          settings: PrinterSettings, max_samples: int = MAX_SAMPLES) -> Clearance:
+    """Widths of passages, along normals, up to 2·``min_bore``."""
+    reach = 2 * settings.min_bore
+    s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples)
+    h, n = s.spacing, len(s.points)
+    nrm = normals[s.face]
+    width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
+    depth = np.full(n, 2 * h)
+    live = np.arange(n)
+    for _ in range(MAX_STEPS):
+        if not len(live):
+            break
+        d, j = s.tree.query(s.points[live] + depth[live, None] * nrm[live],
+                            distance_upper_bound=reach)
+        arrived = d < h
+        hit, j_hit = live[arrived], j[arrived]
+        fb = s.face[j_hit]
+        facing = np.einsum("ij,ij->i", normals[fb], nrm[hit])
+        good = (facing < 0) & ~_neighbours(triangles, s.face[hit], fb)
+        hit, j_hit, facing = hit[good], j_hit[good], facing[good]
+        along = np.einsum("ij,ij->i", s.points[j_hit] - s.points[hit], normals[s.face[j_hit]])
+        plane = np.where(facing < -0.2, along / np.minimum(facing, -0.2), depth[hit])
+        width[hit] = plane
+        other[hit] = s.points[hit] + plane[:, None] * nrm[hit]
+        other_face[hit] = s.face[j_hit]
+        live = live[~arrived]
+        depth[live] += d[~arrived]
+        live = live[depth[live] < reach]
+    return Clearance(width, s, other, other_face)

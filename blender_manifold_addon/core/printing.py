@@ -1,0 +1,91 @@
+"""Print checks on a closed, outward-oriented triangle mesh: the pose on the
+bed, overhangs, stability, gaps between walls, bores, the fit on the bed.
+
+``check_print`` scales the mesh to millimetres, poses it (``pose.MODES``),
+optionally fits its longest side to ``fit_mm``, and runs every check on the
+posed piece; it returns the posed vertices (what a 3MF should hold) and a
+``PrintReport`` whose ``as_dict`` is the JSON ``print`` block."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import clearance
+from .clearance import Clearance
+from .findings import ERROR, WARNING, Finding
+from .overhang import Overhang, face_frames, overhang
+from .pose import Pose, choose, placement
+from .printer import PrinterSettings
+from .stability import Stability, mass_properties, stability
+
+
+@dataclass
+class PrintReport:
+    pose: Pose
+    mm_per_unit: float
+    size_mm: list
+    settings: PrinterSettings
+    overhang: Overhang
+    stability: Stability
+    gaps: Clearance
+    bores: Clearance
+    findings: list[Finding]
+
+    def as_dict(self) -> dict:
+        return {"pose": self.pose.rotation.tolist(), "pose_mode": self.pose.mode,
+                "translation_mm": self.pose.translation.tolist(),
+                "mm_per_unit": self.mm_per_unit, "size_mm": self.size_mm,
+                "bed_size_mm": list(self.settings.bed_size),
+                "overhang_area_mm2": self.overhang.area_mm2,
+                "support_area_mm2": self.overhang.support_area_mm2,
+                "stable": self.stability.stable,
+                "stability_margin_mm": self.stability.margin_mm,
+                "centre_of_mass_mm": self.stability.centre_of_mass_mm,
+                "min_gap_mm": self.gaps.narrowest, "min_bore_mm": self.bores.narrowest,
+                "findings": [f.as_dict() for f in self.findings]}
+
+
+def bed_findings(size: np.ndarray, settings: PrinterSettings) -> list[Finding]:
+    bed = np.asarray(settings.bed_size, float)
+    if (size <= bed).all():
+        return []
+    dims = " × ".join(f"{s:.1f}" for s in size)
+    return [Finding("bed", ERROR, f"the piece is {dims} mm as posed, larger than the bed "
+                    f"({' × '.join(f'{s:g}' for s in bed)} mm)", element="none",
+                    value=float(size.max()))]
+
+
+def check_print(vertices: np.ndarray, triangles: np.ndarray,
+                settings: PrinterSettings | None = None, mm_per_unit: float = 1.0,
+                pose: str = "model", fit_mm: float | None = None,
+                max_samples: int = clearance.MAX_SAMPLES) -> tuple[np.ndarray, PrintReport]:
+    """Pose and check the solid ``vertices`` (model units) / ``triangles``."""
+    settings = settings or PrinterSettings()
+    if not mm_per_unit > 0 or (fit_mm is not None and not fit_mm > 0):
+        raise ValueError(f"scale must be positive: mm_per_unit={mm_per_unit}, fit_mm={fit_mm}")
+    mm = np.asarray(vertices, float) * mm_per_unit
+    triangles = np.asarray(triangles, np.int64)
+    chosen = choose(pose, mm, triangles, settings)
+    rotated = mm @ chosen.rotation.T
+    if fit_mm is not None:
+        factor = fit_mm / float(np.ptp(rotated, axis=0).max())
+        rotated, mm_per_unit = rotated * factor, mm_per_unit * factor
+    chosen.translation = placement(rotated, settings)
+    posed = rotated + chosen.translation
+    frames = face_frames(posed, triangles)
+    over = overhang(posed, triangles, settings, frames)
+    stand = stability(posed, triangles, settings, mass_properties(posed, triangles)[1])
+    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples)
+    bore = clearance.bores(posed, triangles, frames[0], settings, max_samples)
+    size = np.ptp(posed, axis=0)
+    findings = (bed_findings(size, settings) + stand.findings(settings)
+                + gap.findings("gap", ERROR, settings.min_gap, 0.0, triangles,
+                               "walls {width:.2f} mm apart (less than {limit:g} mm) would fuse")
+                + clearance.coarse_finding("gap", gap.samples, settings.min_gap / 2)
+                + bore.findings("bore", WARNING, settings.min_bore, settings.min_gap, triangles,
+                                "a passage {width:.2f} mm across (less than {limit:g} mm): "
+                                "support inside is hard to remove")
+                + clearance.coarse_finding("bore", bore.samples, settings.min_bore / 10)
+                + over.findings(settings))
+    return posed, PrintReport(chosen, float(mm_per_unit), size.tolist(), settings, over, stand,
+                              gap, bore, findings)
