@@ -53,9 +53,12 @@ def manifold_status(vertices, triangles):
     # the binding takes writable arrays only (it copies them anyway)
     tri = tri.view(np.uint32) if tri.dtype == np.int32 and tri.flags.writeable \
         else tri.astype(np.uint32)
-    mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
-                           tri_verts=tri)
-    return manifold3d.Manifold(mesh).status().name
+    try:
+        mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
+                               tri_verts=tri)
+        return manifold3d.Manifold(mesh).status().name
+    except Exception as err:  # manifold3d 4.x raises ManifoldError where 3.x gave a status
+        return f"{type(err).__name__}: {err}"
 
 
 def face_products(mesh, p, normals):
@@ -122,7 +125,7 @@ def wall_report(solid, he, surface_area, sides):
     a = surface_area
     inv = 1.0 / np.maximum(np.sqrt(a[:, 0] ** 2 + a[:, 1] ** 2 + a[:, 2] ** 2), 1e-300)
     points = solid.mesh.vertices
-    quads = he.n_halfedges == 4 * he.n_faces
+    quads = he.quads
     wall = np.zeros(he.n_halfedges)
     # per coordinate: contiguous gathers instead of rows of (n, 3) arrays
     for k in range(3):
@@ -141,6 +144,39 @@ def expected_shells(topology):
     1 - χ; a closed two-sided one to an outer and an inner shell of its genus."""
     return [(1, 1 - c.euler) if (c.borders or c.sides == 1) else (2, c.genus)
             for c in topology.components]
+
+
+def nesting_problem(volumes):
+    """Why the shells of one surface component, of these signed volumes, are
+    not one wall, or None: the larger shell must enclose positive volume and
+    the inner one of a closed two-sided surface, the cavity, negative. A wall
+    thicker than the model turns the inner sheet inside out through the
+    centre, and it encloses positive volume too (winding number 2)."""
+    order = np.argsort(-np.abs(volumes))
+    if volumes[order[0]] <= 0:
+        return f"is inside out (volume {volumes.sum():.6g})"
+    if len(volumes) > 1 and volumes[order[1]] >= 0:
+        return (f"has an inner shell of positive volume ({volumes[order[1]]:.6g}), not a "
+                f"cavity: the wall is thicker than the model there")
+    return None
+
+
+#: the coarsest float32 step (STL's and Blender's precision) allowed, as a
+#: fraction of the wall
+FLOAT32_STEP = 1e-3
+
+
+def float32_problem(points, thickness):
+    """Why float32 cannot hold a wall of ``thickness`` among ``points``, or
+    None: its step at the largest coordinate must be under ``FLOAT32_STEP``
+    of the wall, or the written file is not the solid checked."""
+    reach = float(np.abs(points).max())
+    step = float(np.spacing(np.float32(reach)))
+    if step <= FLOAT32_STEP * thickness:
+        return None
+    return (f"coordinates reach {reach:.6g}, where float32 (the precision of STL) steps by "
+            f"{step:.3g}, more than {FLOAT32_STEP:g} of the wall {thickness:.4g}: move the "
+            f"model nearer the origin")
 
 
 def shell_labels(solid, surface, topology, expected):
@@ -190,12 +226,18 @@ def patch_block(surface, levels):
     return 4 ** min(levels if quads else max(levels - 1, 0), PATCH_STEPS)
 
 
-def check_solid(solid, surface, topology, *, levels=None, intersections=True, progress=None):
+#: the thinnest wall allowed, as a fraction of the thickness asked for
+MIN_WALL = 0.5
+
+
+def check_solid(solid, surface, topology, *, levels=None, intersections=True,
+                min_wall=MIN_WALL, progress=None) -> Report:
     """Run every print check on ``solid``, built from the ``surface`` (a
     ``subdivide.Level``) of the control mesh whose classification is
     ``topology``, subdivided ``levels`` times. Knowing ``levels`` lets the
     self-intersection test clear whole patches of the surface at once (once
-    manifold3d has confirmed that the solid is closed and oriented)."""
+    manifold3d has confirmed that the solid is closed and oriented). A wall
+    thinner than ``min_wall`` times the solid's thickness fails."""
     positions, he, sides = surface.positions, surface.he, surface.sides
     problems = []
     mesh = solid.mesh
@@ -211,6 +253,10 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
                         "(pip install manifold3d)")
     elif status != "NoError":
         problems.append(f"manifold3d rejects the solid: {status}")
+
+    precision = float32_problem(mesh.vertices, solid.thickness)
+    if precision:
+        problems.append(precision)
 
     shells = []
     expected = expected_shells(topology)
@@ -229,8 +275,13 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
         shells.append({"component": ci, "volumes": vols.tolist(), "genus": gens})
         if any(x != g for x in gens):
             problems.append(f"surface component {ci}: shell genus {gens}, expected {g}")
-        if vols.sum() <= 0 or vols[np.argmax(np.abs(vols))] <= 0:
-            problems.append(f"surface component {ci} is inside out (volume {vols.sum():.6g})")
+        problem = nesting_problem(vols)
+        if problem:
+            problems.append(f"surface component {ci} {problem}")
+
+    flat = int(np.count_nonzero(normals[1] == 0))
+    if flat:
+        problems.append(f"{flat} triangles have zero area as written (in float32)")
 
     surface_area = solid.surface_area
     if progress:
@@ -238,10 +289,16 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True, pr
     folds = fold_report(solid, positions, he, surface_area, face_area2)
     if folds["count"]:
         w = folds["worst"]
-        problems.append(f"{folds['count']} faces fold over: half the thickness "
-                        f"({w['half_thickness']:.4g}) exceeds the bend radius "
-                        f"({w['radius']:.4g}) near surface vertex {w['vertex']}")
+        problems.append(f"{folds['count']} offset faces turn over: the tightest bend among "
+                        f"them, near surface vertex {w['vertex']}, has a radius of about "
+                        f"{w['radius']:.4g} (from the turn of the vertex normals), against a "
+                        f"half thickness of {w['half_thickness']:.4g}")
     wall = wall_report(solid, he, surface_area, sides)
+    wall["threshold"] = min_wall * solid.thickness
+    if wall["value"] < wall["threshold"]:
+        problems.append(f"the thinnest wall, {wall['value']:.4g} at surface vertex "
+                        f"{wall['vertex']}, is under {min_wall:g} of the {solid.thickness:.4g} "
+                        f"asked for ({wall['threshold']:.4g})")
 
     inter = {"count": None, "pairs": []}
     bad_faces = [np.asarray(folds["faces"], dtype=np.int64)]

@@ -2,17 +2,23 @@
 
 Exit status: 0 success, 1 a print check failed (nothing written; with
 --allow-invalid the output is written and the status is 0), 2 bad input (one
-``error:`` line on stderr, nothing written)."""
+``error:`` line on stderr, nothing written); 130 or 143 when interrupted by
+SIGINT or SIGTERM (nothing written, no temporary file left)."""
 
 import argparse
+import contextlib
 import json
+import signal
 import sys
+import threading
 import time
 import warnings
 
+from . import outputs
+from .checks import MIN_WALL
 from .errors import MeshError
-from .io import MeshFileError, read_obj, write_obj, write_stl
-from .pipeline import build
+from .io import MeshFileError, obj_writer, read_obj, stl_writer
+from .pipeline import build, thickness_problem
 
 DEFAULT_THICKNESS = 2.0
 
@@ -34,6 +40,12 @@ def add_build_options(p):
                    help="keep border vertices with a single face as corners")
     p.add_argument("--no-intersections", action="store_true",
                    help="skip the self-intersection check")
+    p.add_argument("--min-wall", type=float, default=MIN_WALL, metavar="FRACTION",
+                   help=f"fail a wall thinner than this fraction of the thickness "
+                        f"(default {MIN_WALL})")
+    p.add_argument("--max-memory", type=float, metavar="GB",
+                   help="refuse a build that would need more memory than this "
+                        "(default: the memory available)")
     p.add_argument("--allow-invalid", action="store_true",
                    help="write the output and exit 0 even when a print check fails "
                         "(the failures are still listed)")
@@ -67,16 +79,69 @@ def fail(message):
 
 
 def check_options(args):
-    """An error message for bad build options, or None."""
+    """An error message for bad build options or output paths, or None."""
     if args.levels < 0:
         return f"--levels must be 0 or more, got {args.levels}"
-    if args.thickness is not None and not args.thickness > 0:
-        return f"--thickness must be positive, got {args.thickness}"
+    if not 0 <= args.min_wall <= 1:
+        return f"--min-wall must be a fraction from 0 to 1, got {args.min_wall}"
+    if args.max_memory is not None and not args.max_memory > 0:
+        return f"--max-memory must be positive, got {args.max_memory}"
+    try:
+        checked = [outputs.target(path) for path in output_paths(args)]
+    except OSError as err:
+        return str(err)
+    if len(set(checked)) < len(checked):
+        return "two outputs name the same file"
+    if args.thickness is not None:
+        problem = thickness_problem(args.thickness)
+        return problem and f"--{problem}"
     return None
+
+
+def output_paths(args):
+    """The files the options ask for (``--blend`` and ``--png`` in the batch)."""
+    return [p for p in (args.stl, args.obj, getattr(args, "blend", None),
+                        getattr(args, "png", None)) if p]
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C, so that temporary files are cleaned up."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+@contextlib.contextmanager
+def interrupts_as_errors():
+    """SIGTERM raises ``Terminated`` while this runs (where a handler can be
+    set: in the main thread)."""
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
+    try:
+        yield
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def interrupted(err):
+    """Report an interrupt in one line; the exit status of the signal."""
+    sig = signal.SIGTERM if isinstance(err, Terminated) else signal.SIGINT
+    print(f"error: interrupted by {sig.name}", file=sys.stderr)
+    return 128 + sig
 
 
 def main(argv=None):
     args = parser().parse_args(argv)
+    try:
+        with interrupts_as_errors():
+            return _main(args)
+    except KeyboardInterrupt as err:
+        return interrupted(err)
+
+
+def _main(args):
     problem = check_options(args)
     if problem:
         return fail(problem)
@@ -101,7 +166,9 @@ def run_build(mesh, args, thickness, source):
             warnings.simplefilter("always")
             result = build(mesh, args.levels, thickness, even=not args.no_even,
                            keep_corners=args.keep_corners,
-                           intersections=not args.no_intersections, progress=progress)
+                           intersections=not args.no_intersections, min_wall=args.min_wall,
+                           memory=None if args.max_memory is None else int(
+                               args.max_memory * 1e9), progress=progress)
         for w in caught:
             print(f"warning: {w.message}", file=sys.stderr)
     except MeshError as err:
@@ -115,10 +182,11 @@ def run_build(mesh, args, thickness, source):
     if ok or args.allow_invalid:
         out_mesh = result.solid.mesh if result.solid is not None else result.surface.mesh()
         try:
-            if args.stl:
-                write_stl(args.stl, out_mesh, ascii=args.ascii)
-            if args.obj:
-                write_obj(args.obj, out_mesh)
+            with outputs.Outputs() as out:
+                if args.stl:
+                    out.add(args.stl, outputs.file_writer(stl_writer(out_mesh, args.ascii)))
+                if args.obj:
+                    out.add(args.obj, outputs.file_writer(obj_writer(out_mesh)))
         except OSError as err:
             return fail(f"cannot write output: {err}")
     if args.json:

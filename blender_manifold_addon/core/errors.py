@@ -31,6 +31,27 @@ class NonFiniteVertexError(MeshError):
                          f"{listing(vertices)}", vertices)
 
 
+class EmptyMeshError(MeshError):
+    """A mesh without faces: nothing to build."""
+    element = "face"
+
+    def __init__(self, n_vertices):
+        super().__init__(f"no faces ({n_vertices} vertices, 0 faces): nothing to build")
+
+
+#: the largest coordinate (and wall) the pipeline accepts: far inside float32,
+#: the STL's precision, so offsets, areas and volumes cannot overflow
+MAX_COORDINATE = 1e30
+
+
+class CoordinateRangeError(MeshError):
+    element = "vertex"
+
+    def __init__(self, vertices):
+        super().__init__(f"vertex coordinates beyond ±{MAX_COORDINATE:g} at vertices "
+                         f"{listing(vertices)}", vertices)
+
+
 class BadFaceIndexError(MeshError):
     element = "face"
 

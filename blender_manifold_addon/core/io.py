@@ -3,24 +3,22 @@
 The OBJ reader handles a whole file as one byte array: tokens, lines, keywords
 and numbers are found by whole-array operations, so Python never loops over
 lines or tokens (a million faces read in a second or two). Every writer goes
-through ``atomic_write``, so a failed export never leaves a truncated file or
+through ``outputs``, so a failed export never leaves a truncated file or
 destroys the previous one.
 """
 
-import contextlib
 import functools
 import itertools
 import os
 import re
-import stat
-import tempfile
 
 import numpy as np
 
 from .mesh import PolyMesh
+from .outputs import atomic_write
 
 __all__ = ["MeshFileError", "ObjParseError", "StlParseError", "atomic_write",
-           "read_obj", "write_obj", "read_stl", "write_stl"]
+           "read_obj", "write_obj", "obj_writer", "read_stl", "write_stl", "stl_writer"]
 
 
 class MeshFileError(ValueError):
@@ -43,38 +41,6 @@ class StlParseError(MeshFileError):
 
 # ---------------------------------------------------------------- writing
 
-def atomic_write(path, write_fn):
-    """Call ``write_fn(binary_file)`` on a temporary file beside ``path`` and
-    move it onto ``path`` only once it is complete and on disk.
-
-    On any error the temporary file is removed and an existing ``path`` is
-    left untouched. An existing file's permission bits are kept."""
-    path = os.fspath(path)
-    directory = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        # mkstemp would fail too, but naming its random temporary file
-        raise FileNotFoundError(f"cannot write {path}: directory {directory} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=".tmp",
-                               dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write_fn(f)
-            f.flush()
-            os.fsync(f.fileno())
-        # mkstemp makes the file private (0600); a replaced file keeps its mode,
-        # a new one gets the usual rw-r--r--
-        try:
-            mode = stat.S_IMODE(os.stat(path).st_mode)
-        except FileNotFoundError:
-            mode = 0o644
-        os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
 _CHUNK = 1 << 16  # lines formatted per string, to bound memory on huge meshes
 
 
@@ -94,8 +60,14 @@ def _face_format(size):
 
 
 def write_obj(path, mesh):
-    """Write ``mesh`` as OBJ: ``v`` lines in ``repr`` precision, so float64
-    coordinates read back bit for bit, and 1-based ``f`` lines, n-gons kept."""
+    """Write ``mesh`` as OBJ (see ``obj_writer``)."""
+    atomic_write(path, obj_writer(mesh))
+
+
+def obj_writer(mesh):
+    """``write(binary file)`` of ``mesh`` as OBJ: ``v`` lines in ``repr``
+    precision, so float64 coordinates read back bit for bit, and 1-based
+    ``f`` lines, n-gons kept."""
     def write(f):
         f.write(b"# written by blender_manifold_addon\n")
         n_vertices = mesh.n_vertices
@@ -103,7 +75,7 @@ def write_obj(path, mesh):
                      np.arange(n_vertices + 1) * 3)
         _write_lines(f, list(map(_face_format, mesh.face_sizes.tolist())),
                      mesh.corner_verts + 1, mesh.face_offsets)
-    atomic_write(path, write)
+    return write
 
 
 _STL_FACET = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)),
@@ -125,7 +97,13 @@ def _stl_facets(mesh):
 
 
 def write_stl(path, mesh, ascii=False):
-    """Write ``mesh`` as STL, binary unless ``ascii``; n-gons are fan-triangulated."""
+    """Write ``mesh`` as STL (see ``stl_writer``)."""
+    atomic_write(path, stl_writer(mesh, ascii))
+
+
+def stl_writer(mesh, ascii=False):
+    """``write(binary file)`` of ``mesh`` as STL, binary unless ``ascii``;
+    n-gons are fan-triangulated."""
     corners, normals = _stl_facets(mesh)
     if ascii:
         # %.9g of a float32 reads back to the same float32
@@ -147,7 +125,7 @@ def write_stl(path, mesh, ascii=False):
             f.write(_STL_HEADER)
             f.write(np.array(len(facets), dtype="<u4").tobytes())
             facets.tofile(f)
-    atomic_write(path, write)
+    return write
 
 
 # ---------------------------------------------------------------- STL reading

@@ -166,7 +166,7 @@ class HalfEdges:
     unless named ``edge_*`` (indexed by edge)."""
 
     __slots__ = ("n_vertices", "n_faces", "vert", "next", "prev", "face", "edge", "twin",
-                 "same_dir", "edge_verts", "edge_canon", "edge_border", "_memo")
+                 "same_dir", "edge_verts", "edge_canon", "edge_border", "quads", "_memo")
 
     @classmethod
     def build(cls, mesh):
@@ -176,6 +176,8 @@ class HalfEdges:
         self = cls()
         self.n_vertices = mesh.n_vertices
         self.n_faces = mesh.n_faces
+        #: every face a quad (decided per face: 4F corners may be a triangle and a pentagon)
+        self.quads = mesh.is_uniform(4)
         self.vert = mesh.corner_verts
         self.next = mesh.next_corner()
         self.prev = np.empty_like(self.next)
@@ -226,7 +228,7 @@ class HalfEdges:
 
     def face_offsets(self):
         """Per-face corner offsets (corners of a face are contiguous)."""
-        if self.n_halfedges == 4 * self.n_faces:
+        if self.quads:
             return np.arange(self.n_faces + 1, dtype=np.int64) * 4
         return np.searchsorted(self.face, np.arange(self.n_faces + 1)).astype(np.int64)
 

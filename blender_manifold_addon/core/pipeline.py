@@ -9,13 +9,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import memo
-from .checks import check_solid
-from .errors import UnreferencedVertexWarning
+from . import budget, memo
+from .checks import MIN_WALL, check_solid
+from .errors import MAX_COORDINATE, UnreferencedVertexWarning
 from .mesh import PolyMesh
 from .subdivide import subdivide
 from .thicken import thicken
 from .topology import classify
+from .triangulate import fans_turned
 from .validate import validate, validate_positions
 
 
@@ -108,11 +109,22 @@ def crease_sharpness(he, edges, sharpness):
     return out
 
 
-def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, creases=None,
-          check=True, intersections=True, progress=None):
+def thickness_problem(thickness: float) -> str | None:
+    """Why ``thickness`` cannot be a wall, or None."""
+    if not 0 < thickness <= MAX_COORDINATE:
+        return f"thickness must be positive and at most {MAX_COORDINATE:g}, got {thickness}"
+    return None
+
+
+def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, even=True,
+          keep_corners=False, creases=None, check=True, intersections=True,
+          min_wall: float = MIN_WALL, memory: int | None = None, progress=None) -> Build:
     """Run the pipeline on a ``PolyMesh``. ``thickness=None`` stops after
-    subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``.
-    Raises a ``MeshError`` subclass on bad input."""
+    subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``; a wall
+    under ``min_wall`` times ``thickness`` fails the checks. A build that
+    would need more than ``memory`` bytes (default: the memory available) is
+    refused before it starts (``budget``). Raises a ``MeshError`` subclass on
+    bad input."""
     timings = {}
     clock = time.perf_counter()
 
@@ -126,6 +138,7 @@ def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, crea
         progress("validating", 0.0)
     mesh, known = connectivity(mesh)
     he, sides, topology = known.he, known.sides, known.topology
+    budget.check(mesh, levels, thickness is not None, memory)
     lap("validate")
     sharp = None if creases is None else crease_sharpness(he, *creases)
 
@@ -139,8 +152,12 @@ def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, crea
     result = Build(topology, surface, timings=timings)
     if thickness is None:
         return result
-    if not thickness > 0:
-        raise ValueError(f"thickness must be positive, got {thickness}")
+    problem = thickness_problem(thickness)
+    if problem:
+        raise ValueError(problem)
+    if levels == 0 and not mesh.is_uniform(3):
+        # its faces go into the solid as they are: cut them where no fan clashes
+        surface = result.surface = fans_turned(surface)
     if progress:
         progress("thickening", 0.5)
     result.solid = thicken(surface.positions, surface.he, surface.sides, thickness, even=even)
@@ -150,7 +167,8 @@ def build(mesh, levels=3, thickness=None, *, even=True, keep_corners=False, crea
             if progress:
                 progress(stage, 0.6 + 0.4 * fraction)
         result.report = check_solid(result.solid, surface, topology, levels=levels,
-                                    intersections=intersections, progress=check_progress)
+                                    intersections=intersections, min_wall=min_wall,
+                                    progress=check_progress)
         lap("check")
     if progress:
         progress("done", 1.0)

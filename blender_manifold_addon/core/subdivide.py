@@ -49,7 +49,7 @@ def _sum_by(index, values, n):
 
 def _face_points(p, he):
     corners = np.take(p, he.vert, axis=0)
-    if he.n_halfedges == 4 * he.n_faces:
+    if he.quads:
         q = corners.reshape(-1, 4, 3)
         return (q[:, 0] + q[:, 1] + q[:, 2] + q[:, 3]) * 0.25
     size = np.bincount(he.face, minlength=he.n_faces)
@@ -139,6 +139,7 @@ def _refine_topology(he):
     child = HalfEdges()
     child.n_vertices = n_v + n_e + he.n_faces
     child.n_faces = n_h
+    child.quads = True
     vert = np.empty((n_h, 4), dtype=np.int64)
     vert[:, 0] = he.vert
     vert[:, 1] = n_v + he.edge

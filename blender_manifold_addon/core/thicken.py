@@ -35,7 +35,7 @@ class Solid:
 
 def _per_corner(he, values):
     """Per-face ``values`` at every corner."""
-    if he.n_halfedges == 4 * he.n_faces:
+    if he.quads:
         return np.repeat(values, 4)
     return np.take(values, he.face)
 
@@ -80,7 +80,8 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     points = np.empty((2 * n_v, 3))
     points[0::2] = positions + shift
     points[1::2] = positions - shift
-    mesh = PolyMesh(points, faces.corners, faces.offsets)
+    # rounded as STL files and Blender meshes hold them, so the checks see what is written
+    mesh = PolyMesh(points.astype(np.float32).astype(np.float64), faces.corners, faces.offsets)
     return Solid(mesh, faces.source, faces.sheet, normals, area_vec, thickness)
 
 

@@ -41,10 +41,13 @@ def _duplicate_faces(mesh):
     return np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=np.int64)
 
 
-def _check_finite(mesh):
+def _check_coordinates(mesh):
     bad = np.flatnonzero(~np.isfinite(mesh.vertices).all(axis=1))
     if bad.size:
         raise errors.NonFiniteVertexError(bad)
+    bad = np.flatnonzero((np.abs(mesh.vertices) > errors.MAX_COORDINATE).any(axis=1))
+    if bad.size:
+        raise errors.CoordinateRangeError(bad)
 
 
 def _check_areas(mesh):
@@ -56,7 +59,7 @@ def _check_areas(mesh):
 def validate_positions(mesh):
     """The checks of ``validate`` that depend on the vertex positions, for a
     mesh whose faces have passed ``validate`` before (same errors, same order)."""
-    _check_finite(mesh)
+    _check_coordinates(mesh)
     _check_areas(mesh)
 
 
@@ -64,7 +67,9 @@ def validate(mesh):
     """Raise the matching ``MeshError`` subclass for the first kind of defect
     found; warn about unreferenced vertices. Returns ``(halfedges, sides)`` so
     callers do not rebuild the connectivity."""
-    _check_finite(mesh)
+    if not mesh.n_faces:
+        raise errors.EmptyMeshError(mesh.n_vertices)
+    _check_coordinates(mesh)
     cv = mesh.corner_verts
     out = (cv < 0) | (cv >= mesh.n_vertices)
     if out.any():

@@ -2,10 +2,14 @@
 
 import numpy as np
 
+from .graph import components
 
-def merge_targets(points, selected, tol):
-    """For every point, the lowest-indexed selected point within ``tol``
-    (itself if none)."""
+
+def merge_targets(points: np.ndarray, selected: np.ndarray, tol: float) -> np.ndarray:
+    """For every point, the lowest-indexed point of its cluster: the selected
+    points joined by steps of at most ``tol`` (itself if it has none). A chain
+    of points each within ``tol`` of the next is one cluster, so every point
+    of it lands on the same vertex."""
     target = np.arange(len(points))
     sel = np.flatnonzero(selected)
     if not len(sel):
@@ -15,12 +19,15 @@ def merge_targets(points, selected, tol):
     key = points[sel] @ np.array([0.5724, 0.6015, 0.5573])
     order = sel[np.argsort(key)]
     ks = np.sort(key)
+    links = []
     for shift in range(1, len(order)):
         close = ks[shift:] - ks[:-shift] <= tol
         if not close.any():
             break
         a, b = order[:-shift][close], order[shift:][close]
         hit = np.linalg.norm(points[a] - points[b], axis=1) <= tol
-        lo, hi = np.minimum(a[hit], b[hit]), np.maximum(a[hit], b[hit])
-        np.minimum.at(target, hi, lo)
-    return target[target]
+        links.append((a[hit], b[hit]))
+    if not links:
+        return target
+    a, b = (np.concatenate(ends) for ends in zip(*links))
+    return components(len(points), a, b)

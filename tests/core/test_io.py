@@ -12,6 +12,7 @@ from blender_manifold_addon.core.io import (MeshFileError, ObjParseError, StlPar
                                             atomic_write, read_obj, read_stl, write_obj,
                                             write_stl)
 from blender_manifold_addon.core.mesh import PolyMesh
+from blender_manifold_addon.core.outputs import OutputPathError
 
 # tmp_path is shared by the examples of one test; each example overwrites its files
 SETTINGS = settings(deadline=None, max_examples=60,
@@ -371,6 +372,6 @@ def test_written_files_are_not_left_private(tmp_path):
 @pytest.mark.parametrize("writer", [write_obj, write_stl])
 def test_writing_into_a_missing_directory(tmp_path, writer):
     missing = tmp_path / "no" / "such"
-    with pytest.raises(FileNotFoundError, match=f"directory {re.escape(str(missing))} does not"):
+    with pytest.raises(OutputPathError, match=f"directory {re.escape(str(missing))} does not"):
         writer(missing / "mesh.out", CUBE)
     assert os.listdir(tmp_path) == []
