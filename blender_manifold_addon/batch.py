@@ -23,6 +23,7 @@ CLI: 0 success, 1 a print check failed (nothing written; with
 import argparse
 import contextlib
 import json
+import math
 import os
 import sys
 
@@ -61,6 +62,18 @@ class BadInput(ValueError):
     pass
 
 
+def parse_value(kind, name, text):
+    """``kind.parse(name, text)`` for a finite number only: inf and NaN (and
+    1e400, which reads as inf) are refused with ValueError."""
+    try:
+        finite = math.isfinite(float(text))
+    except ValueError:
+        finite = True  # kind.parse names the text that is not a number
+    if not finite:
+        raise ValueError(f"{text!r} is not a finite number")
+    return kind.parse(name, text)
+
+
 def parse_settings(kind, items):
     """NAME=VALUE strings into clamped values; BadInput names the culprit."""
     out = {}
@@ -69,7 +82,7 @@ def parse_settings(kind, items):
         if not eq:
             raise BadInput(f"--set {item!r}: expected NAME=VALUE")
         try:
-            out[name], warning = kind.parse(name, text)
+            out[name], warning = parse_value(kind, name, text)
         except ValueError as err:
             raise BadInput(f"--set {item}: {err}") from None
         if warning:
@@ -101,8 +114,11 @@ def write_json(value, report):
 
 def main(argv=None):
     args = parser().parse_args(argv)
-    with report_on_stdout() as report:
-        return run(args, report)
+    try:
+        with cli.interrupts_as_errors(), report_on_stdout() as report:
+            return run(args, report)
+    except KeyboardInterrupt as err:
+        return cli.interrupted(err)
 
 
 def run(args, report):
@@ -142,10 +158,9 @@ def build_sculptures(args, report):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
     from . import sculpture_batch as sb
 
-    if args.levels is not None and args.levels < 0:
-        return cli.fail(f"--levels must be 0 or more, got {args.levels}")
-    if args.thickness is not None and not args.thickness > 0:
-        return cli.fail(f"--thickness must be positive, got {args.thickness}")
+    problem = cli.check_options(args)
+    if problem:
+        return cli.fail(problem)
     progress = None if args.quiet else cli.StderrProgress()
     try:
         status, reports = sb.build_all(args, progress)

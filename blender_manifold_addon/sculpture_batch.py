@@ -2,20 +2,20 @@
 a .blend file, parameter overrides, and the outputs (STL/OBJ in millimetres,
 the built .blend, a picture, a JSON report).
 
-Every output is written to a temporary file in its folder and renamed into
-place, and only after the build passed its checks (or ``--allow-invalid``),
-so a failed build never clobbers an earlier good file."""
+Every output path is checked before the build; each output is written to a
+temporary file in its folder, and all are renamed into place together, only
+after every sculpture passed its checks (or ``--allow-invalid``), so a
+failed build never clobbers an earlier good file (``core.outputs``)."""
 
 import json
-import os
 import sys
 import time
 from pathlib import Path
 
 import bpy
 
-from . import examples, features, sculpture
-from .core import io
+from . import batch, examples, features, sculpture
+from .core import io, outputs
 
 #: the camera angles (render.frame_camera keywords) an example asks for
 VIEW_PROPERTY = "bma_view"
@@ -52,7 +52,10 @@ def load(source):
     elif source.endswith(".blend"):
         if not Path(source).is_file():
             raise BadInput(f"{source}: no such file")
-        bpy.ops.wm.open_mainfile(filepath=str(Path(source).resolve()))
+        try:
+            bpy.ops.wm.open_mainfile(filepath=str(Path(source).resolve()))
+        except RuntimeError as err:  # not a .blend file, or a damaged one
+            raise BadInput(f"{source}: cannot open: {str(err).strip()}") from None
     else:
         run_script(source)
     found = [c for c in bpy.data.collections if sculpture.is_sculpture(c)]
@@ -67,8 +70,8 @@ def script_module(source):
             raise BadInput(f"{source}: no such file")
         try:
             return examples.load_script(source)
-        except (AttributeError, SyntaxError, ImportError) as err:
-            raise BadInput(f"{source}: {err}") from None
+        except (Exception, SystemExit) as err:  # a broken script is bad input
+            raise BadInput(f"{source}: {type(err).__name__}: {err}") from None
     try:
         return examples.module(source)
     except KeyError:
@@ -83,8 +86,8 @@ def run_script(source):
     ensure_registered()
     try:
         coll = mod.build()
-    except Exception as err:  # a broken script is bad input, said in one line
-        raise BadInput(f"{source}: build() failed: {type(err).__name__}: {err}") from err
+    except (Exception, SystemExit) as err:  # a broken script is bad input, said in one line
+        raise BadInput(f"{source}: build() failed: {type(err).__name__}: {err}") from None
     if getattr(mod, "VIEW", None) and coll is not None:
         coll[VIEW_PROPERTY] = mod.VIEW  # kept in a saved .blend too
 
@@ -102,7 +105,7 @@ def apply_settings(collections, items):
             raise BadInput(f"--set {item}: no feature named {name!r} (features: "
                            f"{', '.join(sorted(by_name))})")
         try:
-            value, warning = features.kind_of(obj).parse(param, text)
+            value, warning = batch.parse_value(features.kind_of(obj), param, text)
         except ValueError as err:
             raise BadInput(f"--set {item}: {name}: {err}") from None
         if warning:
@@ -119,34 +122,26 @@ def output_path(path, collection, many):
     return str(p.with_name(f"{p.stem}-{bpy.path.clean_name(collection.name)}{p.suffix}"))
 
 
-def replace_into(path, write):
-    """``write(tmp)`` then rename onto ``path``: all or nothing."""
-    p = Path(path).resolve()
-    # a name that does not exist yet, so Blender makes no .blend1 backup of it
-    tmp = p.with_name(f".tmp-{os.getpid()}-{time.monotonic_ns()}-{p.name}")
-    try:
-        write(str(tmp))
-        os.replace(tmp, p)
-    finally:
-        tmp.unlink(missing_ok=True)
+def save_blend(out, path):
+    # into a new temporary folder: no file there yet, so Blender makes no .blend1 backup
+    out.add(path, lambda tmp: bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True,
+                                                          compress=True))
 
 
-def save_blend(path):
-    replace_into(path, lambda tmp: bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True,
-                                                               compress=True))
-
-
-def write_outputs(collection, args, many):
+def write_outputs(out, collection, args, many):
+    """Stage the sculpture's outputs in ``out`` (renamed into place together)."""
     mesh = sculpture.printable_mesh(collection)
     if args.stl:
-        io.write_stl(output_path(args.stl, collection, many), mesh, ascii=args.ascii)
+        out.add(output_path(args.stl, collection, many),
+                outputs.file_writer(io.stl_writer(mesh, args.ascii)))
     if args.obj:
-        io.write_obj(output_path(args.obj, collection, many), mesh)
+        out.add(output_path(args.obj, collection, many),
+                outputs.file_writer(io.obj_writer(mesh)))
     if args.png:
         from .render import render
         result = sculpture.settings(collection).result
-        replace_into(output_path(args.png, collection, many),
-                     lambda tmp: render([result], tmp, **view_of(collection)))
+        out.add(output_path(args.png, collection, many),
+                lambda tmp: render([result], tmp, **view_of(collection)))
 
 
 def build_all(args, progress=None):
@@ -156,10 +151,38 @@ def build_all(args, progress=None):
         progress(f"modelling {args.sculpture or bpy.data.filepath}", 0.0)
     collections, modelling = load(args.sculpture)
     apply_settings(collections, args.set)
+    with outputs.Outputs() as out:
+        status, reports = build_each(collections, args, modelling, out, progress)
+        if status:
+            out.discard()
+        elif args.blend:
+            save_blend(out, args.blend)
+    return status, reports
+
+
+def add_millimetres(report, mm_per_unit):
+    """The scale, and the solid's sizes in millimetres (as the STL has them)
+    beside those in model units."""
+    report["mm_per_unit"] = mm_per_unit
+    solid = report.get("solid")
+    if solid and "volume" in solid:
+        k = mm_per_unit
+        solid["mm"] = {"volume": solid["volume"] * k ** 3, "area": solid["area"] * k ** 2,
+                       "bbox": [[c * k for c in corner] for corner in solid["bbox"]],
+                       "thickness": solid["thickness"] * k,
+                       "min_wall": solid["min_wall"]["value"] * k}
+
+
+def build_each(collections, args, modelling, out, progress):
+    """Build every sculpture and stage its outputs in ``out``; returns (exit
+    status, reports)."""
     reports, status, many = [], 0, len(collections) > 1
     for coll in collections:
         s = sculpture.settings(coll)
         if args.levels is not None:
+            most = type(s).bl_rna.properties["levels"].hard_max
+            if args.levels > most:
+                raise BadInput(f"--levels {args.levels}: a sculpture has at most {most}")
             s.levels = args.levels
         if args.thickness is not None:
             s.thickness_mm = args.thickness
@@ -170,6 +193,7 @@ def build_all(args, progress=None):
         report = {"sculpture": coll.name, **outcome.report}
         report["timings"] = {**report["timings"], "model": round(modelling, 4),
                              "build": round(outcome.seconds, 4)}
+        add_millimetres(report, s.mm_per_unit)
         for warning in report["warnings"]:
             print(f"warning: {coll.name}: {warning}", file=sys.stderr)
         solid = report.get("solid", {})
@@ -183,8 +207,6 @@ def build_all(args, progress=None):
                       f"{' …' if len(where['indices']) > 12 else ''}", file=sys.stderr)
             status = 0 if args.allow_invalid else 1
         if solid.get("valid") or args.allow_invalid:
-            write_outputs(coll, args, many)
+            write_outputs(out, coll, args, many)
         reports.append(report)
-    if args.blend and status == 0:
-        save_blend(args.blend)
     return status, reports

@@ -80,7 +80,7 @@ def fail(message):
 
 def check_options(args):
     """An error message for bad build options or output paths, or None."""
-    if args.levels < 0:
+    if args.levels is not None and args.levels < 0:
         return f"--levels must be 0 or more, got {args.levels}"
     if not 0 <= args.min_wall <= 1:
         return f"--min-wall must be a fraction from 0 to 1, got {args.min_wall}"

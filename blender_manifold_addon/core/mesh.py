@@ -235,3 +235,41 @@ class HalfEdges:
     @property
     def dest(self):
         return self.vert[self.next]
+
+    def check(self) -> None:
+        """Raise ``ValueError`` naming the first broken invariant of the
+        connectivity and half-edges where it breaks: next and prev are
+        inverse cycles within each face, whose corners are contiguous; twins
+        pair up on the same two vertices, with ``same_dir`` telling whether
+        they run alike; every half-edge of an edge has that edge, whose
+        canonical half-edge, ends and border flag agree."""
+        h = np.arange(self.n_halfedges)
+        t = np.maximum(self.twin, 0)
+        paired = self.twin >= 0
+        sizes = np.bincount(self.face, minlength=self.n_faces)
+        e = self.edge
+        c = self.edge_canon
+        rules = [
+            ("prev is not the inverse of next", self.prev[self.next] != h),
+            ("next leaves its face", self.face[self.next] != self.face),
+            ("a face's corners are not contiguous",
+             np.r_[False, np.diff(self.face) < 0] | (np.diff(self.face, prepend=0) > 1)),
+            ("twin of twin is not itself", paired & (self.twin[t] != h)),
+            ("a half-edge is its own twin", self.twin == h),
+            ("twins join other vertices", paired & (
+                (np.minimum(self.vert, self.dest) != np.minimum(self.vert[t], self.dest[t]))
+                | (np.maximum(self.vert, self.dest) != np.maximum(self.vert[t], self.dest[t])))),
+            ("same_dir disagrees with the twins' starts",
+             self.same_dir != (paired & (self.vert[t] == self.vert))),
+            ("twins lie on different edges", paired & (e[t] != e)),
+            ("an edge's canonical half-edge is not on it", e[c[e]] != e),
+            ("edge_verts are not the canonical half-edge's ends",
+             ((self.edge_verts[:, 0] != self.vert[c]) | (self.edge_verts[:, 1] != self.dest[c]))[e]),
+            ("edge_border disagrees with the twins", self.edge_border[e] != ~paired),
+            ("quads flag is wrong", np.full(self.n_halfedges, self.quads != bool(
+                np.all(sizes == 4)))),
+        ]
+        for what, broken in rules:
+            where = np.flatnonzero(broken)
+            if where.size:
+                raise ValueError(f"half-edges: {what} at half-edges {where[:8].tolist()}")

@@ -6,7 +6,8 @@ control mesh: where two faces share two edges (a vertex between them only),
 both fans may cut along the same diagonal, which then has four triangles.
 Here each face's corners are turned so that its fan (from the first corner,
 as the solid and the STL cut it) has no diagonal that is an edge of the mesh
-or a diagonal of another face. Turning the corners moves no point and keeps
+or a diagonal of another face, and, where a corner allows it, no triangle
+without area. Turning the corners moves no point and keeps
 the winding, so the solid is the same, only cut differently."""
 
 from collections import Counter
@@ -37,9 +38,18 @@ def _diagonals(corners, apex):
     return [(corners[apex], corners[(apex + j) % k]) for j in range(2, k - 1)]
 
 
+def _flat(points):
+    """Which of the triangles with corners ``points`` (k, 3, 3) have no area."""
+    cross = np.cross(points[:, 1] - points[:, 0], points[:, 2] - points[:, 0])
+    return np.abs(cross).max(axis=1) == 0
+
+
 def fan_apexes(mesh: PolyMesh) -> np.ndarray:
-    """The corner (0-based within its face) each face's fan starts from.
-    Raises ``TriangulationError`` for faces that no corner serves."""
+    """The corner (0-based within its face) each face's fan starts from:
+    the first whose diagonals clash with nothing, and whose triangles all
+    have an area where some corner gives that (a face with three corners in
+    a line, as where a vertex splits an edge). Raises ``TriangulationError``
+    for faces that no corner serves."""
     n = mesh.n_vertices
     apex = np.zeros(mesh.n_faces, dtype=np.int64)
     cv = mesh.corner_verts
@@ -54,23 +64,29 @@ def fan_apexes(mesh: PolyMesh) -> np.ndarray:
     owner = np.repeat(np.arange(mesh.n_faces), sizes - 2)[inner]
     uniq, counts = np.unique(diagonal, return_counts=True)
     clash = np.isin(diagonal, list(edges)) | np.isin(diagonal, uniq[counts > 1])
-    if not clash.any():
+    face_of = np.repeat(np.arange(mesh.n_faces), sizes - 2)
+    redo = np.union1d(owner[clash], face_of[_flat(mesh.vertices[tri])])
+    if not redo.size:
         return apex
     taken = Counter(diagonal.tolist())
     faces = mesh.faces()
     failed = []
-    for f in np.unique(owner[clash]).tolist():
+    for f in redo.tolist():
         corners = faces[f]
         for d in _diagonals(corners, 0):
             taken[int(_keys(*d, n))] -= 1
+        choices = []
         for a in range(len(corners)):
             keys = [int(_keys(*d, n)) for d in _diagonals(corners, a)]
             if not any(k in edges or taken[k] > 0 for k in keys):
-                apex[f] = a
-                break
-        else:
+                turned = corners[a:] + corners[:a]
+                fan = mesh.vertices[[[turned[0], turned[i], turned[i + 1]]
+                                     for i in range(1, len(turned) - 1)]]
+                choices.append((bool(_flat(fan).any()), a, keys))
+        if not choices:
             failed.append(f)
-            keys = [int(_keys(*d, n)) for d in _diagonals(corners, 0)]
+            choices = [(True, 0, [int(_keys(*d, n)) for d in _diagonals(corners, 0)])]
+        _, apex[f], keys = min(choices)
         for k in keys:
             taken[k] += 1
     if failed:
