@@ -264,7 +264,8 @@ class HalfEdges:
             ("twins lie on different edges", paired & (e[t] != e)),
             ("an edge's canonical half-edge is not on it", e[c[e]] != e),
             ("edge_verts are not the canonical half-edge's ends",
-             ((self.edge_verts[:, 0] != self.vert[c]) | (self.edge_verts[:, 1] != self.dest[c]))[e]),
+             ((self.edge_verts[:, 0] != self.vert[c])
+              | (self.edge_verts[:, 1] != self.dest[c]))[e]),
             ("edge_border disagrees with the twins", self.edge_border[e] != ~paired),
             ("quads flag is wrong", np.full(self.n_halfedges, self.quads != bool(
                 np.all(sizes == 4)))),

@@ -46,8 +46,10 @@ def _winding(point, p):
     length = np.linalg.norm(r, axis=2)
     a, b, c = r[:, 0], r[:, 1], r[:, 2]
     det = np.einsum("ij,ij->i", a, np.cross(b, c))
-    den = (length[:, 0] * length[:, 1] * length[:, 2] + np.einsum("ij,ij->i", a, b) * length[:, 2]
-           + np.einsum("ij,ij->i", b, c) * length[:, 0] + np.einsum("ij,ij->i", c, a) * length[:, 1])
+    dot = {k: np.einsum("ij,ij->i", x, y) for k, (x, y) in
+           {"ab": (a, b), "bc": (b, c), "ca": (c, a)}.items()}
+    den = (length[:, 0] * length[:, 1] * length[:, 2] + dot["ab"] * length[:, 2]
+           + dot["bc"] * length[:, 0] + dot["ca"] * length[:, 1])
     return np.sum(2 * np.arctan2(det, den)) / (4 * np.pi)
 
 

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from blender_manifold_addon.core import cli
 from blender_manifold_addon.core.mesh import PolyMesh
 
-from . import readback, strategies, surfaces
+from . import readback, strategies
 from .test_cli import _obj_text
 from .test_hostile_inputs import cube_with_split_edges, triangle_and_pentagon
 

@@ -3,8 +3,6 @@ traceback from the core. Every exit-0 solid here is read back from its STL
 and checked independently (``readback``)."""
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -23,13 +21,9 @@ from blender_manifold_addon.core.validate import validate
 from blender_manifold_addon.core.weld import merge_targets
 
 from . import readback, surfaces
+from .test_cli import cli as run_cli
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "blender_manifold_addon.core", *map(str, args)],
-                          cwd=ROOT, capture_output=True, text=True)
 
 
 def error_lines(run):

@@ -5,8 +5,6 @@ temporary file behind."""
 import os
 import signal
 import stat
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -14,13 +12,10 @@ import pytest
 from blender_manifold_addon.core import cli
 from blender_manifold_addon.core.outputs import OutputPathError, Outputs, file_writer
 
+from .test_cli import cli as run_cli
+
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLE = ROOT / "examples" / "trefoil_band.obj"
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "blender_manifold_addon.core", *map(str, args)],
-                          cwd=ROOT, capture_output=True, text=True)
 
 
 def test_a_bad_second_output_leaves_the_first_file_alone(tmp_path):

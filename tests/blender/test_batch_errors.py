@@ -1,0 +1,81 @@
+"""Issue 12: the batch exits 2 with one ``error:`` line, never a traceback,
+for every kind of bad input, and its JSON says the scale."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+SMALL = ("from blender_manifold_addon.modeling import Sculpt\n"
+         "def build():\n"
+         "    s = Sculpt('Pair', levels=1, thickness_mm=2.0, mm_per_unit=20.0)\n"
+         "    low = s.feature('funnel', name='Low', segments=12, rings=2)\n"
+         "    high = s.feature('funnel', name='High', location=(0, 0, 2.5), segments=12,\n"
+         "                     rings=2, bottom_radius=1.5, top_radius=0.6)\n"
+         "    s.band(low, 'top', high, 'bottom', rows=2)\n"
+         "    return s.collection\n")
+
+
+def batch(*args, cwd=ROOT):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", *map(str, args)],
+                          cwd=cwd, env=env, capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("case,says", [
+    ("not a blend", "cannot open"),
+    ("raises at import", "ValueError: boom"),
+    ("exits in build", "SystemExit"),
+    ("set inf", "not a finite number"),
+    ("set 1e400", "not a finite number"),
+    ("set nan", "not a finite number"),
+    ("blend into a missing folder", "does not exist"),
+    ("levels above the sculpture's", "at most"),
+])
+def test_bad_input_is_one_error_line(tmp_path, case, says):
+    script = tmp_path / "pair.py"
+    script.write_text(SMALL)
+    blend = tmp_path / "x.blend"
+    blend.write_text("not a blend")
+    args = {
+        "not a blend": [blend],
+        "raises at import": [tmp_path / "boom.py"],
+        "exits in build": [tmp_path / "quits.py"],
+        "set inf": [script, "--set", "Low.segments=inf"],
+        "set 1e400": [script, "--set", "Low.segments=1e400"],
+        "set nan": [script, "--set", "Low.top_radius=nan"],
+        "blend into a missing folder": [script, "--blend", tmp_path / "no" / "x.blend"],
+        "levels above the sculpture's": [script, "--levels", 9],
+    }[case]
+    (tmp_path / "boom.py").write_text("raise ValueError('boom')\n")
+    (tmp_path / "quits.py").write_text("import sys\ndef build():\n    sys.exit(0)\n")
+    run = batch(*args, "--stl", tmp_path / "out.stl", "--quiet")
+    assert run.returncode == 2, run.stderr
+    assert "Traceback" not in run.stderr
+    errors = [line for line in run.stderr.splitlines() if line.startswith("error:")]
+    assert len(errors) == 1 and says in errors[0], run.stderr
+    assert not (tmp_path / "out.stl").exists()
+
+
+def test_the_json_gives_the_scale_and_the_sizes_in_millimetres(tmp_path):
+    script = tmp_path / "pair.py"
+    script.write_text(SMALL)
+    stl = tmp_path / "pair.stl"
+    run = batch(script, "--stl", stl, "--json", "--quiet")
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    k = report["mm_per_unit"]
+    assert k == 20.0
+    solid, mm = report["solid"], report["solid"]["mm"]
+    assert mm["volume"] == pytest.approx(solid["volume"] * k ** 3)
+    assert mm["thickness"] == pytest.approx(2.0, rel=1e-6)
+    # the STL is in millimetres: its bounding box is the one in mm
+    from blender_manifold_addon.core.io import read_stl
+    written = read_stl(stl).vertices
+    assert written.min(axis=0) == pytest.approx(mm["bbox"][0], rel=1e-5, abs=1e-4)
+    assert written.max(axis=0) == pytest.approx(mm["bbox"][1], rel=1e-5, abs=1e-4)
