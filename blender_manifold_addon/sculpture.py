@@ -87,7 +87,9 @@ class SculptureSettings(bpy.types.PropertyGroup):
                     "ports are anchored and follow them")
     #: the connector's mesh, kept so that a deleted connector comes back with its anchors
     connector_mesh: bpy.props.PointerProperty(type=bpy.types.Mesh)
-    result: bpy.props.PointerProperty(name="Result", type=bpy.types.Object)
+    result: bpy.props.PointerProperty(
+        name="Result", type=bpy.types.Object,
+        description="The printable solid of the last build (the build replaces its mesh)")
     last_build_ms: bpy.props.FloatProperty(name="Last Build (ms)", default=0.0)
     last_report: bpy.props.StringProperty(default="")
     last_error: bpy.props.StringProperty(default="")
@@ -119,6 +121,9 @@ def new(name="Sculpture", parent=None):
     (parent or bpy.context.scene.collection).children.link(coll)
     s = settings(coll)
     s.is_sculpture = True
+    units = bpy.context.scene.unit_settings
+    if units.system != "NONE" and units.scale_length != 1.0:
+        s.mm_per_unit = 1000.0 * units.scale_length  # the scale the artist set: its lengths print
     prefs = preferences()
     if prefs is not None:
         s.levels = prefs.subdivision_levels

@@ -93,7 +93,10 @@ class RimCurveOperator:
 
     @classmethod
     def poll(cls, context):
-        return curve_rim(context) is not None
+        if curve_rim(context) is None:
+            cls.poll_message_set("Select a rim or twisted rim, or its curve")
+            return False
+        return True
 
 
 class OBJECT_OT_manifold_edit_rim_curve(RimCurveOperator, bpy.types.Operator):
@@ -120,8 +123,12 @@ class OBJECT_OT_manifold_snap_rim_curve(RimCurveOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = curve_rim(context)
-        return obj is not None and rim_curve.curve_data(obj) is not None
+        if not super().poll(context):
+            return False
+        if rim_curve.curve_data(curve_rim(context)) is None:
+            cls.poll_message_set("The rim has no curve: Make Curve gives it one")
+            return False
+        return True
 
     def execute(self, context):
         obj = curve_rim(context)

@@ -108,8 +108,15 @@ class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
                                   f"{solid['faces']:,} faces")
         else:
             self.report({"WARNING"}, f"Built {coll.name}, but print checks failed: "
-                                     + "; ".join(solid.get("problems", [])))
+                                     + "; ".join(solid.get("problems", []))
+                                     + where_problem(coll))
         return {"FINISHED"}
+
+
+def where_problem(coll):
+    """Where Select Problem points on the artist's objects, as a sentence's end."""
+    problem = sculpture.settings(coll).last_problem
+    return f" (Select Problem shows it on {json.loads(problem)['object']})" if problem else ""
 
 
 # Blender keeps only pointers to dynamic enum strings: they must outlive the call

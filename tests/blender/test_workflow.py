@@ -3,6 +3,7 @@ Edit Mode, bad bridges, deleted objects, stale or failing results, other
 sculptures' features. Each test is one defect that once printed a traceback,
 wrote an untrue file or left Blender in an inconsistent mode."""
 
+import json
 from types import SimpleNamespace
 
 import bmesh
@@ -302,3 +303,42 @@ def test_each_example_menu_entry_tells_its_own_example(mods):
     items = load("operators.examples").EXAMPLE_ITEMS
     texts = {op.description(bpy.context, SimpleNamespace(example=name)) for name, _, _ in items}
     assert texts == {description for _, _, description in items} and len(texts) == len(items)
+
+
+@pytest.mark.parametrize("operator, reason", [
+    ("object.manifold_build", "Select an object of a sculpture"),
+    ("object.manifold_bridge", "Make a feature active"),
+    ("object.manifold_anchor_selected", "Select an object of a sculpture"),
+    ("object.manifold_select_problem", "Select an object of a sculpture"),
+    ("export_mesh.manifold_stl", "Select an object of a sculpture"),
+    ("object.manifold_edit_rim_curve", "Select a rim or twisted rim"),
+])
+def test_a_disabled_operator_says_why(mods, operator, reason):
+    category, name = operator.split(".")
+    with pytest.raises(RuntimeError, match=reason):
+        getattr(getattr(bpy.ops, category), name)()
+
+
+def test_connector_tools_outside_its_edit_mode_say_how_to_get_there(mods):
+    built(mods)
+    with pytest.raises(RuntimeError, match="Edit the sculpture's connector: select it and press Tab"):
+        bpy.ops.object.manifold_make_facet()
+
+
+def test_a_sculpture_in_a_scaled_metric_scene_prints_at_the_scenes_scale(mods):
+    units = bpy.context.scene.unit_settings
+    units.system, units.scale_length = "METRIC", 0.01  # a unit is a centimetre
+    assert mods[0].settings(mods[0].new("Scaled")).mm_per_unit == pytest.approx(10.0)
+    units.scale_length = 1.0  # Blender's default: the add-on's own default scale
+    assert mods[0].settings(mods[0].new("Plain")).mm_per_unit == 25.0
+
+
+def test_a_failed_print_check_says_where_select_problem_points(mods):
+    sculpture = mods[0]
+    ops = load("operators.sculpt")
+    coll, _, _ = built(mods)
+    sculpture.settings(coll).thickness_mm = 40.0
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    problem = sculpture.settings(coll).last_problem
+    assert problem and ops.where_problem(coll) == \
+        f" (Select Problem shows it on {json.loads(problem)['object']})"
