@@ -211,8 +211,9 @@ def write_anchors(mesh, vertices, feature_uid, port, fraction):
     mesh.update()
 
 
-def gather(collection, depsgraph):
-    """The sculpture's parts as one control mesh (``assembly.Assembly``)."""
+def gather(collection, depsgraph, weld=None):
+    """The sculpture's parts as one control mesh (``assembly.Assembly``);
+    ``weld`` overrides the sculpture's Merge Coinciding Borders."""
     s = settings(collection)
     feats = feature_objects(collection)
     ensure_uids(feats)
@@ -225,7 +226,8 @@ def gather(collection, depsgraph):
         conn = Part(s.connector.name, to_polymesh(s.connector.data, s.connector.matrix_world))
         anchors = read_anchors(s.connector.data)
     sym = group(s.symmetry, s.symmetry_order)
-    return combine(parts, conn, anchors, sym, weld_features=s.weld_features)
+    return combine(parts, conn, anchors, sym,
+                   weld_features=s.weld_features if weld is None else weld)
 
 
 def _digest(h, poly):

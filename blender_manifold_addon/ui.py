@@ -224,7 +224,7 @@ class VIEW3D_PT_manifold_connect(SculpturePanel, bpy.types.Panel):
             col.operator("object.manifold_make_facet", icon="FACESEL")
             return
         col.operator("object.manifold_bridge", icon="MOD_SIMPLEDEFORM")
-        col.operator("object.manifold_merge_features", icon="AUTOMERGE_ON")
+        col.operator("object.manifold_count_coinciding", icon="AUTOMERGE_ON")
         if features.kind_of(context.active_object) is None:
             layout.label(text="Select features to bridge their ports", icon="INFO")
         layout.label(text="Edit the connector to anchor or add facets", icon="INFO")

@@ -336,29 +336,29 @@ class OBJECT_OT_manifold_select_problem(SculptureOperator, bpy.types.Operator):
         return {"FINISHED"}
 
 
-class OBJECT_OT_manifold_merge_features(SculptureOperator, bpy.types.Operator):
-    bl_idname = "object.manifold_merge_features"
-    bl_label = "Merge Coinciding Borders"
-    bl_description = ("Weld the sculpture's features wherever their borders lie on top of "
-                      "each other, so modules placed edge to edge become one surface")
+class OBJECT_OT_manifold_count_coinciding(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_count_coinciding"
+    bl_label = "Count Coinciding Borders"
+    bl_description = ("Report how many feature border vertices lie on top of each other, "
+                      "which Merge Coinciding Borders welds into one surface")
+    bl_options = {"REGISTER"}
 
     def execute(self, context):
         coll = active_sculpture(context)
-        s = sculpture.settings(coll)
         try:
             with in_object_mode(context):  # the connector's edits reach its mesh
                 depsgraph = context.evaluated_depsgraph_get()
-                s.weld_features = False
-                apart = sculpture.gather(coll, depsgraph).mesh.n_vertices
-                s.weld_features = True
-                merged = apart - sculpture.gather(coll, depsgraph).mesh.n_vertices
+                apart, merged = (sculpture.gather(coll, depsgraph, weld=weld).mesh.n_vertices
+                                 for weld in (False, True))
         except AnchorError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
-        self.report({"INFO"}, f"{merged} border vertices of {coll.name} merged")
+        self.report({"INFO"}, f"{apart - merged} border vertices of {coll.name} coincide"
+                              + ("" if sculpture.settings(coll).weld_features else
+                                 ": tick Merge Coinciding Borders to weld them"))
         return {"FINISHED"}
 
 
-classes = (OBJECT_OT_manifold_sculpture_new, OBJECT_OT_manifold_merge_features, OBJECT_OT_manifold_build,
+classes = (OBJECT_OT_manifold_sculpture_new, OBJECT_OT_manifold_count_coinciding, OBJECT_OT_manifold_build,
            OBJECT_OT_manifold_bridge, OBJECT_OT_manifold_anchor, OBJECT_OT_manifold_facet,
            OBJECT_OT_manifold_select_problem)

@@ -183,7 +183,9 @@ def test_merge_coinciding_borders_joins_modules_into_one_surface(mods):
     sculpture.settings(coll).levels = 1
     apart = sculpture.build(coll).report
     assert apart["components"] == 2
-    assert bpy.ops.object.manifold_merge_features() == {"FINISHED"}
+    assert bpy.ops.object.manifold_count_coinciding() == {"FINISHED"}
+    assert not sculpture.settings(coll).weld_features  # counting changes nothing
+    sculpture.settings(coll).weld_features = True
     merged = sculpture.build(coll).report
     assert (merged["components"], merged["borders"], merged["euler"]) == (1, 2, 0)
     assert merged["vertices"] == apart["vertices"] - 10

@@ -140,7 +140,7 @@ def test_every_panel_draws_a_built_sculpture(ui, mods):
     assert f"Last build: {s.last_build_ms:,.0f} ms" in texts(logs["Sculpture"])
 
     assert operators(logs["Connect"]) == ["object.manifold_bridge",
-                                          "object.manifold_merge_features"]
+                                          "object.manifold_count_coinciding"]
     topology = texts(logs["Topology"])
     assert "Two-sided" in topology and "Solid" in topology
     assert texts(logs["Print Checks"])[:2] == ["Printable", "Yes"]

@@ -80,7 +80,7 @@ def test_a_build_of_an_edited_connector_refuses_outside_the_operator(mods):
     bpy.ops.object.mode_set(mode="OBJECT")
 
 
-def test_build_and_merge_in_connector_edit_mode_take_the_edits_in(mods):
+def test_build_and_count_in_connector_edit_mode_take_the_edits_in(mods):
     sculpture = mods[0]
     coll, _, _ = built(mods)
     conn = sculpture.settings(coll).connector
@@ -93,7 +93,7 @@ def test_build_and_merge_in_connector_edit_mode_take_the_edits_in(mods):
     assert conn.mode == "EDIT"
     report = load("ui").report_of(coll)
     assert report["faces"] == 2 * 12 * 2 + faces - 1  # two funnels' faces, the band's less one
-    assert bpy.ops.object.manifold_merge_features() == {"FINISHED"}
+    assert bpy.ops.object.manifold_count_coinciding() == {"FINISHED"}
     assert conn.mode == "EDIT"
     bpy.ops.object.mode_set(mode="OBJECT")
 
