@@ -36,6 +36,7 @@ NAMES = (
     "dyck_ring_5",
     "dyck_ring_7",
     "dyck_spiral",
+    "dyck_disk4_same_side",
     "dyck_tetrahedral",
     "dyck_octahedral",
     "dyck_cube",

@@ -18,7 +18,7 @@ BODY_DIAGONAL = rotation((1, 1, 1), 2 * np.pi / 3)
 
 def generators(name):
     """Matrices that generate the group ``name``: C1, Ci, Cs (mirror in the
-    yz plane), Cn, Cnv, Cnh, Dn, Dnh, T, Td, Th, O, Oh."""
+    yz plane), Cn, Cnv, Cnh, Dn, Dnh, Dnd, T, Td, Th, O, Oh."""
     if name == "Ci":
         return [INVERSION]
     if name == "Cs":
@@ -29,7 +29,7 @@ def generators(name):
                   "Oh": cubic["O"] + [INVERSION]})
     if name in cubic:
         return cubic[name]
-    match = re.fullmatch(r"([CD])([1-9][0-9]*)([vh]?)", name)
+    match = re.fullmatch(r"([CD])([1-9][0-9]*)([vhd]?)", name)
     if not match:
         raise ValueError(f"unknown point group {name!r}")
     kind, n, extra = match.group(1), int(match.group(2)), match.group(3)
@@ -40,6 +40,10 @@ def generators(name):
         out.append(mirror((0, 1, 0)))
     if extra == "h":
         out.append(HORIZONTAL)
+    if extra == "d":
+        # the mirrors halfway between the two-fold axes
+        half = np.pi / (2 * n)
+        out.append(mirror((-np.sin(half), np.cos(half), 0)))
     return out
 
 
