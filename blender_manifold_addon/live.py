@@ -199,8 +199,21 @@ def on_depsgraph_update(scene, depsgraph):
     schedule(dirty_sculptures(objects, collections))
 
 
+@persistent
+def on_load(*_):
+    """A loaded sculpture changed since its last build when what it is now is not
+    what its result was built from (the notes of the session it was saved in are
+    gone); an unbuilt one has nothing to be out of date."""
+    for coll in bpy.data.collections:
+        if sculpture.is_sculpture(coll) and sculpture.settings(coll).last_report and (
+                sculpture.connector_in_edit_mode(coll)
+                or sculpture.fingerprint(coll) != sculpture.settings(coll).built_from):
+            _changed.add(coll.session_uid)
+
+
 HANDLERS = ((bpy.app.handlers.depsgraph_update_post, on_depsgraph_update),
-            (bpy.app.handlers.load_post, subscribe))
+            (bpy.app.handlers.load_post, subscribe),
+            (bpy.app.handlers.load_post, on_load))
 
 
 def register():

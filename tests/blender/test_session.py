@@ -7,8 +7,8 @@ step that
 - nothing printed a traceback or a handler error (``no_errors_printed``),
 - an export without Export Anyway wrote only a current solid that passed its
   checks (rebuilt here with the core, from what the sculpture is now),
-- the Print Checks panel never says printable when the last build failed or
-  the sculpture changed since,
+- every panel draws, and Print Checks never says printable when the last
+  build failed or the sculpture changed since,
 - no object is in Edit Mode while the context is in Object Mode.
 
 Objects are picked by name each step: a reload makes every reference stale.
@@ -170,7 +170,8 @@ class Session(RuleBasedStateMachine):
         self.select(obj)
         bpy.ops.object.mode_set(mode="EDIT")
         bm = bmesh.from_edit_mesh(obj.data)
-        for vert in bm.verts:  # a feature's own mesh is empty: its geometry is generated
+        bm.verts.new((0.0, 0.0, 0.0))  # a feature's own mesh: its geometry is generated
+        for vert in bm.verts:
             vert.co.x += 0.1
         bmesh.update_edit_mesh(obj.data)
         bpy.context.view_layer.update()
@@ -208,6 +209,7 @@ class Session(RuleBasedStateMachine):
         if coll is not None:
             s = self.sculpture.settings(coll)
             s.symmetry, s.symmetry_order = group, order
+            self.live.on_settings_change()  # what the message bus calls in a window
 
     @rule(which=st.integers(0, 200))
     def delete(self, which):
@@ -268,6 +270,12 @@ class Session(RuleBasedStateMachine):
             assert [o.name for o in bpy.data.objects if o.mode == "EDIT"] == []
 
     @invariant()
+    def every_panel_draws(self):
+        for panel in self.ui.classes:
+            if not hasattr(panel, "poll") or panel.poll(bpy.context):
+                draw(panel)
+
+    @invariant()
     def checks_never_claim_an_unchecked_printable(self):
         for coll in self.sculptures():
             s = self.sculpture.settings(coll)
@@ -285,6 +293,9 @@ class Session(RuleBasedStateMachine):
             s = self.sculpture.settings(coll)
             if s.last_error or self.live.changed_since_build(coll):
                 assert "Yes" not in shown
+            if "Yes" in shown:  # what it calls printable is what was built and checked
+                assert bpy.context.mode != "OBJECT" or \
+                    self.sculpture.fingerprint(coll) == s.built_from
 
 
 def test_a_random_session_never_breaks(empty_scene, no_errors_printed, tmp_path):

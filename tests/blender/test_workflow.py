@@ -342,3 +342,20 @@ def test_a_failed_print_check_says_where_select_problem_points(mods):
     problem = sculpture.settings(coll).last_problem
     assert problem and ops.where_problem(coll) == \
         f" (Select Problem shows it on {json.loads(problem)['object']})"
+
+
+def test_a_reloaded_file_knows_which_results_are_out_of_date(mods, tmp_path):
+    sculpture, _, features, _ = mods
+    ui = load("ui")
+    path = str(tmp_path / "two.blend")
+    built(mods)
+    stale, _, _ = tube(mods)  # a second sculpture, "Tube.001", changed after its build
+    sculpture.build(stale)
+    features.set_params(sculpture.feature_objects(stale)[0], {"top_radius": 1.1})
+    assert bpy.ops.wm.save_as_mainfile(filepath=path) == {"FINISHED"}
+    assert bpy.ops.wm.open_mainfile(filepath=path) == {"FINISHED"}
+    for name, printable in (("Tube", "Yes"), ("Tube.001", "Not checked")):
+        coll = bpy.data.collections[name]
+        select(sculpture.feature_objects(coll)[0])
+        shown = texts(draw(ui.VIEW3D_PT_manifold_checks))
+        assert shown[shown.index("Printable") + 1] == printable
