@@ -1,6 +1,8 @@
-"""Render the feature palette into docs/features/ and write docs/features.md.
+"""Render the feature palette into docs/features/ and write docs/features.md, and
+the README's first-sculpture walkthrough into docs/walkthrough/.
 
     .venv/bin/python scripts/render_docs.py        (or: python3.11 dev.py docs)
+    .venv/bin/python scripts/render_docs.py walkthrough      (only the walkthrough)
 
 Each kind is built at its defaults into a printable test piece (3 levels, the kind's
 test wall), rendered headless with Workbench, and listed with
@@ -16,7 +18,8 @@ sys.path.insert(0, str(ROOT))
 
 import bpy  # noqa: E402
 
-from blender_manifold_addon import features, render  # noqa: E402
+import blender_manifold_addon  # noqa: E402
+from blender_manifold_addon import features, render, sculpture  # noqa: E402
 from blender_manifold_addon.blender_mesh import evaluated_feature, write_polymesh  # noqa: E402
 from blender_manifold_addon.core.pipeline import build  # noqa: E402
 from blender_manifold_addon.generators import KINDS  # noqa: E402
@@ -72,5 +75,50 @@ def main():
     (OUT / "features.md").write_text("\n".join(page))
 
 
+CONNECTOR = (0.30, 0.55, 0.80, 1.0)
+
+
+def _picture(objects, name):
+    render.render(objects, OUT / "walkthrough" / name, size=(480, 360))
+    print(f"rendered walkthrough/{name}", flush=True)
+
+
+def walkthrough():
+    """The README's first sculpture, made with the add-on's own operators as the
+    sidebar's buttons run them: two funnels, New Sculpture, Bridge Ports, Build,
+    Export; a picture after each step that changes the scene."""
+    (OUT / "walkthrough").mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    blender_manifold_addon.register()
+    try:
+        for z in (0.0, 2.5):
+            bpy.context.scene.cursor.location = (0.0, 0.0, z)
+            bpy.ops.object.manifold_add_funnel(segments=12, rings=2)
+        high = bpy.context.active_object
+        features.set_params(high, {"bottom_radius": 1.5, "top_radius": 0.6})
+        low = next(o for o in bpy.data.objects if o is not high)
+        for obj in (low, high):
+            obj.color = CLAY
+        _picture([low, high], "1-features.png")
+        low.select_set(True)
+        bpy.ops.object.manifold_sculpture_new(name="First")
+        coll = bpy.data.collections["First"]
+        sculpture.settings(coll).mm_per_unit = 20.0
+        bpy.ops.object.manifold_bridge(port_a="top", port_b="bottom")
+        connector = sculpture.settings(coll).connector
+        connector.color = CONNECTOR
+        _picture([low, high, connector], "2-bridge.png")
+        bpy.ops.object.manifold_build()
+        solid = sculpture.settings(coll).result
+        solid.color = CLAY
+        for poly in solid.data.polygons:
+            poly.use_smooth = True
+        _picture([solid], "3-solid.png")
+    finally:
+        blender_manifold_addon.unregister()
+
+
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:] != ["walkthrough"]:
+        main()
+    walkthrough()
