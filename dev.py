@@ -21,6 +21,8 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
@@ -96,11 +98,17 @@ def build(python):
 
 
 def pytest_run(python, args, env, report):
-    """Run pytest; return (passed, failed, skipped) as its JUnit report counts them."""
-    code = subprocess.run([str(python), "-m", "pytest", *args, f"--junitxml={report}"], cwd=ROOT, env=env).returncode
+    """Run pytest, its output into a log; return (log, (passed, failed, skipped), seconds),
+    the counts as its JUnit report gives them."""
+    start = time.monotonic()
+    with tempfile.TemporaryFile("w+") as log:
+        code = subprocess.run([str(python), "-m", "pytest", *args, f"--junitxml={report}"], cwd=ROOT, env=env,
+                              stdout=log, stderr=subprocess.STDOUT).returncode
+        log.seek(0)
+        text = log.read()
+    seconds = time.monotonic() - start
     if not report.exists():
-        print(f"pytest exited with {code} and wrote no report", flush=True)
-        return 0, 1, 0
+        return text + f"pytest exited with {code} and wrote no report\n", (0, 1, 0), seconds
     suites = ElementTree.parse(report).getroot().iter("testsuite")
     tests = failed = skipped = 0
     for suite in suites:
@@ -110,12 +118,12 @@ def pytest_run(python, args, env, report):
     passed = tests - failed - skipped
     if code != 0 and failed == 0:
         # Exit 5 is "no tests collected"; any other non-zero exit is a failure too.
-        print(f"pytest exited with {code}: counted as a failure", flush=True)
+        text += f"pytest exited with {code}: counted as a failure\n"
         failed = 1
     elif passed == 0 and failed == 0:
-        print("no test ran: counted as a failure", flush=True)
+        text += "no test ran: counted as a failure\n"
         failed = 1
-    return passed, failed, skipped
+    return text, (passed, failed, skipped), seconds
 
 
 def cmd_setup(_args):
@@ -133,19 +141,24 @@ def cmd_test(_args):
     # The install tests install these very zips, on every Blender version.
     env = os.environ | {"MANIFOLD_DIST": str(DIST)}
     core = ["tests", "--ignore=tests/blender"]
+    # longest first, so that the runs share the cores evenly
     runs = [
-        ("core and package tests on numpy 1.26 (no Blender needed)", python["5.0"], core),
-        ("core and package tests on Python 3.13 and numpy 2", python["5.3"], core),
         *((f"integration tests on Blender {name}", python[name], ["tests/blender"])
           for name in ("4.2 LTS", "5.2 LTS", "5.3")),
         *((f"install, feature and example tests on Blender {name}", python[name], SMOKE)
           for name in ("4.5 LTS", "5.0")),
+        ("core and package tests on numpy 1.26 (no Blender needed)", python["5.0"], core),
+        ("core and package tests on Python 3.13 and numpy 2", python["5.3"], core),
     ]
+    step(f"{len(runs)} pytest runs, {args.jobs} at a time; each one's output follows when it ends")
     totals = [0, 0, 0]
-    with tempfile.TemporaryDirectory() as reports:
-        for index, (title, python, args) in enumerate(runs):
-            step(title)
-            counts = pytest_run(python, args, env, Path(reports) / f"run{index}.xml")
+    with tempfile.TemporaryDirectory() as reports, ThreadPoolExecutor(args.jobs) as pool:
+        pending = [pool.submit(pytest_run, python, run_args, env, Path(reports) / f"run{index}.xml")
+                   for index, (_, python, run_args) in enumerate(runs)]
+        for (title, *_), future in zip(runs, pending):
+            log, counts, seconds = future.result()
+            step(f"{title}: {counts[0]} passed, {counts[1]} failed, {counts[2]} skipped in {seconds:.0f} s")
+            print(log, flush=True)
             totals = [t + c for t, c in zip(totals, counts)]
     passed, failed, skipped = totals
     print(f"total: {passed} passed, {failed} failed, {skipped} skipped", flush=True)
@@ -196,7 +209,10 @@ def main():
         sys.exit(f"run dev.py with Python 3.11 (the bpy wheels are built for it), not {sys.version.split()[0]}")
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest="command", required=True)
-    commands.add_parser("test", help="set up every venv, build the zips, run every test").set_defaults(fn=cmd_test)
+    test = commands.add_parser("test", help="set up every venv, build the zips, run every test")
+    test.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                      help="pytest runs at a time (default: one per core)")
+    test.set_defaults(fn=cmd_test)
     example = commands.add_parser("example", help="build the sample sculptures into out/")
     example.add_argument("names", nargs="*", help="example sculptures (see batch --list-examples) or samples in "
                          "examples/ without .obj (default: all)")
