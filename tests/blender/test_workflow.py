@@ -359,3 +359,12 @@ def test_a_reloaded_file_knows_which_results_are_out_of_date(mods, tmp_path):
         select(sculpture.feature_objects(coll)[0])
         shown = texts(draw(ui.VIEW3D_PT_manifold_checks))
         assert shown[shown.index("Printable") + 1] == printable
+
+
+def test_adding_an_example_from_edit_mode_leaves_edit_mode_first(mods):
+    sculpture = mods[0]
+    coll, _, _ = built(mods)
+    edit(sculpture.settings(coll).connector)
+    assert bpy.ops.object.manifold_add_example(example="moebius_rim_sculpture",
+                                               build=False) == {"FINISHED"}
+    assert bpy.context.mode == "OBJECT" and modes() == {}
