@@ -1,6 +1,6 @@
 """Dyck's disk (section 8) and its 4-stub variant (section 9): a flat
-circular disk with square holes, a tubular stub rising from each hole, up or
-down, that turns from the hole's square ring into a circle.
+circular disk with round holes, a tubular stub rising from each hole, up or
+down, that ends in a circle.
 
 Construction: a square domain (a, b) in [-1, 1]² cut into blocks (margins,
 holes, gaps between holes), every block ``segments`` quads a side, mapped to
@@ -60,7 +60,8 @@ def disk_point(m, a, b, p):
 def stub_position(sheet, hole, up):
     """A stub on ``hole``: the ring at v = 0, a circle of the stub radius
     around the hole's centre at v = 1, the stub length above (or below) the
-    disk. The shape turns round fast at first so it leaves the disk upright."""
+    disk. It rises fastest at the disk, so its first row is tall and the
+    bend into the disk is wide (a tight bend would fold when thickened)."""
     def position(m, u, v, p):
         t = 4.0 * u
         x, y, _ = sheet.hole_point(m, hole, t, p)
@@ -68,7 +69,7 @@ def stub_position(sheet, hole, up):
         radius = hole_size(m, p) * p["disk_radius"]
         angle = sheet.ring_angle(m, t)
         w = v * (2.0 - v)
-        height = p["stub_length"] * v
+        height = p["stub_length"] * w
         return (m.mix(x, cx + radius * m.cos(angle), w), m.mix(y, cy + radius * m.sin(angle), w),
                 height if up else -height)
     return position

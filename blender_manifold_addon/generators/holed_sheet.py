@@ -1,4 +1,4 @@
-"""A sheet with square holes, made of rectangular patches that weld.
+"""A sheet with round holes, made of rectangular patches that weld.
 
 The sheet is a grid of ``columns`` × ``rows`` blocks, every block ``k``
 quads a side (``k`` is a COUNT parameter); some blocks are holes. Each row of
@@ -11,6 +11,12 @@ without changing any count) and a map from (a, b) to space. ``hole_point``
 walks a hole's border ring with the very same formulas, so a tube whose
 first row is that ring welds to the sheet vertex for vertex.
 
+A hole is a block left out, but its ring is not left square: each ring
+vertex moves in (a, b) straight towards the block's centre onto the ellipse
+inscribed in the block (a circle when the block is square), and every other
+vertex stays where the grid puts it. The move only pulls ring vertices
+inwards, so no quad around a hole turns over.
+
 With ``periodic`` the a direction wraps around (a tube of blocks): block
 edge ``columns`` is edge 0 one period on, and runs may cross the seam.
 """
@@ -20,6 +26,8 @@ from dataclasses import dataclass
 from .feature import Patch, Side
 
 ALL_SIDES = ("u0", "u1", "v0", "v1")
+#: how near (in blocks along a run, or in v) a vertex counts as on a ring
+ON_RING = 1e-3
 
 
 @dataclass(frozen=True)
@@ -79,11 +87,50 @@ class HoledSheet:
         return out
 
     def _position(self, row, first, blocks):
+        rings = self._rings(row, first, blocks)
+
         def position(m, u, v, p):
-            a = self._across(m, self.column_edges(m, p), first, blocks, u * blocks)
+            t = u * blocks
+            a = self._across(m, self.column_edges(m, p), first, blocks, t)
             b = self._across(m, self.row_edges(m, p), row, 1, v)
+            for hole, on in rings:
+                a, b = self._round(m, hole, a, b, p, on(m, t, v))
             return self.point(m, a, b, p)
         return position
+
+    def _rings(self, row, first, blocks):
+        """The holes whose rings touch a run, each with on(m, t, v): 1 on
+        that ring, else 0 (``t`` in blocks along the run, ``v`` across).
+        In a periodic sheet a hole is also met a period on or back."""
+        shifts = (-self.columns, 0, self.columns) if self.periodic else (0,)
+        out = []
+        for c, r in sorted(self.holes, key=lambda h: (h[1], h[0])):
+            pieces = []
+            for lo in (c - first + k for k in shifts):
+                if r == row and lo in (-1, blocks):
+                    pieces.append((max(lo, 0), max(lo, 0), None))
+                elif abs(r - row) == 1 and -1 <= lo <= blocks:
+                    pieces.append((max(lo, 0), min(lo + 1, blocks), float(r > row)))
+            if pieces:
+                out.append(((c, r), lambda m, t, v, pieces=pieces:
+                            sum(_within(m, t, lo, hi) * (1.0 if side is None else
+                                                         _within(m, v, side, side))
+                                for lo, hi, side in pieces)))
+        return out
+
+    def _round(self, m, hole, a, b, p, on):
+        """(a, b) moved, where ``on`` is 1, from the border of ``hole``'s
+        block straight towards its centre onto the inscribed ellipse."""
+        c, r = hole
+        ce, re = self.column_edges(m, p), self.row_edges(m, p)
+        half_a, half_b = 0.5 * (ce[c + 1] - ce[c]), 0.5 * (re[r + 1] - re[r])
+        da, db = a - (ce[c] + half_a), b - (re[r] + half_b)
+        if self.periodic:
+            period = ce[-1] - ce[0]
+            da = m.mod(da + 0.5 * period, period) - 0.5 * period
+        x, y = da / half_a, db / half_b
+        shrink = on * (1.0 / m.sqrt(x * x + y * y) - 1.0)
+        return a + da * shrink, b + db * shrink
 
     def hole_point(self, m, hole, t, p):
         """The point at ``t`` (0..4, one unit a side) along a hole's ring:
@@ -93,8 +140,9 @@ class HoledSheet:
         ce, re = self.column_edges(m, p), self.row_edges(m, p)
         da = m.clamp(t, 0.0, 1.0) - m.clamp(t - 2.0, 0.0, 1.0)
         db = m.clamp(t - 1.0, 0.0, 1.0) - m.clamp(t - 3.0, 0.0, 1.0)
-        return self.point(m, ce[c] + (ce[c + 1] - ce[c]) * da,
-                          re[r] + (re[r + 1] - re[r]) * db, p)
+        a, b = self._round(m, hole, ce[c] + (ce[c + 1] - ce[c]) * da,
+                           re[r] + (re[r + 1] - re[r]) * db, p, 1.0)
+        return self.point(m, a, b, p)
 
     @staticmethod
     def ring_angle(m, t):
@@ -130,3 +178,8 @@ class HoledSheet:
         runs = self.runs()
         assert runs[0][2] == runs[-1][2] == self.columns, "holes in the first or last row"
         return (Side(0, "v0"),), (Side(len(runs) - 1, "v1"),)
+
+
+def _within(m, x, lo, hi):
+    """1 where lo <= x <= hi (give or take ON_RING), else 0."""
+    return m.less(lo - ON_RING, x) * m.less(x, hi + ON_RING)
