@@ -110,7 +110,7 @@ class Ours:
         assembly = sculpture.gather(self.coll, depsgraph)
         out["gather"] = lap()
         result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
-                            even=s.even, keep_corners=s.keep_corners)
+                            even=s.even, keep_corners=s.keep_corners, plan=sculpture.plan_of(self.coll))
         lap()
         out.update({k: result.timings[k] for k in ("validate", "subdivide", "thicken", "check")})
         mesh = write_polymesh(result.solid.mesh, "stage timing")

@@ -63,8 +63,9 @@ def scale(run):
 
 class Ours:
     def __init__(self, case):
-        from blender_manifold_addon.core import pipeline
+        from blender_manifold_addon.core import memo, pipeline
         self.pipeline, self.mesh, self.runs = pipeline, control_mesh(case), 0
+        self.plan = memo.Recent(2)  # this case's build plan, as a sculpture keeps one
 
     def run(self, levels, check=True, cold=False):
         from blender_manifold_addon.core.mesh import PolyMesh
@@ -72,8 +73,8 @@ class Ours:
         mesh = PolyMesh(self.mesh.vertices * scale(self.runs), self.mesh.corner_verts,
                         self.mesh.face_offsets)
         if cold:
-            self.pipeline.recent.clear()
-        result = self.pipeline.build(mesh, levels, THICKNESS, check=check)
+            self.plan.clear()
+        result = self.pipeline.build(mesh, levels, THICKNESS, check=check, plan=self.plan)
         t = result.timings
         return {"build": t["validate"] + t["subdivide"] + t["thicken"],
                 "check": t.get("check", 0.0), "faces": result.solid.mesh.n_faces,

@@ -16,11 +16,13 @@ from dataclasses import dataclass
 
 import bpy
 import numpy as np
+from bpy.app.handlers import persistent
 
 from . import features
 from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
 from .blender_mesh import evaluated_feature, to_polymesh, write_polymesh
+from .core import memo
 from .core.errors import MeshError
 from .core.mesh import PolyMesh
 from .core.pipeline import build as core_build
@@ -31,6 +33,22 @@ UID_PROPERTY = "bma_uid"
 ANCHOR_FEATURE = "bma_anchor_feature"
 ANCHOR_PORT = "bma_anchor_port"
 ANCHOR_FRACTION = "bma_anchor_fraction"
+
+
+#: each sculpture's build plan (what its faces decide, kept for its next
+#: build), by Collection.session_uid; dropped on file load and unregister
+_plans = {}
+#: bytes a plan may keep: two level-4 live sculptures' worth
+PLAN_BYTES = 512 * 2 ** 20
+
+
+def plan_of(collection):
+    return _plans.setdefault(collection.session_uid, memo.Recent(2, PLAN_BYTES))
+
+
+@persistent
+def forget_plans(*_):
+    _plans.clear()
 
 
 #: the settings a build reads (the status properties it writes are left out)
@@ -296,7 +314,8 @@ def build(collection, depsgraph=None, progress=None, max_faces=None):
                             f"press Build, or lower its levels"))
     try:
         result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
-                            even=s.even, keep_corners=s.keep_corners, progress=progress)
+                            even=s.even, keep_corners=s.keep_corners, plan=plan_of(collection),
+                            progress=progress)
     except MeshError as err:
         _fail(s, _locate(err, assembly))
     report = result.as_dict()
@@ -444,7 +463,10 @@ classes = (SculptureSettings,)
 
 def register():
     bpy.types.Collection.manifold_sculpture = bpy.props.PointerProperty(type=SculptureSettings)
+    bpy.app.handlers.load_post.append(forget_plans)
 
 
 def unregister():
+    bpy.app.handlers.load_post.remove(forget_plans)
+    forget_plans()
     del bpy.types.Collection.manifold_sculpture

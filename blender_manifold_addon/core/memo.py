@@ -12,17 +12,23 @@ its face arrays (the root), and ``cached`` hangs derived results on an
 object of that entry, keyed by the identity of the inputs (which are
 themselves cached, so identity stands for content). Cached arrays are made
 read-only: a consumer that wrote into one would corrupt every later build,
-so it fails at once instead."""
+so it fails at once instead.
+
+A ``Recent`` is a build plan's store and belongs to whoever rebuilds: each
+sculpture in Blender has its own, a one-off build none, so several live
+sculptures never evict each other and nothing outlives its owner."""
 
 import numpy as np
 
 
 class Recent:
     """The last ``size`` values stored under keys that are tuples of arrays
-    (compared by content) and plain values."""
+    (compared by content) and plain values; with ``max_bytes``, the oldest
+    are dropped while everything kept (derived arrays included) is larger."""
 
-    def __init__(self, size=2):
+    def __init__(self, size: int = 2, max_bytes: int | None = None):
         self.size = size
+        self.max_bytes = max_bytes
         self.entries = []
 
     def get(self, key):
@@ -36,6 +42,17 @@ class Recent:
         key = tuple(frozen(np.array(k)) if isinstance(k, np.ndarray) else k for k in key)
         self.entries = [(key, value)] + [e for e in self.entries if not _same_key(e[0], key)]
         del self.entries[self.size:]
+
+    def trim(self):
+        """Keep within ``max_bytes``; called after a build, when the derived
+        arrays hang on the entries (an entry larger than the bound is dropped
+        too: the next build is then a cold one)."""
+        while self.max_bytes is not None and self.entries and self.nbytes() > self.max_bytes:
+            self.entries.pop()
+
+    def nbytes(self) -> int:
+        seen = set()
+        return sum(nbytes(k, seen) + nbytes(v, seen) for k, v in self.entries)
 
     def clear(self):
         self.entries = []
@@ -63,6 +80,22 @@ def cached(owner, name, inputs, compute):
     # the inputs are held, so their ids cannot be reused by new objects
     store[name] = (tuple(inputs), result)
     return result
+
+
+def nbytes(value, seen: set) -> int:
+    """Bytes of the arrays in ``value`` (as ``frozen`` walks it, plus what
+    ``cached`` hung on it), each array counted once across ``seen``."""
+    if id(value) in seen:
+        return 0
+    seen.add(id(value))
+    if isinstance(value, np.ndarray):
+        return value.nbytes
+    if isinstance(value, dict):
+        return sum(nbytes(v, seen) for v in value.values())
+    if isinstance(value, (tuple, list)):
+        return sum(nbytes(v, seen) for v in value)
+    names = list(getattr(value, "__dict__", {})) + list(getattr(type(value), "__slots__", ()))
+    return sum(nbytes(getattr(value, n), seen) for n in names if hasattr(value, n))
 
 
 def frozen(value):

@@ -59,16 +59,12 @@ class Connectivity:
     corner_verts: np.ndarray
 
 
-#: the faces of the last control meshes built
-recent = memo.Recent(2)
-
-
-def connectivity(mesh):
+def connectivity(mesh, plan: memo.Recent):
     """Validate ``mesh`` and return it without unused vertices, with its
-    ``Connectivity``. Faces seen in a recent build are not analysed again:
-    only the checks that depend on the positions run."""
+    ``Connectivity``. Faces that ``plan`` holds from a recent build are not
+    analysed again: only the checks that depend on the positions run."""
     key = (mesh.n_vertices, mesh.corner_verts, mesh.face_offsets)
-    known = recent.get(key)
+    known = plan.get(key)
     if known is None:
         # its own face arrays: the cache freezes them
         mesh = PolyMesh(mesh.vertices, mesh.corner_verts.copy(), mesh.face_offsets.copy())
@@ -79,7 +75,7 @@ def connectivity(mesh):
             mesh = mesh.without_unused()
             he, sides = validate(mesh)
         known = memo.frozen(Connectivity(he, sides, classify(he), unused, mesh.corner_verts))
-        recent.put(key, known)
+        plan.put(key, known)
         return mesh, known
     validate_positions(mesh)
     if known.unused.size:
@@ -118,13 +114,15 @@ def thickness_problem(thickness: float) -> str | None:
 
 def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, even=True,
           keep_corners=False, creases=None, check=True, intersections=True,
-          min_wall: float = MIN_WALL, memory: int | None = None, progress=None) -> Build:
+          min_wall: float = MIN_WALL, memory: int | None = None, plan: memo.Recent | None = None,
+          progress=None) -> Build:
     """Run the pipeline on a ``PolyMesh``. ``thickness=None`` stops after
     subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``; a wall
     under ``min_wall`` times ``thickness`` fails the checks. A build that
     would need more than ``memory`` bytes (default: the memory available) is
-    refused before it starts (``budget``). Raises a ``MeshError`` subclass on
-    bad input."""
+    refused before it starts (``budget``). ``plan`` keeps what the faces
+    decide for the caller's next build of the same faces (``memo``); without
+    one nothing is kept. Raises a ``MeshError`` subclass on bad input."""
     timings = {}
     clock = time.perf_counter()
 
@@ -136,7 +134,8 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
 
     if progress:
         progress("validating", 0.0)
-    mesh, known = connectivity(mesh)
+    plan = memo.Recent(1) if plan is None else plan
+    mesh, known = connectivity(mesh, plan)
     he, sides, topology = known.he, known.sides, known.topology
     budget.check(mesh, levels, thickness is not None, memory)
     lap("validate")
@@ -151,6 +150,7 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
     lap("subdivide")
     result = Build(topology, surface, timings=timings)
     if thickness is None:
+        plan.trim()
         return result
     problem = thickness_problem(thickness)
     if problem:
@@ -170,6 +170,7 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
                                     intersections=intersections, min_wall=min_wall,
                                     progress=check_progress)
         lap("check")
+    plan.trim()
     if progress:
         progress("done", 1.0)
     return result

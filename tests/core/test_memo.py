@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from blender_manifold_addon.core import errors, memo, pipeline
+from blender_manifold_addon.core import errors, memo
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
 
@@ -26,9 +26,9 @@ def moved(mesh, rng, amount=1e-3):
                     mesh.corner_verts.copy(), mesh.face_offsets.copy())
 
 
-def cold(mesh, levels):
-    pipeline.recent.clear()
-    return build(mesh, levels, THIN)
+def cold(mesh, levels, **options):
+    """A build from nothing: no plan, nothing kept."""
+    return build(mesh, levels, THIN, **options)
 
 
 def assert_same(a, b):
@@ -45,19 +45,21 @@ def assert_same(a, b):
 @given(any_surfaces(), st.integers(1, 2), st.data())
 def test_a_build_that_reuses_the_faces_equals_one_from_nothing(surface, levels, data):
     rng = np.random.default_rng(data.draw(st.integers(0, 2 ** 32 - 1)))
-    first = cold(surface.mesh, levels)
+    plan = memo.Recent(2)
+    first = build(surface.mesh, levels, THIN, plan=plan)
     # the next mesh: the same faces moved, or some of them wound the other way
     flips = data.draw(face_flips(surface.mesh.n_faces))
     mesh = moved(surface.mesh.flipped(flips), rng)
-    warm = build(mesh, levels, THIN)
+    warm = build(mesh, levels, THIN, plan=plan)
     assert (warm.surface.he is first.surface.he) == (not flips.any())
     assert_same(warm, cold(mesh, levels))
 
 
 def test_moved_vertices_reuse_every_level_and_the_solid_faces():
     mesh = surfaces.twisted_ring(1, around=24).mesh
-    a = cold(mesh, 2)
-    b = build(moved(mesh, np.random.default_rng(1)), 2, THIN)
+    plan = memo.Recent(2)
+    a = build(mesh, 2, THIN, plan=plan)
+    b = build(moved(mesh, np.random.default_rng(1)), 2, THIN, plan=plan)
     assert b.surface.he is a.surface.he
     assert b.solid.mesh.corner_verts is a.solid.mesh.corner_verts
     assert b.topology is a.topology
@@ -69,8 +71,9 @@ def test_same_counts_other_faces_are_analysed_afresh():
     annulus = surfaces.twisted_ring(0, around=24).mesh
     band = surfaces.twisted_ring(1, around=24).mesh
     assert (annulus.n_vertices, annulus.n_faces) == (band.n_vertices, band.n_faces)
-    first = cold(annulus, 1)
-    warm = build(band, 1, THIN)
+    plan = memo.Recent(2)
+    first = build(annulus, 1, THIN, plan=plan)
+    warm = build(band, 1, THIN, plan=plan)
     assert warm.surface.he is not first.surface.he
     assert (warm.topology.components[0].sides, warm.topology.components[0].borders) == (1, 1)
     assert_same(warm, cold(band, 1))
@@ -82,16 +85,16 @@ def test_same_counts_other_faces_are_analysed_afresh():
 ])
 def test_the_position_checks_run_on_reused_faces(spoil, error):
     mesh = surfaces.torus(8, 6).mesh
-    cold(mesh, 1)
+    plan = memo.Recent(2)
+    build(mesh, 1, THIN, plan=plan)
     vertices = mesh.vertices.copy()
     faces = mesh.faces()
     spoil(vertices, faces)
     bad = PolyMesh(vertices, mesh.corner_verts, mesh.face_offsets)
     with pytest.raises(error) as warm:
-        build(bad, 1, THIN)
-    pipeline.recent.clear()
+        build(bad, 1, THIN, plan=plan)
     with pytest.raises(error) as fresh:
-        build(bad, 1, THIN)
+        cold(bad, 1)
     assert str(warm.value) == str(fresh.value)
 
 
@@ -99,12 +102,12 @@ def test_unreferenced_vertices_are_warned_about_and_dropped_every_time():
     base = surfaces.torus(8, 6).mesh
     mesh = PolyMesh(np.vstack([base.vertices, [[9.0, 9.0, 9.0]]]), base.corner_verts,
                     base.face_offsets)
-    pipeline.recent.clear()
+    plan = memo.Recent(2)
     results = []
     for _ in range(2):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            results.append(build(mesh, 1, THIN))
+            results.append(build(mesh, 1, THIN, plan=plan))
         assert [type(w.message) for w in caught] == [errors.UnreferencedVertexWarning]
         assert "48" in str(caught[0].message)
     assert results[1].surface.he is results[0].surface.he
@@ -126,11 +129,11 @@ def test_cached_arrays_are_read_only_and_the_input_is_not():
 
 
 def test_only_the_most_recent_faces_are_kept():
-    meshes = [surfaces.torus(8 + k, 6).mesh for k in range(pipeline.recent.size + 1)]
-    pipeline.recent.clear()
-    first = [build(m, 1, None).surface.he for m in meshes]
-    assert len(pipeline.recent.entries) == pipeline.recent.size
-    again = [build(m, 1, None).surface.he for m in reversed(meshes)]
+    plan = memo.Recent(2)
+    meshes = [surfaces.torus(8 + k, 6).mesh for k in range(plan.size + 1)]
+    first = [build(m, 1, None, plan=plan).surface.he for m in meshes]
+    assert len(plan.entries) == plan.size
+    again = [build(m, 1, None, plan=plan).surface.he for m in reversed(meshes)]
     # the oldest was dropped; the others were found again
     assert again[-1] is not first[0]
     assert all(a is b for a, b in zip(again[:-1], reversed(first[1:])))
@@ -154,8 +157,41 @@ def test_creases_and_kept_corners_on_reused_faces(sharpness):
     band = surfaces.twisted_ring(1, around=24).mesh
     edges = np.array([band.corner_verts[:2], band.corner_verts[4:6]])
     options = dict(creases=(edges, sharpness), keep_corners=True)
-    cold(band, 2)  # the same faces built before without creases
+    plan = memo.Recent(2)
+    build(band, 2, THIN, plan=plan)  # the same faces built before without creases
     mesh = moved(band, np.random.default_rng(3))
-    warm = build(mesh, 2, THIN, **options)
-    pipeline.recent.clear()
-    assert_same(warm, build(mesh, 2, THIN, **options))
+    warm = build(mesh, 2, THIN, plan=plan, **options)
+    assert_same(warm, cold(mesh, 2, **options))
+
+
+def test_a_build_without_a_plan_keeps_nothing():
+    mesh = surfaces.torus(8, 6).mesh
+    assert cold(mesh, 1).surface.he is not cold(mesh, 1).surface.he
+
+
+def test_each_owner_keeps_its_own_faces():
+    """Three sculptures rebuilt in turn, each with its plan: none evicts another."""
+    meshes = [surfaces.torus(8 + k, 6).mesh for k in range(3)]
+    plans = [memo.Recent(1) for _ in meshes]
+    first = [build(m, 2, THIN, plan=p).surface.he for m, p in zip(meshes, plans)]
+    again = [build(moved(m, np.random.default_rng(k)), 2, THIN, plan=p).surface.he
+             for k, (m, p) in enumerate(zip(meshes, plans))]
+    assert all(a is b for a, b in zip(first, again))
+
+
+def test_a_plan_stays_within_its_bytes():
+    mesh = surfaces.torus(12, 8).mesh
+    unbounded = memo.Recent(2)
+    build(mesh, 2, THIN, plan=unbounded)
+    size = unbounded.nbytes()
+    # what the faces decide at level 2, solid and checks included, well above the control mesh
+    assert size > 10 * (mesh.corner_verts.nbytes + mesh.face_offsets.nbytes)
+    roomy, tight = memo.Recent(2, max_bytes=size), memo.Recent(2, max_bytes=size - 1)
+    for plan in (roomy, tight):
+        build(mesh, 2, THIN, plan=plan)
+        assert plan.nbytes() <= plan.max_bytes
+    assert len(roomy.entries) == 1 and tight.entries == []
+    # two face sets in a plan with room for one: the newer is kept
+    other = surfaces.torus(10, 8).mesh
+    kept = build(other, 2, THIN, plan=roomy).topology
+    assert [value.topology for _, value in roomy.entries] == [kept]

@@ -1,0 +1,60 @@
+"""Each sculpture owns its build plan (what its faces decide, ``core.memo``): a rebuild
+after a move reuses it and equals a build from nothing, sculptures never evict each
+other, and a file load frees every plan."""
+
+import gc
+import weakref
+
+import bpy
+import numpy as np
+
+from test_sculpture import load, mods, result_points, tube  # noqa: F401 (mods is a fixture)
+
+
+def kept(sculpture, coll):
+    """What the sculpture's plan holds: its control faces' connectivity objects."""
+    return [value for _, value in sculpture.plan_of(coll).entries]
+
+
+def test_a_moved_feature_reuses_the_plan_and_equals_a_build_from_nothing(mods):
+    sculpture, _, _, _ = mods
+    coll, low, _ = tube(mods)
+    sculpture.build(coll)
+    [first] = kept(sculpture, coll)
+    low.location.x += 0.05
+    warm = sculpture.build(coll).report
+    assert kept(sculpture, coll) == [first] and kept(sculpture, coll)[0] is first
+    positions = result_points(sculpture, coll).copy()
+    sculpture.plan_of(coll).clear()
+    cold = sculpture.build(coll).report
+    assert np.array_equal(result_points(sculpture, coll), positions)
+    warm.pop("timings"), cold.pop("timings")
+    assert warm == cold
+
+
+def test_sculptures_keep_their_own_plans(mods):
+    sculpture = mods[0]
+    colls = []
+    for k in range(3):
+        coll, low, high = tube(mods)
+        for obj in (low, high):
+            obj.location.x += 10.0 * k
+        colls.append(coll)
+    for coll in colls:
+        sculpture.build(coll)
+    first = [kept(sculpture, c)[0] for c in colls]
+    for coll in colls:
+        sculpture.build(coll)
+    assert all(kept(sculpture, c)[0] is f for c, f in zip(colls, first))
+    assert len({id(sculpture.plan_of(c)) for c in colls}) == 3
+
+
+def test_a_file_load_frees_every_plan(mods):
+    sculpture = mods[0]
+    coll, _, _ = tube(mods)
+    sculpture.build(coll)
+    held = weakref.ref(kept(sculpture, coll)[0])
+    assert bpy.ops.wm.read_homefile(use_empty=True) == {"FINISHED"}
+    gc.collect()
+    assert held() is None
+    assert sculpture._plans == {}
