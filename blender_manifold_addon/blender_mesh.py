@@ -67,3 +67,21 @@ def write_polymesh(poly, name):
     mesh.polygons.foreach_set("loop_start", poly.face_offsets[:-1].astype(np.int32))
     mesh.update(calc_edges=True)
     return mesh
+
+
+def same_faces(mesh, poly):
+    """Whether the Blender mesh has exactly the faces of ``poly``."""
+    if (len(mesh.vertices), len(mesh.loops), len(mesh.polygons)) != (
+            poly.n_vertices, poly.n_corners, poly.n_faces):
+        return False
+    starts = np.empty(poly.n_faces, dtype=np.int64)
+    mesh.polygons.foreach_get("loop_start", starts)
+    return bool(np.array_equal(_attribute(mesh, ".corner_vert", np.int32), poly.corner_verts)
+                and np.array_equal(starts, poly.face_offsets[:-1]))
+
+
+def write_positions(mesh, poly):
+    """Move the vertices of a mesh with ``poly``'s faces to its positions:
+    one bulk write, where a new mesh would also rebuild edges and faces."""
+    _set_attribute(mesh, "position", poly.vertices.astype(np.float32).ravel(), "vector")
+    mesh.update()

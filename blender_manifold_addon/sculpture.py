@@ -21,7 +21,7 @@ from bpy.app.handlers import persistent
 from . import features
 from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
-from .blender_mesh import evaluated_feature, to_polymesh, write_polymesh
+from .blender_mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
 from .core import memo
 from .core.errors import MeshError
 from .core.mesh import PolyMesh
@@ -444,8 +444,13 @@ def _move_connector(connector, positions_world):
 
 def _write_result(collection, mesh):
     s = settings(collection)
-    data = write_polymesh(mesh, f"{collection.name} Result")
     obj = s.result
+    if obj is not None and obj.name in bpy.data.objects and obj.data.users == 1 \
+            and same_faces(obj.data, mesh):
+        # a live rebuild after a move: the faces are the ones already there
+        write_positions(obj.data, mesh)
+        return
+    data = write_polymesh(mesh, f"{collection.name} Result")
     if obj is None or obj.name not in bpy.data.objects:
         obj = bpy.data.objects.new(f"{collection.name} Result", data)
         obj[RESULT_PROPERTY] = True

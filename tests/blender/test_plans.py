@@ -58,3 +58,25 @@ def test_a_file_load_frees_every_plan(mods):
     gc.collect()
     assert held() is None
     assert sculpture._plans == {}
+
+
+def test_a_rebuild_with_the_same_faces_moves_the_result_in_place(mods):
+    sculpture, _, features, _ = mods
+    coll, low, _ = tube(mods)
+    sculpture.build(coll)
+    result = sculpture.settings(coll).result
+    first = result.data.as_pointer()
+    low.location.x += 0.05
+    sculpture.build(coll)
+    assert result.data.as_pointer() == first
+    moved_in_place = result_points(sculpture, coll).copy()
+    # the same build written as a new mesh holds the same points
+    result.data = bpy.data.meshes.new("not the result")
+    sculpture.build(coll)
+    assert result.data.as_pointer() != first
+    assert np.array_equal(result_points(sculpture, coll), moved_in_place)
+    # other faces: a new mesh
+    second, faces = result.data.as_pointer(), len(result.data.polygons)
+    features.set_params(low, {"segments": 16})
+    sculpture.build(coll)
+    assert result.data.as_pointer() != second and len(result.data.polygons) > faces
