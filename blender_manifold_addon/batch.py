@@ -23,7 +23,6 @@ CLI: 0 success, 1 a print check failed (nothing written; with
 import argparse
 import contextlib
 import json
-import math
 import os
 import sys
 
@@ -62,18 +61,6 @@ class BadInput(ValueError):
     pass
 
 
-def parse_value(kind, name, text):
-    """``kind.parse(name, text)`` for a finite number only: inf and NaN (and
-    1e400, which reads as inf) are refused with ValueError."""
-    try:
-        finite = math.isfinite(float(text))
-    except ValueError:
-        finite = True  # kind.parse names the text that is not a number
-    if not finite:
-        raise ValueError(f"{text!r} is not a finite number")
-    return kind.parse(name, text)
-
-
 def parse_settings(kind, items):
     """NAME=VALUE strings into clamped values; BadInput names the culprit."""
     out = {}
@@ -82,7 +69,7 @@ def parse_settings(kind, items):
         if not eq:
             raise BadInput(f"--set {item!r}: expected NAME=VALUE")
         try:
-            out[name], warning = parse_value(kind, name, text)
+            out[name], warning = kind.parse(name, text)
         except ValueError as err:
             raise BadInput(f"--set {item}: {err}") from None
         if warning:

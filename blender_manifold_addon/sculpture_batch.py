@@ -14,7 +14,7 @@ from pathlib import Path
 
 import bpy
 
-from . import batch, examples, features, sculpture
+from . import examples, features, sculpture
 from .core import io, outputs
 
 #: the camera angles (render.frame_camera keywords) an example asks for
@@ -105,7 +105,7 @@ def apply_settings(collections, items):
             raise BadInput(f"--set {item}: no feature named {name!r} (features: "
                            f"{', '.join(sorted(by_name))})")
         try:
-            value, warning = batch.parse_value(features.kind_of(obj), param, text)
+            value, warning = features.kind_of(obj).parse(param, text)
         except ValueError as err:
             raise BadInput(f"--set {item}: {name}: {err}") from None
         if warning:

@@ -120,6 +120,8 @@ class Kind:
             value = float(text)
         except ValueError:
             raise ValueError(f"{text!r} is not a number") from None
+        if not np.isfinite(value):  # inf, nan, and 1e400, which reads as inf
+            raise ValueError(f"{text!r} is not a finite number")
         param = self.param(name)
         if param.integer and value != int(value):
             raise ValueError(f"{name} takes a whole number")
