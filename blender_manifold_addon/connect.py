@@ -125,7 +125,7 @@ def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False
         points = np.vstack([points, inner])
         uid, port = np.r_[uid, np.zeros(len(inner), np.int64)], np.r_[port, np.zeros(len(inner))]
         fraction = np.r_[fraction, np.zeros(len(inner))]
-    connector = sculpture.settings(collection).connector
+    connector, _ = sculpture.ensure_connector(collection)
     return append_faces(connector, points, band.faces, (uid, port, fraction))
 
 
@@ -158,7 +158,7 @@ def add_tube(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b=None
                 np.zeros(k, np.int64)]
     port = np.r_[np.full(n, na), np.full(n, nb), np.zeros(k, np.int64)]
     fraction = np.r_[np.arange(n) / n, t.order / n, np.zeros(k)]
-    connector = sculpture.settings(collection).connector
+    connector, _ = sculpture.ensure_connector(collection)
     return append_faces(connector, points, t.faces, (uid, port, fraction))
 
 

@@ -56,7 +56,7 @@ def inputs(collection):
     s = sculpture.settings(collection)
     return (tuple(getattr(s, name) for name in sculpture.BUILD_SETTINGS),
             tuple(sorted(o.name for o in sculpture.feature_objects(collection))),
-            sculpture.connector_digest(s.connector))
+            sculpture.connector_digest(sculpture.connector_of(collection)))
 
 
 def remember(collection):

@@ -157,7 +157,7 @@ def ensure_connector(collection):
     Returns (connector, what was done or "")."""
     s = settings(collection)
     conn = s.connector
-    if conn is not None and conn.name in collection.objects:
+    if connector_of(collection) is not None:
         return conn, ""
     if conn is None:
         name = f"{collection.name} Connector"
@@ -178,10 +178,26 @@ def preferences():
     return addon.preferences if addon is not None else None
 
 
+def _member(collection, obj):
+    """``obj`` if it is in the sculpture: one the artist deleted lives on unlinked
+    while a setting points at it, and counts as gone."""
+    return obj if obj is not None and obj.name in collection.all_objects else None
+
+
+def connector_of(collection):
+    """The sculpture's connector, or None if there is none (any more)."""
+    return _member(collection, settings(collection).connector)
+
+
+def result_of(collection):
+    """The sculpture's result object, or None if there is none (any more)."""
+    return _member(collection, settings(collection).result)
+
+
 def connector_in_edit_mode(collection):
     """Whether the sculpture's connector is in Edit Mode, where its mesh data
     lags behind what the artist sees: nothing reads it then."""
-    conn = settings(collection).connector
+    conn = connector_of(collection)
     return conn is not None and conn.mode == "EDIT"
 
 
@@ -240,9 +256,10 @@ def gather(collection, depsgraph, weld=None):
         fm = evaluated_feature(obj, depsgraph)
         parts.append(Part(obj.name, fm.mesh, obj[UID_PROPERTY], fm.port, fm.port_index))
     conn, anchors = None, None
-    if s.connector is not None and len(s.connector.data.vertices):
-        conn = Part(s.connector.name, to_polymesh(s.connector.data, s.connector.matrix_world))
-        anchors = read_anchors(s.connector.data)
+    connector = connector_of(collection)
+    if connector is not None and len(connector.data.vertices):
+        conn = Part(connector.name, to_polymesh(connector.data, connector.matrix_world))
+        anchors = read_anchors(connector.data)
     sym = group(s.symmetry, s.symmetry_order)
     return combine(parts, conn, anchors, sym,
                    weld_features=s.weld_features if weld is None else weld)
@@ -276,7 +293,7 @@ def fingerprint(collection, depsgraph=None):
     for obj in sorted(feature_objects(collection), key=lambda o: o.name):
         h.update(obj.name.encode())
         _digest(h, evaluated_feature(obj, depsgraph).mesh)
-    h.update(connector_digest(s.connector) or b"")
+    h.update(connector_digest(connector_of(collection)) or b"")
     return h.hexdigest()
 
 
@@ -347,7 +364,7 @@ def printable_mesh(collection):
     result object's own transform is left out, since the wall thickness was set
     in those coordinates."""
     s = settings(collection)
-    obj = s.result
+    obj = result_of(collection)
     if obj is None or obj.type != "MESH" or not len(obj.data.polygons):
         raise ExportError(f"{collection.name} has no printable result yet: build it first")
     mesh = to_polymesh(obj.data)
@@ -358,7 +375,7 @@ def export_refusals(collection, depsgraph=None):
     """Why the sculpture's result is not the truth to print, in sentences naming
     the sculpture and what to do; empty when it is current and passed its checks."""
     s = settings(collection)
-    if s.result is None or not s.last_report:
+    if result_of(collection) is None or not s.last_report:
         return []  # printable_mesh says: build it first
     if s.last_error:
         return [f"The last build of {collection.name} failed ({s.last_error}); the result "
@@ -444,6 +461,8 @@ def _move_connector(connector, positions_world):
 
 def _write_result(collection, mesh):
     s = settings(collection)
+    if s.result is not None and result_of(collection) is None:
+        collection.objects.link(s.result)  # deleted by the artist: back in view
     obj = s.result
     if obj is not None and obj.name in bpy.data.objects and obj.data.users == 1 \
             and same_faces(obj.data, mesh):

@@ -368,3 +368,21 @@ def test_adding_an_example_from_edit_mode_leaves_edit_mode_first(mods):
     assert bpy.ops.object.manifold_add_example(example="moebius_rim_sculpture",
                                                build=False) == {"FINISHED"}
     assert bpy.context.mode == "OBJECT" and modes() == {}
+
+
+def test_a_connector_deleted_in_the_viewport_is_gone_from_the_build(mods):
+    """Delete (X) only unlinks an object a setting still points at: the build
+    must not go on using the invisible connector, and the result it writes
+    into a deleted result object comes back into view."""
+    sculpture = mods[0]
+    coll, _, _ = built(mods)
+    s = sculpture.settings(coll)
+    select(s.connector)
+    assert bpy.ops.object.delete() == {"FINISHED"}
+    select(s.result)
+    assert bpy.ops.object.delete() == {"FINISHED"}
+    select(sculpture.feature_objects(coll)[0])
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    report = load("ui").report_of(coll)
+    assert (report["components"], report["faces"]) == (2, 2 * 12 * 2)  # two funnels, no band
+    assert s.result.name in coll.objects
