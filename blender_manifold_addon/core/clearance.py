@@ -1,8 +1,8 @@
 """Clearance: walls that come too close, and passages too narrow to clear.
 
 Both are measured on the air side of the surface, from points sampled over
-it (each triangle cut into k² similar pieces, k chosen so a piece is no
-longer than the sampling spacing; a piece's centroid is a sample) and held
+it (per triangle the centres of a grid of cells no wider than the sampling
+spacing, laid along the two edges at its squarest corner) and held
 in a scipy ``cKDTree``:
 
 - **gaps**: at every sample ``p`` with outward normal ``n`` a ball of radius
@@ -50,35 +50,56 @@ class Samples:
     tree: object
 
 
-def _pieces(p: np.ndarray, spacing: float) -> np.ndarray:
-    longest = np.sqrt(np.max([((p[:, i] - p[:, j]) ** 2).sum(1)
-                              for i, j in ((0, 1), (1, 2), (2, 0))], axis=0))
-    return np.maximum(1, np.ceil(longest / spacing)).astype(np.int64)
+def _corner_first(p: np.ndarray) -> np.ndarray:
+    """The triangles' corners turned so that the first has the angle closest
+    to a right angle (the two edges at it span the least parallelogram)."""
+    sines = []
+    for k in range(3):
+        e0, e1 = p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]
+        sines.append(np.linalg.norm(np.cross(e0, e1), axis=1)
+                     / np.maximum(np.linalg.norm(e0, axis=1) * np.linalg.norm(e1, axis=1), 1e-300))
+    first = np.argmax(sines, axis=0)
+    return p[np.arange(len(p))[:, None], (first[:, None] + np.arange(3)) % 3]
 
 
-def _barycentric(k: int) -> np.ndarray:
-    """(u, v) of the centroids of the k² pieces of a triangle cut k times."""
-    i, j = np.triu_indices(k)
-    up = np.stack([j - i, i], 1) + 1 / 3            # i + j <= k - 1
-    i, j = np.triu_indices(k - 1)
-    down = np.stack([j - i, i], 1) + 2 / 3          # i + j <= k - 2
-    return np.concatenate([up, down]) / k
+def _cuts(p: np.ndarray, spacing: float) -> np.ndarray:
+    """Cuts along the first corner's two edges: cells of the grid they make
+    are no wider than ``spacing`` (m, 2)."""
+    edges = np.linalg.norm(p[:, 1:] - p[:, :1], axis=2)
+    return np.maximum(1, np.ceil(np.sqrt(2) * edges / spacing)).astype(np.int64)
+
+
+def _grid(k1: int, k2: int) -> np.ndarray:
+    """(u, v) of the cell centres of a k1 × k2 grid on the unit square that
+    fall in the triangle u + v <= 1 (at least its centroid)."""
+    u, v = np.meshgrid((np.arange(k1) + 0.5) / k1, (np.arange(k2) + 0.5) / k2, indexing="ij")
+    uv = np.stack([u.ravel(), v.ravel()], 1)
+    uv = uv[uv.sum(1) <= 1]
+    return uv if len(uv) else np.array([[1 / 3, 1 / 3]])
+
+
+def _count(cuts: np.ndarray) -> int:
+    return int((cuts[:, 0] * cuts[:, 1]).sum())
 
 
 def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
                     max_samples: int = MAX_SAMPLES) -> Samples:
-    """Samples at most ``spacing`` apart (coarser if more than ``max_samples``)."""
+    """Samples at most about ``spacing`` apart (coarser if more than
+    ``max_samples``): per triangle the cell centres of a grid along the two
+    edges at its squarest corner, so a sliver gets a row, not a square."""
     from scipy.spatial import cKDTree
 
-    p = vertices[triangles]
-    k = _pieces(p, spacing)
-    while (k * k).sum() > max_samples:
-        spacing *= 1.05 * np.sqrt((k * k).sum() / max_samples)
-        k = _pieces(p, spacing)
+    p = _corner_first(vertices[triangles])
+    cuts = _cuts(p, spacing)
+    while _count(cuts) > max_samples:
+        spacing *= 1.05 * np.sqrt(_count(cuts) / max_samples)
+        cuts = _cuts(p, spacing)
+    pairs, which = np.unique(cuts, axis=0, return_inverse=True)
+    which = which.ravel()
     points, face = [], []
-    for size in np.unique(k):  # one pass per cut count, few in practice
-        rows = np.flatnonzero(k == size)
-        uv = _barycentric(int(size))
+    for g, (k1, k2) in enumerate(pairs):  # one pass per grid shape
+        rows = np.flatnonzero(which == g)
+        uv = _grid(int(k1), int(k2))
         a = p[rows, 0][:, None]
         points.append((a + uv[:, :1] * (p[rows, 1][:, None] - a)
                        + uv[:, 1:] * (p[rows, 2][:, None] - a)).reshape(-1, 3))

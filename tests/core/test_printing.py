@@ -1,0 +1,254 @@
+"""Print checks on constructed solids whose answers follow from their shape."""
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from blender_manifold_addon.core.clearance import surface_samples
+from blender_manifold_addon.core.overhang import face_frames, overhang
+from blender_manifold_addon.core.pose import choose, rotation_down
+from blender_manifold_addon.core.printer import PrinterSettings
+from blender_manifold_addon.core.printing import check_print
+from blender_manifold_addon.core.stability import mass_properties
+
+from .print_shapes import box, join, mushroom, polygon_area, spike, tube
+
+S = 20.0  # the cube's side, mm
+
+
+def cube():
+    return box((0, 0, 0), (S, S, S))
+
+
+def on_corner():
+    """The cube turned so that a body diagonal is vertical."""
+    v, t = cube()
+    return v @ rotation_down(np.ones(3) / np.sqrt(3)).T, t
+
+
+def checks(report):
+    return sorted({f.check for f in report.findings})
+
+
+def test_cube_on_a_face_has_no_overhang_and_stands_with_half_its_side():
+    posed, report = check_print(*cube())
+    assert report.overhang.area_mm2 == 0 and report.overhang.support_area_mm2 == 0
+    assert report.stability.stable
+    assert report.stability.margin_mm == pytest.approx(S / 2)
+    assert posed[:, 2].min() == 0
+    assert posed.mean(axis=0)[:2] == pytest.approx(np.array(report.settings.bed_size[:2]) / 2)
+    assert checks(report) == []
+
+
+# the three lower faces of a cube on its corner lean arcsin(1/√3) = 35.26° from the vertical
+CORNER_LEAN = np.degrees(np.arcsin(1 / np.sqrt(3)))
+
+
+def test_cube_on_a_corner_overhangs_on_three_faces_below_their_lean():
+    _, report = check_print(*on_corner(), PrinterSettings(overhang_angle=CORNER_LEAN - 1))
+    assert len(report.overhang.faces) == 6  # three squares, two triangles each
+    assert report.overhang.area_mm2 == pytest.approx(3 * S * S)
+    # seen from above the lower half projects to the regular hexagon of area √3 s²
+    assert report.overhang.support_area_mm2 == pytest.approx(np.sqrt(3) * S * S)
+    assert not report.stability.stable  # balanced on a point
+    assert checks(report) == ["overhang", "stability"]
+
+
+def test_cube_on_a_corner_needs_no_support_above_their_lean():
+    _, report = check_print(*on_corner(), PrinterSettings(overhang_angle=CORNER_LEAN + 1))
+    assert report.overhang.area_mm2 == 0
+
+
+def test_mushroom_cap_overhangs_by_its_underside_ring():
+    v, t = mushroom(stem=3, cap=12, n=32)
+    _, report = check_print(v, t)
+    ring = polygon_area(12, 32) - polygon_area(3, 32)
+    assert report.overhang.area_mm2 == pytest.approx(ring)
+    assert report.overhang.support_area_mm2 == pytest.approx(ring)
+    assert report.stability.stable
+
+
+@settings(deadline=None, max_examples=25)
+@given(st.floats(0, 2 * np.pi), st.integers(0, 2 ** 32 - 1), st.floats(0.5, 50))
+def test_overhang_area_ignores_numbering_turns_about_z_and_units(angle, seed, unit):
+    v, t = mushroom(n=24)
+    rng = np.random.default_rng(seed)
+    new = rng.permutation(len(v))  # vertex i becomes new[i]
+    v2 = np.empty_like(v)
+    v2[new] = v
+    c, s = np.cos(angle), np.sin(angle)
+    v2 = v2 @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]).T
+    t2 = new[t][rng.permutation(len(t))]
+    a = overhang(v, t, PrinterSettings())
+    b = overhang(v2 / unit * unit, t2, PrinterSettings())
+    assert b.area_mm2 == pytest.approx(a.area_mm2, rel=1e-9)
+    assert b.support_area_mm2 == pytest.approx(a.support_area_mm2, rel=1e-9)
+
+
+@pytest.mark.parametrize("gap", [0.05, 0.2, 0.45, 0.499, 0.501, 0.55, 0.8, 3.0])
+def test_two_walls_fuse_exactly_when_closer_than_the_setting(gap):
+    # two plates offset sideways, so no samples face each other exactly
+    v, t = join(box((0, 0, 0), (10, 10, 2)), box((3.3, 1.7, 2 + gap), (13, 11, 4 + gap)))
+    _, report = check_print(v, t, PrinterSettings(min_gap=0.5))
+    fused = [f for f in report.findings if f.check == "gap"]
+    assert bool(fused) == (gap < 0.5)
+    if gap < 1.0:  # within reach of the search (twice the setting)
+        assert report.gaps.narrowest == pytest.approx(gap, abs=1e-9)
+    if fused:
+        (f,) = fused  # the two facing sides are one place
+        assert f.value == pytest.approx(gap, abs=1e-9) and f.severity == "error"
+        assert f.location[2] == pytest.approx(2 + gap / 2)
+        # the top of the lower plate (z = 2) and the bottom of the upper (z = 2 + gap)
+        faces = np.unique(np.round(v[t[f.indices]][:, :, 2].mean(axis=1), 9))
+        assert faces.tolist() == pytest.approx([2.0, 2 + gap])
+
+
+def test_a_wall_is_no_gap():
+    """Both sides of one thin wall face away from each other: no gap."""
+    _, report = check_print(*box((0, 0, 0), (20, 20, 0.3)), PrinterSettings(min_gap=0.5))
+    assert report.gaps.narrowest is None
+
+
+@pytest.mark.parametrize("n", [8, 16, 24])
+def test_tube_bore_is_twice_the_inner_apothem(n):
+    v, t = tube(inner=4, outer=6, n=n)
+    bore = 2 * 4 * np.cos(np.pi / n)
+    for limit, found in ((bore + 0.1, True), (bore - 0.1, False)):
+        _, report = check_print(v, t, PrinterSettings(min_bore=limit))
+        assert report.bores.narrowest == pytest.approx(bore, abs=1e-9)
+        bores = [f for f in report.findings if f.check == "bore"]
+        assert bool(bores) == found
+        if found:
+            (f,) = bores
+            # midway across, within half a side of the axis (the bed's centre)
+            off_axis = np.array(f.location[:2]) - np.array(report.settings.bed_size[:2]) / 2
+            assert np.linalg.norm(off_axis) <= 4 * np.sin(np.pi / n) + 1e-9
+
+
+def test_spike_is_unstable_on_its_point_and_stable_on_its_side():
+    v, t = spike(base=10, height=60)
+    _, model = check_print(v, t, pose="model")
+    assert not model.stability.stable
+    assert len(model.stability.contact) == 1
+    assert "stability" in checks(model)
+    posed, stand = check_print(v, t, pose="stand")
+    assert stand.stability.stable
+    # it lies on a side: a triangle of the hull whose plane holds the apex
+    normals, _ = face_frames(v, t)
+    side = normals[np.argmax(normals @ stand.pose.down)]
+    assert side @ stand.pose.down == pytest.approx(1)
+    assert side[2] < 0 and abs(side[2]) < 0.2
+    assert (np.abs(posed[:, 2]) < 1e-9).sum() == 3
+
+
+@pytest.mark.parametrize("size", [(10, 20, 40), (30, 12, 5), (8, 8, 8)])
+def test_box_stands_with_half_its_narrower_side(size):
+    _, report = check_print(*box((0, 0, 0), size))
+    assert report.stability.margin_mm == pytest.approx(min(size[:2]) / 2)
+
+
+@pytest.mark.parametrize("shape", [mushroom, spike, cube, tube])
+def test_auto_never_needs_more_support_than_stand(shape):
+    v, t = shape()
+    _, stand = check_print(v, t, pose="stand")
+    _, auto = check_print(v, t, pose="auto")
+    assert auto.stability.stable
+    assert auto.overhang.support_area_mm2 <= stand.overhang.support_area_mm2 + 1e-9
+
+
+def test_auto_puts_the_mushroom_on_its_cap():
+    v, t = mushroom()
+    posed, auto = check_print(v, t, pose="auto")
+    assert auto.pose.down == pytest.approx([0, 0, 1])
+    assert auto.overhang.area_mm2 == 0
+
+
+@settings(deadline=None, max_examples=20)
+@given(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1))
+def test_pose_is_a_rotation_onto_the_bed_centre(x, y, z):
+    d = np.array([x, y, z])
+    if np.linalg.norm(d) < 1e-3:
+        d = np.array([0.0, 0.0, 1.0])
+    r = rotation_down(d)
+    assert r @ r.T == pytest.approx(np.eye(3), abs=1e-12)
+    assert np.linalg.det(r) == pytest.approx(1)
+    assert r @ (d / np.linalg.norm(d)) == pytest.approx([0, 0, -1], abs=1e-12)
+    v, t = mushroom(n=12)
+    pose = choose("model", v @ r.T, t, PrinterSettings(bed_size=(200, 150, 100)))
+    placed = pose.apply(v @ r.T)
+    assert placed[:, 2].min() == pytest.approx(0, abs=1e-12)
+    assert (placed.min(0) + placed.max(0))[:2] / 2 == pytest.approx([100, 75])
+
+
+def test_mass_properties_of_a_box_are_its_volume_centre_and_thirds():
+    a, b, c = 2.0, 3.0, 5.0
+    v, t = box((1, 1, 1), (1 + a, 1 + b, 1 + c))
+    volume, centre, cov = mass_properties(v, t)
+    assert volume == pytest.approx(a * b * c)
+    assert centre == pytest.approx([1 + a / 2, 1 + b / 2, 1 + c / 2])
+    assert cov == pytest.approx(np.diag([a * a, b * b, c * c]) / 12)
+
+
+def test_mass_properties_refuse_an_inside_out_solid():
+    v, t = cube()
+    with pytest.raises(ValueError, match="outward"):
+        mass_properties(v, t[:, ::-1])
+
+
+def test_fit_scales_the_longest_side_and_the_units_follow():
+    v, t = mushroom()  # 24 units across the cap, 24 tall
+    posed, report = check_print(v, t, mm_per_unit=10, fit_mm=60)
+    assert max(report.size_mm) == pytest.approx(60)
+    assert report.mm_per_unit == pytest.approx(60 / 24)
+
+
+def test_a_piece_larger_than_the_bed_is_an_error():
+    _, report = check_print(*box((0, 0, 0), (1, 1, 1)), mm_per_unit=300)
+    (f,) = [f for f in report.findings if f.check == "bed"]
+    assert f.severity == "error" and "300.0 × 300.0 × 300.0 mm" in f.message
+
+
+def test_sampling_beyond_the_budget_gets_coarser_and_says_so():
+    v, t = box((0, 0, 0), (40, 40, 40))
+    fine = surface_samples(v, t, 0.5)
+    coarse = surface_samples(v, t, 0.5, max_samples=len(fine.points) // 10)
+    assert len(coarse.points) <= len(fine.points) // 10 and coarse.spacing > 0.5
+    _, report = check_print(v, t, max_samples=5000)
+    assert {f.check for f in report.findings if "sampled every" in f.message} == {"gap", "bore"}
+
+
+def test_samples_cover_each_triangle_within_the_spacing():
+    v, t = box((0, 0, 0), (7, 3, 11))
+    s = surface_samples(v, t, 0.4)
+    rng = np.random.default_rng(1)
+    uv = rng.random((2000, 2))
+    uv[uv.sum(1) > 1] = 1 - uv[uv.sum(1) > 1]
+    p = v[t]
+    face = rng.integers(0, len(t), 2000)
+    x = p[face, 0] + uv[:, :1] * (p[face, 1] - p[face, 0]) + uv[:, 1:] * (p[face, 2] - p[face, 0])
+    assert s.tree.query(x)[0].max() <= 0.4
+
+
+def test_report_is_json_with_the_print_block():
+    _, report = check_print(*on_corner(), PrinterSettings(overhang_angle=30), pose="model")
+    block = json.loads(json.dumps(report.as_dict()))
+    assert {"pose", "bed_size_mm", "overhang_area_mm2", "support_area_mm2", "stable",
+            "min_gap_mm", "min_bore_mm", "findings"} <= block.keys()
+    assert np.array(block["pose"]).shape == (3, 3)
+    assert {f["check"] for f in block["findings"]} == {"overhang", "stability"}
+    assert all({"check", "severity", "message", "indices"} <= f.keys() for f in block["findings"])
+
+
+@pytest.mark.parametrize("bad", [dict(min_gap=0), dict(overhang_angle=90),
+                                 dict(bed_size=(100, 100)), dict(stability_margin=-1)])
+def test_bad_printer_settings_are_refused(bad):
+    with pytest.raises(ValueError, match="bad printer settings"):
+        PrinterSettings(**bad)
+
+
+def test_unknown_pose_is_refused():
+    with pytest.raises(ValueError, match="unknown pose"):
+        check_print(*cube(), pose="sideways")
