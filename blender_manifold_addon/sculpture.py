@@ -22,7 +22,7 @@ from . import features
 from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
 from .blender_mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
-from .core import memo
+from .core import budget, memo
 from .core.errors import MeshError
 from .core.mesh import PolyMesh
 from .core.pipeline import build as core_build
@@ -303,12 +303,6 @@ class Outcome:
     seconds: float
 
 
-def solid_faces(mesh, levels):
-    """About how many faces the solid of ``mesh`` at ``levels`` gets: each level
-    makes one quad per corner of the last; the wall has two sides."""
-    return 2 * (mesh.n_faces if levels == 0 else mesh.n_corners * 4 ** (levels - 1))
-
-
 def build(collection, depsgraph=None, progress=None, max_faces=None):
     """Build the sculpture into its result object; raises ``BuildError``, also
     for a solid of more than ``max_faces`` faces (before building it)."""
@@ -324,7 +318,7 @@ def build(collection, depsgraph=None, progress=None, max_faces=None):
         _fail(s, BuildError(str(err), err.object, "vertex", err.indices.tolist()))
     if not assembly.mesh.n_faces:
         _fail(s, BuildError(f"{collection.name} has nothing to build: add features first"))
-    faces = solid_faces(assembly.mesh, s.levels)
+    faces = int(2 * budget.surface_faces(assembly.mesh, s.levels))  # both sides of the wall
     if max_faces is not None and faces > max_faces:
         _fail(s, BuildError(f"{collection.name} would have about {faces:,} faces, more than "
                             f"live rebuild makes ({max_faces:,}, an add-on preference): "
