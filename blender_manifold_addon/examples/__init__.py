@@ -40,6 +40,7 @@ NAMES = (
     "dyck_spiral",
     "dyck_disk4_same_side",
     "dyck_disk4_opposite_sides",
+    "dyck_four_disks",
     "dyck_tetrahedral",
     "dyck_octahedral",
     "dyck_cube",
