@@ -79,7 +79,8 @@ def parse_settings(kind, items):
 
 def list_features():
     return [{"name": k.name, "label": k.label, "description": k.description,
-             "params": [p.as_dict() for p in k.params]} for k in KINDS.values()]
+             "params": [p.as_dict() for p in k.params],
+             "ports": [port.name for port in k.ports]} for k in KINDS.values()]
 
 
 def feature_mesh(kind, values):

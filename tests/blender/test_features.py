@@ -112,6 +112,17 @@ def test_batch_builds_each_kind(tmp_path):
         assert stl.stat().st_size > 84
 
 
+def test_listed_ports_are_the_ports_each_feature_carries(modules):
+    """--list-features names the ports Bridge Ports takes, one per port the
+    evaluated feature marks on its vertices."""
+    features, kinds, _, blender_mesh = modules
+    listing = {k["name"]: k["ports"] for k in json.loads(batch("--list-features").stdout)}
+    for name, kind in kinds.items():
+        marked = blender_mesh.evaluated_feature(features.create(kind, {})).port
+        assert len(listing[name]) == len(set(marked[marked > 0].tolist())), name
+        assert len(set(listing[name])) == len(listing[name]), name
+
+
 def test_batch_rejects_bad_input():
     listing = json.loads(batch("--list-features").stdout)
     assert [k["name"] for k in listing] == kind_names()
