@@ -14,11 +14,16 @@ import threading
 import time
 import warnings
 
-from . import outputs
+from pathlib import Path
+
+from . import outputs, printing
 from .checks import MIN_WALL
 from .errors import MeshError
+from .findings import ERROR
 from .io import MeshFileError, obj_writer, read_obj, stl_writer
 from .pipeline import build, thickness_problem
+from .pose import MODES
+from .threemf import write_3mf
 
 DEFAULT_THICKNESS = 2.0
 
@@ -50,6 +55,20 @@ def add_build_options(p):
                    help="write the output and exit 0 even when a print check fails "
                         "(the failures are still listed)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--print-checks", action="store_true",
+                   help="check the solid as a print: pose, overhangs, stability, gaps between "
+                        "walls, bores, fit on the bed (implied by --pose, --fit-mm, --3mf)")
+    p.add_argument("--pose", choices=MODES,
+                   help="how the piece lies on the bed: as modelled, standing on its lowest "
+                        "stable base, or the stable pose with the least support (default model)")
+    p.add_argument("--fit-mm", type=float, metavar="MM",
+                   help="scale the print so that its longest side is this long")
+    p.add_argument("--3mf", dest="three_mf", metavar="OUT.3mf",
+                   help="write the solid, posed on the bed, as 3MF in millimetres")
+
+
+def wants_print_checks(args):
+    return bool(args.print_checks or args.pose or args.fit_mm or args.three_mf)
 
 
 def parser():
@@ -59,6 +78,8 @@ def parser():
                     "and thicken it into a printable solid, orientable or not.")
     p.add_argument("input", help="control mesh, Wavefront OBJ")
     add_build_options(p)
+    p.add_argument("--mm-per-unit", type=float, default=1.0,
+                   help="millimetres per model unit, for the print checks and 3MF (default 1)")
     return p
 
 
@@ -86,6 +107,10 @@ def check_options(args):
         return f"--min-wall must be a fraction from 0 to 1, got {args.min_wall}"
     if args.max_memory is not None and not args.max_memory > 0:
         return f"--max-memory must be positive, got {args.max_memory}"
+    for name in ("fit_mm", "mm_per_unit"):
+        value = getattr(args, name, None)
+        if value is not None and not 0 < value < float("inf"):
+            return f"--{name.replace('_', '-')} must be a positive number, got {value}"
     try:
         checked = [outputs.target(path) for path in output_paths(args)]
     except OSError as err:
@@ -100,7 +125,7 @@ def check_options(args):
 
 def output_paths(args):
     """The files the options ask for (``--blend`` and ``--png`` in the batch)."""
-    return [p for p in (args.stl, args.obj, getattr(args, "blend", None),
+    return [p for p in (args.stl, args.obj, args.three_mf, getattr(args, "blend", None),
                         getattr(args, "png", None)) if p]
 
 
@@ -152,7 +177,7 @@ def _main(args):
     except OSError as err:
         return fail(f"{args.input}: {err.strerror or err}")
     thickness = args.thickness
-    if thickness is None and args.stl:
+    if thickness is None and (args.stl or wants_print_checks(args)):
         thickness = DEFAULT_THICKNESS
     return run_build(mesh, args, thickness, source=args.input)
 
@@ -176,9 +201,13 @@ def run_build(mesh, args, thickness, source):
 
     report = result.report
     ok = report is None or report.valid
-    if not ok:
-        for problem in report.problems:
-            print(f"check failed: {problem}", file=sys.stderr)
+    problems = [] if ok else list(report.problems)
+    printed = print_checks(result, args) if wants_print_checks(args) and result.solid else None
+    if printed is not None:
+        problems += [f.message for f in printed[1].findings if f.severity == ERROR]
+        ok = not problems
+    for problem in problems:
+        print(f"check failed: {problem}", file=sys.stderr)
     if ok or args.allow_invalid:
         out_mesh = result.solid.mesh if result.solid is not None else result.surface.mesh()
         try:
@@ -187,9 +216,24 @@ def run_build(mesh, args, thickness, source):
                     out.add(args.stl, outputs.file_writer(stl_writer(out_mesh, args.ascii)))
                 if args.obj:
                     out.add(args.obj, outputs.file_writer(obj_writer(out_mesh)))
+                if args.three_mf:
+                    posed, _ = printed
+                    out.add(args.three_mf, lambda tmp: write_3mf(
+                        tmp, posed, out_mesh.triangles(), title=Path(source).stem))
         except OSError as err:
             return fail(f"cannot write output: {err}")
     if args.json:
-        json.dump(result.as_dict(), sys.stdout, indent=1)
+        out_report = result.as_dict()
+        if printed is not None:
+            out_report["print"] = printed[1].as_dict()
+        json.dump(out_report, sys.stdout, indent=1)
         print()
     return 0 if ok or args.allow_invalid else 1
+
+
+def print_checks(result, args):
+    """(posed vertices in mm, ``printing.PrintReport``) of the built solid."""
+    solid = result.solid.mesh
+    return printing.check_print(solid.vertices, solid.triangles(),
+                                mm_per_unit=getattr(args, "mm_per_unit", 1.0),
+                                pose=args.pose or "model", fit_mm=args.fit_mm)

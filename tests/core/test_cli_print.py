@@ -1,0 +1,60 @@
+"""The command line's print options: ``--print-checks``, ``--pose``, ``--fit-mm``, ``--3mf``.
+The 3MF is read back with lib3mf; a failed print check writes nothing."""
+
+import json
+
+import numpy as np
+import pytest
+
+from blender_manifold_addon.core.io import write_obj
+
+from . import surfaces
+from .test_cli import cli
+from .test_threemf import manifold_status, read
+
+
+@pytest.fixture
+def torus_obj(tmp_path):
+    path = tmp_path / "torus.obj"
+    write_obj(path, surfaces.torus(16, 8).mesh)
+    return path
+
+
+def test_a_posed_fitted_3mf_holds_the_reported_solid_on_the_bed(torus_obj, tmp_path):
+    out = tmp_path / "torus.3mf"
+    run = cli(torus_obj, "--levels", 1, "--thickness", 0.2, "--pose", "stand", "--fit-mm", 60,
+              "--3mf", out, "--json", "--quiet")
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    printed = report["print"]
+    assert printed["pose_mode"] == "stand" and printed["stable"]
+    assert max(printed["size_mm"]) == pytest.approx(60.0)
+    assert [f for f in printed["findings"] if f["severity"] == "error"] == []
+    model, _, vertices, triangles = read(out)
+    assert len(triangles) == report["solid"]["triangles"]
+    assert np.ptp(vertices, axis=0).max() == pytest.approx(60.0, rel=1e-6)
+    assert vertices[:, 2].min() == pytest.approx(0.0, abs=1e-4)
+    assert manifold_status(vertices, triangles) == "NoError"
+    rotation = np.array(printed["pose"])
+    assert np.allclose(rotation @ rotation.T, np.eye(3)) and np.linalg.det(rotation) == pytest.approx(1.0)
+
+
+def test_a_piece_larger_than_the_bed_fails_and_writes_nothing(torus_obj, tmp_path):
+    out, stl = tmp_path / "big.3mf", tmp_path / "big.stl"
+    stl.write_bytes(b"a previous good file")
+    run = cli(torus_obj, "--levels", 1, "--thickness", 0.2, "--mm-per-unit", 500, "--3mf", out,
+              "--stl", stl, "--quiet")
+    assert run.returncode == 1
+    assert [line for line in run.stderr.splitlines() if line.startswith("check failed:")
+            and "larger than the bed" in line]
+    assert not out.exists() and stl.read_bytes() == b"a previous good file"
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--fit-mm", "-5"], "--fit-mm must be a positive number"),
+    (["--mm-per-unit", "inf"], "--mm-per-unit must be a positive number"),
+    (["--pose", "upside-down"], "invalid choice"),
+])
+def test_bad_print_options_exit_2(torus_obj, args, says):
+    run = cli(torus_obj, "--levels", 1, *args)
+    assert run.returncode == 2 and says in run.stderr
