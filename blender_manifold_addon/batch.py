@@ -146,6 +146,9 @@ def build_sculptures(args, report):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
     from . import sculpture_batch as sb
 
+    if cli.wants_print_checks(args):
+        return cli.fail("--print-checks, --pose, --fit-mm and --3mf work on --feature test "
+                        "pieces and in the core command line, not yet on sculptures")
     problem = cli.check_options(args)
     if problem:
         return cli.fail(problem)

@@ -79,3 +79,27 @@ def test_the_json_gives_the_scale_and_the_sizes_in_millimetres(tmp_path):
     written = read_stl(stl).vertices
     assert written.min(axis=0) == pytest.approx(mm["bbox"][0], rel=1e-5, abs=1e-4)
     assert written.max(axis=0) == pytest.approx(mm["bbox"][1], rel=1e-5, abs=1e-4)
+
+
+@pytest.mark.parametrize("option", [["--3mf", "{tmp}/out.3mf"], ["--pose", "auto"], ["--fit-mm", "80"],
+                                    ["--print-checks"]])
+def test_print_options_on_a_sculpture_are_refused_not_ignored(tmp_path, option):
+    script = tmp_path / "pair.py"
+    script.write_text(SMALL)
+    run = batch(script, *[o.format(tmp=tmp_path) for o in option])
+    assert run.returncode == 2
+    assert [line for line in run.stderr.splitlines() if line.startswith("error:")] == [
+        "error: --print-checks, --pose, --fit-mm and --3mf work on --feature test pieces and "
+        "in the core command line, not yet on sculptures"]
+    assert not (tmp_path / "out.3mf").exists()
+
+
+def test_a_feature_test_piece_is_written_as_3mf_when_it_passes(tmp_path):
+    out = tmp_path / "funnel.3mf"
+    run = batch("--feature", "funnel", "--levels", 1, "--pose", "stand", "--fit-mm", 50,
+                "--3mf", out, "--json", "--quiet")
+    report = json.loads(run.stdout)
+    errors = [f for f in report["print"]["findings"] if f["severity"] == "error"]
+    assert run.returncode == (1 if errors else 0), run.stderr
+    assert out.exists() == (not errors)
+    assert max(report["print"]["size_mm"]) == pytest.approx(50.0)
