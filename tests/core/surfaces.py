@@ -193,3 +193,58 @@ def random_rigid(mesh, rng):
     q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
     return PolyMesh(mesh.vertices @ q.T * rng.uniform(0.5, 2.0) + rng.normal(size=3),
                     mesh.corner_verts, mesh.face_offsets)
+
+
+def klein_bottle(around=16, across=9, radius=2.0):
+    """The figure-8 immersion of a Klein bottle (it passes through itself, so
+    it is for topology, not for solids): a grid whose last column is glued to
+    the first upside down, (u + 2π, v) ~ (u, −v). ``across`` odd keeps the
+    double circle of the immersion off the grid's vertices."""
+    u = 2 * np.pi * np.arange(around) / around
+    v = 2 * np.pi * np.arange(across) / across
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    r = radius + np.cos(uu / 2) * np.sin(vv) - np.sin(uu / 2) * np.sin(2 * vv)
+    pts = np.stack([r * np.cos(uu), r * np.sin(uu),
+                    np.sin(uu / 2) * np.sin(vv) + np.cos(uu / 2) * np.sin(2 * vv)],
+                   axis=-1).reshape(-1, 3)
+
+    def idx(i, j):
+        return (i % around) * across + ((-j if i == around else j) % across)
+
+    faces = [[idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)]
+             for i in range(around) for j in range(across)]
+    return Surface(PolyMesh.from_faces(pts, faces), euler=0, borders=0, sides=1)
+
+
+def projective_plane(n=4):
+    """A projective plane: the quad sphere of a cube with n × n quads a side,
+    each point glued to its antipode (one face of each antipodal pair kept),
+    placed by the cross-cap map (xy, xz, y² − z²), which antipodes share."""
+    g = np.linspace(-1.0, 1.0, n + 1)
+    pts, faces = {}, []
+
+    def point(p):
+        key = tuple(np.round(p, 9))
+        antipode = tuple(np.round(-np.asarray(p), 9))
+        return pts.setdefault(antipode if antipode in pts else key, len(pts))
+
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            for i in range(n):
+                for j in range(n):
+                    quad = []
+                    for a, b in ((i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)):
+                        p = np.empty(3)
+                        p[axis], p[(axis + 1) % 3], p[(axis + 2) % 3] = sign, g[a], g[b]
+                        quad.append(p)
+                    corners = quad if sign > 0 else quad[::-1]  # outward on both sides
+                    faces.append([point(p) for p in corners])
+    # the antipodal face of each face is the same face: keep each once
+    kept = {}
+    for f in faces:
+        kept.setdefault(frozenset(f), f)
+    key_of = sorted(pts, key=pts.get)
+    on_sphere = np.array(key_of) / np.linalg.norm(key_of, axis=1, keepdims=True)
+    x, y, z = on_sphere.T
+    placed = np.stack([x * y, x * z, y * y - z * z], axis=1) + 0.05 * on_sphere ** 2
+    return Surface(PolyMesh.from_faces(placed, list(kept.values())), euler=1, borders=0, sides=1)
