@@ -18,8 +18,7 @@ enters it from the lower side, so an orientation carried round it comes
 back reversed: s = 1, and genus (2 + 3 - 1)/1 = 4.
 """
 
-from ..modeling import Sculpt
-from .dyck_loop_parts import DISK_ROTATION, rim_loop
+from .dyck_loop_parts import looped_disk
 
 TITLE = "A 4-stub Dyck disk, opposite-side stubs joined"
 SECTION = 9
@@ -33,10 +32,7 @@ VIEW = {"elevation": 20.0, "azimuth": 30.0}
 
 
 def build():
-    s = Sculpt("Dyck Disk Opposite Sides", levels=LEVELS, thickness_mm=1.6, mm_per_unit=20.0)
-    disk = s.feature("dyck_disk4", name="Disk", rotation=DISK_ROTATION)
-    loop = {"radius": 0.3, "length": 0.6}
-    # the disk's local (a, b) rows of holes become heights: row 1 low, row 3 high
-    rim_loop(s, disk, "stub_1_up", "stub_2_down", -1.9, name="Lower Loop", **loop)
-    rim_loop(s, disk, "stub_4_up", "stub_3_down", 1.9, name="Upper Loop", **loop)
-    return s.collection
+    # the disk's rows of holes become heights: stubs 1 and 2 low, 3 and 4 high
+    return looped_disk("Dyck Disk Opposite Sides", "dyck_disk4",
+                       [("stub_1_up", "stub_2_down", -1), ("stub_4_up", "stub_3_down", 1)],
+                       levels=LEVELS)

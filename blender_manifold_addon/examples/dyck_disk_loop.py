@@ -16,8 +16,7 @@ it from the lower side: an orientation carried round it comes back
 reversed, s = 1, and genus (2 + 1 - 1)/1 = 2.
 """
 
-from ..modeling import Sculpt
-from .dyck_loop_parts import DISK_ROTATION, rim_loop
+from .dyck_loop_parts import looped_disk
 
 TITLE = "A Dyck disk with a loop round its rim"
 SECTION = 8
@@ -31,7 +30,5 @@ VIEW = {"elevation": 20.0, "azimuth": 30.0}
 
 
 def build():
-    s = Sculpt("Dyck Disk Loop", levels=LEVELS, thickness_mm=1.6, mm_per_unit=20.0)
-    disk = s.feature("dyck_disk", name="Disk", rotation=DISK_ROTATION)
-    rim_loop(s, disk, "stub_1_up", "stub_2_down", -1.9, radius=0.3, length=0.6, name="Loop")
-    return s.collection
+    return looped_disk("Dyck Disk Loop", "dyck_disk", [("stub_1_up", "stub_2_down", -1)],
+                       levels=LEVELS)

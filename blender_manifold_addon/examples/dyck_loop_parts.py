@@ -24,14 +24,29 @@ DISK_ROTATION = (90.0, 0.0, 0.0)
 ROW_LENGTH = 1.5
 
 
-def rim_loop(s: Sculpt, disk, up, down, height, *, radius, length, name):
+#: the tunnels' radius (a stub's) and length, and their centres' distance from the disk's
+TUNNEL_RADIUS, TUNNEL_LENGTH, REACH = 0.3, 0.6, 1.9
+
+
+def looped_disk(name, kind, loops, *, levels):
+    """A sculpture of one upright ``kind`` disk (at its defaults) with
+    ``loops``, each (up stub, down stub, +1 above the disk or -1 below);
+    returns its collection."""
+    s = Sculpt(name, levels=levels, thickness_mm=1.6, mm_per_unit=20.0)
+    disk = s.feature(kind, name="Disk", rotation=DISK_ROTATION)
+    for k, (up, down, side) in enumerate(loops, start=1):
+        rim_loop(s, disk, up, down, side * REACH, name=f"Loop {k}")
+    return s.collection
+
+
+def rim_loop(s: Sculpt, disk, up, down, height, *, name):
     """A loop from stub ``up`` to stub ``down`` of ``disk`` (standing at the
-    origin, turned by DISK_ROTATION) through a tunnel of ``radius`` and
-    ``length`` centred on the z axis at ``height`` (beyond the rim)."""
+    origin, turned by DISK_ROTATION) through a tunnel centred on the z axis
+    at ``height`` (beyond the rim)."""
     tunnel = s.feature("tunnel", name=name, location=(0.0, 0.0, height),
-                       rotation=DISK_ROTATION, waist_radius=radius, end_radius_a=radius,
-                       end_radius_b=radius, length=length,
-                       segments=s.port_length(disk, up), rings=2)
+                       rotation=DISK_ROTATION, waist_radius=TUNNEL_RADIUS,
+                       end_radius_a=TUNNEL_RADIUS, end_radius_b=TUNNEL_RADIUS,
+                       length=TUNNEL_LENGTH, segments=s.port_length(disk, up), rings=2)
     # the tunnel's end_b faces -y, the upper side; both tubes run from their
     # stub, so the half-turn maps one's construction onto the other's
     s.tube(disk, up, tunnel, "end_b", row_length=ROW_LENGTH)

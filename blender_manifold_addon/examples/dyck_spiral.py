@@ -4,9 +4,13 @@ Section 8, Fig. 19: Hild avoids rigid symmetry, so the disks of
 ``dyck_ring_5`` shrink by 10% from one to the next and stand on a
 logarithmic spiral (the whole chain is self-similar: each disk is the last
 one scaled by 0.9 and turned 75° about the axis) that sweeps through 300°.
-The remaining 60° is a ``bulb``: the convenient way to join the last,
+The remaining 60° hold a ``bulb``: the convenient way to join the last,
 smallest disk's up stub to the first, largest disk's down stub, which have
-rather different diameters. Short tubes join the bulb to both stubs.
+rather different diameters. As the spiral shrinks, the last disk's up stub
+points at the side of the first disk's down stub rather than at its end,
+so the link between them is S-shaped: the bulb lies straight in the middle
+of the curve a tube between the two stubs would follow, along it, and short
+tubes join it to both stubs.
 
 Topology: as for the ring, each disk is χ = -1 with three borders; the four
 tubes between disks, the bulb and its two tubes are annuli (χ = 0) glued
@@ -21,6 +25,7 @@ import math
 
 import numpy as np
 
+from ..assembly.tube import centre_line
 from ..modeling import Sculpt
 from .dyck_ring_parts import ROW_LENGTH, chain, disk_shape, odd_ring_topology
 
@@ -34,15 +39,13 @@ LEVELS = 3
 VIEW = {"elevation": 60.0, "azimuth": 15.0}
 #: each disk is this times the one before
 SHRINK = 0.9
-#: each disk owns a 60° sector of the spiral, at its middle: five sectors
-#: sweep 300°, the bulb fills the last 60° between the fifth and the first
-STEP = math.radians(60.0)
+#: each disk is turned this much from the one before: five disks sweep 300°,
+#: the bulb fills the last 60° between the fifth and the first
+STEP = math.radians(75.0)
 #: the first disk's distance from the spiral's centre
 START = 2.8
-#: the bulb's bend; the tubes to it turn the rest of the way to the stubs
-BEND = math.radians(85.0)
-#: how far beyond each stub the bulb starts (the tube between them)
-GAP = 0.5
+#: the bulb's length, as a fraction of the link it sits in the middle of
+BULB_SHARE = 0.4
 
 
 def spiral_placements():
@@ -50,7 +53,7 @@ def spiral_placements():
     b = math.log(SHRINK) / STEP
     out = []
     for k in range(DISKS):
-        phi, r = (k + 0.5) * STEP, START * SHRINK ** k
+        phi, r = k * STEP, START * SHRINK ** k
         c, s = math.cos(phi), math.sin(phi)
         out.append(((r * c, r * s, 0.0), (b * c - s, b * s + c, 0.0), SHRINK ** k))
     return out
@@ -61,25 +64,23 @@ def stub_end(s, obj, port):
     return s.port_points(obj, port).mean(axis=0), s.port_direction(obj, port)
 
 
-def bulb_between(s, a, b, **params):
-    """A bulb whose circular axis bends by ``BEND`` from ``GAP`` beyond end
-    ``a`` to ``GAP`` before end ``b``, in the plane of that chord and a's
-    normal, leaning from the chord towards a's normal by half the bend."""
+def bulb_on_link(s, a, b, **params):
+    """A straight bulb in the middle of the link from end ``a`` to end ``b``
+    (the S-shaped curve leaving a and entering b along their ways out, as a
+    tube between them would run), along the curve there."""
     (ca, na), (cb, nb) = a, b
-    qa, qb = ca + GAP * na, cb + GAP * nb
-    chord = np.linalg.norm(qb - qa)
-    along = (qb - qa) / chord
-    bend = BEND
-    w = na - (na @ along) * along
-    w /= np.linalg.norm(w)
-    # the bulb starts along its local z and curves towards local x
-    z = math.cos(bend / 2) * along + math.sin(bend / 2) * w
-    x = math.sin(bend / 2) * along - math.cos(bend / 2) * w
+    curve = centre_line(ca, na, cb, nb)
+    arc = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))]
+    half = int(np.searchsorted(arc, arc[-1] / 2))
+    z = np.gradient(curve, axis=0)[half]
+    z /= np.linalg.norm(z)
+    x = np.cross(z, (0.0, 0.0, 1.0))
+    x /= np.linalg.norm(x)
+    length = BULB_SHARE * arc[-1]
     m = np.eye(4)
     m[:3, :3] = np.column_stack([x, np.cross(z, x), z])
-    m[:3, 3] = qa
-    length = chord * (bend / 2) / math.sin(bend / 2)
-    return s.feature("bulb", name="Bulb", matrix=m, length=length, bend=bend, **params)
+    m[:3, 3] = curve[half] - 0.5 * length * z
+    return s.feature("bulb", name="Bulb", matrix=m, length=length, bend=0.0, **params)
 
 
 def build():
@@ -87,8 +88,8 @@ def build():
     disks = chain(s, spiral_placements())
     last, first = (disks[-1], "stub_1_up"), (disks[0], "stub_2_down")
     small, large = (disk_shape(SHRINK ** k)["stub_radius"] for k in (DISKS - 1, 0))
-    bulb = bulb_between(s, stub_end(s, *last), stub_end(s, *first), end_radius_a=small,
-                        end_radius_b=large, bulge_radius=0.75,
+    bulb = bulb_on_link(s, stub_end(s, *last), stub_end(s, *first), end_radius_a=small,
+                        end_radius_b=large, bulge_radius=0.5,
                         segments=s.port_length(*last), rings=12)
     s.tube(*last, bulb, "end_a", row_length=ROW_LENGTH)
     s.tube(bulb, "end_b", *first, row_length=ROW_LENGTH)
