@@ -23,6 +23,7 @@ from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
 from .blender_mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
 from .core import budget, memo
+from .core.checks import MIN_WALL
 from .core.errors import MeshError
 from .core.mesh import PolyMesh
 from .core.pipeline import build as core_build
@@ -303,9 +304,11 @@ class Outcome:
     seconds: float
 
 
-def build(collection, depsgraph=None, progress=None, max_faces=None):
+def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MIN_WALL,
+          memory=None):
     """Build the sculpture into its result object; raises ``BuildError``, also
-    for a solid of more than ``max_faces`` faces (before building it)."""
+    for a solid of more than ``max_faces`` faces (before building it).
+    ``min_wall`` and ``memory`` are the core's (``core.pipeline.build``)."""
     start = time.perf_counter()
     s = settings(collection)
     if connector_in_edit_mode(collection):
@@ -325,8 +328,8 @@ def build(collection, depsgraph=None, progress=None, max_faces=None):
                             f"press Build, or lower its levels"))
     try:
         result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
-                            even=s.even, keep_corners=s.keep_corners, plan=plan_of(collection),
-                            progress=progress)
+                            even=s.even, keep_corners=s.keep_corners, min_wall=min_wall,
+                            memory=memory, plan=plan_of(collection), progress=progress)
     except MeshError as err:
         _fail(s, _locate(err, assembly))
     report = result.as_dict()
@@ -439,8 +442,10 @@ def _locate(err, assembly):
         local = assembly.vertex_origin[flat, 1]
     first = int(part[0]) if len(part) else None
     name = assembly.parts[first].name if first is not None else None
-    mine = local[part == first] if first is not None else []
-    return BuildError(f"{type(err).__name__.replace('Error', '')}: {err} — at {', '.join(where)}",
+    mine = local[part == first] if first is not None else local[:0]
+    # an error about the whole mesh (its size, the memory it needs) names no element
+    at = f" — at {', '.join(where)}" if where else ""
+    return BuildError(f"{type(err).__name__.replace('Error', '')}: {err}{at}",
                       name, "face" if err.element == "face" else "vertex", mine.tolist())
 
 

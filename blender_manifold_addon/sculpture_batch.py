@@ -187,7 +187,9 @@ def build_each(collections, args, modelling, out, progress):
         if args.thickness is not None:
             s.thickness_mm = args.thickness
         try:
-            outcome = sculpture.build(coll, progress=progress)
+            outcome = sculpture.build(coll, progress=progress, min_wall=args.min_wall,
+                                      memory=None if args.max_memory is None
+                                      else int(args.max_memory * 1e9))
         except sculpture.BuildError as err:
             raise BadInput(f"{coll.name}: {err}") from None
         report = {"sculpture": coll.name, **outcome.report}

@@ -103,3 +103,14 @@ def test_a_feature_test_piece_is_written_as_3mf_when_it_passes(tmp_path):
     assert run.returncode == (1 if errors else 0), run.stderr
     assert out.exists() == (not errors)
     assert max(report["print"]["size_mm"]) == pytest.approx(50.0)
+
+
+def test_min_wall_and_max_memory_reach_a_sculptures_build(tmp_path):
+    script = tmp_path / "pair.py"
+    script.write_text(SMALL)
+    strict = batch(script, "--min-wall", 1.0, "--quiet")
+    assert strict.returncode == 1 and "check failed:" in strict.stderr and "wall" in strict.stderr
+    tiny = batch(script, "--max-memory", 1e-6, "--quiet")
+    assert tiny.returncode == 2
+    assert [line for line in tiny.stderr.splitlines() if line.startswith("error:")]
+    assert "memory" in tiny.stderr
