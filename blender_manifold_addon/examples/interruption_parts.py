@@ -106,9 +106,9 @@ def block_cells(col, row, size, n):
     return {(row + i, (col + j) % n) for i in range(size) for j in range(size)}
 
 
-def round_border(rings, border, pull):
-    """Move a hole's border (in ``rings``, in place) part of the way
-    (``pull``) from its square towards a circle about its centre, in its
+def round_border(rings, border):
+    """Move a hole's border (in ``rings``, in place) from its square onto a
+    circle about its centre (of the vertices' mean distance from it), in its
     best-fitting plane, so that the hole opens round."""
     points = np.array([rings[r][c] for r, c in border])
     centre = points.mean(axis=0)
@@ -117,7 +117,7 @@ def round_border(rings, border, pull):
     along = offset @ normal
     flat = offset - np.outer(along, normal)
     length = np.linalg.norm(flat, axis=1)
-    scale = (1 - pull) + pull * length.mean() / length
+    scale = length.mean() / length
     for (r, c), a, f in zip(border, along, flat * scale[:, None]):
         rings[r][c] = centre + f + a * normal
     return centre
@@ -226,7 +226,7 @@ def tunnelled_vessel(sculpt):
         ends = []
         for c in (col, COLUMNS - col - HOLE):
             border = block_border(c, first_straight + row, HOLE, COLUMNS)
-            ends.append((border, round_border(rings, border, pull=0.7)))
+            ends.append((border, round_border(rings, border)))
             skip |= block_cells(c, first_straight + row, HOLE, COLUMNS)
         (front, centre), (back, _) = ends
         tunnel = sculpt.feature("tunnel", name=f"Tunnel {number}",
