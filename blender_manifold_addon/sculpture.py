@@ -21,8 +21,9 @@ from bpy.app.handlers import persistent
 from . import features
 from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
-from .blender_mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
-from .core import budget, memo
+from .blender_mesh import (add_int_attribute, evaluated_feature, same_faces, to_polymesh,
+                           write_polymesh, write_positions)
+from .core import budget, labels, memo
 from .core.checks import MIN_WALL
 from .core.errors import MeshError
 from .core.mesh import PolyMesh
@@ -30,6 +31,10 @@ from .core.pipeline import build as core_build
 
 CONNECTOR_PROPERTY = "bma_connector"
 RESULT_PROPERTY = "bma_result"
+#: integer attributes of the result mesh, for display and scripts (``core.labels``):
+#: per face the sheet of the wall (1 or 2; 0 on rims), per point its border loop (0 off it)
+SHEET_ATTRIBUTE = "manifold_sheet"
+BORDER_ATTRIBUTE = "manifold_border"
 UID_PROPERTY = "bma_uid"
 ANCHOR_FEATURE = "bma_anchor_feature"
 ANCHOR_PORT = "bma_anchor_port"
@@ -339,7 +344,7 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
                           for w in features.problems(obj)]
     if assembly.connector_positions is not None:
         _move_connector(s.connector, assembly.connector_positions)
-    _write_result(collection, result.solid.mesh)
+    _write_result(collection, result)
     problem = _check_problem(result, assembly)
     seconds = time.perf_counter() - start
     s.last_build_ms = 1e3 * seconds
@@ -458,8 +463,10 @@ def _move_connector(connector, positions_world):
     connector.data.update()
 
 
-def _write_result(collection, mesh):
+def _write_result(collection, result):
+    """The solid into the result object, with its sheet and border labels."""
     s = settings(collection)
+    mesh = result.solid.mesh
     if s.result is not None and result_of(collection) is None:
         collection.objects.link(s.result)  # deleted by the artist: back in view
     obj = s.result
@@ -469,6 +476,9 @@ def _write_result(collection, mesh):
         write_positions(obj.data, mesh)
         return
     data = write_polymesh(mesh, f"{collection.name} Result")
+    he = result.surface.he
+    add_int_attribute(data, SHEET_ATTRIBUTE, "FACE", labels.sheet_labels(result.solid, he))
+    add_int_attribute(data, BORDER_ATTRIBUTE, "POINT", labels.solid_border_labels(result.solid, he))
     if obj is None or obj.name not in bpy.data.objects:
         obj = bpy.data.objects.new(f"{collection.name} Result", data)
         obj[RESULT_PROPERTY] = True
