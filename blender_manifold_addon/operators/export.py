@@ -1,5 +1,5 @@
-"""File → Export: the active sculpture's printable solid as binary STL or OBJ,
-in millimetres. Files are written through ``core.io``, which writes a temporary
+"""File → Export: the active sculpture's printable solid as binary STL, OBJ or
+3MF, in millimetres (a 3MF placed on the bed, as modelled). Files are written through ``core.io``, which writes a temporary
 file and renames it, so a failed export leaves any previous file intact.
 
 Export writes only the truth: a result that is out of date (its sculpture
@@ -14,6 +14,9 @@ from bpy_extras.io_utils import ExportHelper
 
 from .. import sculpture
 from ..core import io
+from ..core.pose import placement
+from ..core.printer import PrinterSettings
+from ..core.threemf import write_3mf
 from .modes import in_object_mode
 from .sculpt import NO_SCULPTURE, active_sculpture, refuse
 
@@ -87,7 +90,24 @@ class EXPORT_MESH_OT_manifold_obj(ExportSolid, bpy.types.Operator):
     write = staticmethod(io.write_obj)
 
 
-OPERATORS = (EXPORT_MESH_OT_manifold_stl, EXPORT_MESH_OT_manifold_obj)
+def write_placed_3mf(path, mesh):
+    """``mesh`` (millimetres) as 3MF, standing as modelled on the bed, centred."""
+    vertices = mesh.vertices + placement(mesh.vertices, PrinterSettings())
+    write_3mf(path, vertices, mesh.triangles(), title=os.path.splitext(os.path.basename(path))[0])
+
+
+class EXPORT_MESH_OT_manifold_3mf(ExportSolid, bpy.types.Operator):
+    bl_idname = "export_mesh.manifold_3mf"
+    bl_label = "Export Printable 3MF"
+    bl_description = ("Write the active sculpture's printable solid as 3MF, in millimetres, "
+                      "standing as modelled on the bed")
+
+    filename_ext = ".3mf"
+    filter_glob: bpy.props.StringProperty(default="*.3mf", options={"HIDDEN"})
+    write = staticmethod(write_placed_3mf)
+
+
+OPERATORS = (EXPORT_MESH_OT_manifold_stl, EXPORT_MESH_OT_manifold_obj, EXPORT_MESH_OT_manifold_3mf)
 
 
 def draw_export_menu(self, context):

@@ -145,7 +145,8 @@ def test_every_panel_draws_a_built_sculpture(ui, mods):
     assert "Two-sided" in topology and "Solid" in topology
     assert texts(logs["Print Checks"])[:2] == ["Printable", "Yes"]
     assert operators(logs["Print Checks"]) == ["object.manifold_select_problem"]
-    assert operators(logs["Export"]) == ["export_mesh.manifold_stl", "export_mesh.manifold_obj"]
+    assert operators(logs["Export"]) == ["export_mesh.manifold_stl", "export_mesh.manifold_obj",
+                                         "export_mesh.manifold_3mf"]
 
 
 def test_connect_panel_offers_the_connector_tools_in_edit_mode(ui, mods):
@@ -386,6 +387,33 @@ def test_obj_export_is_in_millimetres(mods, tmp_path):
     assert np.array_equal(back.vertices, result_millimetres(sculpture, coll))
     mesh = sculpture.settings(coll).result.data
     assert back.faces() == [list(p.vertices) for p in mesh.polygons]
+
+
+def test_3mf_export_is_the_solid_in_millimetres_on_the_bed(mods, tmp_path):
+    """Read back with lib3mf: the result's points in mm, moved as one onto the bed
+    (lowest point at z = 0, centred), its triangles, and a closed manifold."""
+    lib3mf = pytest.importorskip("lib3mf")
+    manifold3d = pytest.importorskip("manifold3d")
+    sculpture = mods[0]
+    coll, _, _ = built_tube(mods)
+    path = tmp_path / "tube.3mf"
+    assert bpy.ops.export_mesh.manifold_3mf(filepath=str(path)) == {"FINISHED"}
+    model = lib3mf.get_wrapper().CreateModel()
+    model.QueryReader("3mf").ReadFromFile(str(path))
+    assert model.GetUnit() == lib3mf.ModelUnit.MilliMeter
+    objects = model.GetMeshObjects()
+    assert objects.MoveNext()
+    mesh = objects.GetCurrentMeshObject()
+    back = np.array([v.Coordinates[0:3] for v in mesh.GetVertices()])
+    triangles = np.array([t.Indices[0:3] for t in mesh.GetTriangleIndices()])
+    mm = result_millimetres(sculpture, coll)
+    shift = back - mm
+    assert np.allclose(shift, shift[0], atol=1e-3) and back[:, 2].min() == pytest.approx(0, abs=1e-4)
+    result = sculpture.settings(coll).result.data
+    assert len(triangles) == sum(len(p.vertices) - 2 for p in result.polygons)
+    solid = manifold3d.Manifold(manifold3d.Mesh(vert_properties=back.astype(np.float32),
+                                                tri_verts=triangles.astype(np.uint32)))
+    assert solid.status() == manifold3d.Error.NoError
 
 
 def test_a_failed_export_leaves_the_previous_file(mods, tmp_path):
