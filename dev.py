@@ -135,7 +135,7 @@ def cmd_build(_args):
     build(ensure_venv(*MAIN))
 
 
-def cmd_test(_args):
+def cmd_test(args):
     python = {name: ensure_venv(*venv) for name, venv in BLENDERS.items()}
     build(python["5.0"])
     # The install tests install these very zips, on every Blender version.
