@@ -35,6 +35,9 @@ import numpy as np
 from ..modeling import Sculpt
 
 KIND = "dyck_disk4"
+#: rows along each stub: two long ones keep the stub's bend into the disk
+#: wider than the wall
+STUB_ROWS = 2
 STUBS = ("stub_1_up", "stub_2_down", "stub_3_down", "stub_4_up")
 
 
@@ -86,7 +89,8 @@ def cluster(name, vertices, *, levels, mm_per_unit, thickness_mm=2.0, **disk):
     for n, (a, b) in enumerate(edges(v)):
         frame = page_frame(v[a], v[b])
         mid = (v[a] + v[b]) / 2
-        obj = s.feature(KIND, name=f"Disk {n + 1}", location=tuple(mid), matrix=frame, **disk)
+        obj = s.feature(KIND, name=f"Disk {n + 1}", location=tuple(mid), matrix=frame,
+                        rings=STUB_ROWS, **disk)
         ends = {port: s.port_points(obj, port).mean(axis=0) for port in STUBS}
         for k in (a, b):
             pages[k].append((obj, mid, frame[:, 2], ends))

@@ -37,9 +37,10 @@ def disk_frame(centre, forward):
 
 
 def disk_shape(size):
-    """A Dyck disk's parameters, ``size`` times the rings' proportions."""
+    """A Dyck disk's parameters, ``size`` times the rings' proportions; two
+    long rows along each stub keep its bend into the disk wider than the wall."""
     return {"disk_radius": 1.2 * size, "stub_radius": 0.24 * size,
-            "stub_length": 0.7 * size, "separation": 0.8 * size}
+            "stub_length": 0.7 * size, "separation": 0.8 * size, "rings": 2}
 
 
 def disk(s, name, centre, forward, size=1.0):

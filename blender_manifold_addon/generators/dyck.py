@@ -60,8 +60,8 @@ def disk_point(m, a, b, p):
 def stub_position(sheet, hole, up):
     """A stub on ``hole``: the ring at v = 0, a circle of the stub radius
     around the hole's centre at v = 1, the stub length above (or below) the
-    disk. It rises fastest at the disk, so its first row is tall and the
-    bend into the disk is wide (a tight bend would fold when thickened)."""
+    disk. It blends from the ring into that circle fast at first, so it
+    leaves the disk upright."""
     def position(m, u, v, p):
         t = 4.0 * u
         x, y, _ = sheet.hole_point(m, hole, t, p)
@@ -69,7 +69,7 @@ def stub_position(sheet, hole, up):
         radius = hole_size(m, p) * p["disk_radius"]
         angle = sheet.ring_angle(m, t)
         w = v * (2.0 - v)
-        height = p["stub_length"] * w
+        height = p["stub_length"] * v
         return (m.mix(x, cx + radius * m.cos(angle), w), m.mix(y, cy + radius * m.sin(angle), w),
                 height if up else -height)
     return position

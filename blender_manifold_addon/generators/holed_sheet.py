@@ -12,10 +12,11 @@ walks a hole's border ring with the very same formulas, so a tube whose
 first row is that ring welds to the sheet vertex for vertex.
 
 A hole is a block left out, but its ring is not left square: each ring
-vertex moves in (a, b) straight towards the block's centre onto the ellipse
-inscribed in the block (a circle when the block is square), and every other
-vertex stays where the grid puts it. The move only pulls ring vertices
-inwards, so no quad around a hole turns over.
+vertex moves in (a, b) straight towards the block's centre onto the largest
+ellipse in the block that the map's stretch along a and along b at the
+centre makes a circle (its shear is left), and every other vertex stays
+where the grid puts it. The move only pulls ring vertices inwards, so no
+quad around a hole turns over.
 
 With ``periodic`` the a direction wraps around (a tube of blocks): block
 edge ``columns`` is edge 0 one period on, and runs may cross the seam.
@@ -120,7 +121,8 @@ class HoledSheet:
 
     def _round(self, m, hole, a, b, p, on):
         """(a, b) moved, where ``on`` is 1, from the border of ``hole``'s
-        block straight towards its centre onto the inscribed ellipse."""
+        block straight towards its centre onto the largest ellipse in the
+        block that the map's stretch along a and b there makes a circle."""
         c, r = hole
         ce, re = self.column_edges(m, p), self.row_edges(m, p)
         half_a, half_b = 0.5 * (ce[c + 1] - ce[c]), 0.5 * (re[r + 1] - re[r])
@@ -128,9 +130,20 @@ class HoledSheet:
         if self.periodic:
             period = ce[-1] - ce[0]
             da = m.mod(da + 0.5 * period, period) - 0.5 * period
-        x, y = da / half_a, db / half_b
-        shrink = on * (1.0 / m.sqrt(x * x + y * y) - 1.0)
+        # the squared lengths in space of a step along a and along b
+        e, g = self._stretch(m, ce[c] + half_a, re[r] + half_b, half_a, half_b, p)
+        fit = m.min(e * half_a * half_a, g * half_b * half_b)
+        shrink = on * (m.sqrt(fit / (e * da * da + g * db * db)) - 1.0)
         return a + da * shrink, b + db * shrink
+
+    def _stretch(self, m, a, b, half_a, half_b, p):
+        """The squared lengths of the map's derivatives along a and along b
+        at (a, b), by central differences over a hundredth of the block."""
+        step_a, step_b = 0.01 * half_a, 0.01 * half_b
+        ja = zip(self.point(m, a + step_a, b, p), self.point(m, a - step_a, b, p))
+        jb = zip(self.point(m, a, b + step_b, p), self.point(m, a, b - step_b, p))
+        return (sum(((x1 - x0) / (2.0 * step_a)) ** 2 for x1, x0 in ja),
+                sum(((y1 - y0) / (2.0 * step_b)) ** 2 for y1, y0 in jb))
 
     def hole_point(self, m, hole, t, p):
         """The point at ``t`` (0..4, one unit a side) along a hole's ring:
