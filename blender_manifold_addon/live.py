@@ -201,9 +201,11 @@ def on_depsgraph_update(scene, depsgraph):
 
 @persistent
 def on_load(*_):
-    """A loaded sculpture changed since its last build when what it is now is not
-    what its result was built from (the notes of the session it was saved in are
-    gone); an unbuilt one has nothing to be out of date."""
+    """Drop the build plans of the file before. A loaded sculpture changed since
+    its last build when what it is now is not what its result was built from (the
+    notes of the session it was saved in are gone); an unbuilt one has nothing to
+    be out of date."""
+    sculpture.forget_plans()
     for coll in bpy.data.collections:
         if sculpture.is_sculpture(coll) and sculpture.settings(coll).last_report and (
                 sculpture.connector_in_edit_mode(coll)

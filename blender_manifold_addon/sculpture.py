@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import bpy
 import numpy as np
-from bpy.app.handlers import persistent
 
 from . import features
 from .assembly.combine import AnchorError, Anchors, Part, combine
@@ -42,7 +41,8 @@ ANCHOR_FRACTION = "bma_anchor_fraction"
 
 
 #: each sculpture's build plan (what its faces decide, kept for its next
-#: build), by Collection.session_uid; dropped on file load and unregister
+#: build), by Collection.session_uid; dropped on file load (``live.on_load``)
+#: and unregister
 _plans = {}
 #: bytes a plan may keep: two level-4 live sculptures' worth
 PLAN_BYTES = 512 * 2 ** 20
@@ -52,8 +52,7 @@ def plan_of(collection):
     return _plans.setdefault(collection.session_uid, memo.Recent(2, PLAN_BYTES))
 
 
-@persistent
-def forget_plans(*_):
+def forget_plans():
     _plans.clear()
 
 
@@ -496,10 +495,8 @@ classes = (SculptureSettings,)
 
 def register():
     bpy.types.Collection.manifold_sculpture = bpy.props.PointerProperty(type=SculptureSettings)
-    bpy.app.handlers.load_post.append(forget_plans)
 
 
 def unregister():
-    bpy.app.handlers.load_post.remove(forget_plans)
     forget_plans()
     del bpy.types.Collection.manifold_sculpture
