@@ -87,7 +87,12 @@ class Sheet:
                                upper[2 * j + 1], upper[2 * j]])
 
     def build(self):
-        self.sculpt.patch(self.points, self.faces)
+        """The patch, without the points of the cells skipped for holes (no face
+        uses them, and a connector vertex without a face is only warned about)."""
+        used = sorted({v for face in self.faces for v in face})
+        index = {v: i for i, v in enumerate(used)}
+        self.sculpt.patch([self.points[v] for v in used],
+                          [[index[v] for v in face] for face in self.faces])
 
 
 def block_border(col, row, size, n):
