@@ -51,14 +51,16 @@ class Pose:
 
 
 def rotation_down(down: np.ndarray) -> np.ndarray:
-    """The smallest rotation taking the unit vector ``down`` to −z."""
+    """A rotation taking the unit vector ``down`` to −z: the smallest one when
+    ``down`` points downwards at all. For one pointing upwards, half a turn
+    about x comes first, since the smallest rotation's formula loses precision
+    as ``down`` nears +z (it divides by 1 + cos)."""
     d = np.asarray(down, float) / np.linalg.norm(down)
-    c = float(d @ DOWN)
-    if c < -1 + 1e-12:  # straight up: half a turn about x
-        return np.diag([1.0, -1.0, -1.0])
+    flip = np.eye(3) if d @ DOWN >= 0 else np.diag([1.0, -1.0, -1.0])
+    d = flip @ d
     v = np.cross(d, DOWN)
     k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-    return np.eye(3) + k + k @ k / (1 + c)
+    return (np.eye(3) + k + k @ k / (1 + float(d @ DOWN))) @ flip
 
 
 def placement(rotated: np.ndarray, settings: PrinterSettings) -> np.ndarray:

@@ -168,6 +168,9 @@ def test_auto_puts_the_mushroom_on_its_cap():
 
 @settings(deadline=None, max_examples=20)
 @given(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1))
+# pointing nearly straight up, where the smallest rotation's formula lost precision
+@example(0.0, 1.192092896e-07, 1.0)
+@example(0.0, 0.001953125, 1.0)
 def test_pose_is_a_rotation_onto_the_bed_centre(x, y, z):
     d = np.array([x, y, z])
     if np.linalg.norm(d) < 1e-3:
