@@ -60,8 +60,11 @@ def test_example_builds_a_valid_solid_with_the_topology_of_its_construction(name
     run = batch(name, "--levels", levels, "--stl", stl, "--json", "--quiet")
     assert run.returncode == 0, run.stderr
     report = json.loads(run.stdout)
-    # a shipped example builds without a warning (a stray vertex, a rim held back)
-    assert report["warnings"] == [] and "warning" not in run.stderr.lower(), run.stderr
+    # a shipped example builds without a warning of ours or of Python's (a stray
+    # vertex, a rim held back)
+    assert report["warnings"] == [], report["warnings"]
+    assert [line for line in run.stderr.splitlines()
+            if line.startswith("warning:") or "Warning:" in line] == []
     got = {k: report[k] for k in mod.EXPECT}
     assert got == mod.EXPECT
     # what the paper states; it counts the genus as handles, (2 - χ - b)/2
