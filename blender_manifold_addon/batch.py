@@ -52,6 +52,13 @@ def parser():
                    help="print every example sculpture's name and description as JSON")
     p.add_argument("--blend", help="save the built scene as a .blend file")
     p.add_argument("--png", help="render the built solid to a PNG picture")
+    p.add_argument("--jitter", type=int, metavar="SEED",
+                   help="break the sculpture's symmetry: copies made independent, features "
+                        "and parameters perturbed by a smooth field drawn from SEED (the same "
+                        "seed gives the same sculpture)")
+    p.add_argument("--jitter-amount", type=float, metavar="A",
+                   help="how far --jitter perturbs, as a fraction of each feature's size "
+                        "(default 0.05, at most 1)")
     cli.add_build_options(p)
     p.set_defaults(levels=None)
     return p
@@ -120,8 +127,9 @@ def run(args, report):
         return cli.fail("give a sculpture or --feature KIND, not both")
     if not args.feature:
         return build_sculptures(args, report)
-    if args.blend or args.png:
-        return cli.fail("--blend and --png are for sculptures, not --feature test pieces")
+    if args.blend or args.png or args.jitter is not None or args.jitter_amount is not None:
+        return cli.fail("--blend, --png and --jitter are for sculptures, not --feature test "
+                        "pieces")
     if args.levels is None:
         args.levels = 3
     kind = KINDS.get(args.feature)
@@ -149,7 +157,7 @@ def build_sculptures(args, report):
     if cli.wants_print_checks(args):
         return cli.fail("--print-checks, --pose, --fit-mm and --3mf work on --feature test "
                         "pieces and in the core command line, not yet on sculptures")
-    problem = cli.check_options(args)
+    problem = cli.check_options(args) or sb.jitter_problem(args)
     if problem:
         return cli.fail(problem)
     progress = None if args.quiet else cli.StderrProgress()

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import bpy
 
-from . import examples, features, sculpture
+from . import examples, features, jitter, sculpture
 from .core import io, outputs
 
 #: the camera angles (render.frame_camera keywords) an example asks for
@@ -173,6 +173,20 @@ def add_millimetres(report, mm_per_unit):
                        "min_wall": solid["min_wall"]["value"] * k}
 
 
+def jitter_amount(args):
+    return jitter.DEFAULT_AMOUNT if args.jitter_amount is None else args.jitter_amount
+
+
+def jitter_problem(args):
+    """What is wrong with the --jitter options, or None."""
+    if args.jitter is None:
+        return "--jitter-amount needs --jitter SEED" if args.jitter_amount is not None else None
+    if args.jitter < 0:
+        return f"--jitter {args.jitter}: a seed is a whole number from 0 up"
+    problem = jitter.check_amount(jitter_amount(args))
+    return f"--jitter-amount: {problem}" if problem else None
+
+
 def build_each(collections, args, modelling, out, progress):
     """Build every sculpture and stage its outputs in ``out``; returns (exit
     status, reports)."""
@@ -186,13 +200,24 @@ def build_each(collections, args, modelling, out, progress):
             s.levels = args.levels
         if args.thickness is not None:
             s.thickness_mm = args.thickness
+        def build():
+            return sculpture.build(coll, progress=progress, min_wall=args.min_wall,
+                                   memory=None if args.max_memory is None
+                                   else int(args.max_memory * 1e9))
+        jittered = None
         try:
-            outcome = sculpture.build(coll, progress=progress, min_wall=args.min_wall,
-                                      memory=None if args.max_memory is None
-                                      else int(args.max_memory * 1e9))
+            if args.jitter is None:
+                outcome = build()
+            else:
+                jittered = jitter.apply(coll, args.jitter, jitter_amount(args), build)
+                outcome = jittered.outcome
         except sculpture.BuildError as err:
             raise BadInput(f"{coll.name}: {err}") from None
+        except jitter.JitterError as err:
+            raise BadInput(f"--jitter {args.jitter}: {err}") from None
         report = {"sculpture": coll.name, **outcome.report}
+        if jittered is not None:
+            report["jitter"] = jittered.as_dict()
         report["timings"] = {**report["timings"], "model": round(modelling, 4),
                              "build": round(outcome.seconds, 4)}
         add_millimetres(report, s.mm_per_unit)

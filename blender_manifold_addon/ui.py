@@ -202,6 +202,7 @@ class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):
         row = layout.row()
         row.scale_y = 1.4
         row.operator("object.manifold_build", icon="MOD_SOLIDIFY")
+        layout.operator("object.manifold_jitter", icon="RNDCURVE")
         if s.last_error:
             box = layout.box()
             box.alert = True

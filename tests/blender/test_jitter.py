@@ -1,0 +1,164 @@
+"""Jitter (Hild's broken symmetry): the batch's ``--jitter SEED`` and the
+Jitter operator. A jittered sculpture keeps its topology and passes its
+print checks, its solid moved, the same seed gives the same file bit for
+bit, and the symmetry the example states no longer holds; a perturbation
+too large to build leaves the sculpture as it was and names the seed."""
+
+import importlib
+import json
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from addon_state import MODULE
+from test_examples import batch, error_lines, examples, manifold_of, read_stl
+from test_symmetry import ABSENT, HOLDS, misfit, symmetry
+
+#: a sculpture modelled as one third with CYCLIC symmetry, and one modelled whole
+THIRDS, WHOLE = "lighthouse", "dyck_ring_5"
+#: the lighthouse's features are packed tightly: small perturbations
+AMOUNT = {THIRDS: "0.02", WHOLE: "0.05"}
+
+
+def jittered(name, tmp_path, seed, *more, levels=2):
+    stl = tmp_path / f"{name}-{seed}-{'-'.join(more)}.stl"
+    run = batch(name, "--levels", levels, "--stl", stl, "--json", "--quiet",
+                *(["--jitter", seed, "--jitter-amount", AMOUNT[name]] if seed is not None
+                  else []), *more)
+    return run, stl
+
+
+def worst_misfit(points, name):
+    """The farthest an element of the example's stated group moves a vertex
+    off the solid, relative to its size."""
+    size = float(np.ptp(points, axis=0).max())
+    tree = cKDTree(points)
+    return max(misfit(tree, points, g, size)
+               for g in symmetry.elements(examples.module(name).SYMMETRY)[1:])
+
+
+@pytest.mark.parametrize("name", [THIRDS, WHOLE])
+def test_jitter_keeps_topology_and_validity_moves_the_solid_and_breaks_its_symmetry(
+        name, tmp_path):
+    plain, plain_stl = jittered(name, tmp_path, None)
+    assert plain.returncode == 0, plain.stderr
+    run, stl = jittered(name, tmp_path, 4)
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    expect = examples.module(name).EXPECT
+    assert {k: report[k] for k in expect} == expect
+    assert report["solid"]["valid"], report["solid"]["problems"]
+    assert manifold_of(stl).status().name == "NoError"
+    info = report["jitter"]
+    assert (info["seed"], info["amount"]) == (4, float(AMOUNT[name]))
+    assert 1 <= info["attempt"] == len(info["rejected"]) + 1
+    # the lighthouse's two copies of its third became features of their own
+    assert len(info["twins"]) == (2 if name == THIRDS else 0)
+    before, after = (read_stl(p).vertices.astype(np.float64) for p in (plain_stl, stl))
+    size = float(np.ptp(before, axis=0).max())
+    assert cKDTree(before).query(after)[0].max() / size > ABSENT
+    assert worst_misfit(before, name) < HOLDS
+    assert worst_misfit(after, name) > ABSENT
+
+
+def test_same_seed_gives_the_same_solid_bit_for_bit_and_another_seed_another(tmp_path):
+    solids = {}
+    for seed, copy in ((1, "a"), (1, "b"), (2, "a")):
+        (tmp_path / copy).mkdir(exist_ok=True)
+        run, stl = jittered(WHOLE, tmp_path / copy, seed)
+        assert run.returncode == 0, run.stderr
+        solids[seed, copy] = stl.read_bytes()
+    assert solids[1, "a"] == solids[1, "b"]
+    assert solids[1, "a"] != solids[2, "a"]
+
+
+def test_a_perturbation_too_large_to_build_is_a_clear_error_and_writes_nothing(tmp_path):
+    stl = tmp_path / "out.stl"
+    run = batch(WHOLE, "--levels", 1, "--stl", stl, "--quiet", "--jitter", 5,
+                "--jitter-amount", 1)
+    assert run.returncode == 2, run.stderr
+    (line,) = error_lines(run)
+    assert "seed 5" in line and "amount 1" in line and "none of 8 perturbations" in line
+    assert "as it was" in line
+    assert not stl.exists()
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--jitter", "-1"], "a seed is a whole number"),
+    (["--jitter-amount", "0.1"], "--jitter-amount needs --jitter SEED"),
+    (["--jitter", "1", "--jitter-amount", "0"], "above 0 and at most 1"),
+    (["--jitter", "1", "--jitter-amount", "3"], "above 0 and at most 1"),
+])
+def test_bad_jitter_options_are_named(options, message):
+    run = batch(WHOLE, *options)
+    assert run.returncode == 2
+    (line,) = error_lines(run)
+    assert message in line
+
+
+def test_jitter_of_a_feature_test_piece_is_refused():
+    run = batch("--feature", "funnel", "--jitter", "1")
+    assert run.returncode == 2
+    assert "--jitter are for sculptures" in error_lines(run)[0]
+
+
+# -- the operator, on an example added from the menu
+
+
+def state(coll):
+    """Everything of a sculpture the artist could tell apart."""
+    sculpture = importlib.import_module(f"{MODULE}.sculpture")
+    features = importlib.import_module(f"{MODULE}.features")
+    s = sculpture.settings(coll)
+    feats = {o.name: (np.array(o.matrix_world).round(9).tolist(), features.get_params(o))
+             for o in sculpture.feature_objects(coll)}
+    conn = s.connector.data
+    co = np.empty(3 * len(conn.vertices))
+    conn.vertices.foreach_get("co", co)
+    result = s.result.data
+    out = np.empty(3 * len(result.vertices))
+    result.vertices.foreach_get("co", out)
+    return (feats, sorted(o.name for o in coll.all_objects), co.tolist(), out.tolist(),
+            s.symmetry, s.symmetry_order, s.weld_features, s.last_report, conn.name)
+
+
+@pytest.fixture
+def lighthouse(empty_scene):
+    import bpy
+    sculpture = importlib.import_module(f"{MODULE}.sculpture")
+    assert bpy.ops.object.manifold_add_example(example=THIRDS, build=False) == {"FINISHED"}
+    coll = next(c for c in bpy.data.collections if sculpture.is_sculpture(c))
+    sculpture.settings(coll).levels = 2
+    sculpture.build(coll)
+    tunnel = coll.objects["Cross Tunnel"]
+    bpy.context.view_layer.objects.active = tunnel
+    return coll
+
+
+def test_jitter_operator_unfolds_the_symmetry_and_keeps_a_valid_build(lighthouse):
+    import bpy
+    sculpture = importlib.import_module(f"{MODULE}.sculpture")
+    op = bpy.types.OBJECT_OT_manifold_jitter
+    assert "UNDO" in op.bl_options and op.bl_description
+    s = sculpture.settings(lighthouse)
+    before = {o.name for o in sculpture.feature_objects(lighthouse)}
+    assert s.symmetry == "CYCLIC"
+    assert bpy.ops.object.manifold_jitter(seed=3, amount=0.02) == {"FINISHED"}
+    after = {o.name for o in sculpture.feature_objects(lighthouse)}
+    assert after - before == {"Cross Tunnel 2", "Cross Tunnel 3"}
+    assert s.symmetry == "NONE" and not s.last_error
+    report = json.loads(s.last_report)
+    expect = examples.module(THIRDS).EXPECT
+    assert {k: report[k] for k in expect} == expect
+    assert report["solid"]["valid"]
+
+
+def test_jitter_operator_that_finds_no_valid_perturbation_leaves_the_sculpture_as_it_was(
+        lighthouse, no_errors_printed):
+    import bpy
+    before = state(lighthouse)
+    with pytest.raises(RuntimeError, match="seed 7.*as it was"):
+        bpy.ops.object.manifold_jitter(seed=7, amount=1.0)
+    no_errors_printed.forget()  # the operator's error report, said on purpose
+    assert state(lighthouse) == before
