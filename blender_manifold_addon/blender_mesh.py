@@ -24,6 +24,8 @@ def to_polymesh(mesh, matrix=None):
         pos = pos @ m[:3, :3].T + m[:3, 3]
     # the corner attribute reads ~100x faster than mesh.loops
     corners = _attribute(mesh, ".corner_vert", np.int32)
+    if corners is None:  # a mesh of loose vertices (or none) has no corners at all
+        corners = np.zeros(0, np.int32)
     starts = np.empty(len(mesh.polygons), dtype=np.int64)
     mesh.polygons.foreach_get("loop_start", starts)
     return PolyMesh(pos, corners, np.append(starts, len(corners)))

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import bpy
 import numpy as np
 
-from . import features
+from . import features, units
 from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
 from .blender_mesh import (add_int_attribute, evaluated_feature, same_faces, to_polymesh,
@@ -144,9 +144,9 @@ def new(name="Sculpture", parent=None):
     (parent or bpy.context.scene.collection).children.link(coll)
     s = settings(coll)
     s.is_sculpture = True
-    units = bpy.context.scene.unit_settings
-    if units.system != "NONE" and units.scale_length != 1.0:
-        s.mm_per_unit = 1000.0 * units.scale_length  # the scale the artist set: its lengths print
+    scale = units.scene_mm_per_unit(bpy.context.scene)
+    if scale is not None:
+        s.mm_per_unit = scale
     prefs = preferences()
     if prefs is not None:
         s.levels = prefs.subdivision_levels

@@ -12,7 +12,7 @@ import textwrap
 
 import bpy
 
-from . import features, live, node_inputs, rim_curve, sculpture
+from . import features, live, node_inputs, rim_curve, sculpture, units
 from .generators import KINDS
 from .operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
 from .operators.export import OPERATORS as EXPORT_OPERATORS
@@ -76,8 +76,6 @@ def check_rows(report, mm_per_unit, current=True):
     solid = report.get("solid")
     if solid is None or "valid" not in solid:
         return []
-    low, high = solid["bbox"]
-    size = " × ".join(f"{mm_per_unit * (b - a):.1f}" for a, b in zip(low, high))
     wall = solid["min_wall"]
     if not current:
         printable = ("Printable", "Not checked", "QUESTION")
@@ -86,8 +84,8 @@ def check_rows(report, mm_per_unit, current=True):
             ("Printable", "No", "ERROR")
     return [
         printable,
-        ("Size", f"{size} mm", "NONE"),
-        ("Volume", f"{solid['volume'] * mm_per_unit ** 3 / 1000:.3g} cm³", "NONE"),
+        ("Size", units.print_size(solid["bbox"], mm_per_unit), "NONE"),
+        ("Volume", units.print_volume(solid["volume"], mm_per_unit), "NONE"),
         ("Minimum Wall",
          f"{wall['value'] * mm_per_unit:.2f} of {wall['target'] * mm_per_unit:.2f} mm", "NONE"),
         ("Folds", *_found(solid["folds"]["count"], "faces")),
@@ -306,7 +304,8 @@ class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
         row = layout.row(align=True)
         for op in EXPORT_OPERATORS:
             row.operator(op.bl_idname, text=op.filename_ext[1:].upper(), icon="EXPORT")
-        layout.label(text=f"In millimetres, {s.mm_per_unit:g} mm per unit")
+        _message(layout, f"In millimetres: {units.scale_line(context.scene, s.mm_per_unit)}",
+                 "NONE")
 
 
 classes = (VIEW3D_PT_manifold_features, VIEW3D_PT_manifold_sculpture,

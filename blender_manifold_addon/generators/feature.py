@@ -30,6 +30,12 @@ WELD_TOLERANCE = 1e-5
 PORT_ATTRIBUTE = "bma_port"          # 1-based port number, 0 where no port
 PORT_INDEX_ATTRIBUTE = "bma_port_index"
 
+#: Blender's property subtype for each unit: a DISTANCE shows in the scene's
+#: length unit (system, unit scale, length unit), an ANGLE in its rotation unit
+#: (Blender has no subtype for a curvature: it shows per Blender unit, as a plain number)
+SUBTYPES = {"LENGTH": "DISTANCE", "ANGLE": "ANGLE", "CURVATURE": "NONE", "FACTOR": "FACTOR",
+            "NONE": "NONE"}
+
 
 @dataclass(frozen=True)
 class Param:
@@ -37,13 +43,19 @@ class Param:
     default: float
     min: float
     max: float
-    #: LENGTH, ANGLE (radians), FACTOR, NONE (a plain number) or COUNT (an integer)
+    #: LENGTH, ANGLE (radians), CURVATURE (1 / length), FACTOR, NONE (a plain
+    #: number: a ratio) or COUNT (an integer)
     unit: str = "LENGTH"
     description: str = ""
 
     @property
     def integer(self):
         return self.unit == "COUNT"
+
+    @property
+    def subtype(self):
+        """Blender's subtype for the input (None for a count, an integer)."""
+        return SUBTYPES.get(self.unit)
 
     @property
     def label(self):

@@ -22,9 +22,6 @@ PART_TAG = "bma_kind_part"
 WELD_ATTRIBUTE = "bma_weld"
 ON_PORT_ATTRIBUTE = "bma_on_port"
 
-SUBTYPES = {"LENGTH": "DISTANCE", "ANGLE": "ANGLE", "FACTOR": "FACTOR", "NONE": "NONE"}
-
-
 class Expr:
     """A node output socket that arithmetic can be done on."""
     __slots__ = ("nm", "socket")
@@ -160,7 +157,7 @@ def _interface(tree, kind):
             p.label, in_out="INPUT",
             socket_type="NodeSocketInt" if p.integer else "NodeSocketFloat")
         if not p.integer:
-            sock.subtype = SUBTYPES[p.unit]
+            sock.subtype = p.subtype
         sock.default_value = p.default
         sock.min_value = p.min
         sock.max_value = p.max

@@ -32,10 +32,12 @@ KIND = Kind(
     params=(
         Param("size_x", 2.0, 0.05, 20.0, description="Extent along x"),
         Param("size_y", 2.0, 0.05, 20.0, description="Extent along y"),
-        Param("curvature_1", 1.0, -5.0, 5.0, "NONE",
-              description="Curvature along x at the centre (1 / radius; negative bends down)"),
-        Param("curvature_2", -1.0, -5.0, 5.0, "NONE",
-              description="Curvature along y at the centre (1 / radius; negative bends down)"),
+        Param("curvature_1", 1.0, -5.0, 5.0, "CURVATURE",
+              description="Curvature along x at the centre, per Blender unit (1 / radius; "
+                          "negative bends down)"),
+        Param("curvature_2", -1.0, -5.0, 5.0, "CURVATURE",
+              description="Curvature along y at the centre, per Blender unit (1 / radius; "
+                          "negative bends down)"),
         Param("segments_x", 8, 1, 128, "COUNT", description="Quads along x"),
         Param("segments_y", 8, 1, 128, "COUNT", description="Quads along y"),
     ),

@@ -9,15 +9,12 @@ from .. import features, rim_curve
 from ..generators import KINDS
 from .modes import to_object_mode
 
-SUBTYPES = {"LENGTH": "DISTANCE", "ANGLE": "ANGLE", "FACTOR": "FACTOR", "NONE": "NONE"}
-
-
 def _property(param):
     common = {"name": param.label, "description": param.description,
               "default": param.default, "min": param.min, "max": param.max}
     if param.integer:
         return bpy.props.IntProperty(**common)
-    return bpy.props.FloatProperty(subtype=SUBTYPES[param.unit], **common)
+    return bpy.props.FloatProperty(subtype=param.subtype, **common)
 
 
 def select_only(context, obj):

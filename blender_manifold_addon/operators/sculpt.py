@@ -6,7 +6,7 @@ import json
 import bmesh
 import bpy
 
-from .. import connect, features, rim_curve, sculpture
+from .. import connect, features, rim_curve, sculpture, units
 from ..assembly.combine import AnchorError
 from .modes import in_object_mode, to_object_mode
 
@@ -104,8 +104,11 @@ class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
             return {"CANCELLED"}
         solid = outcome.report.get("solid", {})
         if solid.get("valid"):
+            k = sculpture.settings(coll).mm_per_unit
             self.report({"INFO"}, f"Built {coll.name} in {1e3 * outcome.seconds:.0f} ms: "
-                                  f"{solid['faces']:,} faces")
+                                  f"{solid['faces']:,} faces, "
+                                  f"{units.print_size(solid['bbox'], k)}, "
+                                  f"{units.print_volume(solid['volume'], k)}")
         else:
             self.report({"WARNING"}, f"Built {coll.name}, but print checks failed: "
                                      + "; ".join(solid.get("problems", []))
@@ -257,8 +260,18 @@ class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
         bpy.ops.object.mode_set(mode="OBJECT")  # the selection reaches the mesh data
         picked = [v.index for v in obj.data.vertices if v.select]
         count = _anchor_and_edit(context, picked, self.max_distance)
-        self.report({"INFO"}, f"Anchored {count} of {len(picked)} vertices")
+        self.report({"INFO"}, f"Anchored {count} of {len(picked)} vertices"
+                              + _too_far(context, count, len(picked), self.max_distance,
+                                         "raise Max Distance"))
         return {"FINISHED"}
+
+
+def _too_far(context, count, picked, distance, fix):
+    """Why some picked vertices were not anchored, as a sentence's end."""
+    if count == picked:
+        return ""
+    return (f": the others are farther than {units.length(context.scene, distance)} from "
+            f"every feature port vertex ({fix})")
 
 
 def _anchor_and_edit(context, picked, distance):
@@ -301,7 +314,9 @@ class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
         bmesh.update_edit_mesh(obj.data)
         bpy.ops.object.mode_set(mode="OBJECT")  # the new face reaches the mesh data
         count = _anchor_and_edit(context, picked, self.snap_distance)
-        self.report({"INFO"}, f"Facet with {len(picked)} corners, {count} anchored")
+        self.report({"INFO"}, f"Facet with {len(picked)} corners, {count} anchored"
+                              + _too_far(context, count, len(picked), self.snap_distance,
+                                         "snap them onto the ports, or raise Anchor Within"))
         return {"FINISHED"}
 
 

@@ -190,7 +190,7 @@ def test_readout_rows_from_a_report(ui, mods):
     assert rows["Printable"] == ("Yes", "CHECKMARK")
     (lx, ly, lz), (hx, hy, hz) = solid["bbox"]
     assert rows["Size"][0] == f"{20 * (hx - lx):.1f} × {20 * (hy - ly):.1f} × {20 * (hz - lz):.1f} mm"
-    assert rows["Volume"][0] == f"{solid['volume'] * 8:.3g} cm³"
+    assert rows["Volume"][0] == f"{solid['volume'] * 8000:,.0f} mm³"
     assert rows["Minimum Wall"][0].endswith("of 2.00 mm")
     assert rows["Folds"] == rows["Self-Intersections"] == ("None", "CHECKMARK")
 
