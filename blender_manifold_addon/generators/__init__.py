@@ -5,6 +5,7 @@ Kinds and their numpy evaluation need no bpy; ``nodes`` turns a kind into a
 Geometry Nodes group inside Blender.
 """
 
+from . import branching_tunnel
 from . import bulb
 from . import cross_tunnel
 from . import dyck
@@ -22,6 +23,7 @@ from . import twisted_rim
 KINDS = {k.name: k for k in (
     funnel.KIND,
     tunnel.KIND,
+    branching_tunnel.KIND,
     bulb.KIND,
     toroid.SEGMENT,
     toroid.END,

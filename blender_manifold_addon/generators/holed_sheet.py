@@ -186,6 +186,18 @@ class HoledSheet:
                 + (Side(last[-1], "v1", True),)
                 + tuple(Side(k, "u0", True) for k in reversed(first)))
 
+    def rim_point(self, m, t, p):
+        """The point at ``t`` (0 .. 2 (columns + rows), one unit a block)
+        along ``rim()`` from its start, with the very formulas of the sheet's
+        patches, so a tube of ``2 (columns + rows) k`` quads around whose first
+        row this is welds to the rim vertex for vertex."""
+        c, r = self.columns, self.rows
+        along = m.clamp(t, 0.0, c) - m.clamp(t - (c + r), 0.0, c)
+        up = m.clamp(t - c, 0.0, r) - m.clamp(t - (2 * c + r), 0.0, r)
+        a = self._across(m, self.column_edges(m, p), 0, c, along)
+        b = self._across(m, self.row_edges(m, p), 0, r, up)
+        return self.point(m, a, b, p)
+
     def end_rows(self):
         """The bottom and the top border loops of a periodic sheet."""
         runs = self.runs()

@@ -1,5 +1,5 @@
 """The composite kinds (saddle, cross_tunnel, tunnel_chain, dyck_disk,
-dyck_disk4): what each shape promises beyond the checks every kind gets in
+dyck_disk4, branching_tunnel): what each shape promises beyond the checks every kind gets in
 test_kinds.py."""
 
 import numpy as np
@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from blender_manifold_addon.core.intersect import has_self_intersections
-from blender_manifold_addon.generators import KINDS, tunnel_chain
+from blender_manifold_addon.generators import KINDS, branching_tunnel, tunnel_chain
 from blender_manifold_addon.generators.cross_tunnel import separation, waist
 from blender_manifold_addon.generators.dyck import hole_size
 from blender_manifold_addon.generators.expr import NumpyMath
@@ -15,7 +15,8 @@ from blender_manifold_addon.generators.feature import reference_mesh
 
 from .kind_tools import port_points, values
 
-COMPOSITE = ["saddle", "cross_tunnel", "tunnel_chain", "dyck_disk", "dyck_disk4"]
+COMPOSITE = ["saddle", "cross_tunnel", "tunnel_chain", "dyck_disk", "dyck_disk4",
+             "branching_tunnel"]
 M = NumpyMath()
 
 
@@ -113,3 +114,28 @@ def test_tunnel_chain_keeps_each_tunnel_in_its_slab(data):
     for k, x in enumerate(planes):
         px, _, _ = tunnel_chain.center_position(k)(M, u, v, p)
         assert np.all(px == x)
+
+
+@settings(max_examples=15, deadline=None)
+@given(data=st.data())
+def test_branching_tunnel_ends_are_circles_and_branches_keep_apart(data):
+    """The trunk ends in a circle of its radius on the axis, its length down;
+    each branch in a circle of its (held) radius whose axis is tilted by the
+    branch's angle; and every point of a branch lies on its own side of x = 0."""
+    kind = KINDS["branching_tunnel"]
+    p = data.draw(values(kind, count_span=5))
+    fm = reference_mesh(kind, p)
+    trunk = port_points(fm, 1)
+    assert np.hypot(trunk[:, 0], trunk[:, 1]) == pytest.approx(p["trunk_radius"])
+    assert trunk[:, 2] == pytest.approx(-p["trunk_length"])
+    u, v = np.meshgrid(np.linspace(0, 1, 17), np.linspace(0, 1, 9))
+    for number, (name, hole, sign) in enumerate(branching_tunnel.BRANCHES, start=2):
+        end = port_points(fm, number)
+        centre = end.mean(axis=0)
+        radius = branching_tunnel.branch_radius(M, p, name)
+        assert np.linalg.norm(end - centre, axis=1) == pytest.approx(radius)
+        normal = np.linalg.svd(end - centre)[2][2]
+        tilt = np.arccos(min(1.0, abs(normal[2])))
+        assert tilt == pytest.approx(p[f"{name}_angle"], abs=1e-6)
+        x, _, _ = branching_tunnel.branch_position(name, hole, sign)(M, u, v, p)
+        assert np.all(sign * x > 0)
