@@ -45,6 +45,7 @@ NAMES = (
     "dyck_octahedral",
     "dyck_cube",
     "dyck_rhombic_dodecahedron",
+    "split_tunnel",
 )
 
 
