@@ -20,20 +20,38 @@ or of the sculpture collection counts only when what a build reads of them
 While the connector is in Edit Mode its mesh data lags behind the edit data,
 so live rebuild waits: the sculpture forgets what its last build saw, and the
 update that leaving Edit Mode brings rebuilds it.
+
+A live rebuild builds at the sculpture's Live Levels and never waits for the
+slow print checks (manifold3d, self-intersections): it writes the result and
+the quick checks at once, marked pending ("checking…"), and hands the slow
+ones to one worker thread, which touches only numpy arrays and manifold3d
+(both release the GIL), never bpy. A timer on the main thread (headless:
+``poll_checks``, called directly) writes their verdict. Each sculpture has at
+most one check that counts, the one of its latest build: any newer build
+drops it (the generation), so a stale check that finishes late is ignored.
+Build and the batch run every check themselves; export waits for a pending
+one (``wait_for_checks``).
 """
 
+import concurrent.futures
 import time
+from dataclasses import dataclass
 
 import bpy
+import numpy as np
 from bpy.app.handlers import persistent
 
 from . import sculpture
+from .core.checks import Verdict
 
 #: seconds after the last change before the rebuild starts
 DEBOUNCE = 0.15
 
+#: seconds between looks at the running checks
+POLL = 0.05
+
 #: every settings property whose change may call for a rebuild
-WATCHED = (*sculpture.BUILD_SETTINGS, "live", "connector")
+WATCHED = (*sculpture.BUILD_SETTINGS, "live", "live_levels", "connector")
 _OWNER = object()  # of the message bus subscriptions, to drop them all at once
 
 # keyed by Collection.session_uid, which survives renames within a session
@@ -42,6 +60,22 @@ _built = {}
 _changed = set()  # changed since their last build
 _last_change = 0.0
 _building = False
+
+
+@dataclass(eq=False)
+class Check:
+    """The slow checks of one live build, running or queued."""
+    future: concurrent.futures.Future
+    outcome: sculpture.Outcome
+
+
+#: per sculpture, the check that counts: that of its latest build. Each build
+#: replaces it (a new generation), and a verdict is written only by the check
+#: still held here, so a stale one finishing late is never written.
+_checks = {}
+_worker = None
+#: for tests: called on the worker before each check runs, to hold it back
+before_check = None
 
 
 def enabled():
@@ -54,7 +88,7 @@ def inputs(collection):
     """What a build reads of a sculpture besides its features' geometry and
     placement, as one comparable value."""
     s = sculpture.settings(collection)
-    return (tuple(getattr(s, name) for name in sculpture.BUILD_SETTINGS),
+    return (tuple(getattr(s, name) for name in (*sculpture.BUILD_SETTINGS, "live_levels")),
             tuple(sorted(o.name for o in sculpture.feature_objects(collection))),
             sculpture.connector_digest(sculpture.connector_of(collection)))
 
@@ -152,22 +186,105 @@ def rebuild_pending():
             _build(coll)
     finally:
         _building = False
+    _redraw()
+    return todo
+
+
+def _redraw():
     for window in bpy.context.window_manager.windows:
         for area in window.screen.areas:
             if area.type == "VIEW_3D":
                 area.tag_redraw()
-    return todo
 
 
 def _build(collection):
     prefs = sculpture.preferences()
     try:
-        sculpture.build(collection, max_faces=prefs.live_face_limit if prefs else None)
+        outcome = sculpture.build(collection, max_faces=prefs.live_face_limit if prefs else None,
+                                  levels=sculpture.settings(collection).live_levels,
+                                  defer_checks=True)
+        if outcome.deferred is not None:
+            _start_checks(collection, outcome)
     except sculpture.BuildError:
         remember(collection)  # build() has put the message in last_error, kept the result
     except Exception as err:  # a timer must not raise into Blender's event loop
         sculpture.settings(collection).last_error = f"{type(err).__name__}: {err}"
         remember(collection)
+
+
+def _worker_pool():
+    global _worker
+    if _worker is None:
+        _worker = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="manifold-checks")
+    return _worker
+
+
+def _run_checks(slow):
+    """On the worker thread: no bpy here."""
+    if before_check is not None:
+        before_check()
+    return slow.run()
+
+
+def _start_checks(collection, outcome):
+    _checks[collection.session_uid] = Check(
+        _worker_pool().submit(_run_checks, outcome.deferred.pending), outcome)
+    if not bpy.app.background and not bpy.app.timers.is_registered(poll_checks):
+        bpy.app.timers.register(poll_checks, first_interval=POLL)
+
+
+def drop_checks(collection):
+    """Forget the sculpture's pending check (a newer build replaced its result)."""
+    check = _checks.pop(collection.session_uid, None)
+    if check is not None:
+        check.future.cancel()  # if it has not started; a running one is ignored
+
+
+def checking(collection):
+    """Whether the sculpture's result still waits for its slow checks."""
+    return collection.session_uid in _checks
+
+
+def _verdict(future):
+    try:
+        return future.result()
+    except Exception as err:  # a failed check says so, and the result is not printable
+        problem = f"the print checks failed to run: {type(err).__name__}: {err}"
+        return Verdict("error", [problem], [], {"count": None, "pairs": []}, np.zeros(0, np.int64))
+
+
+def _write_verdict(uid, check):
+    if _checks.get(uid) is not check:
+        return  # a newer build's check counts now
+    del _checks[uid]
+    coll = next((c for c in bpy.data.collections if c.session_uid == uid), None)
+    if coll is not None and sculpture.is_sculpture(coll):
+        sculpture.finish_checks(coll, check.outcome, _verdict(check.future))
+
+
+def poll_checks():
+    """Write the verdict of every finished check; the timer's callback (while
+    checks run, it comes back every ``POLL`` seconds)."""
+    done = [(uid, c) for uid, c in _checks.items() if c.future.done()]
+    for uid, check in done:
+        _write_verdict(uid, check)
+    if done:
+        _redraw()
+    return POLL if _checks else None
+
+
+def wait_for_checks(collection):
+    """Wait for the sculpture's pending check and write its verdict."""
+    check = _checks.get(collection.session_uid)
+    if check is not None:
+        concurrent.futures.wait([check.future])
+        _write_verdict(collection.session_uid, check)
+
+
+def _forget_checks():
+    for check in _checks.values():
+        check.future.cancel()
+    _checks.clear()
 
 
 def on_settings_change():
@@ -206,6 +323,7 @@ def on_load(*_):
     notes of the session it was saved in are gone); an unbuilt one has nothing to
     be out of date."""
     sculpture.forget_plans()
+    _forget_checks()  # of the file before; a running one finishes unread
     for coll in bpy.data.collections:
         if sculpture.is_sculpture(coll) and sculpture.settings(coll).last_report and (
                 sculpture.connector_in_edit_mode(coll)
@@ -222,17 +340,26 @@ def register():
     for handlers, fn in HANDLERS:
         handlers.append(fn)
     sculpture.on_built.append(remember)
+    sculpture.on_built.append(drop_checks)
     subscribe()
 
 
 def unregister():
+    global _worker
     sculpture.on_built.remove(remember)
+    sculpture.on_built.remove(drop_checks)
     bpy.msgbus.clear_by_owner(_OWNER)
     for handlers, fn in HANDLERS:
         if fn in handlers:
             handlers.remove(fn)
-    if bpy.app.timers.is_registered(_tick):
-        bpy.app.timers.unregister(_tick)
+    for timer in (_tick, poll_checks):
+        if bpy.app.timers.is_registered(timer):
+            bpy.app.timers.unregister(timer)
+    _forget_checks()
+    if _worker is not None:
+        # a running check is pure numpy: let it end before the module goes
+        _worker.shutdown(wait=True, cancel_futures=True)
+        _worker = None
     _pending.clear()
     _built.clear()
     _changed.clear()

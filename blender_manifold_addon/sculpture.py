@@ -23,7 +23,7 @@ from .assembly.symmetry import GROUPS, group
 from .blender_mesh import (add_int_attribute, evaluated_feature, same_faces, to_polymesh,
                            write_polymesh, write_positions)
 from .core import budget, labels, memo
-from .core.checks import MIN_WALL
+from .core.checks import MIN_WALL, finish
 from .core.errors import MeshError
 from .core.mesh import PolyMesh
 from .core.pipeline import build as core_build
@@ -104,6 +104,10 @@ class SculptureSettings(bpy.types.PropertyGroup):
         description="Weld feature border vertices that lie on top of each other")
     live: bpy.props.BoolProperty(name="Live Rebuild", default=False,
                                  description="Rebuild when a feature or the connector changes")
+    live_levels: bpy.props.IntProperty(
+        name="Live Levels", default=3, min=0, soft_max=5, max=7,
+        description="Catmull-Clark levels of a live rebuild, at most Levels: a quick draft "
+                    "while you drag; Build and export use the full Levels")
     connector: bpy.props.PointerProperty(
         name="Connector", type=bpy.types.Object,
         description="The mesh of connecting faces between the features; its vertices on "
@@ -306,15 +310,24 @@ def fingerprint(collection, depsgraph=None):
 class Outcome:
     report: dict
     seconds: float
+    #: of a build that deferred its slow checks: the core's build, with the
+    #: checks still to run (``pending``), for ``finish_checks``
+    deferred: object = None
+    assembly: object = None
 
 
 def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MIN_WALL,
-          memory=None):
+          memory=None, levels=None, defer_checks=False):
     """Build the sculpture into its result object; raises ``BuildError``, also
     for a solid of more than ``max_faces`` faces (before building it).
-    ``min_wall`` and ``memory`` are the core's (``core.pipeline.build``)."""
+    ``min_wall`` and ``memory`` are the core's (``core.pipeline.build``).
+    ``levels`` under the sculpture's makes a draft (live rebuild's Live
+    Levels), which export refuses. With ``defer_checks`` the result and its
+    quick checks are written at once, marked pending: the caller runs the
+    slow checks of ``Outcome.deferred`` and writes them with ``finish_checks``."""
     start = time.perf_counter()
     s = settings(collection)
+    levels = s.levels if levels is None else min(levels, s.levels)
     if connector_in_edit_mode(collection):
         _fail(s, BuildError(f"{s.connector.name} is in Edit Mode: leave it (Tab) to build "
                             f"{collection.name}", s.connector.name))
@@ -325,15 +338,16 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
         _fail(s, BuildError(str(err), err.object, "vertex", err.indices.tolist()))
     if not assembly.mesh.n_faces:
         _fail(s, BuildError(f"{collection.name} has nothing to build: add features first"))
-    faces = int(2 * budget.surface_faces(assembly.mesh, s.levels))  # both sides of the wall
+    faces = int(2 * budget.surface_faces(assembly.mesh, levels))  # both sides of the wall
     if max_faces is not None and faces > max_faces:
         _fail(s, BuildError(f"{collection.name} would have about {faces:,} faces, more than "
                             f"live rebuild makes ({max_faces:,}, an add-on preference): "
                             f"press Build, or lower its levels"))
     try:
-        result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
+        result = core_build(assembly.mesh, levels, s.thickness_mm / s.mm_per_unit,
                             even=s.even, keep_corners=s.keep_corners, min_wall=min_wall,
-                            memory=memory, plan=plan_of(collection), progress=progress)
+                            memory=memory, plan=plan_of(collection), defer_checks=defer_checks,
+                            progress=progress)
     except MeshError as err:
         _fail(s, _locate(err, assembly))
     report = result.as_dict()
@@ -341,6 +355,7 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
     # from its curve): said, not fatal
     report["warnings"] = [w for obj in feature_objects(collection)
                           for w in features.problems(obj)]
+    report["levels"], report["draft"] = levels, levels < s.levels
     if assembly.connector_positions is not None:
         _move_connector(s.connector, assembly.connector_positions)
     _write_result(collection, result)
@@ -353,7 +368,22 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
     s.built_from = fingerprint(collection, depsgraph)
     for fn in on_built:
         fn(collection)
-    return Outcome(report, seconds)
+    if result.pending is None:
+        return Outcome(report, seconds)
+    return Outcome(report, seconds, result, assembly)
+
+
+def finish_checks(collection, outcome, verdict):
+    """Write the slow checks' ``verdict`` (``core.checks.Verdict``) into the
+    report of the deferred build ``outcome``, the sculpture's result."""
+    s = settings(collection)
+    result = outcome.deferred
+    result.report = finish(result.report, verdict)
+    outcome.report["solid"].update(result.report.as_dict())
+    s.last_report = json.dumps(outcome.report)
+    if not s.last_error:  # a later failed build's problem stays the one to select
+        problem = _check_problem(result, outcome.assembly)
+        s.last_problem = json.dumps(problem) if problem else ""
 
 
 class ExportError(Exception):
@@ -384,8 +414,14 @@ def export_refusals(collection, depsgraph=None):
     out = []
     if s.built_from != fingerprint(collection, depsgraph):
         out.append(f"{collection.name} changed since its result was built: build it again")
-    solid = json.loads(s.last_report).get("solid", {})
-    if not solid.get("valid"):
+    report = json.loads(s.last_report)
+    if report.get("draft"):
+        out.append(f"The result of {collection.name} is a live draft at level "
+                   f"{report['levels']} of {s.levels}: press Build for the full levels")
+    solid = report.get("solid", {})
+    if solid.get("pending"):
+        out.append(f"The print checks of {collection.name} are still running: wait for them")
+    elif not solid.get("valid"):
         out.append(f"The result of {collection.name} failed its print checks: "
                    + "; ".join(solid.get("problems", [])))
     return out

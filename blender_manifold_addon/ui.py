@@ -77,8 +77,11 @@ def check_rows(report, mm_per_unit, current=True):
     if solid is None or "valid" not in solid:
         return []
     wall = solid["min_wall"]
+    pending = solid.get("pending", False)
     if not current:
         printable = ("Printable", "Not checked", "QUESTION")
+    elif pending:
+        printable = ("Printable", "Checking…", "TIME")
     else:
         printable = ("Printable", "Yes", "CHECKMARK") if solid["valid"] else \
             ("Printable", "No", "ERROR")
@@ -89,7 +92,8 @@ def check_rows(report, mm_per_unit, current=True):
         ("Minimum Wall",
          f"{wall['value'] * mm_per_unit:.2f} of {wall['target'] * mm_per_unit:.2f} mm", "NONE"),
         ("Folds", *_found(solid["folds"]["count"], "faces")),
-        ("Self-Intersections", *_found(solid["self_intersections"]["count"], "pairs")),
+        ("Self-Intersections", *(("Checking…", "TIME") if pending else
+                                 _found(solid["self_intersections"]["count"], "pairs"))),
     ]
 
 
@@ -195,6 +199,9 @@ class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):
         row = layout.row(heading="Live")
         row.active = live.enabled()
         row.prop(s, "live", text="Rebuild on Change")
+        row = layout.row()
+        row.active = live.enabled() and s.live
+        row.prop(s, "live_levels")
         if not live.enabled():
             layout.label(text="Live rebuild is off in the preferences", icon="INFO")
         row = layout.row()
@@ -237,6 +244,10 @@ def build_state(collection):
         return "From an earlier build: the last one failed", "ERROR"
     if live.changed_since_build(collection):
         return "Changed since this build: build to check it", "QUESTION"
+    report = report_of(collection)
+    if report is not None and report.get("draft"):
+        return (f"A live draft at level {report['levels']} of {s.levels}: build for the full "
+                f"levels", "INFO")
     return None
 
 
@@ -299,6 +310,8 @@ class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
             layout.label(text="Build the sculpture to export it", icon="INFO")
         elif build_state(coll) is not None:
             layout.label(text="Out of date: build before exporting", icon="ERROR")
+        elif report.get("solid", {}).get("pending"):
+            layout.label(text="Print checks running: export waits for them", icon="TIME")
         elif not report.get("solid", {}).get("valid"):
             layout.label(text="Print checks failed: export refuses it", icon="ERROR")
         row = layout.row(align=True)

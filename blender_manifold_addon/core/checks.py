@@ -3,9 +3,16 @@
 manifold3d confirms that every half-edge has an opposite, but not outward
 orientation, folds or self-intersections, so those are checked here. Each
 check is one small function; ``check_solid`` runs them all and collects a
-``Report``."""
+``Report``.
 
-from dataclasses import dataclass, field
+The checks come in two parts, so that a live rebuild never waits for the
+slow one: ``quick_checks`` (our own watertightness proof, shells, volume,
+folds, walls: milliseconds once the build plan is warm) gives a ``Report``
+marked ``pending`` and the ``SlowChecks`` still to run (manifold3d and the
+self-intersection test), which touch only arrays and so may run on another
+thread; ``finish`` merges their ``Verdict`` into the report."""
+
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -31,9 +38,12 @@ class Report:
     min_wall: dict
     #: surface faces worth showing to the artist (folded or intersecting)
     bad_surface_faces: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    #: the slow checks have not reported yet (``valid`` is then False)
+    pending: bool = False
 
     def as_dict(self):
-        return {"valid": self.valid, "problems": self.problems, "manifold": self.manifold,
+        return {"valid": self.valid, "pending": self.pending, "problems": self.problems,
+                "manifold": self.manifold,
                 "volume": self.volume, "area": self.area, "bbox": self.bbox,
                 "genus": self.genus, "expected_genus": self.expected_genus,
                 "shells": self.shells, "folds": self.folds,
@@ -41,6 +51,8 @@ class Report:
 
 
 UNCHECKED = "unchecked"
+#: manifold3d's verdict while the slow checks run
+CHECKING = "checking"
 
 
 def manifold_status(vertices, triangles):
@@ -59,6 +71,27 @@ def manifold_status(vertices, triangles):
         return manifold3d.Manifold(mesh).status().name
     except Exception as err:  # manifold3d 4.x raises ManifoldError where 3.x gave a status
         return f"{type(err).__name__}: {err}"
+
+
+def watertight_problem(mesh) -> str | None:
+    """Why the faces of ``mesh`` do not close up into consistently oriented
+    shells, or None: the proof is that every directed edge (a, b) occurs
+    once and its opposite (b, a) occurs too, so each edge has exactly two
+    faces, which run along it in opposite directions."""
+    a = mesh.corner_verts.astype(np.int64)
+    b = a[mesh.next_corner()]
+    n = np.int64(mesh.n_vertices)
+    keys = np.sort(a * n + b)
+    twice = int(np.count_nonzero(keys[1:] == keys[:-1]))
+    if twice:
+        return (f"{twice} edges of the solid are used twice in the same direction: its "
+                f"faces are not consistently oriented")
+    opposite = b * n + a
+    at = np.minimum(np.searchsorted(keys, opposite), len(keys) - 1)
+    open_edges = int(np.count_nonzero(keys[at] != opposite)) if len(keys) else 0
+    if open_edges:
+        return f"{open_edges} edges of the solid have one face only: it is not closed"
+    return None
 
 
 def face_products(mesh, p, normals):
@@ -230,14 +263,76 @@ def patch_block(surface, levels):
 MIN_WALL = 0.5
 
 
-def check_solid(solid, surface, topology, *, levels=None, intersections=True,
-                min_wall=MIN_WALL, progress=None) -> Report:
-    """Run every print check on ``solid``, built from the ``surface`` (a
-    ``subdivide.Level``) of the control mesh whose classification is
-    ``topology``, subdivided ``levels`` times. Knowing ``levels`` lets the
-    self-intersection test clear whole patches of the surface at once (once
-    manifold3d has confirmed that the solid is closed and oriented). A wall
-    thinner than ``min_wall`` times the solid's thickness fails."""
+@dataclass
+class Verdict:
+    """What the slow checks found."""
+    manifold: str
+    #: manifold3d's problem (listed first: a solid it rejects makes the rest
+    #: moot) and the self-intersection test's
+    manifold_problems: list
+    intersection_problems: list
+    self_intersections: dict
+    bad_surface_faces: np.ndarray
+
+
+@dataclass
+class SlowChecks:
+    """manifold3d's verdict and the self-intersection test of one solid.
+    ``run`` reads only arrays (never changing them) and calls manifold3d and
+    numpy, which release the GIL: it may run on a worker thread while the
+    next build goes on."""
+    solid: object
+    he: object
+    sides: np.ndarray
+    triangles: np.ndarray
+    corners: tuple
+    normals: tuple
+    #: surface faces per patch of the self-intersection test (``patch_block``),
+    #: or None to test triangle against triangle
+    block: int | None
+    intersections: bool
+
+    def run(self) -> Verdict:
+        mesh = self.solid.mesh
+        problems, found = [], []
+        status = manifold_status(mesh.vertices, self.triangles)
+        if status == UNCHECKED:
+            problems.append("watertightness unchecked: manifold3d is not installed "
+                            "(pip install manifold3d)")
+        elif status != "NoError":
+            problems.append(f"manifold3d rejects the solid: {status}")
+        inter = {"count": None, "pairs": []}
+        bad = np.zeros(0, np.int64)
+        if self.intersections:
+            groups = None
+            if self.block is not None and status == "NoError":
+                groups = patches(self.solid, self.he, self.sides, self.block)
+            pairs = self_intersections(mesh.vertices, self.triangles, patches=groups,
+                                       corners=self.corners, normals=self.normals)
+            tri_face = np.searchsorted(np.cumsum(mesh.face_sizes - 2), pairs, side="right")
+            src = self.solid.source_face[tri_face].reshape(-1, 2)
+            inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}
+            if len(pairs):
+                found.append(f"{len(pairs)} pairs of triangles intersect, e.g. offsets of "
+                             f"surface faces {src[0].tolist()}")
+                bad = src.ravel()
+        return Verdict(status, problems, found, inter, bad)
+
+
+def finish(report: Report, verdict: Verdict) -> Report:
+    """``report`` of ``quick_checks`` with the slow checks' ``verdict`` in it."""
+    problems = verdict.manifold_problems + report.problems + verdict.intersection_problems
+    return replace(report, valid=not problems, pending=False, problems=problems,
+                   manifold=verdict.manifold, self_intersections=verdict.self_intersections,
+                   bad_surface_faces=np.unique(np.concatenate(
+                       [report.bad_surface_faces, verdict.bad_surface_faces])))
+
+
+def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
+                 min_wall=MIN_WALL, progress=None) -> tuple[Report, SlowChecks]:
+    """The checks that take milliseconds on a warm build plan, as a ``Report``
+    marked pending, and the ``SlowChecks`` still to run (arguments as
+    ``check_solid``'s)."""
     positions, he, sides = surface.positions, surface.he, surface.sides
     problems = []
     mesh = solid.mesh
@@ -247,13 +342,11 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True,
         lambda: mesh.triangles(np.int32 if mesh.n_vertices < 2 ** 31 else np.int64))
     if progress:
         progress("checking watertightness", 0.0)
-    status = manifold_status(mesh.vertices, triangles)
-    if status == UNCHECKED:
-        problems.append("watertightness unchecked: manifold3d is not installed "
-                        "(pip install manifold3d)")
-    elif status != "NoError":
-        problems.append(f"manifold3d rejects the solid: {status}")
-
+    # only the faces decide it: proved once per build plan
+    closed = memo.cached(he, "watertight", (mesh.corner_verts, mesh.face_offsets),
+                         lambda: [watertight_problem(mesh)])[0]
+    if closed:
+        problems.append(closed)
     precision = float32_problem(mesh.vertices, solid.thickness)
     if precision:
         problems.append(precision)
@@ -300,31 +393,31 @@ def check_solid(solid, surface, topology, *, levels=None, intersections=True,
                         f"{wall['vertex']}, is under {min_wall:g} of the {solid.thickness:.4g} "
                         f"asked for ({wall['threshold']:.4g})")
 
-    inter = {"count": None, "pairs": []}
-    bad_faces = [np.asarray(folds["faces"], dtype=np.int64)]
-    if intersections:
-        if progress:
-            progress("checking self-intersections", 0.6)
-        groups = None
-        if levels is not None and status == "NoError":
-            groups = patches(solid, he, surface.sides, patch_block(surface, levels))
-        pairs = self_intersections(mesh.vertices, triangles, patches=groups, corners=corners,
-                                   normals=normals)
-        tri_face = np.searchsorted(np.cumsum(mesh.face_sizes - 2), pairs, side="right")
-        src = solid.source_face[tri_face].reshape(-1, 2)
-        inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}
-        if len(pairs):
-            problems.append(f"{len(pairs)} pairs of triangles intersect, e.g. offsets of "
-                            f"surface faces {src[0].tolist()}")
-            bad_faces.append(src.ravel())
-
     # per coordinate: several times faster than along axis 0 of (V, 3)
     lo = [float(mesh.vertices[:, k].min()) for k in range(3)]
     hi = [float(mesh.vertices[:, k].max()) for k in range(3)]
-    volume = float(volumes.sum())
     exp_genus = sum(c * g for c, g in expected) if len(expected) else None
-    return Report(valid=not problems, problems=problems, manifold=status, volume=volume,
-                  area=float(area2.sum() / 2), bbox=[lo, hi], genus=genus,
-                  expected_genus=exp_genus, shells=shells, folds=folds,
-                  self_intersections=inter, min_wall=wall,
-                  bad_surface_faces=np.unique(np.concatenate(bad_faces)))
+    report = Report(valid=False, problems=problems, manifold=CHECKING,
+                    volume=float(volumes.sum()), area=float(area2.sum() / 2), bbox=[lo, hi],
+                    genus=genus, expected_genus=exp_genus, shells=shells, folds=folds,
+                    self_intersections={"count": None, "pairs": []}, min_wall=wall,
+                    bad_surface_faces=np.asarray(folds["faces"], dtype=np.int64), pending=True)
+    block = None if levels is None else patch_block(surface, levels)
+    return report, SlowChecks(solid, he, sides, triangles, corners, normals, block,
+                              intersections)
+
+
+def check_solid(solid, surface, topology, *, levels=None, intersections=True,
+                min_wall=MIN_WALL, progress=None) -> Report:
+    """Run every print check on ``solid``, built from the ``surface`` (a
+    ``subdivide.Level``) of the control mesh whose classification is
+    ``topology``, subdivided ``levels`` times. Knowing ``levels`` lets the
+    self-intersection test clear whole patches of the surface at once (once
+    manifold3d has confirmed that the solid is closed and oriented). A wall
+    thinner than ``min_wall`` times the solid's thickness fails."""
+    report, slow = quick_checks(solid, surface, topology, levels=levels,
+                                intersections=intersections, min_wall=min_wall,
+                                progress=progress)
+    if progress:
+        progress("checking self-intersections", 0.6)
+    return finish(report, slow.run())

@@ -90,8 +90,10 @@ def nbytes(value, seen: set) -> int:
     seen.add(id(value))
     if isinstance(value, np.ndarray):
         return value.nbytes
+    # list() copies at once: a check on a worker thread may add to a plan's
+    # derived arrays (``cached``) while this walks them
     if isinstance(value, dict):
-        return sum(nbytes(v, seen) for v in value.values())
+        return sum(nbytes(v, seen) for v in list(value.values()))
     if isinstance(value, (tuple, list)):
         return sum(nbytes(v, seen) for v in value)
     names = list(getattr(value, "__dict__", {})) + list(getattr(type(value), "__slots__", ()))

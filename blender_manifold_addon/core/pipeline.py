@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import budget, memo
-from .checks import MIN_WALL, check_solid
+from .checks import MIN_WALL, SlowChecks, finish, quick_checks
 from .errors import MAX_COORDINATE, UnreferencedVertexWarning
 from .mesh import PolyMesh
 from .subdivide import subdivide
@@ -28,6 +28,9 @@ class Build:
     solid: object = None
     report: object = None
     timings: dict = field(default_factory=dict)
+    #: the checks still to run when the build deferred them (``checks.finish``
+    #: merges their verdict into ``report``)
+    pending: SlowChecks | None = None
 
     def as_dict(self):
         """The JSON the CLI prints: control-mesh topology at the top level, then
@@ -115,14 +118,17 @@ def thickness_problem(thickness: float) -> str | None:
 def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, even=True,
           keep_corners=False, creases=None, check=True, intersections=True,
           min_wall: float = MIN_WALL, memory: int | None = None, plan: memo.Recent | None = None,
-          progress=None) -> Build:
+          defer_checks: bool = False, progress=None) -> Build:
     """Run the pipeline on a ``PolyMesh``. ``thickness=None`` stops after
     subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``; a wall
     under ``min_wall`` times ``thickness`` fails the checks. A build that
     would need more than ``memory`` bytes (default: the memory available) is
     refused before it starts (``budget``). ``plan`` keeps what the faces
     decide for the caller's next build of the same faces (``memo``); without
-    one nothing is kept. Raises a ``MeshError`` subclass on bad input."""
+    one nothing is kept. With ``defer_checks`` only the quick checks run:
+    the report is pending and ``pending`` holds the slow ones, for the caller
+    to run (on any thread) and ``finish``. Raises a ``MeshError`` subclass on
+    bad input."""
     timings = {}
     clock = time.perf_counter()
 
@@ -166,10 +172,16 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
         def check_progress(stage, fraction):
             if progress:
                 progress(stage, 0.6 + 0.4 * fraction)
-        result.report = check_solid(result.solid, surface, topology, levels=levels,
-                                    intersections=intersections, min_wall=min_wall,
-                                    progress=check_progress)
+        result.report, slow = quick_checks(result.solid, surface, topology, levels=levels,
+                                           intersections=intersections, min_wall=min_wall,
+                                           progress=check_progress)
         lap("check")
+        if defer_checks:
+            result.pending = slow
+        else:
+            check_progress("checking self-intersections", 0.5)
+            result.report = finish(result.report, slow.run())
+            lap("check_slow")
     plan.trim()
     if progress:
         progress("done", 1.0)

@@ -12,7 +12,7 @@ import os
 import bpy
 from bpy_extras.io_utils import ExportHelper
 
-from .. import sculpture
+from .. import live, sculpture
 from ..core import io
 from ..core.pose import placement
 from ..core.printer import PrinterSettings
@@ -50,6 +50,7 @@ class ExportSolid(ExportHelper):
 
     def execute(self, context):
         coll = active_sculpture(context)
+        live.wait_for_checks(coll)  # a live rebuild's slow checks: only a checked solid goes out
         with in_object_mode(context):  # the connector's edits count
             refusals = sculpture.export_refusals(coll)
         if refusals and not self.anyway:

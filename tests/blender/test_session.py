@@ -193,6 +193,12 @@ class Session(RuleBasedStateMachine):
         self.live.on_settings_change()  # what the message bus calls in a window
         self.live.rebuild_pending()  # what the timer calls
 
+    @rule(which=st.integers(0, 50))
+    def checks_finish(self, which):
+        coll = self.pick(self.sculptures(), which)
+        if coll is not None:
+            self.live.wait_for_checks(coll)  # what the timer writes once the worker is done
+
     @rule(which=st.integers(0, 50), param=st.sampled_from(sorted(PARAMS)), data=st.data())
     def change_parameter(self, which, param, data):
         obj = self.pick(self.feature_list(), which)
@@ -284,7 +290,7 @@ class Session(RuleBasedStateMachine):
                 continue
             current = not s.last_error and not self.live.changed_since_build(coll)
             rows = self.ui.check_rows(report, s.mm_per_unit, current=self.ui.build_state(coll) is None)
-            if not current:
+            if not current or report.get("solid", {}).get("pending"):
                 assert ("Printable", "Yes", "CHECKMARK") not in rows
         member = bpy.context.view_layer.objects.active
         if self.ui.VIEW3D_PT_manifold_checks.poll(bpy.context):

@@ -135,7 +135,8 @@ def test_every_panel_draws_a_built_sculpture(ui, mods):
     s = sculpture.settings(coll)
     settings = [kw["property"] for name, kw in logs["Sculpture"] if name == "prop"]
     assert settings == ["connector", "symmetry", "symmetry_order", "levels", "thickness_mm",
-                        "mm_per_unit", "even", "keep_corners", "weld_features", "live"]
+                        "mm_per_unit", "even", "keep_corners", "weld_features", "live",
+                        "live_levels"]
     assert "object.manifold_build" in operators(logs["Sculpture"])
     assert f"Last build: {s.last_build_ms:,.0f} ms" in texts(logs["Sculpture"])
 

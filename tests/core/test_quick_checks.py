@@ -1,0 +1,71 @@
+"""The checks split in two (issue 13): the quick ones, with our own watertightness
+proof, and the slow ones (manifold3d, self-intersections) that may run on another
+thread; together they are every check, the same as one synchronous build."""
+
+import threading
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from blender_manifold_addon.core.checks import finish, watertight_problem
+from blender_manifold_addon.core.mesh import PolyMesh
+from blender_manifold_addon.core.pipeline import build
+
+from .surfaces import cube_sphere, torus, twisted_ring
+
+SURFACES = {"torus": lambda: torus(12, 6), "cube": cube_sphere,
+            "moebius": lambda: twisted_ring(1, 16, 2), "annulus": lambda: twisted_ring(2, 16, 2)}
+#: those with a border thicken to one shell: turning or dropping whole shells
+#: (of a closed surface's two) would leave consistent, closed ones
+ONE_SHELL = ["annulus", "moebius"]
+
+
+def solid_of(name, levels=1):
+    return build(SURFACES[name]().mesh, levels, 0.05)
+
+
+@given(st.sampled_from(sorted(SURFACES)))
+@settings(max_examples=6, deadline=None)
+def test_a_built_solid_is_proved_watertight_and_manifold3d_agrees(name):
+    result = solid_of(name)
+    assert watertight_problem(result.solid.mesh) is None
+    assert result.report.manifold == "NoError"
+
+
+@given(st.sampled_from(ONE_SHELL), st.data())
+@settings(max_examples=20, deadline=None)
+def test_turning_any_faces_over_breaks_the_proof(name, data):
+    mesh = solid_of(name).solid.mesh
+    turned = data.draw(st.sets(st.integers(0, mesh.n_faces - 1), min_size=1,
+                               max_size=mesh.n_faces - 1))
+    mask = np.zeros(mesh.n_faces, dtype=bool)
+    mask[sorted(turned)] = True
+    assert "not consistently oriented" in watertight_problem(mesh.flipped(mask))
+
+
+@given(st.sampled_from(ONE_SHELL), st.data())
+@settings(max_examples=20, deadline=None)
+def test_leaving_any_faces_out_opens_the_solid(name, data):
+    mesh = solid_of(name).solid.mesh
+    gone = data.draw(st.sets(st.integers(0, mesh.n_faces - 1), min_size=1,
+                             max_size=mesh.n_faces - 1))
+    faces = [f for i, f in enumerate(mesh.faces()) if i not in gone]
+    assert "is not closed" in watertight_problem(PolyMesh.from_faces(mesh.vertices, faces))
+
+
+@given(st.sampled_from(sorted(SURFACES)), st.integers(0, 2))
+@settings(max_examples=9, deadline=None)
+def test_quick_and_slow_checks_on_a_thread_make_the_synchronous_report(name, levels):
+    mesh = SURFACES[name]().mesh
+    whole = build(mesh, levels, 0.05)
+    deferred = build(mesh, levels, 0.05, defer_checks=True)
+    assert whole.pending is None and deferred.report.pending and not deferred.report.valid
+    assert deferred.report.self_intersections["count"] is None
+    verdict = []
+    worker = threading.Thread(target=lambda: verdict.append(deferred.pending.run()))
+    worker.start()
+    worker.join()
+    done = finish(deferred.report, verdict[0])
+    assert done.as_dict() == whole.report.as_dict()
+    assert np.array_equal(done.bad_surface_faces, whole.report.bad_surface_faces)
