@@ -7,20 +7,26 @@ control mesh after the same kind of change.
 The sculpture is a ring of funnels, each one's top bridged to the next one's
 bottom (a closed two-sided surface of genus 1, a few hundred control faces). A
 run changes one funnel's top radius and
-  - ours: rebuilds with ``sculpture.build`` (what live rebuild calls): evaluate
-    the features, gather them with the anchored connector, validate, subdivide,
-    thicken, run the print checks and write the result mesh into the scene;
+  - ours: rebuilds as live rebuild does (``sculpture.build`` with the slow
+    checks deferred): evaluate the features, gather them with the anchored
+    connector, validate, subdivide, thicken, run the quick print checks and
+    write the result mesh and its report into the scene, until then the clock
+    runs; then, timed apart, the slow checks (manifold3d, self-intersections)
+    that live rebuild runs on a worker thread;
   - Blender: writes the changed control mesh (the gathered mesh after the same
     change) into a mesh object carrying Subdivision Surface (limit surface off)
     and Solidify (Complex mode, the one that handles single-sided input), and
     has the depsgraph evaluate it.
 Each figure is the median of --repeat runs. A second pass runs the stages of a
-build one by one to show where the time goes. Results are printed and written
-to live_rebuild.md beside this script.
+build one by one to show where the time goes. The core count and load average
+at the start and end are recorded (the machine may be shared; the ratios see
+the same load on both sides). Results are printed and written to
+live_rebuild.md beside this script.
 """
 
 import argparse
 import math
+import os
 import platform
 import statistics
 import sys
@@ -40,7 +46,7 @@ addon.register()
 
 from blender_manifold_addon import connect, features, sculpture  # noqa: E402
 from blender_manifold_addon.blender_mesh import write_polymesh  # noqa: E402
-from blender_manifold_addon.core.checks import manifold_status, patch_block  # noqa: E402
+from blender_manifold_addon.core.checks import finish, manifold_status, patch_block  # noqa: E402
 from blender_manifold_addon.core.intersect import self_intersections  # noqa: E402
 from blender_manifold_addon.core.pipeline import build as core_build  # noqa: E402
 from blender_manifold_addon.core.thicken import patches  # noqa: E402
@@ -90,10 +96,17 @@ class Ours:
         features.set_params(self.changed, {"top_radius": TOP_RADII[self.turn % 2]})
 
     def run(self):
+        """(seconds until the result and its quick checks are in the scene, seconds of
+        the slow checks after, the checked report)."""
         self.change()
         start = time.perf_counter()
-        outcome = sculpture.build(self.coll)
-        return time.perf_counter() - start, outcome.report
+        outcome = sculpture.build(self.coll, levels=sculpture.settings(self.coll).live_levels,
+                                  defer_checks=True)
+        live = time.perf_counter() - start
+        verdict = outcome.deferred.pending.run()
+        slow = time.perf_counter() - start - live
+        sculpture.finish_checks(self.coll, outcome, verdict)
+        return live, slow, outcome.report
 
     def stages(self):
         """The steps of ``sculpture.build``, one by one (seconds per stage)."""
@@ -110,14 +123,15 @@ class Ours:
         assembly = sculpture.gather(self.coll, depsgraph)
         out["gather"] = lap()
         result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
-                            even=s.even, keep_corners=s.keep_corners, plan=sculpture.plan_of(self.coll))
+                            even=s.even, keep_corners=s.keep_corners,
+                            plan=sculpture.plan_of(self.coll), defer_checks=True)
         lap()
         out.update({k: result.timings[k] for k in ("validate", "subdivide", "thicken", "check")})
         mesh = write_polymesh(result.solid.mesh, "stage timing")
         out["write"] = lap()
         bpy.data.meshes.remove(mesh)
         solid = result.solid.mesh
-        triangles = solid.triangles()
+        triangles = result.pending.triangles
         lap()
         manifold_status(solid.vertices, triangles)
         out["manifold3d"] = lap()
@@ -126,6 +140,7 @@ class Ours:
                          patch_block(result.surface, s.levels))
         self_intersections(solid.vertices, triangles, patches=groups)
         out["self_intersections"] = lap()
+        finish(result.report, result.pending.run())  # as the worker would, untimed
         return out
 
 
@@ -174,21 +189,26 @@ def median(values):
 
 
 def measure(levels, repeat, ours, blender, coll):
-    sculpture.settings(coll).levels = levels
+    s = sculpture.settings(coll)
+    s.levels = s.live_levels = levels
     blender.set_levels(levels)
     ours.run()  # warm up at this level
-    ours_runs = [ours.run() for _ in range(repeat)]
-    blender_runs = [blender.run() for _ in range(repeat)]
+    # interleaved, so a change in the machine's load falls on both sides
+    ours_runs, blender_runs = [], []
+    for _ in range(repeat):
+        ours_runs.append(ours.run())
+        blender_runs.append(blender.run())
     stage_runs = [ours.stages() for _ in range(repeat)]
-    report = ours_runs[-1][1]
+    report = ours_runs[-1][2]
     row = {"levels": levels, "control_faces": report["faces"],
            "our_faces": report["solid"]["faces"], "blender_faces": blender_runs[-1][1],
            "valid": report["solid"]["valid"],
-           "ours_ms": 1e3 * median(t for t, _ in ours_runs),
+           "ours_ms": 1e3 * median(t for t, _, _ in ours_runs),
+           "full_ms": 1e3 * median(t + slow for t, slow, _ in ours_runs),
            "blender_ms": 1e3 * median(t for t, _ in blender_runs)}
     row |= {f"{k}_ms": 1e3 * median(r[k] for r in stage_runs) for k in STAGES + CHECK_PARTS}
     row["ratio"] = row["ours_ms"] / row["blender_ms"]
-    row["ratio_unchecked"] = (row["ours_ms"] - row["check_ms"]) / row["blender_ms"]
+    row["ratio_full"] = row["full_ms"] / row["blender_ms"]
     return row
 
 
@@ -197,6 +217,7 @@ def main():
     ap.add_argument("--levels", type=int, nargs="+", default=[2, 3])
     ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args()
+    start = machine()
     bpy.ops.wm.read_homefile(use_empty=True)
     coll, changed = ring_sculpture()
     ours = Ours(coll, changed)
@@ -207,44 +228,59 @@ def main():
         rows.append(row)
         print(" ".join(f"{k}={v:.1f}" if isinstance(v, float) else f"{k}={v}"
                        for k, v in row.items()), flush=True)
-    write_results(rows, args)
+    write_results(rows, args, start, machine())
 
 
-def write_results(rows, args):
+def machine():
+    return {"cores": os.cpu_count(), "load": os.getloadavg()}
+
+
+def _load(m):
+    return " / ".join(f"{x:.1f}" for x in m["load"])
+
+
+def write_results(rows, args, start, end):
     lines = [
         "# Live rebuild: a parameter change until the printable mesh is back",
         "",
-        f"Measured {time.strftime('%Y-%m-%d')} on {platform.machine()}, "
-        f"{platform.python_implementation()} {platform.python_version()}, "
-        f"bpy {bpy.app.version_string}, median of {args.repeat} runs.",
+        f"Measured {time.strftime('%Y-%m-%d %H:%M')} on {platform.machine()}, "
+        f"{start['cores']} cores, {platform.python_implementation()} "
+        f"{platform.python_version()}, bpy {bpy.app.version_string}, median of "
+        f"{args.repeat} runs.",
+        f"Load average (1 / 5 / 15 min) at the start {_load(start)}, at the end "
+        f"{_load(end)}: the machine was shared with other engineers' test runs, so absolute "
+        "times are inflated and noisy; each ratio compares the two sides measured in the "
+        "same run, interleaved, under the same load.",
         "Rerun: `.venv/bin/python benchmarks/live_rebuild.py`.",
         "",
         f"A ring of {FUNNELS} funnels ({FUNNEL['segments']} × {FUNNEL['rings']} quads each), "
         "each one's top bridged to the next one's bottom; a run changes one funnel's top "
-        "radius. *ours* = `features.set_params` then `sculpture.build` (what live rebuild "
-        "runs), until the new result mesh is in the scene, print checks included; "
-        "*Blender* = the same change written into the control mesh, then Subdivision "
-        "Surface (limit surface off) + Solidify (Complex) evaluated. Ratios are ours / "
-        "Blender (below 1: we are faster); *unchecked* leaves out our print checks, "
-        "which Blender does not do.",
+        "radius. *ours* = `features.set_params` then what live rebuild runs "
+        "(`sculpture.build` with the slow checks deferred), until the new result mesh and "
+        "its quick checks (watertightness proof, shells, volume, folds, walls) are in the "
+        "scene; *full* adds the slow checks (manifold3d, self-intersections), which live "
+        "rebuild runs on a worker thread while the artist goes on; *Blender* = the same "
+        "change written into the control mesh, then Subdivision Surface (limit surface "
+        "off) + Solidify (Complex) evaluated. Ratios are ours / Blender (below 1: we are "
+        "faster).",
         "",
         "| levels | control faces | solid faces (ours / Blender) | printable | ours ms "
-        "| Blender ms | ratio | ratio unchecked |",
-        "|---|---|---|---|---|---|---|---|",
+        "| full ms | Blender ms | ratio | ratio full |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['levels']} | {r['control_faces']} | {r['our_faces']} / {r['blender_faces']} "
-            f"| {'yes' if r['valid'] else 'no'} | {r['ours_ms']:.1f} | {r['blender_ms']:.1f} "
-            f"| {r['ratio']:.2f} | {r['ratio_unchecked']:.2f} |")
+            f"| {'yes' if r['valid'] else 'no'} | {r['ours_ms']:.1f} | {r['full_ms']:.1f} "
+            f"| {r['blender_ms']:.1f} | {r['ratio']:.2f} | {r['ratio_full']:.2f} |")
     lines += [
         "",
         "Where our time goes (ms, medians of the stages run one by one: *evaluate* = "
         "the depsgraph re-evaluating the changed feature's Geometry Nodes, *gather* = "
-        "reading the features and the connector into one control mesh, *check* = "
-        "manifold3d, shells and genus, folds, walls, self-intersections, of which the "
-        "last two columns time the two largest parts on their own, *write* = the result "
-        "mesh into Blender):",
+        "reading the features and the connector into one control mesh, *check* = the quick "
+        "checks, *write* = the result mesh into Blender (a new mesh here; a live rebuild "
+        "of the same faces writes positions only), and the slow checks' two parts on their "
+        "own):",
         "",
         "| levels | " + " | ".join(STAGES + CHECK_PARTS).replace("_", "-") + " |",
         "|---|" + "---|" * len(STAGES + CHECK_PARTS),

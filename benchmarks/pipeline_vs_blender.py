@@ -1,26 +1,35 @@
-"""Our pipeline against Blender's Subdivision Surface + Solidify (Complex), side by side.
+"""Our pipeline against Blender's Subdivision Surface + Solidify, side by side.
 
     .venv/bin/python benchmarks/pipeline_vs_blender.py [--levels 1 2 3 4] [--repeat 5]
+        [--cluster-repeat 3] [--no-cluster]
 
 For each control mesh (a torus of 1,500 quads, a Möbius band of 800 quads) and level,
 it times, in the same run:
-  - ours: control mesh → validated, subdivided, thickened solid ("build"), and the
-    print checks on it (manifold3d, shells/genus, folds, walls, self-intersections);
+  - ours: control mesh → validated, subdivided, thickened solid written into a Blender
+    mesh ("build": positions only when the faces are those already there, as a live
+    rebuild writes them), and every print check on it (our watertightness proof,
+    manifold3d, shells/genus, folds, walls, self-intersections);
   - Blender: the same control mesh with a Subdivision Surface modifier (limit surface
-    off) and a Solidify modifier in Complex mode (the mode that handles single-sided
-    input), evaluated through the depsgraph.
+    off) and a Solidify modifier, evaluated through the depsgraph: in Complex mode (the
+    mode that handles single-sided input) on both, and in Simple mode (fast, but wrong
+    on single-sided input) on the orientable torus.
+Last, the largest gallery piece, the rhombic dodecahedral Dyck cluster of 24 disks
+(``examples/dyck_rhombic_dodecahedron.py``, at its gallery levels), built with every
+check against Subdivision Surface + Solidify Complex on the same control mesh.
 Each run first moves every control vertex (a scale by a factor new to the run), as a
 live edit does, so neither side can reuse a result: both keep only what the faces alone
 decide (Blender's Subdivision Surface its OpenSubdiv topology, ours the arrays in
 ``core/memo.py``). The cold columns time the first build of faces new to each side (a
 fresh Blender object; our cache emptied). Each figure is the median of --repeat runs.
 Peak memory is measured per case in a fresh subprocess (peak RSS during the build minus
-RSS just before it). Results are printed and written to pipeline_vs_blender.md beside
-this script.
+RSS just before it). The core count and load average at the start are recorded: the
+machine may be shared, and the ratios, measured in one run, see the same load on both
+sides. Results are printed and written to pipeline_vs_blender.md beside this script.
 """
 
 import argparse
 import json
+import os
 import platform
 import resource
 import statistics
@@ -62,10 +71,23 @@ def scale(run):
 
 
 class Ours:
-    def __init__(self, case):
+    def __init__(self, case, mesh=None):
         from blender_manifold_addon.core import memo, pipeline
-        self.pipeline, self.mesh, self.runs = pipeline, control_mesh(case), 0
+        self.pipeline, self.runs = pipeline, 0
+        self.mesh = control_mesh(case) if mesh is None else mesh
         self.plan = memo.Recent(2)  # this case's build plan, as a sculpture keeps one
+        self.data = None  # the Blender mesh the result goes into
+
+    def write(self, solid, cold):
+        """The solid into Blender, as ``sculpture`` writes a result."""
+        import bpy
+        from blender_manifold_addon import blender_mesh
+        if not cold and self.data is not None and blender_mesh.same_faces(self.data, solid):
+            blender_mesh.write_positions(self.data, solid)
+            return
+        if self.data is not None:
+            bpy.data.meshes.remove(self.data)
+        self.data = blender_mesh.write_polymesh(solid, "ours")
 
     def run(self, levels, check=True, cold=False):
         from blender_manifold_addon.core.mesh import PolyMesh
@@ -75,21 +97,29 @@ class Ours:
         if cold:
             self.plan.clear()
         result = self.pipeline.build(mesh, levels, THICKNESS, check=check, plan=self.plan)
+        start = time.perf_counter()
+        self.write(result.solid.mesh, cold)
         t = result.timings
-        return {"build": t["validate"] + t["subdivide"] + t["thicken"],
-                "check": t.get("check", 0.0), "faces": result.solid.mesh.n_faces,
+        return {"build": t["validate"] + t["subdivide"] + t["thicken"]
+                + time.perf_counter() - start,
+                "check": t.get("check", 0.0) + t.get("check_slow", 0.0),
+                "faces": result.solid.mesh.n_faces,
                 "valid": None if result.report is None else result.report.valid}
 
 
 class Blender:
-    def __init__(self, case):
+    #: Solidify's Complex mode (handles single-sided input) and Simple mode
+    MODES = {"complex": "NON_MANIFOLD", "simple": "EXTRUDE"}
+
+    def __init__(self, case, mode="complex", mesh=None):
         import bpy
         from blender_manifold_addon.core.topology import orientation_flips
         from blender_manifold_addon.core.validate import validate
-        mesh = control_mesh(case)
+        mesh = control_mesh(case) if mesh is None else mesh
         he, _ = validate(mesh)
         self.mesh = mesh.flipped(orientation_flips(he))  # as an artist's mesh would be
         self.case, self.bpy, self.runs, self.obj = case, bpy, 0, None
+        self.mode = self.MODES[mode]
 
     def new_object(self):
         """A fresh object with the modifiers: nothing of it evaluated yet."""
@@ -105,7 +135,7 @@ class Blender:
         self.sub = self.obj.modifiers.new("subdivision", "SUBSURF")
         self.sub.use_limit_surface = False
         solid = self.obj.modifiers.new("solidify", "SOLIDIFY")
-        solid.solidify_mode = "NON_MANIFOLD"
+        solid.solidify_mode = self.mode
         solid.thickness = THICKNESS
         solid.offset = 0.0
         solid.use_even_offset = True
@@ -146,7 +176,8 @@ def manifold_accepts(mesh):
 def one(tool, case, levels):
     """Memory of one build in this (fresh) process: peak RSS growth in MB.
     ``ours`` builds without the print checks, ``ours+checks`` with them."""
-    runner = (Blender if tool == "blender" else Ours)(case)
+    import bpy  # noqa: F401 (both sides write into or evaluate in Blender: not counted)
+    runner = Blender(case) if tool == "blender" else Ours(case)
     before = rss_mb()
     runner.run(levels, check=tool == "ours+checks")
     print(json.dumps({"peak_mb": peak_mb() - before}))
@@ -164,75 +195,160 @@ def median_runs(runner, levels, repeat, cold=False):
         "faces": runs[0]["faces"], "valid": runs[0]["valid"]}
 
 
+def machine():
+    """Cores and load at the start: the machine may be shared."""
+    return {"cores": os.cpu_count(), "load": os.getloadavg()}
+
+
+def cluster_mesh():
+    """The control mesh of the 24-disk Dyck cluster, as its sculpture gathers it."""
+    import bpy
+    import blender_manifold_addon as addon
+    addon.register()
+    from blender_manifold_addon import examples, sculpture
+    bpy.ops.wm.read_homefile(use_empty=True)
+    example = examples.module("dyck_rhombic_dodecahedron")
+    coll = example.build()
+    mesh = sculpture.gather(coll, bpy.context.evaluated_depsgraph_get()).mesh
+    return example, mesh, sculpture.settings(coll)
+
+
+def cluster_row(repeat):
+    """Ours with every check against Blender's Complex mode on the cluster, at its
+    gallery levels; warm (the faces built once before) and cold."""
+    global THICKNESS
+    example, mesh, s = cluster_mesh()
+    THICKNESS = s.thickness_mm / s.mm_per_unit
+    ours, blender = Ours("cluster", mesh), Blender("cluster", "complex", mesh)
+    levels = example.LEVELS
+    oc = median_runs(ours, levels, 1, cold=True)
+    bc = median_runs(blender, levels, 1, cold=True)
+    o = median_runs(ours, levels, repeat)
+    b = median_runs(blender, levels, repeat)
+    return {"levels": levels, "control_faces": mesh.n_faces, "our_faces": o["faces"],
+            "blender_faces": b["faces"], "ours_valid": o["valid"],
+            "ours_ms": 1e3 * (o["build"] + o["check"]), "ours_build_ms": 1e3 * o["build"],
+            "blender_ms": 1e3 * b["build"], "ratio": (o["build"] + o["check"]) / b["build"],
+            "ours_cold_ms": 1e3 * (oc["build"] + oc["check"]),
+            "blender_cold_ms": 1e3 * bc["build"],
+            "ratio_cold": (oc["build"] + oc["check"]) / bc["build"]}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--levels", type=int, nargs="+", default=[1, 2, 3, 4])
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--cluster-repeat", type=int, default=3)
+    ap.add_argument("--no-cluster", action="store_true")
     ap.add_argument("--one", nargs=3, metavar=("TOOL", "CASE", "LEVELS"))
     args = ap.parse_args()
     if args.one:
         one(args.one[0], args.one[1], int(args.one[2]))
         return
+    start = machine()
     rows = []
     for case in ("torus", "moebius"):
         ours, blender = Ours(case), Blender(case)
-        ours.run(1), blender.run(1)  # warm up imports and caches
+        simple = Blender(case, "simple") if case == "torus" else None
+        for runner in (ours, blender, simple):
+            if runner is not None:
+                runner.run(1)  # warm up imports and caches
         for levels in args.levels:
             repeat = max(1, args.repeat if levels < 4 else args.repeat // 2)
             ours.run(levels), blender.run(levels)  # the faces of this level seen once
             o = median_runs(ours, levels, repeat)
             b = median_runs(blender, levels, repeat)
-            b_valid = blender.run(levels, check=True)["valid"]
-            oc = median_runs(ours, levels, repeat, cold=True)
-            bc = median_runs(blender, levels, repeat, cold=True)
             row = {"case": case, "levels": levels, "our_faces": o["faces"],
                    "blender_faces": b["faces"], "ours_build_ms": 1e3 * o["build"],
                    "ours_check_ms": 1e3 * o["check"], "blender_ms": 1e3 * b["build"],
-                   "ratio_build": o["build"] / b["build"],
-                   "ratio_checked": (o["build"] + o["check"]) / b["build"],
-                   "ours_cold_ms": 1e3 * (oc["build"] + oc["check"]),
-                   "blender_cold_ms": 1e3 * bc["build"],
-                   "ratio_cold": (oc["build"] + oc["check"]) / bc["build"],
-                   "ours_valid": o["valid"], "blender_manifold_ok": b_valid,
-                   "ours_mb": memory("ours", case, levels),
-                   "ours_checked_mb": memory("ours+checks", case, levels),
-                   "blender_mb": memory("blender", case, levels)}
+                   "ratio_checked": (o["build"] + o["check"]) / b["build"]}
+            if simple is not None:
+                simple.run(levels)
+                sm = median_runs(simple, levels, repeat)
+                row |= {"simple_ms": 1e3 * sm["build"],
+                        "ratio_build_simple": o["build"] / sm["build"]}
+            b_valid = blender.run(levels, check=True)["valid"]
+            oc = median_runs(ours, levels, repeat, cold=True)
+            bc = median_runs(blender, levels, repeat, cold=True)
+            row |= {"ours_cold_ms": 1e3 * (oc["build"] + oc["check"]),
+                    "blender_cold_ms": 1e3 * bc["build"],
+                    "ratio_cold": (oc["build"] + oc["check"]) / bc["build"],
+                    "ours_valid": o["valid"], "blender_manifold_ok": b_valid,
+                    "ours_mb": memory("ours", case, levels),
+                    "ours_checked_mb": memory("ours+checks", case, levels),
+                    "blender_mb": memory("blender", case, levels)}
             rows.append(row)
             print(json.dumps({k: round(v, 2) if isinstance(v, float) else v
                               for k, v in row.items()}), flush=True)
-    write_results(rows, args)
+    cluster = None if args.no_cluster else cluster_row(args.cluster_repeat)
+    if cluster:
+        print(json.dumps({k: round(v, 2) if isinstance(v, float) else v
+                          for k, v in cluster.items()}), flush=True)
+    write_results(rows, cluster, args, start, machine())
 
 
-def write_results(rows, args):
+def _load(m):
+    return " / ".join(f"{x:.1f}" for x in m["load"])
+
+
+def write_results(rows, cluster, args, start, end):
     lines = [
-        "# Pipeline vs Blender (Subdivision Surface + Solidify, Complex mode)",
+        "# Pipeline vs Blender (Subdivision Surface + Solidify)",
         "",
-        f"Measured {time.strftime('%Y-%m-%d')} on {platform.machine()}, "
-        f"{platform.python_implementation()} {platform.python_version()}, "
-        f"median of {args.repeat} runs (half that at level 4); thickness {THICKNESS}.",
+        f"Measured {time.strftime('%Y-%m-%d %H:%M')} on {platform.machine()}, "
+        f"{start['cores']} cores, {platform.python_implementation()} "
+        f"{platform.python_version()}, median of {args.repeat} runs (half that at level 4); "
+        f"thickness {THICKNESS if cluster is None else 0.05}.",
+        f"Load average (1 / 5 / 15 min) at the start {_load(start)}, at the end "
+        f"{_load(end)}: the machine was shared with other engineers' test runs, so absolute "
+        "times are inflated and noisy; each ratio compares the two sides measured in the "
+        "same run, under the same load.",
         "Rerun: `.venv/bin/python benchmarks/pipeline_vs_blender.py`.",
         "",
-        "*build* = validate + subdivide + thicken; *checks* = manifold3d, shells and genus, "
-        "folds, walls, self-intersections. Ratios are ours / Blender (below 1: we are faster). "
-        "Every run moves all control vertices first, as a live edit does; both sides keep "
-        "only what the faces decide (Blender its OpenSubdiv topology, ours `core/memo.py`). "
-        "*Cold*: the first build of faces new to each side (ours with checks). "
-        "Memory is the peak RSS growth of one (cold) build in a fresh process.",
+        "*build* = validate + subdivide + thicken + the write into a Blender mesh (only the "
+        "positions when the faces are those already there); *checks* = our watertightness "
+        "proof, manifold3d, shells and genus, folds, walls, self-intersections. "
+        "*Complex* and *Simple* are Blender's Solidify modes after Subdivision Surface; "
+        "Simple only on the orientable torus (it is wrong on single-sided input). Ratios are "
+        "ours / Blender (below 1: we are faster). Every run moves all control vertices "
+        "first, as a live edit does; both sides keep only what the faces decide (Blender "
+        "its OpenSubdiv topology, ours the build plan, `core/memo.py`). *Cold*: the first "
+        "build of faces new to each side (ours with checks, against Complex). Memory is the "
+        "peak RSS growth of one (cold) build in a fresh process, against Complex.",
         "",
         "| case | levels | solid faces (ours / Blender) | ours build ms | ours checks ms "
-        "| Blender ms | ratio build | ratio build+checks | cold: ours ms | cold: Blender ms "
-        "| cold ratio | ours MB (build / +checks) | Blender MB "
-        "| Blender result accepted by manifold3d |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| Complex ms | Simple ms | build / Simple | build+checks / Complex | cold: ours ms "
+        "| cold: Complex ms | cold ratio | ours MB (build / +checks) | Complex MB "
+        "| Complex result accepted by manifold3d |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
+        simple = (f"{r['simple_ms']:.1f} | {r['ratio_build_simple']:.2f}"
+                  if "simple_ms" in r else "– | –")
         lines.append(
             f"| {r['case']} | {r['levels']} | {r['our_faces']} / {r['blender_faces']} "
             f"| {r['ours_build_ms']:.1f} | {r['ours_check_ms']:.1f} | {r['blender_ms']:.1f} "
-            f"| {r['ratio_build']:.2f} | {r['ratio_checked']:.2f} "
+            f"| {simple} | {r['ratio_checked']:.2f} "
             f"| {r['ours_cold_ms']:.1f} | {r['blender_cold_ms']:.1f} | {r['ratio_cold']:.2f} "
             f"| {r['ours_mb']:.0f} / {r['ours_checked_mb']:.0f} "
             f"| {r['blender_mb']:.0f} | {'yes' if r['blender_manifold_ok'] else 'no'} |")
+    if cluster:
+        c = cluster
+        lines += [
+            "",
+            f"The rhombic dodecahedral Dyck cluster (24 disks, {c['control_faces']:,} control "
+            f"faces) at its gallery level {c['levels']}, ours with every check (printable: "
+            f"{'yes' if c['ours_valid'] else 'no'}) against Subdivision Surface + Solidify "
+            f"Complex on the same control mesh; warm: median of {args.cluster_repeat} runs "
+            "after one, cold: the first build.",
+            "",
+            "| solid faces (ours / Blender) | ours ms (build) | Complex ms | ratio "
+            "| cold: ours ms | cold: Complex ms | cold ratio |",
+            "|---|---|---|---|---|---|---|",
+            f"| {c['our_faces']:,} / {c['blender_faces']:,} | {c['ours_ms']:.0f} "
+            f"({c['ours_build_ms']:.0f}) | {c['blender_ms']:.0f} | {c['ratio']:.2f} "
+            f"| {c['ours_cold_ms']:.0f} | {c['blender_cold_ms']:.0f} | {c['ratio_cold']:.2f} |",
+        ]
     (HERE / "pipeline_vs_blender.md").write_text("\n".join(lines) + "\n")
 
 

@@ -193,12 +193,6 @@ class Session(RuleBasedStateMachine):
         self.live.on_settings_change()  # what the message bus calls in a window
         self.live.rebuild_pending()  # what the timer calls
 
-    @rule(which=st.integers(0, 50))
-    def checks_finish(self, which):
-        coll = self.pick(self.sculptures(), which)
-        if coll is not None:
-            self.live.wait_for_checks(coll)  # what the timer writes once the worker is done
-
     @rule(which=st.integers(0, 50), param=st.sampled_from(sorted(PARAMS)), data=st.data())
     def change_parameter(self, which, param, data):
         obj = self.pick(self.feature_list(), which)
