@@ -2,21 +2,25 @@
 
 Both are measured on the air side of the surface, from points sampled over
 it (per triangle the centres of a grid of cells no wider than the sampling
-spacing, laid along the two edges at its squarest corner) and held
-in a scipy ``cKDTree``:
+spacing, laid along the two edges at its squarest corner) and binned in a
+uniform grid (``neighbours.CellGrid``; Blender has no scipy), whose cells
+also know the spread of their normals, so that the queries below skip the
+cells of the wall they start from (nothing there looks back at them):
 
 - **gaps**: at every sample ``p`` with outward normal ``n`` a ball of radius
   ``min_gap`` touches the surface from outside, centred at ``p + n·min_gap``.
   The own surface stays outside that ball unless it bends tighter than the
   ball; another part of the wall that comes within it is closer than
-  2·``min_gap``. Such a sample counts when its triangle shares no vertex with
-  ``p``'s (not neighbours on the surface), the two faces face each other
+  2·``min_gap``. Each sample in that ball counts when its triangle shares no
+  vertex with ``p``'s (not neighbours on the surface), the two faces face each other
   (normals more than 90° apart) and the exact closest point of that triangle
   lies on the air side of both: the gap is the exact distance from ``p`` to
   that triangle. Walls closer than ``min_gap`` would fuse (an error).
 - **bores**: from each sample a ray runs along the outward normal across the
-  air (sphere tracing: step by the distance to the nearest sample) until it
-  comes within one spacing of a sample on a face that looks back at it; the
+  air until it comes within one spacing of a sample on a face that looks
+  back at it. It skips ahead through cells known to be empty (for every grid
+  cell, how many cells away the nearest sample is, by dilation); near the
+  surface it steps a spacing at a time, looking for such samples; the
   distance to that face's plane along the ray is the passage's width there.
   Through a tunnel, a stub or a funnel throat this is the bore; between two
   walls it is the gap between them (a passage as hard to clear of support).
@@ -33,10 +37,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from .findings import ERROR, WARNING, Finding, worst_per_region
+from .neighbours import CellGrid
 from .printer import PrinterSettings
 
 MAX_SAMPLES = 2_000_000
-#: sphere-tracing steps per ray, at most
+#: cells of the grid the bores' rays skip through, at most (one byte each)
+MAX_CELLS = 64_000_000
+#: the grids' cells: the gap ball's radius, and the bores' sampling spacing times these
+GAP_CELL = 1.0
+BORE_CELL = 1.0
+#: steps per ray, at most
 MAX_STEPS = 64
 #: samples queried at once
 _CHUNK = 1 << 17
@@ -47,7 +57,6 @@ class Samples:
     points: np.ndarray
     face: np.ndarray
     spacing: float
-    tree: object
 
 
 def _corner_first(p: np.ndarray) -> np.ndarray:
@@ -87,8 +96,6 @@ def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
     """Samples at most about ``spacing`` apart (coarser if more than
     ``max_samples``): per triangle the cell centres of a grid along the two
     edges at its squarest corner, so a sliver gets a row, not a square."""
-    from scipy.spatial import cKDTree
-
     p = _corner_first(vertices[triangles])
     cuts = _cuts(p, spacing)
     while _count(cuts) > max_samples:
@@ -105,7 +112,7 @@ def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
                        + uv[:, 1:] * (p[rows, 2][:, None] - a)).reshape(-1, 3))
         face.append(np.repeat(rows, len(uv)))
     points, face = np.concatenate(points), np.concatenate(face)
-    return Samples(points, face, float(spacing), cKDTree(points))
+    return Samples(points, face, float(spacing))
 
 
 def closest_on_triangles(x: np.ndarray, corners: np.ndarray) -> np.ndarray:
@@ -185,14 +192,15 @@ def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
     """Gaps narrower than 2·``min_gap`` between walls that are not neighbours."""
     r = settings.min_gap
     s = surface_samples(vertices, triangles, r / 2, max_samples)
+    grid = CellGrid(s.points, GAP_CELL * r, normals[s.face])
     n = len(s.points)
     width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
     for lo in range(0, n, _CHUNK):
         idx = np.arange(lo, min(lo + _CHUNK, n))
+        # every sample inside the ball touching this one from the air side
         nrm = normals[s.face[idx]]
-        _, near = s.tree.query(s.points[idx] + r * nrm, k=4, distance_upper_bound=r * (1 - 1e-9))
-        rows, cols = np.nonzero(near < n)
-        i, j = idx[rows], near[rows, cols]
+        q, j, _ = grid.within(s.points[idx] + r * nrm, r * (1 - 1e-9), nrm)
+        i = idx[q]
         fa, fb = s.face[i], s.face[j]
         ok = ~_neighbours(triangles, fa, fb) & (np.einsum("ij,ij->i", normals[fa], normals[fb]) < 0)
         i, fa, fb = i[ok], fa[ok], fb[ok]
@@ -207,33 +215,80 @@ def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
     return Clearance(width, s, other, other_face)
 
 
+def clear_layers(grid: CellGrid, layers: int) -> np.ndarray:
+    """Per cell of ``grid`` (dense, ``grid.dims``), how many cells away the
+    nearest occupied one is (0: occupied; at most ``layers``), counting a step
+    to any of the 26 cells around: a point in a cell ``k`` away is at least
+    ``(k - 1)·cell`` from every point, a safe step for a ray."""
+    reached = np.zeros(grid.n_cells, dtype=bool)
+    reached[grid.cells] = True
+    reached = reached.reshape(grid.dims)
+    out = np.where(reached, 0, layers).astype(np.uint8)
+    for k in range(1, layers):
+        grown = reached.copy()
+        for axis in range(3):  # the 3×3×3 box, one axis at a time
+            ahead = [slice(None)] * 3
+            behind = [slice(None)] * 3
+            ahead[axis], behind[axis] = slice(1, None), slice(None, -1)
+            spread = grown.copy()
+            spread[tuple(ahead)] |= grown[tuple(behind)]
+            spread[tuple(behind)] |= grown[tuple(ahead)]
+            grown = spread
+        out[grown & ~reached] = k
+        reached = grown
+    return out
+
+
+def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: np.ndarray, h: float
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """The rays (of ``rays``, at ``x``) that came within ``h`` of a sample
+    looking back at them, and the nearest such sample of each."""
+    q, j, d = grid.within(x, h, nrm[rays])
+    back = (np.einsum("ij,ij->i", nrm[j], nrm[rays[q]]) < 0) & (d < h)
+    q, j, d = q[back], j[back], d[back]
+    order = np.lexsort((d, q))
+    first = order[np.r_[True, q[order][1:] != q[order][:-1]]] if len(q) else order
+    return rays[q[first]], j[first]
+
+
 def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
           settings: PrinterSettings, max_samples: int = MAX_SAMPLES) -> Clearance:
     """Widths of passages, along normals, up to 2·``min_bore``."""
     reach = 2 * settings.min_bore
     s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples)
     h, n = s.spacing, len(s.points)
+    lo, hi = s.points.min(axis=0), s.points.max(axis=0)
+    # cells of two spacings, larger if the box would hold more than MAX_CELLS of them
+    cell = max(BORE_CELL * h, float(np.prod(hi - lo + 4 * BORE_CELL * h) / MAX_CELLS) ** (1 / 3))
     nrm = normals[s.face]
+    grid = CellGrid(s.points, cell, nrm)
+    layers = int(np.ceil(reach / cell)) + 2
+    far = clear_layers(grid, layers).ravel()
     width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
     depth = np.full(n, 2 * h)
     live = np.arange(n)
     for _ in range(MAX_STEPS):
         if not len(live):
             break
-        d, j = s.tree.query(s.points[live] + depth[live, None] * nrm[live],
-                            distance_upper_bound=reach)
-        arrived = d < h
-        hit, j_hit = live[arrived], j[arrived]
+        x = s.points[live] + depth[live, None] * nrm[live]
+        inside = ((x >= grid.origin) & (x < grid.origin + grid.dims * cell)).all(axis=1)
+        k = np.where(inside, far[grid.key(grid.index(x))], layers)
+        near = np.flatnonzero(k <= 1)
+        hit, j_hit = _arrivals(grid, x[near], live[near], nrm, h)
+        arrived = np.zeros(n, dtype=bool)
+        arrived[hit] = True
         fb = s.face[j_hit]
         facing = np.einsum("ij,ij->i", normals[fb], nrm[hit])
-        good = (facing < 0) & ~_neighbours(triangles, s.face[hit], fb)
+        good = ~_neighbours(triangles, s.face[hit], fb)
         hit, j_hit, facing = hit[good], j_hit[good], facing[good]
         along = np.einsum("ij,ij->i", s.points[j_hit] - s.points[hit], normals[s.face[j_hit]])
         plane = np.where(facing < -0.2, along / np.minimum(facing, -0.2), depth[hit])
         width[hit] = plane
         other[hit] = s.points[hit] + plane[:, None] * nrm[hit]
         other_face[hit] = s.face[j_hit]
-        live = live[~arrived]
-        depth[live] += d[~arrived]
+        # away from the surface by the cells known empty; near it, by the ball known empty
+        step = np.where(k <= 1, h, (k.astype(float) - 1) * cell)
+        depth[live] += step
+        live = live[~arrived[live] & inside]
         live = live[depth[live] < reach]
     return Clearance(width, s, other, other_face)

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .hull import hull_3d
 from .overhang import face_frames, support_areas
 from .printer import PrinterSettings
 from .stability import footprint_margin, mass_properties
@@ -79,12 +80,8 @@ def candidate_bases(vertices: np.ndarray, covariance: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Candidate downs (k, 3), the area of the hull plane each lies flat on
     (0 for the principal axes of ``covariance``), and the hull's vertices."""
-    from scipy.spatial import ConvexHull
-
-    hull = ConvexHull(vertices)
-    normals = hull.equations[:, :3]
-    p = vertices[hull.simplices]
-    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    hull = hull_3d(vertices)
+    normals, area = hull.normals, hull.areas
     _, plane = np.unique(np.round(normals / _PLANE_ANGLE), axis=0, return_inverse=True)
     plane = plane.ravel()
     n_planes = plane.max() + 1

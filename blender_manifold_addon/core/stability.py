@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .findings import ERROR, Finding
+from .hull import hull_2d
 from .printer import PrinterSettings
 
 
@@ -35,8 +36,6 @@ def footprint_margin(points: np.ndarray, centre: np.ndarray) -> tuple[float, np.
     of ``points`` (k, 2), positive inside, and the hull's corners in
     counter-clockwise order. A footprint without area (a point, a segment)
     has margin minus the distance to it."""
-    from scipy.spatial import ConvexHull
-
     mid = points.mean(axis=0)
     _, sv, axes = np.linalg.svd(points - mid, full_matrices=False)
     scale = max(float(np.abs(points - mid).max()), 1e-12)
@@ -46,7 +45,7 @@ def footprint_margin(points: np.ndarray, centre: np.ndarray) -> tuple[float, np.
         nearest = mid + np.clip((centre - mid) @ axes[0], lo, hi) * axes[0]
         ends = mid + np.outer([lo, hi] if hi > lo else [lo], axes[0])
         return -float(np.linalg.norm(centre - nearest)), ends
-    corners = points[ConvexHull(points).vertices]
+    corners = points[hull_2d(points)]
     edge = np.roll(corners, -1, axis=0) - corners
     inward = np.stack([-edge[:, 1], edge[:, 0]], axis=1) / np.linalg.norm(edge, axis=1)[:, None]
     return float(np.min(np.einsum("ij,ij->i", centre - corners, inward))), corners

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from scipy.spatial import cKDTree
 
 from blender_manifold_addon.core.clearance import surface_samples
 from blender_manifold_addon.core.overhang import face_frames, overhang
@@ -232,7 +233,7 @@ def test_samples_cover_each_triangle_within_the_spacing():
     p = v[t]
     face = rng.integers(0, len(t), 2000)
     x = p[face, 0] + uv[:, :1] * (p[face, 1] - p[face, 0]) + uv[:, 1:] * (p[face, 2] - p[face, 0])
-    assert s.tree.query(x)[0].max() <= 0.4
+    assert cKDTree(s.points).query(x)[0].max() <= 0.4
 
 
 def test_report_is_json_with_the_print_block():

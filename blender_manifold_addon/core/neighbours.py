@@ -1,0 +1,159 @@
+"""Fixed-radius neighbours in numpy, without scipy: points binned into a
+uniform grid of cubic cells, sorted by cell key, so that every point within
+``radius`` of a query lies in the query's cell or the cells next to it.
+
+A query looks only into the neighbouring cells its ball reaches (per axis,
+the next cell only when the query is closer than ``radius`` to that side),
+so cells larger than the radius mean fewer look-ups and more candidates.
+``CellGrid.within`` gathers the candidate pairs a chunk of queries at a time
+and keeps those within the radius, so memory stays bounded by the chunk."""
+
+from itertools import product
+
+import numpy as np
+
+#: queries whose candidate pairs are gathered at once
+CHUNK = 1 << 15
+#: grids of at most this many cells (empty ones too) look cells up in a dense table
+DENSE_CELLS = 1 << 24
+_OFFSETS = np.array(list(product((-1, 0, 1), repeat=3)), dtype=np.int64)
+
+
+def cones(normals: np.ndarray, group: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per group of unit ``normals`` (``group`` ids in 0..k-1) the mean
+    direction (k, 3) and the largest angle a member makes with it (k,)."""
+    total = np.stack([np.bincount(group, normals[:, a], k) for a in range(3)], axis=1)
+    length = np.linalg.norm(total, axis=1)
+    mean = total / np.maximum(length, 1e-300)[:, None]
+    least = np.full(k, 1.0)
+    np.minimum.at(least, group, np.einsum("ij,ij->i", normals, mean[group]))
+    spread = np.where(length > 1e-9, np.arccos(np.clip(least, -1, 1)), np.pi)
+    return mean, spread
+
+
+def may_face(mean_a, spread_a, mean_b, spread_b) -> np.ndarray:
+    """Whether some direction within ``spread_a`` of ``mean_a`` and some within
+    ``spread_b`` of ``mean_b`` point against each other (dot product < 0)."""
+    return np.einsum("ij,ij->i", mean_a, mean_b) < np.sin(np.minimum(spread_a + spread_b,
+                                                                     np.pi / 2))
+
+
+class CellGrid:
+    """``points`` (n, 3) binned into cubic cells of side ``cell``; with their
+    unit ``normals``, queries may ask only for points facing them."""
+
+    def __init__(self, points: np.ndarray, cell: float, normals: np.ndarray | None = None):
+        self.points = np.ascontiguousarray(points, dtype=np.float64)
+        if not cell > 0:
+            raise ValueError(f"the cell size must be positive, not {cell}")
+        self.cell = float(cell)
+        lo = self.points.min(axis=0) if len(self.points) else np.zeros(3)
+        hi = self.points.max(axis=0) if len(self.points) else np.zeros(3)
+        # two empty cells of border all round: a query clipped into the inner
+        # one is farther than a cell from every point, and its neighbours exist
+        self.origin = lo - 2 * self.cell
+        self.dims = np.floor((hi - self.origin) / self.cell).astype(np.int64) + 3
+        keys = self.key(self.index(self.points))
+        self.order = np.argsort(keys, kind="stable")
+        self.cells, starts, group = np.unique(keys[self.order], return_index=True,
+                                              return_inverse=True)
+        self.starts = np.r_[starts, len(keys)].astype(np.int64)
+        # a dense table from cell key to occupied cell (-1: empty) where it is small
+        self.table = None
+        if self.n_cells <= DENSE_CELLS:
+            self.table = np.full(self.n_cells, -1, dtype=np.int64)
+            self.table[self.cells] = np.arange(len(self.cells))
+        self.cones = None if normals is None else \
+            cones(np.asarray(normals, float)[self.order], group.ravel(), len(self.cells))
+
+    @property
+    def n_cells(self) -> int:
+        """Cells in the grid's box, empty ones too."""
+        return int(np.prod(self.dims))
+
+    def index(self, x: np.ndarray) -> np.ndarray:
+        """Integer cell coordinates (m, 3) of ``x``; those outside the grid
+        are clipped to the inner cells of its empty border."""
+        return np.clip(np.floor((x - self.origin) / self.cell), 1, self.dims - 2).astype(np.int64)
+
+    def occupied(self, key: np.ndarray) -> np.ndarray:
+        """The occupied cell (an index into ``cells``) of each key, -1 if empty."""
+        if self.table is not None:
+            return self.table[key]
+        at = np.minimum(np.searchsorted(self.cells, key), len(self.cells) - 1)
+        return np.where(self.cells[at] == key, at, -1)
+
+    def key(self, ijk: np.ndarray) -> np.ndarray:
+        return (ijk[:, 0] * self.dims[1] + ijk[:, 1]) * self.dims[2] + ijk[:, 2]
+
+    def _candidates(self, x: np.ndarray, radius: float, normals: np.ndarray | None
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """(query, point) pairs whose point is in a cell the query's ball
+        reaches (and, with ``normals``, whose cell may face the query's)."""
+        ijk = self.index(x)
+        # the queries of one cell look up its neighbours together
+        qkey = self.key(ijk)
+        qorder = np.argsort(qkey, kind="stable")
+        _, gfirst, group = np.unique(qkey[qorder], return_index=True, return_inverse=True)
+        group = group.ravel()
+        gsize = np.diff(np.r_[gfirst, len(x)])
+        gijk = ijk[qorder[gfirst]]
+        # the box of each group's queries, in cell units from the group's cell
+        local = (x[qorder] - self.origin) / self.cell - gijk[group]
+        box_lo = np.minimum.reduceat(local, gfirst)
+        box_hi = np.maximum.reduceat(local, gfirst)
+        reach2 = (radius / self.cell) ** 2
+        if normals is not None:
+            gmean, gspread = cones(np.asarray(normals, float)[qorder], group, len(gfirst))
+        groups, cells = [], []
+        for off in _OFFSETS:
+            # the cell at ``off`` spans [off, off + 1] per axis: skip it if the box is farther
+            gap = np.maximum(0, np.maximum(off - box_hi, box_lo - (off + 1)))
+            g = np.flatnonzero(np.einsum("ij,ij->i", gap, gap) <= reach2)
+            at = self.occupied(self.key(gijk[g] + off))
+            g, at = g[at >= 0], at[at >= 0]
+            if normals is not None and self.cones is not None:
+                keep = may_face(gmean[g], gspread[g], self.cones[0][at], self.cones[1][at])
+                g, at = g[keep], at[keep]
+            groups.append(g)
+            cells.append(at)
+        g, c = np.concatenate(groups), np.concatenate(cells)
+        # every query of group g with every point of cell c
+        na, nb = gsize[g], self.starts[c + 1] - self.starts[c]
+        count = na * nb
+        t = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+        nb_each = np.repeat(nb, count)
+        query = qorder[np.repeat(gfirst[g], count) + t // nb_each]
+        point = self.order[np.repeat(self.starts[c], count) + t % nb_each]
+        return query, point
+
+    def within(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every (query index, point index, distance) with distance <= ``radius``
+        (at most the cell size), sorted by query. With the queries' unit
+        ``normals`` (and the grid's), cells whose points all look the query's
+        way are skipped: the pairs returned include every facing pair."""
+        if radius > self.cell * (1 + 1e-12):
+            raise ValueError(f"radius {radius} is larger than the cells ({self.cell})")
+        x = np.asarray(x, dtype=np.float64)
+        out = ([np.zeros(0, np.int64)], [np.zeros(0, np.int64)], [np.zeros(0)])
+        if not len(self.cells) or not len(x):
+            return tuple(a[0] for a in out)
+        for lo in range(0, len(x), CHUNK):
+            part = None if normals is None else normals[lo:lo + CHUNK]
+            q, p = self._candidates(x[lo:lo + CHUNK], radius, part)
+            d = np.linalg.norm(self.points[p] - x[lo + q], axis=1)
+            keep = d <= radius
+            order = np.argsort(q[keep], kind="stable")
+            for acc, a in zip(out, (lo + q[keep], p[keep], d[keep])):
+                acc.append(a[order])
+        return tuple(np.concatenate(a) for a in out)
+
+
+def pairs_within(points: np.ndarray, radius: float) -> np.ndarray:
+    """Every pair (i, j), i < j, of ``points`` at most ``radius`` apart (k, 2), sorted."""
+    grid = CellGrid(points, radius)
+    q, p, _ = grid.within(grid.points, radius)
+    keep = q < p
+    pairs = np.stack([q[keep], p[keep]], axis=1)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
