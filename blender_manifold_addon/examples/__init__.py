@@ -31,6 +31,8 @@ NAMES = (
     "whole_three",
     "lighthouse",
     "wholly",
+    "saddle_chain",
+    "wholly_toroid_ends",
     "sudanese_band",
     "moebius_rim_sculpture",
     "single_sided_interruption",

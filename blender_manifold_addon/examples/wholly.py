@@ -80,10 +80,21 @@ def rise(v):
     return 0.5 - 0.5 * math.cos(math.pi * v), math.sin(math.pi * v)
 
 
-def arch(s, a, b, outward):
+def hermite(v, start, leave, end, arrive):
+    """The cubic from ``start`` (leaving along ``leave``) to ``end``
+    (arriving along ``arrive``), at v in [0, 1]."""
+    h00, h10 = 2 * v**3 - 3 * v**2 + 1, v**3 - 2 * v**2 + v
+    h01, h11 = -2 * v**3 + 3 * v**2, v**3 - v**2
+    return h00 * start + h10 * leave + h01 * end + h11 * arrive
+
+
+def arch(s, a, b, outward, leave=None):
     """An arch of quads from side ``a`` to side ``b`` (each (object, port,
     direction): the side furthest that way), bulging along ``outward`` by
-    ``ARCH`` times half the gap."""
+    ``ARCH`` times half the gap. With ``leave`` (a unit vector) it leaves
+    side ``a`` that way instead of straight out, and comes down on side
+    ``b`` against ``outward`` (a cubic per column, end tangents as long as
+    the gap)."""
     ends = []
     for obj, port, direction in (a, b):
         points = s.port_points(obj, port)
@@ -94,11 +105,15 @@ def arch(s, a, b, outward):
             < np.linalg.norm(xa[0] - xb[0]) + np.linalg.norm(xa[-1] - xb[-1])):
         sb, xb = sb[::-1], xb[::-1]
     bulge = ARCH * 0.5 * np.linalg.norm(xb.mean(axis=0) - xa.mean(axis=0))
+    gap = np.linalg.norm(xb.mean(axis=0) - xa.mean(axis=0))
     points = [Sculpt.on_port(oa, pa, k) for k in sa]
     for r in range(1, ROWS):
         v = r / ROWS
-        along, out = rise(v)
-        row = (1 - along) * xa + along * xb + bulge * out * np.asarray(outward)
+        if leave is None:
+            along, out = rise(v)
+            row = (1 - along) * xa + along * xb + bulge * out * np.asarray(outward)
+        else:
+            row = hermite(v, xa, gap * np.asarray(leave), xb, -gap * np.asarray(outward))
         points += [tuple(p) for p in row]
     points += [Sculpt.on_port(ob, pb, k) for k in sb]
     m = SEGMENTS + 1
@@ -136,6 +151,15 @@ def saddle(s, k, width, height, angle, sx, sy, sz):
                      segments_x=SEGMENTS, segments_y=SEGMENTS)
 
 
+def tunnel(s, a, end_a, b, end_b, ahead=np.zeros(3), port_a="border", port_b="border"):
+    """A tunnel of two arches, one from each of ``a``'s two sides furthest
+    along ±``end_a`` (plus ``ahead``, to pick a section among several on one
+    port) to ``b``'s along ±``end_b``, bulging outwards."""
+    out = (end_a + end_b) / np.linalg.norm(end_a + end_b)
+    for sign in (1, -1):
+        arch(s, (a, port_a, ahead + sign * end_a), (b, port_b, sign * end_b), sign * out)
+
+
 def build():
     s = Sculpt("Wholly", levels=LEVELS, thickness_mm=1.6, mm_per_unit=15.0)
     prev = s.feature("tunnel_chain", name="Tunnel Chain", **chain_params())
@@ -146,9 +170,6 @@ def build():
         here = saddle(s, k, *SECTIONS[k])
         # tunnel k: odd ones join top and bottom sides, even ones front and back
         ends = [directions(SECTIONS[j][2])[k % 2] for j in (k - 1, k)]
-        out = (ends[0] + ends[1]) / np.linalg.norm(ends[0] + ends[1])
-        for sign in (1, -1):
-            arch(s, (prev, "border", ahead + sign * ends[0]), (here, "border", sign * ends[1]),
-                 sign * out)
+        tunnel(s, prev, ends[0], here, ends[1], ahead)
         prev, ahead = here, np.zeros(3)
     return s.collection
