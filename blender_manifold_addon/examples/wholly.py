@@ -26,10 +26,11 @@ and bottom sides, which closes them into one loop, as for the chain of four
 continue into neighbouring tunnels: s = 2, genus (2 - χ - b)/s =
 (2 + 7 - 1)/2 = 4, the paper's.
 
-The paper's last refinement ends the chain with a whole toroid (Fig. 15c);
-a torus in place of an end section is a handle more (χ two less), so it
-would stand for the last two tunnels and their wall. Here the chain keeps
-the nine sections of Figs. 12b and 13 and every tunnel is an arched one.
+This is the model of Figs. 12b and 13: nine sections, every tunnel an
+arched one. The paper's later refinements are ``saddle_chain`` (Fig. 15b)
+and ``wholly_toroid_ends`` (Fig. 15c), where a whole toroid at each end,
+a handle more than the end section it replaces, stands for the last two
+tunnels and their wall. (Fig. 14's chain of partial toroids is not modelled.)
 """
 
 import math
@@ -40,7 +41,7 @@ from ..modeling import Sculpt
 
 TITLE = "Wholly"
 SECTION = 6
-FIGURE = "12b"
+FIGURE = "13"
 SYMMETRY = "C1"
 EXPECT = {"borders": 1, "sides": 2, "euler": -7, "genus": 4}
 #: "an orientable surface of genus 4 with a single border"
