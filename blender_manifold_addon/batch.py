@@ -2,7 +2,7 @@
 
     python -m blender_manifold_addon.batch SCULPTURE [--set FEATURE.PARAM=VALUE ...]
         [--levels N] [--thickness MM] [--stl OUT] [--obj OUT] [--blend OUT]
-        [--png OUT] [--json] [--allow-invalid]
+        [--png OUT] [--skeleton-png OUT] [--json] [--allow-invalid]
     python -m blender_manifold_addon.batch --feature KIND [--set NAME=VALUE ...]
         [--levels N] [--thickness T] [--stl OUT] [--obj OUT] [--json]
     python -m blender_manifold_addon.batch --list-examples | --list-features
@@ -59,6 +59,9 @@ def parser():
     p.add_argument("--jitter-amount", type=float, metavar="A",
                    help="how far --jitter perturbs, as a fraction of each feature's size "
                         "(default 0.05, at most 1)")
+    p.add_argument("--skeleton-png", metavar="PNG",
+                   help="render the sculpture's skeleton (its control mesh, features and "
+                        "connecting mesh coloured by kind) to a PNG picture")
     cli.add_build_options(p)
     p.set_defaults(levels=None)
     return p
@@ -127,9 +130,10 @@ def run(args, report):
         return cli.fail("give a sculpture or --feature KIND, not both")
     if not args.feature:
         return build_sculptures(args, report)
-    if args.blend or args.png or args.jitter is not None or args.jitter_amount is not None:
-        return cli.fail("--blend, --png and --jitter are for sculptures, not --feature test "
-                        "pieces")
+    if args.blend or args.png or args.skeleton_png or args.jitter is not None \
+            or args.jitter_amount is not None:
+        return cli.fail("--blend, --png, --skeleton-png and --jitter are for sculptures, not "
+                        "--feature test pieces")
     if args.levels is None:
         args.levels = 3
     kind = KINDS.get(args.feature)

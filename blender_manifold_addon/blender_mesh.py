@@ -71,12 +71,6 @@ def write_polymesh(poly, name):
     return mesh
 
 
-def add_int_attribute(mesh, name, domain, values):
-    """A new integer attribute (``domain`` "POINT", "FACE", ...) holding ``values``."""
-    mesh.attributes.new(name, "INT", domain)
-    _set_attribute(mesh, name, np.asarray(values, dtype=np.int32))
-
-
 def same_faces(mesh, poly):
     """Whether the Blender mesh has exactly the faces of ``poly``."""
     if (len(mesh.vertices), len(mesh.loops), len(mesh.polygons)) != (

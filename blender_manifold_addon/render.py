@@ -67,8 +67,10 @@ def frame_camera(scene, objects, elevation=28.0, azimuth=-40.0, margin=0.9):
     return cam
 
 
-def render(objects, path, size=(640, 480), engine="BLENDER_WORKBENCH", **view):
-    """Render ``objects`` (others hidden) to the PNG file ``path``."""
+def render(objects, path, size=(640, 480), engine="BLENDER_WORKBENCH", color_type="OBJECT",
+           **view):
+    """Render ``objects`` (others hidden) to the PNG file ``path``; Workbench
+    colours them by ``color_type`` (``VERTEX``: their active colour attribute)."""
     scene = bpy.context.scene
     hidden = [o for o in scene.objects if o not in objects and not o.hide_render]
     for o in hidden:
@@ -85,7 +87,7 @@ def render(objects, path, size=(640, 480), engine="BLENDER_WORKBENCH", **view):
     if engine == "BLENDER_WORKBENCH":
         shading = scene.display.shading
         shading.light = "STUDIO"
-        shading.color_type = "OBJECT"
+        shading.color_type = color_type
         shading.show_cavity = True
         shading.show_specular_highlight = True
         scene.display.render_aa = "16"

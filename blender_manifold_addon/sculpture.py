@@ -17,11 +17,10 @@ from dataclasses import dataclass
 import bpy
 import numpy as np
 
-from . import features, units
+from . import display, features, units
 from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
-from .blender_mesh import (add_int_attribute, evaluated_feature, same_faces, to_polymesh,
-                           write_polymesh, write_positions)
+from .blender_mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
 from .core import budget, labels, memo
 from .core.checks import MIN_WALL, finish
 from .core.errors import MeshError
@@ -30,10 +29,9 @@ from .core.pipeline import build as core_build
 
 CONNECTOR_PROPERTY = "bma_connector"
 RESULT_PROPERTY = "bma_result"
-#: integer attributes of the result mesh, for display and scripts (``core.labels``):
-#: per face the sheet of the wall (1 or 2; 0 on rims), per point its border loop (0 off it)
-SHEET_ATTRIBUTE = "manifold_sheet"
-BORDER_ATTRIBUTE = "manifold_border"
+#: integer attributes of the result mesh, for display and scripts (``display``)
+SHEET_ATTRIBUTE = display.SHEET_ATTRIBUTE
+BORDER_ATTRIBUTE = display.BORDER_ATTRIBUTE
 UID_PROPERTY = "bma_uid"
 ANCHOR_FEATURE = "bma_anchor_feature"
 ANCHOR_PORT = "bma_anchor_port"
@@ -102,6 +100,10 @@ class SculptureSettings(bpy.types.PropertyGroup):
     weld_features: bpy.props.BoolProperty(
         name="Merge Coinciding Borders", default=False,
         description="Weld feature border vertices that lie on top of each other")
+    display: bpy.props.EnumProperty(
+        name="Display", items=display.MODES,
+        update=lambda self, context: display.paint(self.result, self.display),
+        description="What the result's colours show of its topology")
     live: bpy.props.BoolProperty(name="Live Rebuild", default=False,
                                  description="Rebuild when a feature or the connector changes")
     live_levels: bpy.props.IntProperty(
@@ -358,7 +360,9 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
     report["levels"], report["draft"] = levels, levels < s.levels
     if assembly.connector_positions is not None:
         _move_connector(s.connector, assembly.connector_positions)
-    _write_result(collection, result)
+    report["border_lengths"] = labels.border_lengths(result.surface.he,
+                                                     result.surface.positions).tolist()
+    _write_result(collection, result, assembly)
     problem = _check_problem(result, assembly)
     seconds = time.perf_counter() - start
     s.last_build_ms = 1e3 * seconds
@@ -498,8 +502,9 @@ def _move_connector(connector, positions_world):
     connector.data.update()
 
 
-def _write_result(collection, result):
-    """The solid into the result object, with its sheet and border labels."""
+def _write_result(collection, result, assembly):
+    """The solid into the result object, with its labels (``display.label``)
+    and colours in the sculpture's display mode."""
     s = settings(collection)
     mesh = result.solid.mesh
     if s.result is not None and result_of(collection) is None:
@@ -509,11 +514,17 @@ def _write_result(collection, result):
             and same_faces(obj.data, mesh):
         # a live rebuild after a move: the faces are the ones already there
         write_positions(obj.data, mesh)
-        return
-    data = write_polymesh(mesh, f"{collection.name} Result")
-    he = result.surface.he
-    add_int_attribute(data, SHEET_ATTRIBUTE, "FACE", labels.sheet_labels(result.solid, he))
-    add_int_attribute(data, BORDER_ATTRIBUTE, "POINT", labels.solid_border_labels(result.solid, he))
+    else:
+        _new_result_mesh(collection, write_polymesh(mesh, f"{collection.name} Result"))
+    display.label(s.result.data, result, display.kind_codes(assembly),
+                  display.preferred_faces(connector_of(collection), assembly))
+    # a plain result leaves the artist's shading alone
+    display.paint(s.result, s.display, shading=s.display != "PLAIN")
+
+
+def _new_result_mesh(collection, data):
+    s = settings(collection)
+    obj = s.result
     if obj is None or obj.name not in bpy.data.objects:
         obj = bpy.data.objects.new(f"{collection.name} Result", data)
         obj[RESULT_PROPERTY] = True

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import bpy
 
-from . import examples, features, jitter, sculpture
+from . import display, examples, features, jitter, sculpture
 from .core import io, outputs
 
 #: the camera angles (render.frame_camera keywords) an example asks for
@@ -142,6 +142,22 @@ def write_outputs(out, collection, args, many):
         result = sculpture.settings(collection).result
         out.add(output_path(args.png, collection, many),
                 lambda tmp: render([result], tmp, **view_of(collection)))
+    if args.skeleton_png:
+        out.add(output_path(args.skeleton_png, collection, many),
+                lambda tmp: render_skeleton(collection, tmp))
+
+
+def render_skeleton(collection, path):
+    """The sculpture's control mesh coloured by kind (``display.skeleton``),
+    seen as its result picture is, to the PNG file ``path``."""
+    from .render import render
+    objects = display.skeleton(
+        sculpture.gather(collection, bpy.context.evaluated_depsgraph_get()),
+        f"{collection.name} Skeleton")
+    try:
+        render(objects, path, color_type="VERTEX", **view_of(collection))
+    finally:
+        display.remove(objects)
 
 
 def build_all(args, progress=None):

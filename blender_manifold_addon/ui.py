@@ -12,7 +12,7 @@ import textwrap
 
 import bpy
 
-from . import features, live, node_inputs, rim_curve, sculpture, units
+from . import display, features, live, node_inputs, rim_curve, sculpture, units
 from .generators import KINDS
 from .operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
 from .operators.export import OPERATORS as EXPORT_OPERATORS
@@ -60,6 +60,14 @@ def solid_rows(report):
         genus += f" (expected {solid['expected_genus']})"
     return [("Faces", _count(solid["faces"])), ("Vertices", _count(solid["vertices"])),
             ("Shells", _count(shells)), ("Genus", genus)]
+
+
+def rim_rows(report, units):
+    """(number, length, icon) of each border loop (rim), its length in the
+    scene's units (``units``: the scene's unit settings)."""
+    return [(k, bpy.utils.units.to_string(units.system, "LENGTH", length * units.scale_length),
+             display.rim_icon(k))
+            for k, length in enumerate(report.get("border_lengths", []), start=1)]
 
 
 def _found(count, things):
@@ -270,6 +278,25 @@ class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
         if solid:
             layout.label(text="Solid", icon="MOD_SOLIDIFY")
             _rows(layout, solid)
+        s = sculpture.settings(coll)
+        layout.prop(s, "display")
+        rims = rim_rows(report, context.scene.unit_settings)
+        if rims:
+            layout.label(text="Rims", icon="MOD_CURVE")
+            col = layout.column(align=True)
+            for k, length, icon in rims:
+                row = col.row(align=True)
+                row.label(text=f"Rim {k}", icon=icon)
+                row.label(text=length)
+                row.operator("object.manifold_select_rim", text="Select",
+                             icon="RESTRICT_SELECT_OFF").index = k
+        if report["sides"] == 1:
+            edit = context.edit_object
+            if edit is not None and edit.get(sculpture.CONNECTOR_PROPERTY):
+                layout.operator("object.manifold_move_seam", icon="MOD_EDGESPLIT")
+            else:
+                _message(layout, "Single-sided: edit the connector and select faces to move "
+                                 "the seam there", "INFO")
 
 
 class VIEW3D_PT_manifold_checks(SculpturePanel, bpy.types.Panel):

@@ -1,5 +1,6 @@
 """Builds every example sculpture at its gallery level, renders its picture
-into docs/gallery/, records the reports in docs/gallery/gallery.json and
+and its skeleton's (the control mesh coloured by feature kind) into
+docs/gallery/, records the reports in docs/gallery/gallery.json and
 rewrites the README's gallery section from them.
 
     python3.11 dev.py gallery [NAME ...]     (or: .venv/bin/python scripts/gallery.py)
@@ -34,8 +35,10 @@ def build(name):
     """The batch's JSON report for one example at its gallery level, picture written."""
     mod = examples.module(name)
     png = GALLERY / f"{name}.png"
+    skeleton = GALLERY / f"{name}-skeleton.png"
     command = [sys.executable, "-m", "blender_manifold_addon.batch", name,
-               "--levels", str(mod.LEVELS), "--png", str(png), "--json", "--quiet"]
+               "--levels", str(mod.LEVELS), "--png", str(png), "--skeleton-png", str(skeleton),
+               "--json", "--quiet"]
     print(f"==> {name} (level {mod.LEVELS})", flush=True)
     run = subprocess.run(command, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
                          capture_output=True, text=True)
@@ -45,6 +48,7 @@ def build(name):
     report = json.loads(run.stdout)
     return {"name": name, **examples.summary(mod), "paper": getattr(mod, "PAPER", {}),
             "picture": png.relative_to(ROOT).as_posix(),
+            "skeleton": skeleton.relative_to(ROOT).as_posix(),
             "levels": mod.LEVELS,
             "topology": {k: report[k] for k in ("borders", "sides", "euler", "genus",
                                                 "components", "vertices", "faces")},
@@ -59,7 +63,9 @@ def row(entry):
              f"<br>`{entry['name']}`")
     if paper:
         title += f"<br>paper: {paper}"
-    return (f"| <img src=\"{entry['picture']}\" width=\"220\"> | {title}<br>{entry['description']} "
+    skeleton = f"<img src=\"{entry['skeleton']}\" width=\"200\">" if "skeleton" in entry else ""
+    return (f"| {skeleton} | <img src=\"{entry['picture']}\" width=\"200\"> "
+            f"| {title}<br>{entry['description']} "
             f"| {entry['symmetry']} | {t['borders']} | {t['sides']} | {t['euler']} | {t['genus']} "
             f"| {t['faces']} "
             f"| {entry['levels']} | {s['faces']} | {'yes' if s['valid'] else '**no**'} "
@@ -69,12 +75,14 @@ def row(entry):
 def section(record):
     """The README's gallery section for the recorded results, in gallery order."""
     lines = [BEGIN, "",
-             "| picture | example | symmetry | b | s | χ | genus | control faces | levels "
-             "| solid faces | checks pass | build time |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| skeleton | result | example | symmetry | b | s | χ | genus | control faces "
+             "| levels | solid faces | checks pass | build time |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     by_name = {e["name"]: e for e in record}
     lines += [row(by_name[n]) for n in examples.NAMES if n in by_name]
-    lines += ["", "Symmetry: the point group of the built solid (Schönflies; tested), "
+    lines += ["", "Skeleton: the control mesh the build subdivides, as the paper draws it "
+              "(Figs. 8b–d, 17a): rims red, funnels blue, tunnels green, connecting mesh "
+              "yellow. Symmetry: the point group of the built solid (Schönflies; tested), "
               "where the paper's differs the example's docstring says why. "
               "b borders, s sides (1 = single-sided), χ Euler characteristic, genus "
               "(2 − χ − b)/s (the paper's formula (1)); counts of the control mesh, the solid "

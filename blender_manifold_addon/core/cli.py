@@ -124,9 +124,10 @@ def check_options(args):
 
 
 def output_paths(args):
-    """The files the options ask for (``--blend`` and ``--png`` in the batch)."""
+    """The files the options ask for (``--blend``, ``--png`` and
+    ``--skeleton-png`` in the batch)."""
     return [p for p in (args.stl, args.obj, args.three_mf, getattr(args, "blend", None),
-                        getattr(args, "png", None)) if p]
+                        getattr(args, "png", None), getattr(args, "skeleton_png", None)) if p]
 
 
 class Terminated(KeyboardInterrupt):

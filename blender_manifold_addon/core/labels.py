@@ -26,12 +26,15 @@ def border_labels(he: HalfEdges) -> np.ndarray:
     return labels
 
 
-def sheet_labels(solid: Solid, he: HalfEdges) -> np.ndarray:
+def sheet_labels(solid: Solid, he: HalfEdges, flips: np.ndarray | None = None) -> np.ndarray:
     """Per solid face: ``STORED``, ``REVERSED`` or ``RIM``, with the surface's
-    two-sided components wound consistently first, so that each sheet of their
-    wall is one label. A single-sided component has no such winding: its labels
-    swap across its orientation seams (edges whose faces run the same way)."""
-    side = solid.sheet * np.where(orientation_flips(he)[solid.source_face], -1, 1)
+    faces flipped by ``flips`` first (default: ``orientation_flips``, which
+    winds the two-sided components consistently), so that each sheet of their
+    wall is one label. A single-sided component has no consistent winding: its
+    labels swap across its seam (edges whose faces run the same way; ``seam``
+    chooses a winding whose seam lies where the artist wants it)."""
+    flips = orientation_flips(he) if flips is None else flips
+    side = solid.sheet * np.where(flips[solid.source_face], -1, 1)
     return np.select([side > 0, side < 0], [STORED, REVERSED], RIM).astype(np.int64)
 
 
@@ -39,3 +42,13 @@ def solid_border_labels(solid: Solid, he: HalfEdges) -> np.ndarray:
     """Per solid point: the border label of the surface vertex it was offset
     from (points 2v and 2v + 1 come from vertex v)."""
     return border_labels(he)[np.arange(solid.mesh.n_vertices) // 2]
+
+
+def border_lengths(he: HalfEdges, positions: np.ndarray) -> np.ndarray:
+    """Length of each border loop, in the order of ``border_labels``."""
+    ev = he.edge_verts[he.edge_border]
+    if not len(ev):
+        return np.zeros(0)
+    step = np.linalg.norm(positions[ev[:, 0]] - positions[ev[:, 1]], axis=1)
+    loop = border_labels(he)[ev[:, 0]]
+    return np.bincount(loop - 1, weights=step)

@@ -31,6 +31,8 @@ class Build:
     #: the checks still to run when the build deferred them (``checks.finish``
     #: merges their verdict into ``report``)
     pending: SlowChecks | None = None
+    #: the control mesh's half-edges (what ``seam.winding`` works on)
+    control: object = None
 
     def as_dict(self):
         """The JSON the CLI prints: control-mesh topology at the top level, then
@@ -154,7 +156,7 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
     surface = subdivide(mesh, he, sides, levels, creases=sharp, keep_corners=keep_corners,
                         progress=sub_progress)
     lap("subdivide")
-    result = Build(topology, surface, timings=timings)
+    result = Build(topology, surface, timings=timings, control=he)
     if thickness is None:
         plan.trim()
         return result

@@ -46,12 +46,26 @@ class Layout:
                     assert path[2:-2] in data.keys(), path
                 else:
                     assert path in data.bl_rna.properties, f"{data} has no {path}"
+            self.log.append((name, kwargs))
             if name == "operator":
                 category, op = kwargs["operator"].split(".")
-                getattr(getattr(bpy.ops, category), op).get_rna_type()  # raises if unknown
-            self.log.append((name, kwargs))
+                rna = getattr(getattr(bpy.ops, category), op).get_rna_type()  # raises if unknown
+                return OperatorProperties(rna, kwargs.setdefault("set", {}))
             return Layout(self.log)
         return call
+
+
+class OperatorProperties:
+    """What ``layout.operator()`` returns: the button's operator properties, which
+    the panel may set (recorded in the call's ``set``); one it does not have fails."""
+
+    def __init__(self, rna, values):
+        object.__setattr__(self, "rna", rna)
+        object.__setattr__(self, "values", values)
+
+    def __setattr__(self, name, value):
+        assert name in self.rna.properties, f"{self.rna.identifier} has no property {name}"
+        self.values[name] = value
 
 
 def value_of(data, path):
