@@ -62,11 +62,10 @@ def solid_rows(report):
             ("Shells", _count(shells)), ("Genus", genus)]
 
 
-def rim_rows(report, units):
+def rim_rows(report, scene):
     """(number, length, icon) of each border loop (rim), its length in the
-    scene's units (``units``: the scene's unit settings)."""
-    return [(k, bpy.utils.units.to_string(units.system, "LENGTH", length * units.scale_length),
-             display.rim_icon(k))
+    scene's units."""
+    return [(k, units.length(scene, length), display.rim_icon(k))
             for k, length in enumerate(report.get("border_lengths", []), start=1)]
 
 
@@ -280,7 +279,7 @@ class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
             _rows(layout, solid)
         s = sculpture.settings(coll)
         layout.prop(s, "display")
-        rims = rim_rows(report, context.scene.unit_settings)
+        rims = rim_rows(report, context.scene)
         if rims:
             layout.label(text="Rims", icon="MOD_CURVE")
             col = layout.column(align=True)

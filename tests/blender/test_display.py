@@ -168,15 +168,14 @@ def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
     [coll] = [c for c in bpy.data.collections if sculpture.is_sculpture(c)]
     s = sculpture.settings(coll)
     report = ui.report_of(coll)
-    units = bpy.context.scene.unit_settings
-    rows = ui.rim_rows(report, units)
+    rows = ui.rim_rows(report, bpy.context.scene)
     assert [k for k, _, _ in rows] == list(range(1, report["borders"] + 1))
     assert report["borders"] > 1
     mesh = s.result.data
     assert np.allclose(report["border_lengths"], rim_lengths(mesh), rtol=1e-4)
-    assert [length for _, length, _ in rows] == [
-        bpy.utils.units.to_string(units.system, "LENGTH", x * units.scale_length)
-        for x in report["border_lengths"]]
+    units = importlib.import_module(f"{MODULE}.units")
+    assert [length for _, length, _ in rows] == [units.length(bpy.context.scene, x)
+                                                 for x in report["border_lengths"]]
     # each rim in its own colour, the rest plain
     s.display = "RIMS"
     rgb = colors(mesh)
