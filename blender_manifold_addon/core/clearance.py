@@ -29,13 +29,17 @@ cells of the wall they start from (nothing there looks back at them):
   at an angle), passages narrower than two spacings are left to the gap check,
   and the spacing (``min_bore``/10) bounds the accuracy of curved walls.
 
-The number of samples is bounded: beyond ``MAX_SAMPLES`` the spacing grows
-until they fit, and a warning says how coarse it got."""
+The work is bounded: beyond ``MAX_SAMPLES`` the spacing grows until they
+fit, and a warning says how coarse it got; the bores' grid grows its cells
+beyond ``MAX_CELLS``. What that needs is estimated before anything is
+sampled, and a check that would need more memory than is free is refused
+with the numbers (``budget.BudgetError``)."""
 
 from dataclasses import dataclass
 
 import numpy as np
 
+from . import budget
 from .findings import ERROR, WARNING, Finding, worst_per_region
 from .neighbours import CellGrid
 from .printer import PrinterSettings
@@ -44,8 +48,12 @@ MAX_SAMPLES = 2_000_000
 #: cells of the grid the bores' rays skip through, at most (one byte each)
 MAX_CELLS = 64_000_000
 #: the grids' cells: the gap ball's radius, and the bores' sampling spacing times these
-GAP_CELL = 1.0
+GAP_CELL = 1.5
 BORE_CELL = 1.0
+#: bytes held per sample at a check's peak (samples, grid, per-sample results), about,
+#: and at most by the grids' cells (the dense look-up table, the bores' layers)
+BYTES_PER_SAMPLE = 250
+BYTES_GRIDS = 4 * (1 << 24) + 3 * MAX_CELLS
 #: steps per ray, at most
 MAX_STEPS = 64
 #: samples queried at once
@@ -91,16 +99,32 @@ def _count(cuts: np.ndarray) -> int:
     return int((cuts[:, 0] * cuts[:, 1]).sum())
 
 
+def check_memory(n_samples: int, spacing: float, limit: int | None = None) -> None:
+    """Raise ``budget.BudgetError`` if sampling up to ``n_samples`` points
+    needs more than ``limit`` bytes (default: the memory available)."""
+    need = n_samples * BYTES_PER_SAMPLE + BYTES_GRIDS
+    where = "the limit given"
+    if limit is None:
+        limit, where = budget.available(), "the memory available"
+    if limit is not None and need > limit:
+        raise budget.BudgetError(
+            f"the print checks would sample up to {n_samples:,} points every {spacing:.3g} mm and "
+            f"need about {need / 1e9:.3g} GB, more than {where} ({limit / 1e9:.3g} GB): "
+            f"raise the minimum gap and bore, or check a smaller print")
+
+
 def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
-                    max_samples: int = MAX_SAMPLES) -> Samples:
+                    max_samples: int = MAX_SAMPLES, memory: int | None = None) -> Samples:
     """Samples at most about ``spacing`` apart (coarser if more than
     ``max_samples``): per triangle the cell centres of a grid along the two
-    edges at its squarest corner, so a sliver gets a row, not a square."""
+    edges at its squarest corner, so a sliver gets a row, not a square.
+    ``memory`` bounds the bytes the check may use (``check_memory``)."""
     p = _corner_first(vertices[triangles])
     cuts = _cuts(p, spacing)
     while _count(cuts) > max_samples:
         spacing *= 1.05 * np.sqrt(_count(cuts) / max_samples)
         cuts = _cuts(p, spacing)
+    check_memory(_count(cuts), spacing, memory)
     pairs, which = np.unique(cuts, axis=0, return_inverse=True)
     which = which.ravel()
     points, face = [], []
@@ -188,10 +212,11 @@ def coarse_finding(check: str, samples: Samples, wanted: float) -> list[Finding]
 
 
 def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
-         settings: PrinterSettings, max_samples: int = MAX_SAMPLES) -> Clearance:
+         settings: PrinterSettings, max_samples: int = MAX_SAMPLES,
+         memory: int | None = None) -> Clearance:
     """Gaps narrower than 2·``min_gap`` between walls that are not neighbours."""
     r = settings.min_gap
-    s = surface_samples(vertices, triangles, r / 2, max_samples)
+    s = surface_samples(vertices, triangles, r / 2, max_samples, memory)
     grid = CellGrid(s.points, GAP_CELL * r, normals[s.face])
     n = len(s.points)
     width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
@@ -252,10 +277,11 @@ def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: np.ndarray, 
 
 
 def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
-          settings: PrinterSettings, max_samples: int = MAX_SAMPLES) -> Clearance:
+          settings: PrinterSettings, max_samples: int = MAX_SAMPLES,
+          memory: int | None = None) -> Clearance:
     """Widths of passages, along normals, up to 2·``min_bore``."""
     reach = 2 * settings.min_bore
-    s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples)
+    s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples, memory)
     h, n = s.spacing, len(s.points)
     lo, hi = s.points.min(axis=0), s.points.max(axis=0)
     # cells of two spacings, larger if the box would hold more than MAX_CELLS of them

@@ -203,7 +203,11 @@ def run_build(mesh, args, thickness, source):
     report = result.report
     ok = report is None or report.valid
     problems = [] if ok else list(report.problems)
-    printed = print_checks(result, args) if wants_print_checks(args) and result.solid else None
+    try:
+        printed = print_checks(result, args) if wants_print_checks(args) and result.solid \
+            else None
+    except MeshError as err:  # the print checks' memory budget
+        return fail(f"{source}: {err}")
     if printed is not None:
         problems += [f.message for f in printed[1].findings if f.severity == ERROR]
         ok = not problems
@@ -237,4 +241,6 @@ def print_checks(result, args):
     solid = result.solid.mesh
     return printing.check_print(solid.vertices, solid.triangles(),
                                 mm_per_unit=getattr(args, "mm_per_unit", 1.0),
-                                pose=args.pose or "model", fit_mm=args.fit_mm)
+                                pose=args.pose or "model", fit_mm=args.fit_mm,
+                                memory=None if args.max_memory is None
+                                else int(args.max_memory * 1e9))

@@ -38,6 +38,12 @@ def may_face(mean_a, spread_a, mean_b, spread_b) -> np.ndarray:
                                                                      np.pi / 2))
 
 
+def _runs(first: np.ndarray, count: np.ndarray) -> np.ndarray:
+    """first[0], first[0] + 1, ..., first[0] + count[0] - 1, first[1], ..."""
+    total = int(count.sum())
+    return np.repeat(first - (np.cumsum(count) - count), count) + np.arange(total)
+
+
 class CellGrid:
     """``points`` (n, 3) binned into cubic cells of side ``cell``; with their
     unit ``normals``, queries may ask only for points facing them."""
@@ -61,7 +67,7 @@ class CellGrid:
         # a dense table from cell key to occupied cell (-1: empty) where it is small
         self.table = None
         if self.n_cells <= DENSE_CELLS:
-            self.table = np.full(self.n_cells, -1, dtype=np.int64)
+            self.table = np.full(self.n_cells, -1, dtype=np.int32)
             self.table[self.cells] = np.arange(len(self.cells))
         self.cones = None if normals is None else \
             cones(np.asarray(normals, float)[self.order], group.ravel(), len(self.cells))
@@ -118,19 +124,16 @@ class CellGrid:
             groups.append(g)
             cells.append(at)
         g, c = np.concatenate(groups), np.concatenate(cells)
-        # every query of group g with every point of cell c
-        na, nb = gsize[g], self.starts[c + 1] - self.starts[c]
-        count = na * nb
-        t = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-        nb_each = np.repeat(nb, count)
-        query = qorder[np.repeat(gfirst[g], count) + t // nb_each]
-        point = self.order[np.repeat(self.starts[c], count) + t % nb_each]
-        return query, point
+        # every query of group g with every point of cell c: the queries first, then the points
+        query = qorder[_runs(gfirst[g], gsize[g])]
+        c = np.repeat(c, gsize[g])
+        count = self.starts[c + 1] - self.starts[c]
+        return np.repeat(query, count), self.order[_runs(self.starts[c], count)]
 
     def within(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Every (query index, point index, distance) with distance <= ``radius``
-        (at most the cell size), sorted by query. With the queries' unit
+        (at most the cell size). With the queries' unit
         ``normals`` (and the grid's), cells whose points all look the query's
         way are skipped: the pairs returned include every facing pair."""
         if radius > self.cell * (1 + 1e-12):
@@ -144,9 +147,8 @@ class CellGrid:
             q, p = self._candidates(x[lo:lo + CHUNK], radius, part)
             d = np.linalg.norm(self.points[p] - x[lo + q], axis=1)
             keep = d <= radius
-            order = np.argsort(q[keep], kind="stable")
             for acc, a in zip(out, (lo + q[keep], p[keep], d[keep])):
-                acc.append(a[order])
+                acc.append(a)
         return tuple(np.concatenate(a) for a in out)
 
 

@@ -58,8 +58,11 @@ def bed_findings(size: np.ndarray, settings: PrinterSettings) -> list[Finding]:
 def check_print(vertices: np.ndarray, triangles: np.ndarray,
                 settings: PrinterSettings | None = None, mm_per_unit: float = 1.0,
                 pose: str = "model", fit_mm: float | None = None,
-                max_samples: int = clearance.MAX_SAMPLES) -> tuple[np.ndarray, PrintReport]:
-    """Pose and check the solid ``vertices`` (model units) / ``triangles``."""
+                max_samples: int = clearance.MAX_SAMPLES,
+                memory: int | None = None) -> tuple[np.ndarray, PrintReport]:
+    """Pose and check the solid ``vertices`` (model units) / ``triangles``;
+    ``memory`` bounds the bytes the gap and bore checks may use (default: the
+    memory available), beyond which they raise ``budget.BudgetError``."""
     settings = settings or PrinterSettings()
     if not mm_per_unit > 0 or (fit_mm is not None and not fit_mm > 0):
         raise ValueError(f"scale must be positive: mm_per_unit={mm_per_unit}, fit_mm={fit_mm}")
@@ -75,8 +78,8 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     frames = face_frames(posed, triangles)
     over = overhang(posed, triangles, settings, frames)
     stand = stability(posed, triangles, settings, mass_properties(posed, triangles)[1])
-    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples)
-    bore = clearance.bores(posed, triangles, frames[0], settings, max_samples)
+    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory)
+    bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory)
     size = np.ptp(posed, axis=0)
     findings = (bed_findings(size, settings) + stand.findings(settings)
                 + gap.findings("gap", ERROR, settings.min_gap, 0.0, triangles,

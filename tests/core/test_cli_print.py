@@ -58,3 +58,13 @@ def test_a_piece_larger_than_the_bed_fails_and_writes_nothing(torus_obj, tmp_pat
 def test_bad_print_options_exit_2(torus_obj, args, says):
     run = cli(torus_obj, "--levels", 1, *args)
     assert run.returncode == 2 and says in run.stderr
+
+
+def test_print_checks_beyond_the_memory_budget_exit_2_and_write_nothing(torus_obj, tmp_path):
+    out = tmp_path / "torus.3mf"
+    run = cli(torus_obj, "--levels", 1, "--thickness", 0.2, "--3mf", out, "--max-memory", 0.1,
+              "--quiet")
+    assert run.returncode == 2, run.stderr
+    (line,) = [x for x in run.stderr.splitlines() if x.startswith("error:")]
+    assert "would sample" in line and "more than the limit given (0.1 GB)" in line
+    assert not out.exists()

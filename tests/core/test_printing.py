@@ -1,6 +1,7 @@
 """Print checks on constructed solids whose answers follow from their shape."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -8,6 +9,8 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
+from blender_manifold_addon.core import clearance
+from blender_manifold_addon.core.budget import BudgetError
 from blender_manifold_addon.core.clearance import surface_samples
 from blender_manifold_addon.core.overhang import face_frames, overhang
 from blender_manifold_addon.core.pose import choose, rotation_down
@@ -222,6 +225,22 @@ def test_sampling_beyond_the_budget_gets_coarser_and_says_so():
     assert len(coarse.points) <= len(fine.points) // 10 and coarse.spacing > 0.5
     _, report = check_print(v, t, max_samples=5000)
     assert {f.check for f in report.findings if "sampled every" in f.message} == {"gap", "bore"}
+
+
+def test_print_checks_beyond_the_memory_budget_are_refused_with_the_numbers():
+    v, t = box((0, 0, 0), (40, 40, 40))
+    n = len(surface_samples(v, t, 0.25).points)  # the gap check's, at half the 0.5 mm gap
+    limit = n * clearance.BYTES_PER_SAMPLE + clearance.BYTES_GRIDS
+    with pytest.raises(BudgetError, match="more than the limit given") as refused:
+        check_print(v, t, memory=limit)
+    stated = re.search(r"up to ([\d,]+) points every 0.25 mm and need about ([\d.]+) GB",
+                       str(refused.value))
+    count = int(stated[1].replace(",", ""))
+    # counted before sampling: the cells of each triangle's grid, about twice those inside it
+    assert n < count <= 2.1 * n
+    assert float(stated[2]) == pytest.approx(
+        (count * clearance.BYTES_PER_SAMPLE + clearance.BYTES_GRIDS) / 1e9, rel=1e-2)
+    check_print(v, t, memory=limit * 3)
 
 
 def test_samples_cover_each_triangle_within_the_spacing():
