@@ -12,7 +12,9 @@ SCULPTURE is an example name, a build script (.py with a ``build()``) or a
 .blend file with sculptures in it; under ``blender -b FILE.blend`` it may be
 left out. Sculptures are built with their own settings unless ``--levels``
 or ``--thickness`` (the printed wall, in millimetres) say otherwise, and
-written in millimetres. A feature is created in a fresh empty scene from its
+written in millimetres. The print checks run on a sculpture's solid in
+millimetres (its own scale); ``--json`` then reports their ``print`` block
+and a failed check (an error finding) fails the build. A feature is created in a fresh empty scene from its
 Geometry Nodes group and built by the core pipeline as a printable test
 piece, in model units. The first form needs the bpy module; under ``blender
 -b --python`` the arguments after ``--`` are used. Exit status as the core
@@ -158,9 +160,6 @@ def build_sculptures(args, report):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
     from . import sculpture_batch as sb
 
-    if cli.wants_print_checks(args):
-        return cli.fail("--print-checks, --pose, --fit-mm and --3mf work on --feature test "
-                        "pieces and in the core command line, not yet on sculptures")
     problem = cli.check_options(args) or sb.jitter_problem(args)
     if problem:
         return cli.fail(problem)

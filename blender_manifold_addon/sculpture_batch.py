@@ -15,7 +15,11 @@ from pathlib import Path
 import bpy
 
 from . import display, examples, features, jitter, sculpture
-from .core import io, outputs
+from .core import io, outputs, printing
+from .core.budget import BudgetError
+from .core.cli import wants_print_checks
+from .core.findings import ERROR
+from .core.threemf import write_3mf
 
 #: the camera angles (render.frame_camera keywords) an example asks for
 VIEW_PROPERTY = "bma_view"
@@ -128,9 +132,16 @@ def save_blend(out, path):
                                                           compress=True))
 
 
-def write_outputs(out, collection, args, many):
-    """Stage the sculpture's outputs in ``out`` (renamed into place together)."""
+def write_outputs(out, collection, args, many, posed=None):
+    """Stage the sculpture's outputs in ``out`` (renamed into place together);
+    ``posed``: its vertices as the print checks placed them, for the 3MF."""
     mesh = sculpture.printable_mesh(collection)
+    if args.three_mf and posed is None:
+        print(f"warning: {collection.name}: no 3MF written: the print checks run on a valid "
+              f"solid only", file=sys.stderr)
+    elif args.three_mf:
+        out.add(output_path(args.three_mf, collection, many),
+                lambda tmp: write_3mf(tmp, posed, mesh.triangles(), title=collection.name))
     if args.stl:
         out.add(output_path(args.stl, collection, many),
                 outputs.file_writer(io.stl_writer(mesh, args.ascii)))
@@ -203,6 +214,19 @@ def jitter_problem(args):
     return f"--jitter-amount: {problem}" if problem else None
 
 
+def print_checks(collection, args):
+    """(posed vertices, ``printing.PrintReport``) of the sculpture's built solid,
+    in millimetres."""
+    mesh = sculpture.printable_mesh(collection)
+    try:
+        return printing.check_print(mesh.vertices, mesh.triangles(), pose=args.pose or "model",
+                                    fit_mm=args.fit_mm,
+                                    memory=None if args.max_memory is None
+                                    else int(args.max_memory * 1e9))
+    except BudgetError as err:
+        raise BadInput(f"{collection.name}: {err}") from None
+
+
 def build_each(collections, args, modelling, out, progress):
     """Build every sculpture and stage its outputs in ``out``; returns (exit
     status, reports)."""
@@ -249,7 +273,17 @@ def build_each(collections, args, modelling, out, progress):
                       f"{', '.join(map(str, where['indices'][:12]))}"
                       f"{' …' if len(where['indices']) > 12 else ''}", file=sys.stderr)
             status = 0 if args.allow_invalid else 1
+        posed = None
+        if solid.get("valid") and wants_print_checks(args):
+            if progress:
+                progress(f"print checks of {coll.name}", 1.0)
+            posed, printed = print_checks(coll, args)
+            report["print"] = printed.as_dict()
+            for finding in printed.findings:
+                if finding.severity == ERROR:
+                    print(f"check failed: {coll.name}: {finding.message}", file=sys.stderr)
+                    status = 0 if args.allow_invalid else 1
         if solid.get("valid") or args.allow_invalid:
-            write_outputs(out, coll, args, many)
+            write_outputs(out, coll, args, many, posed)
         reports.append(report)
     return status, reports

@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -81,17 +82,43 @@ def test_the_json_gives_the_scale_and_the_sizes_in_millimetres(tmp_path):
     assert written.max(axis=0) == pytest.approx(mm["bbox"][1], rel=1e-5, abs=1e-4)
 
 
-@pytest.mark.parametrize("option", [["--3mf", "{tmp}/out.3mf"], ["--pose", "auto"], ["--fit-mm", "80"],
-                                    ["--print-checks"]])
-def test_print_options_on_a_sculpture_are_refused_not_ignored(tmp_path, option):
-    script = tmp_path / "pair.py"
+def test_print_checks_on_a_sculpture_report_its_print_block_and_write_it_posed(tmp_path):
+    from blender_manifold_addon.core.io import read_stl
+    from blender_manifold_addon.core.printing import check_print
+    from tests.core.test_threemf import manifold_status, read
+
+    script, out, stl = tmp_path / "pair.py", tmp_path / "pair.3mf", tmp_path / "pair.stl"
     script.write_text(SMALL)
-    run = batch(script, *[o.format(tmp=tmp_path) for o in option])
-    assert run.returncode == 2
-    assert [line for line in run.stderr.splitlines() if line.startswith("error:")] == [
-        "error: --print-checks, --pose, --fit-mm and --3mf work on --feature test pieces and "
-        "in the core command line, not yet on sculptures"]
-    assert not (tmp_path / "out.3mf").exists()
+    run = batch(script, "--pose", "auto", "--fit-mm", 80, "--3mf", out, "--stl", stl, "--json",
+                "--quiet", "--allow-invalid")
+    assert run.returncode == 0, run.stderr
+    printed = json.loads(run.stdout)["print"]
+    assert printed["pose_mode"] == "auto" and max(printed["size_mm"]) == pytest.approx(80)
+    # the same checks on the written solid (millimetres) give the same report
+    mesh = read_stl(stl)
+    posed, again = check_print(mesh.vertices, mesh.triangles(), pose="auto", fit_mm=80)
+    for key in ("support_area_mm2", "min_gap_mm", "min_bore_mm", "stability_margin_mm"):
+        assert (printed[key] is None) == (again.as_dict()[key] is None), key
+        if printed[key] is not None:
+            assert printed[key] == pytest.approx(again.as_dict()[key], rel=1e-3, abs=1e-3), key
+    # the STL rounds to float32 after the scale: near-coplanar hull facets of a flat top
+    # may merge a little differently, so the pose agrees to a fraction of a degree
+    assert np.allclose(printed["pose"], again.as_dict()["pose"], atol=5e-3)
+    _, _, vertices, triangles = read(out)
+    assert len(triangles) == len(mesh.triangles())
+    assert vertices[:, 2].min() == pytest.approx(0, abs=1e-4)
+    assert np.ptp(vertices, axis=0) == pytest.approx(np.ptp(posed, axis=0), rel=1e-3)
+    assert manifold_status(vertices, triangles) == "NoError"
+
+
+def test_a_sculpture_failing_a_print_check_exits_1_and_writes_nothing(tmp_path):
+    script, out = tmp_path / "pair.py", tmp_path / "pair.3mf"
+    script.write_text(SMALL)
+    run = batch(script, "--fit-mm", 400, "--3mf", out, "--quiet")
+    assert run.returncode == 1
+    assert [line for line in run.stderr.splitlines()
+            if line.startswith("check failed: Pair") and "larger than the bed" in line]
+    assert not out.exists()
 
 
 def test_a_feature_test_piece_is_written_as_3mf_when_it_passes(tmp_path):
