@@ -73,7 +73,10 @@ def build(name):
     skeleton = GALLERY / f"{name}-skeleton.png"
     command = [sys.executable, "-m", "blender_manifold_addon.batch", name,
                "--levels", str(mod.LEVELS), "--png", str(png), "--skeleton-png", str(skeleton),
-               "--json", "--quiet", "--print-checks", "--pose", PRINT_POSE]
+               "--json", "--quiet", "--print-checks", "--pose", PRINT_POSE,
+               # a print finding (walls that would fuse, say) is recorded, not fatal; an
+               # invalid solid still fails the gallery test
+               "--allow-invalid"]
     print(f"==> {name} (level {mod.LEVELS})", flush=True)
     run = subprocess.run(command, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
                          capture_output=True, text=True)
