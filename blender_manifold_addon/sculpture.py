@@ -21,6 +21,7 @@ from . import display, features, units
 from .assembly.combine import AnchorError, Anchors, Part, combine
 from .assembly.symmetry import GROUPS, group
 from .blender_mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
+from .check_wording import ObjectWording
 from .core import budget, labels, memo
 from .core.checks import MIN_WALL, finish
 from .core.errors import MeshError
@@ -315,7 +316,8 @@ class Outcome:
     #: of a build that deferred its slow checks: the core's build, with the
     #: checks still to run (``pending``), for ``finish_checks``
     deferred: object = None
-    assembly: object = None
+    #: where its checks' messages point (``check_wording``), for ``finish_checks``
+    wording: object = None
 
 
 def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MIN_WALL,
@@ -345,11 +347,12 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
         _fail(s, BuildError(f"{collection.name} would have about {faces:,} faces, more than "
                             f"live rebuild makes ({max_faces:,}, an add-on preference): "
                             f"press Build, or lower its levels"))
+    say = ObjectWording(assembly, s.mm_per_unit)  # problems on the artist's objects
     try:
         result = core_build(assembly.mesh, levels, s.thickness_mm / s.mm_per_unit,
                             even=s.even, keep_corners=s.keep_corners, min_wall=min_wall,
                             memory=memory, plan=plan_of(collection), defer_checks=defer_checks,
-                            progress=progress)
+                            progress=progress, say=say)
     except MeshError as err:
         _fail(s, _locate(err, assembly))
     report = result.as_dict()
@@ -363,7 +366,7 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
     report["border_lengths"] = labels.border_lengths(result.surface.he,
                                                      result.surface.positions).tolist()
     _write_result(collection, result, assembly)
-    problem = _check_problem(result, assembly)
+    problem = say.problem()
     seconds = time.perf_counter() - start
     s.last_build_ms = 1e3 * seconds
     s.last_report = json.dumps(report)
@@ -374,7 +377,7 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
         fn(collection)
     if result.pending is None:
         return Outcome(report, seconds)
-    return Outcome(report, seconds, result, assembly)
+    return Outcome(report, seconds, result, say)
 
 
 def finish_checks(collection, outcome, verdict):
@@ -386,7 +389,7 @@ def finish_checks(collection, outcome, verdict):
     outcome.report["solid"].update(result.report.as_dict())
     s.last_report = json.dumps(outcome.report)
     if not s.last_error:  # a later failed build's problem stays the one to select
-        problem = _check_problem(result, outcome.assembly)
+        problem = outcome.wording.problem()
         s.last_problem = json.dumps(problem) if problem else ""
 
 
@@ -429,22 +432,6 @@ def export_refusals(collection, depsgraph=None):
         out.append(f"The result of {collection.name} failed its print checks: "
                    + "; ".join(solid.get("problems", [])))
     return out
-
-
-def _check_problem(result, assembly):
-    """Where a failed print check points on the artist's objects: the control
-    faces whose subdivided faces fold or intersect, on the first object that
-    has any (the connector's faces can be selected; a feature is selected whole)."""
-    bad = result.report.bad_surface_faces
-    if not len(bad):
-        return None
-    control = np.unique(result.surface.control_face[bad])
-    origin = assembly.face_origin[control]
-    parts = origin[:, 0]
-    first = int(parts[0]) if not (parts == len(assembly.parts) - 1).any() \
-        else len(assembly.parts) - 1
-    return {"object": assembly.parts[first].name, "element": "face",
-            "indices": sorted(set(origin[parts == first, 1].tolist()))}
 
 
 def _fail(s, error):

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import memo
+from .errors import listing
 from .graph import relabel
 from .intersect import corner_coordinates, self_intersections, triangle_normals
 from .thicken import patches
@@ -53,6 +54,26 @@ class Report:
 UNCHECKED = "unchecked"
 #: manifold3d's verdict while the slow checks run
 CHECKING = "checking"
+
+
+class Wording:
+    """How check messages say sizes and places. This one says them as the core
+    knows them: in model units, at indices of the subdivided surface (the last
+    level, not the input's); a caller that knows more (Blender: the artist's
+    objects, millimetres) passes its own. ``surface`` is a ``subdivide.Level``.
+    The slow checks word theirs on the thread they run on."""
+
+    def length(self, value: float) -> str:
+        return f"{value:.4g}"
+
+    def volume(self, value: float) -> str:
+        return f"{value:.6g}"
+
+    def vertex(self, surface, vertex: int) -> str:
+        return f"subdivided-surface vertex {vertex}"
+
+    def faces(self, surface, faces: np.ndarray) -> str:
+        return f"subdivided-surface faces {listing(np.unique(faces))}"
 
 
 def manifold_status(vertices, triangles):
@@ -137,6 +158,7 @@ def curvature_radius(positions, he, normals):
 
 
 def fold_report(solid, positions, he, surface_area, face_area2):
+    """The JSON of the fold check, and every folded surface face."""
     faces = folded_faces(solid, surface_area, face_area2)
     out = {"count": int(len(faces)), "faces": faces[:100].tolist()}
     if len(faces):
@@ -149,7 +171,7 @@ def fold_report(solid, positions, he, surface_area, face_area2):
         out["worst"] = {"vertex": int(worst), "radius": float(radius[worst]),
                         "half_thickness": float(0.5 * solid.thickness),
                         "ratio": float(0.5 * solid.thickness / radius[worst])}
-    return out
+    return out, faces
 
 
 def wall_report(solid, he, surface_area, sides):
@@ -179,7 +201,7 @@ def expected_shells(topology):
             for c in topology.components]
 
 
-def nesting_problem(volumes):
+def nesting_problem(volumes, say=Wording()):
     """Why the shells of one surface component, of these signed volumes, are
     not one wall, or None: the larger shell must enclose positive volume and
     the inner one of a closed two-sided surface, the cavity, negative. A wall
@@ -187,9 +209,9 @@ def nesting_problem(volumes):
     centre, and it encloses positive volume too (winding number 2)."""
     order = np.argsort(-np.abs(volumes))
     if volumes[order[0]] <= 0:
-        return f"is inside out (volume {volumes.sum():.6g})"
+        return f"is inside out (volume {say.volume(volumes.sum())})"
     if len(volumes) > 1 and volumes[order[1]] >= 0:
-        return (f"has an inner shell of positive volume ({volumes[order[1]]:.6g}), not a "
+        return (f"has an inner shell of positive volume ({say.volume(volumes[order[1]])}), not a "
                 f"cavity: the wall is thicker than the model there")
     return None
 
@@ -199,7 +221,7 @@ def nesting_problem(volumes):
 FLOAT32_STEP = 1e-3
 
 
-def float32_problem(points, thickness):
+def float32_problem(points, thickness, say=Wording()):
     """Why float32 cannot hold a wall of ``thickness`` among ``points``, or
     None: its step at the largest coordinate must be under ``FLOAT32_STEP``
     of the wall, or the written file is not the solid checked."""
@@ -207,9 +229,9 @@ def float32_problem(points, thickness):
     step = float(np.spacing(np.float32(reach)))
     if step <= FLOAT32_STEP * thickness:
         return None
-    return (f"coordinates reach {reach:.6g}, where float32 (the precision of STL) steps by "
-            f"{step:.3g}, more than {FLOAT32_STEP:g} of the wall {thickness:.4g}: move the "
-            f"model nearer the origin")
+    return (f"coordinates reach {say.length(reach)}, where float32 (the precision of STL) "
+            f"steps by {say.length(step)}, more than {FLOAT32_STEP:g} of the wall "
+            f"{say.length(thickness)}: move the model nearer the origin")
 
 
 def shell_labels(solid, surface, topology, expected):
@@ -282,6 +304,7 @@ class SlowChecks:
     numpy, which release the GIL: it may run on a worker thread while the
     next build goes on."""
     solid: object
+    surface: object
     he: object
     sides: np.ndarray
     triangles: np.ndarray
@@ -291,6 +314,7 @@ class SlowChecks:
     #: or None to test triangle against triangle
     block: int | None
     intersections: bool
+    say: Wording = field(default_factory=Wording)
 
     def run(self) -> Verdict:
         mesh = self.solid.mesh
@@ -313,8 +337,8 @@ class SlowChecks:
             src = self.solid.source_face[tri_face].reshape(-1, 2)
             inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}
             if len(pairs):
-                found.append(f"{len(pairs)} pairs of triangles intersect, e.g. offsets of "
-                             f"surface faces {src[0].tolist()}")
+                found.append(f"{len(pairs)} pairs of triangles intersect, offsets of "
+                             f"{self.say.faces(self.surface, src.ravel())}")
                 bad = src.ravel()
         return Verdict(status, problems, found, inter, bad)
 
@@ -329,7 +353,8 @@ def finish(report: Report, verdict: Verdict) -> Report:
 
 
 def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
-                 min_wall=MIN_WALL, progress=None) -> tuple[Report, SlowChecks]:
+                 min_wall=MIN_WALL, progress=None,
+                 say: Wording = Wording()) -> tuple[Report, SlowChecks]:
     """The checks that take milliseconds on a warm build plan, as a ``Report``
     marked pending, and the ``SlowChecks`` still to run (arguments as
     ``check_solid``'s)."""
@@ -347,7 +372,7 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
                          lambda: [watertight_problem(mesh)])[0]
     if closed:
         problems.append(closed)
-    precision = float32_problem(mesh.vertices, solid.thickness)
+    precision = float32_problem(mesh.vertices, solid.thickness, say)
     if precision:
         problems.append(precision)
 
@@ -368,7 +393,7 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
         shells.append({"component": ci, "volumes": vols.tolist(), "genus": gens})
         if any(x != g for x in gens):
             problems.append(f"surface component {ci}: shell genus {gens}, expected {g}")
-        problem = nesting_problem(vols)
+        problem = nesting_problem(vols, say)
         if problem:
             problems.append(f"surface component {ci} {problem}")
 
@@ -379,19 +404,21 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
     surface_area = solid.surface_area
     if progress:
         progress("checking folds", 0.4)
-    folds = fold_report(solid, positions, he, surface_area, face_area2)
+    folds, folded = fold_report(solid, positions, he, surface_area, face_area2)
     if folds["count"]:
         w = folds["worst"]
-        problems.append(f"{folds['count']} offset faces turn over: the tightest bend among "
-                        f"them, near surface vertex {w['vertex']}, has a radius of about "
-                        f"{w['radius']:.4g} (from the turn of the vertex normals), against a "
-                        f"half thickness of {w['half_thickness']:.4g}")
+        problems.append(f"{folds['count']} offset faces turn over, on "
+                        f"{say.faces(surface, folded)}: the tightest bend among them, near "
+                        f"{say.vertex(surface, w['vertex'])}, has a radius of about "
+                        f"{say.length(w['radius'])} (from the turn of the vertex normals), "
+                        f"against a half thickness of {say.length(w['half_thickness'])}")
     wall = wall_report(solid, he, surface_area, sides)
     wall["threshold"] = min_wall * solid.thickness
     if wall["value"] < wall["threshold"]:
-        problems.append(f"the thinnest wall, {wall['value']:.4g} at surface vertex "
-                        f"{wall['vertex']}, is under {min_wall:g} of the {solid.thickness:.4g} "
-                        f"asked for ({wall['threshold']:.4g})")
+        problems.append(f"the thinnest wall, {say.length(wall['value'])} "
+                        f"near {say.vertex(surface, wall['vertex'])}, is under {min_wall:g} of "
+                        f"the {say.length(solid.thickness)} asked for "
+                        f"({say.length(wall['threshold'])})")
 
     # per coordinate: several times faster than along axis 0 of (V, 3)
     lo = [float(mesh.vertices[:, k].min()) for k in range(3)]
@@ -403,21 +430,22 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
                     self_intersections={"count": None, "pairs": []}, min_wall=wall,
                     bad_surface_faces=np.asarray(folds["faces"], dtype=np.int64), pending=True)
     block = None if levels is None else patch_block(surface, levels)
-    return report, SlowChecks(solid, he, sides, triangles, corners, normals, block,
-                              intersections)
+    return report, SlowChecks(solid, surface, he, sides, triangles, corners, normals, block,
+                              intersections, say)
 
 
 def check_solid(solid, surface, topology, *, levels=None, intersections=True,
-                min_wall=MIN_WALL, progress=None) -> Report:
+                min_wall=MIN_WALL, progress=None, say: Wording = Wording()) -> Report:
     """Run every print check on ``solid``, built from the ``surface`` (a
     ``subdivide.Level``) of the control mesh whose classification is
     ``topology``, subdivided ``levels`` times. Knowing ``levels`` lets the
     self-intersection test clear whole patches of the surface at once (once
     manifold3d has confirmed that the solid is closed and oriented). A wall
-    thinner than ``min_wall`` times the solid's thickness fails."""
+    thinner than ``min_wall`` times the solid's thickness fails. ``say`` words
+    the problems' sizes and places."""
     report, slow = quick_checks(solid, surface, topology, levels=levels,
                                 intersections=intersections, min_wall=min_wall,
-                                progress=progress)
+                                progress=progress, say=say)
     if progress:
         progress("checking self-intersections", 0.6)
     return finish(report, slow.run())

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import budget, memo
-from .checks import MIN_WALL, SlowChecks, finish, quick_checks
+from .checks import MIN_WALL, SlowChecks, Wording, finish, quick_checks
 from .errors import MAX_COORDINATE, UnreferencedVertexWarning
 from .mesh import PolyMesh
 from .subdivide import subdivide
@@ -120,7 +120,7 @@ def thickness_problem(thickness: float) -> str | None:
 def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, even=True,
           keep_corners=False, creases=None, check=True, intersections=True,
           min_wall: float = MIN_WALL, memory: int | None = None, plan: memo.Recent | None = None,
-          defer_checks: bool = False, progress=None) -> Build:
+          defer_checks: bool = False, progress=None, say: Wording = Wording()) -> Build:
     """Run the pipeline on a ``PolyMesh``. ``thickness=None`` stops after
     subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``; a wall
     under ``min_wall`` times ``thickness`` fails the checks. A build that
@@ -129,7 +129,8 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
     decide for the caller's next build of the same faces (``memo``); without
     one nothing is kept. With ``defer_checks`` only the quick checks run:
     the report is pending and ``pending`` holds the slow ones, for the caller
-    to run (on any thread) and ``finish``. Raises a ``MeshError`` subclass on
+    to run (on any thread) and ``finish``. ``say`` words the check problems'
+    sizes and places (``checks.Wording``). Raises a ``MeshError`` subclass on
     bad input."""
     timings = {}
     clock = time.perf_counter()
@@ -176,7 +177,7 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
                 progress(stage, 0.6 + 0.4 * fraction)
         result.report, slow = quick_checks(result.solid, surface, topology, levels=levels,
                                            intersections=intersections, min_wall=min_wall,
-                                           progress=check_progress)
+                                           progress=check_progress, say=say)
         lap("check")
         if defer_checks:
             result.pending = slow

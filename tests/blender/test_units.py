@@ -248,3 +248,82 @@ def test_undo_takes_back_an_added_feature_and_a_build(mods):
         assert bpy.ops.ed.redo() == {"FINISHED"}
         assert bpy.ops.ed.redo() == {"FINISHED"}
     assert json.loads(sculpture.settings(bpy.data.collections["Piece"]).last_report)["solid"]
+
+
+# ---------------------------------------------------------------- findings on the objects
+
+#: a strip of six quads along x with a sharp ridge at x = 3: a thick wall folds there
+RIDGE_X = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+RIDGE_Z = [0.0, 0.0, 0.0, 1.5, 0.0, 0.0, 0.0]
+
+
+def ridge_sculpture(mods, thickness_mm):
+    sculpture = mods[0]
+    assert bpy.ops.object.manifold_sculpture_new(name="Ridge") == {"FINISHED"}
+    coll = bpy.data.collections["Ridge"]
+    s = sculpture.settings(coll)
+    s.levels, s.mm_per_unit, s.thickness_mm = 2, 20.0, thickness_mm
+    verts = np.array([(x, y, z) for x, z in zip(RIDGE_X, RIDGE_Z) for y in (0.0, 1.0)])
+    faces = [(2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1) for i in range(len(RIDGE_X) - 1)]
+    free = np.zeros(len(verts), np.int64)
+    # (not Mesh.from_pydata: in Blender 5.0.1 its edges' selection cannot be written)
+    load("connect").append_faces(s.connector, verts, faces, (free, free, np.zeros(len(verts))))
+    bpy.context.view_layer.objects.active = s.connector
+    return coll, s.connector
+
+
+def said_faces(text, name):
+    """Every face index the messages list for ``name`` ("<name> faces 2, 3")."""
+    return {int(i) for run in re.findall(rf"{re.escape(name)} faces ([\d, ]+\d)", text)
+            for i in run.split(",")}
+
+
+def test_check_findings_name_the_connector_faces_that_select_problem_selects(
+        mods, no_errors_printed):
+    sculpture = mods[0]
+    coll, conn = ridge_sculpture(mods, thickness_mm=40.0)
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    said = " ".join(reports(no_errors_printed))
+    assert said.startswith("Warning: Built Ridge, but print checks failed")
+    problems = ui_problems = load("ui").report_of(coll)["solid"]["problems"]
+    assert any("turn over" in p for p in problems), problems
+    text = " ".join(problems)
+    assert "subdivided-surface" not in text and "surface vertex" not in text
+    # the ridge's faces: those with a corner on the ridge line x = 3
+    ridge = {f.index for f in conn.data.polygons
+             if any(conn.data.vertices[v].co.x == 3.0 for v in f.vertices)}
+    assert said_faces(text, conn.name) == ridge == {2, 3}
+    assert f"Select Problem shows it on {conn.name}" in said
+    # sizes in millimetres of the print: half the 40 mm wall
+    assert "against a half thickness of 20 mm" in text and "mm" in said
+    assert ui_problems == json.loads(sculpture.settings(coll).last_report)["solid"]["problems"]
+
+    assert bpy.ops.object.manifold_select_problem() == {"FINISHED"}
+    assert bpy.context.active_object == conn and conn.mode == "EDIT"
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert {f.index for f in conn.data.polygons if f.select} == ridge
+
+
+def test_check_findings_name_the_features(mods):
+    sculpture = mods[0]
+    from test_sculpture import tube
+    coll, low, high = tube((sculpture, load("connect"), mods[1], mods[2]))
+    sculpture.settings(coll).thickness_mm = 40.0
+    problems = sculpture.build(coll).report["solid"]["problems"]
+    text = " ".join(problems)
+    assert "turn over, on Funnel" in text and "subdivided-surface" not in text
+    assert json.loads(sculpture.settings(coll).last_problem)["object"] in (low.name, high.name)
+
+
+def test_the_command_line_core_says_its_indices_are_of_the_subdivided_surface():
+    from blender_manifold_addon.core.mesh import PolyMesh
+    from blender_manifold_addon.core.pipeline import build
+
+    verts = np.array([(x, y, z) for x, z in zip(RIDGE_X, RIDGE_Z) for y in (0.0, 1.0)])
+    faces = np.array([(2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1) for i in range(6)])
+    mesh = PolyMesh(verts, faces.ravel(), np.arange(0, faces.size + 1, 4))
+    problems = build(mesh, 2, 2.0).report.problems
+    fold = next(p for p in problems if "turn over" in p)
+    assert "on subdivided-surface faces" in fold and "near subdivided-surface vertex" in fold
+    assert "against a half thickness of 1 " in fold + " "  # model units, no unit said
