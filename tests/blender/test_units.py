@@ -327,3 +327,19 @@ def test_the_command_line_core_says_its_indices_are_of_the_subdivided_surface():
     fold = next(p for p in problems if "turn over" in p)
     assert "on subdivided-surface faces" in fold and "near subdivided-surface vertex" in fold
     assert "against a half thickness of 1 " in fold + " "  # model units, no unit said
+
+
+def test_the_slow_checks_of_a_live_build_name_the_connector_faces_too(mods):
+    """Live rebuild runs manifold3d and the self-intersection test later, on a worker
+    thread: their finding names the artist's faces as the quick checks' do, and Select
+    Problem then points at both."""
+    sculpture = mods[0]
+    coll, conn = ridge_sculpture(mods, thickness_mm=40.0)
+    outcome = sculpture.build(coll, defer_checks=True)
+    assert outcome.report["solid"]["pending"]
+    sculpture.finish_checks(coll, outcome, outcome.deferred.pending.run())
+    problems = json.loads(sculpture.settings(coll).last_report)["solid"]["problems"]
+    crossing = next(p for p in problems if "pairs of triangles intersect" in p)
+    assert crossing.endswith(f"offsets of {conn.name} faces 2, 3")
+    problem = json.loads(sculpture.settings(coll).last_problem)
+    assert problem == {"object": conn.name, "element": "face", "indices": [2, 3]}
