@@ -42,7 +42,8 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
-THICKNESS = 0.05
+#: of the torus and the band; the cluster sets its own
+CASE_THICKNESS = THICKNESS = 0.05
 
 
 def control_mesh(case):
@@ -298,7 +299,7 @@ def write_results(rows, cluster, args, start, end):
         f"Measured {time.strftime('%Y-%m-%d %H:%M')} on {platform.machine()}, "
         f"{start['cores']} cores, {platform.python_implementation()} "
         f"{platform.python_version()}, median of {args.repeat} runs (half that at level 4); "
-        f"thickness {THICKNESS if cluster is None else 0.05}.",
+        f"thickness {CASE_THICKNESS} (the cluster: its own, 2 mm at 14 mm per unit).",
         f"Load average (1 / 5 / 15 min) at the start {_load(start)}, at the end "
         f"{_load(end)}: the machine was shared with other engineers' test runs, so absolute "
         "times are inflated and noisy; each ratio compares the two sides measured in the "
