@@ -474,9 +474,10 @@ def _locate(err, assembly):
     first = int(part[0]) if len(part) else None
     name = assembly.parts[first].name if first is not None else None
     mine = local[part == first] if first is not None else local[:0]
-    # an error about the whole mesh (its size, the memory it needs) names no element
-    at = f" — at {', '.join(where)}" if where else ""
-    return BuildError(f"{type(err).__name__.replace('Error', '')}: {err}{at}",
+    # an error about the whole mesh (its size, the memory it needs) names no element;
+    # one that does is said at the objects' elements, not the combined mesh's indices
+    said = f"{err.what or err} — at {', '.join(where)}" if where else str(err)
+    return BuildError(f"{type(err).__name__.replace('Error', '')}: {said}",
                       name, "face" if err.element == "face" else "vertex", mine.tolist())
 
 

@@ -10,6 +10,9 @@ class MeshError(ValueError):
 
     #: what the indices in ``indices`` refer to: 'vertex', 'edge', 'face'
     element = "vertex"
+    #: the defect without the indices, for a caller that says where itself (on
+    #: the objects the mesh was gathered from); None where the message has none
+    what = None
 
     def __init__(self, message, indices=()):
         self.indices = np.asarray(indices, dtype=np.int64)
@@ -25,6 +28,7 @@ def listing(indices, limit=8):
 
 class NonFiniteVertexError(MeshError):
     element = "vertex"
+    what = "vertex coordinates are not finite (NaN or inf)"
 
     def __init__(self, vertices):
         super().__init__(f"vertex coordinates are not finite (NaN or inf) at vertices "
@@ -46,6 +50,7 @@ MAX_COORDINATE = 1e30
 
 class CoordinateRangeError(MeshError):
     element = "vertex"
+    what = f"vertex coordinates beyond ±{MAX_COORDINATE:g}"
 
     def __init__(self, vertices):
         super().__init__(f"vertex coordinates beyond ±{MAX_COORDINATE:g} at vertices "
@@ -54,6 +59,7 @@ class CoordinateRangeError(MeshError):
 
 class BadFaceIndexError(MeshError):
     element = "face"
+    what = "faces refer to vertices that do not exist"
 
     def __init__(self, faces, vertex_count):
         super().__init__(f"faces {listing(faces)} refer to vertices outside 0..{vertex_count - 1}",
@@ -63,6 +69,7 @@ class BadFaceIndexError(MeshError):
 class DegenerateFaceError(MeshError):
     """A face with fewer than three corners."""
     element = "face"
+    what = "faces have fewer than 3 vertices"
 
     def __init__(self, faces):
         super().__init__(f"faces {listing(faces)} have fewer than 3 vertices", faces)
@@ -70,6 +77,7 @@ class DegenerateFaceError(MeshError):
 
 class RepeatedVertexError(MeshError):
     element = "face"
+    what = "faces use the same vertex more than once"
 
     def __init__(self, faces):
         super().__init__(f"faces {listing(faces)} use the same vertex more than once", faces)
@@ -77,6 +85,7 @@ class RepeatedVertexError(MeshError):
 
 class ZeroAreaFaceError(MeshError):
     element = "face"
+    what = "faces have zero area"
 
     def __init__(self, faces):
         super().__init__(f"faces {listing(faces)} have zero area", faces)
@@ -84,6 +93,7 @@ class ZeroAreaFaceError(MeshError):
 
 class DuplicateFaceError(MeshError):
     element = "face"
+    what = "faces repeat another face on the same vertices"
 
     def __init__(self, face_pairs):
         super().__init__(f"faces repeat another face on the same vertices: "
@@ -93,6 +103,7 @@ class DuplicateFaceError(MeshError):
 class NonManifoldEdgeError(MeshError):
     """An edge used by three or more faces (a 'book spine')."""
     element = "edge"
+    what = "edges are shared by 3 or more faces"
 
     def __init__(self, edges, counts):
         self.counts = np.asarray(counts)
@@ -106,6 +117,7 @@ class NonManifoldEdgeError(MeshError):
 class NonManifoldVertexError(MeshError):
     """A vertex whose faces do not form a single fan (a 'bow-tie')."""
     element = "vertex"
+    what = "non-manifold (bow-tie) vertices, where separate fans of faces touch"
 
     def __init__(self, vertices):
         super().__init__(f"non-manifold (bow-tie) vertices, where separate fans of faces "

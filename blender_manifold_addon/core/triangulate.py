@@ -22,6 +22,8 @@ from .subdivide import Level
 
 class TriangulationError(MeshError):
     element = "face"
+    what = ("faces cannot be cut into triangles without an edge of three or more: build "
+            "with at least one subdivision level")
 
     def __init__(self, faces):
         super().__init__(f"faces {faces} cannot be cut into triangles without an edge of "

@@ -343,3 +343,33 @@ def test_the_slow_checks_of_a_live_build_name_the_connector_faces_too(mods):
     assert crossing.endswith(f"offsets of {conn.name} faces 2, 3")
     problem = json.loads(sculpture.settings(coll).last_problem)
     assert problem == {"object": conn.name, "element": "face", "indices": [2, 3]}
+
+
+def test_a_bad_assembly_is_said_at_the_objects_vertices_not_the_combined_meshs(
+        mods, no_errors_printed):
+    """A bow-tie in the connector (two triangles meeting at one vertex), reported by the
+    Build operator: the vertex by its index in the connector, which Select Problem selects,
+    and not by its index in the mesh gathered from all the objects."""
+    sculpture = mods[0]
+    from test_sculpture import tube
+    coll, low, _ = tube((sculpture, load("connect"), mods[1], mods[2]))
+    conn = sculpture.settings(coll).connector
+    pts = [(5.0, 0.0, 0.0), (6.0, 0.0, 0.0), (5.0, 1.0, 0.0), (4.0, 0.0, 0.0), (5.0, -1.0, 0.0)]
+    load("connect").append_faces(conn, np.array(pts), [[0, 1, 2], [0, 3, 4]],
+                                 (np.zeros(5, np.int64), np.zeros(5, np.int64), np.zeros(5)))
+    tie = len(conn.data.vertices) - 5
+    combined = sculpture.gather(coll, bpy.context.evaluated_depsgraph_get())
+    at = int(np.flatnonzero((combined.vertex_origin[:, 0] == len(combined.parts) - 1)
+                            & (combined.vertex_origin[:, 1] == tie))[0])
+    assert at != tie
+    bpy.context.view_layer.objects.active = low
+    reports(no_errors_printed)
+    with pytest.raises(RuntimeError) as info:  # an operator's ERROR report raises
+        bpy.ops.object.manifold_build()
+    message = str(info.value).strip()
+    assert message.endswith(f"NonManifoldVertex: non-manifold (bow-tie) vertices, where "
+                            f"separate fans of faces touch — at {conn.name} vertex {tie}"), message
+    assert f" {at}" not in message
+    assert bpy.ops.object.manifold_select_problem() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert [v.index for v in conn.data.vertices if v.select] == [tie]
