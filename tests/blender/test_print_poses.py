@@ -1,0 +1,44 @@
+"""Issue 14: the automatic pose never needs more support than standing, on
+the built solid of every gallery example (at level 1, to keep it quick; the
+pose looks at the solid's hull and its overhangs, which the first level
+already has)."""
+
+import importlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+examples = importlib.import_module("blender_manifold_addon.examples")
+read_stl = importlib.import_module("blender_manifold_addon.core.io").read_stl
+pose = importlib.import_module("blender_manifold_addon.core.pose")
+overhang = importlib.import_module("blender_manifold_addon.core.overhang").overhang
+stability = importlib.import_module("blender_manifold_addon.core.stability").stability
+PrinterSettings = importlib.import_module("blender_manifold_addon.core.printer").PrinterSettings
+
+
+@pytest.mark.parametrize("name", examples.available())
+def test_automatic_pose_needs_no_more_support_than_standing(name, tmp_path):
+    stl = tmp_path / f"{name}.stl"
+    run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", name,
+                          # a wall thinner than asked at level 1 is no matter to the pose
+                          "--levels", "1", "--stl", str(stl), "--quiet", "--allow-invalid"],
+                         cwd=ROOT,
+                         env={**os.environ, "PYTHONPATH": str(ROOT)}, capture_output=True,
+                         text=True)
+    assert run.returncode == 0, run.stderr
+    mesh = read_stl(stl)  # millimetres, as printed
+    v, t = mesh.vertices, mesh.triangles()
+    settings = PrinterSettings()
+    support, stable = {}, {}
+    for mode in ("stand", "auto"):
+        posed = pose.choose(mode, v, t, settings).apply(v)
+        support[mode] = overhang(posed, t, settings).support_area_mm2
+        stable[mode] = stability(posed, t, settings).stable
+    assert support["auto"] <= support["stand"] * (1 + 1e-9) + 1e-9, support
+    # and it stands whenever standing does
+    assert stable["auto"] or not stable["stand"], stable
