@@ -9,6 +9,8 @@ modes needs no rebuild. ``skeleton`` is the control mesh as an object
 coloured by kind, the way the paper draws its skeletons (Figs. 8b–d, 17a).
 """
 
+import hashlib
+
 import bpy
 import numpy as np
 
@@ -25,6 +27,8 @@ KIND_ATTRIBUTE = "manifold_kind"
 SEAM_ATTRIBUTE = "manifold_seam"
 #: the colour attribute a display mode paints
 COLOR_ATTRIBUTE = "manifold_display"
+#: custom property of the result mesh: what its labels were made from (``label``)
+LABELS_PROPERTY = "bma_labels_of"
 #: face attribute of the connector: 1 on the faces the seam should pass (Move Seam Here)
 SEAM_HERE_ATTRIBUTE = "manifold_seam_here"
 
@@ -115,7 +119,14 @@ def _edge_keys(mesh):
 
 def label(mesh, result, kinds, prefer):
     """Write the result's labels onto ``mesh`` (the solid's faces and points):
-    the seam runs near the ``prefer`` control faces (``core.seam``)."""
+    the seam runs near the ``prefer`` control faces (``core.seam``). The
+    labels depend on the faces, ``kinds`` and ``prefer`` alone, so a mesh that
+    has them already (a live rebuild after a move) is left as it is; returns
+    whether they were written."""
+    key = hashlib.blake2b(np.ascontiguousarray(kinds).tobytes()
+                          + np.packbits(prefer).tobytes()).hexdigest()
+    if mesh.get(LABELS_PROPERTY) == key:
+        return False
     solid, surface = result.solid, result.surface
     flips = seam.winding(result.control, prefer)[surface.control_face]
     sheet = labels.sheet_labels(solid, surface.he, flips)
@@ -126,6 +137,8 @@ def label(mesh, result, kinds, prefer):
     on = np.isin(_edge_keys(mesh), pairs.min(axis=1) * len(mesh.vertices) + pairs.max(axis=1))
     _int_attribute(mesh, SEAM_ATTRIBUTE, "EDGE", on)
     mesh.edges.foreach_set("use_seam", on)
+    mesh[LABELS_PROPERTY] = key
+    return True
 
 
 def _corner_faces(mesh):

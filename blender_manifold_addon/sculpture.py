@@ -101,9 +101,10 @@ class SculptureSettings(bpy.types.PropertyGroup):
     weld_features: bpy.props.BoolProperty(
         name="Merge Coinciding Borders", default=False,
         description="Weld feature border vertices that lie on top of each other")
+    # set through the Display operator, which paints: an update callback here
+    # made the bpy module of Blender 4.2 crash at exit
     display: bpy.props.EnumProperty(
         name="Display", items=display.MODES,
-        update=lambda self, context: display.paint(self.result, self.display),
         description="What the result's colours show of its topology")
     live: bpy.props.BoolProperty(name="Live Rebuild", default=False,
                                  description="Rebuild when a feature or the connector changes")
@@ -504,10 +505,10 @@ def _write_result(collection, result, assembly):
         write_positions(obj.data, mesh)
     else:
         _new_result_mesh(collection, write_polymesh(mesh, f"{collection.name} Result"))
-    display.label(s.result.data, result, display.kind_codes(assembly),
-                  display.preferred_faces(connector_of(collection), assembly))
-    # a plain result leaves the artist's shading alone
-    display.paint(s.result, s.display, shading=s.display != "PLAIN")
+    if display.label(s.result.data, result, display.kind_codes(assembly),
+                     display.preferred_faces(connector_of(collection), assembly)):
+        # a plain result leaves the artist's shading alone
+        display.paint(s.result, s.display, shading=s.display != "PLAIN")
 
 
 def _new_result_mesh(collection, data):

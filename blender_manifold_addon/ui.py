@@ -278,7 +278,11 @@ class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
             layout.label(text="Solid", icon="MOD_SOLIDIFY")
             _rows(layout, solid)
         s = sculpture.settings(coll)
-        layout.prop(s, "display")
+        layout.label(text="Display", icon="COLOR")
+        grid = layout.grid_flow(columns=2, even_columns=True, align=True)
+        for mode, label, _ in display.MODES:
+            grid.operator("object.manifold_display", text=label,
+                          depress=s.display == mode).mode = mode
         rims = rim_rows(report, context.scene)
         if rims:
             layout.label(text="Rims", icon="MOD_CURVE")

@@ -21,6 +21,26 @@ def border_labels(obj):
     return values
 
 
+class OBJECT_OT_manifold_display(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_display"
+    bl_label = "Display"
+    bl_description = "Colour the sculpture's result by what it shows of its topology"
+
+    mode: bpy.props.EnumProperty(name="Display", items=display.MODES,
+                                 description="What the result's colours show")
+
+    @classmethod
+    def description(cls, context, properties):
+        return next(text for key, _, text in display.MODES if key == properties.mode)
+
+    def execute(self, context):
+        coll = active_sculpture(context)
+        s = sculpture.settings(coll)
+        s.display = self.mode
+        display.paint(sculpture.result_of(coll), self.mode)
+        return {"FINISHED"}
+
+
 class OBJECT_OT_manifold_select_rim(SculptureOperator, bpy.types.Operator):
     bl_idname = "object.manifold_select_rim"
     bl_label = "Select Rim"
@@ -114,9 +134,9 @@ class OBJECT_OT_manifold_move_seam(SculptureOperator, bpy.types.Operator):
         else:
             self.report({"INFO"}, f"The seam of {coll.name} runs along the {int(picked.sum())} "
                                   f"selected faces of {obj.name} as far as its topology allows")
-        if sculpture.settings(coll).display != "SHEETS":
-            sculpture.settings(coll).display = "SHEETS"  # show where it went
+        sculpture.settings(coll).display = "SHEETS"  # show where it went
+        display.paint(sculpture.result_of(coll), "SHEETS")
         return {"FINISHED"}
 
 
-classes = (OBJECT_OT_manifold_select_rim, OBJECT_OT_manifold_move_seam)
+classes = (OBJECT_OT_manifold_display, OBJECT_OT_manifold_select_rim, OBJECT_OT_manifold_move_seam)

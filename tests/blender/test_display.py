@@ -90,6 +90,7 @@ def connector_sculpture(mods, surface, levels=2):
     conn.data.update()
     sculpture.settings(coll).levels = levels
     report = sculpture.build(coll).report
+    bpy.context.view_layer.objects.active = sculpture.settings(coll).result
     return coll, report
 
 
@@ -132,7 +133,7 @@ def test_closed_surfaces_two_sheets_and_a_seam_exactly_when_single_sided(mods, s
     mesh = mods["sculpture"].settings(coll).result.data
     assert set(np.unique(ints(mesh, "manifold_sheet", "FACE"))) == {1, 2}
     # shown: the two sheets in their colours, the faces along the seam dark
-    mods["sculpture"].settings(coll).display = "SHEETS"
+    assert bpy.ops.object.manifold_display(mode="SHEETS") == {"FINISHED"}
     rgb = colors(mesh)
     display = mods["display"]
     dark = np.all(np.abs(rgb - display.SEAM_COLOR) < 2 / 255, axis=1)
@@ -140,7 +141,7 @@ def test_closed_surfaces_two_sheets_and_a_seam_exactly_when_single_sided(mods, s
     for label in (1, 2):
         assert np.all(np.abs(rgb[~dark] - display.SHEET_COLORS[label]) < 2 / 255, axis=1).any()
     assert bpy.context.scene.display.shading.color_type == "VERTEX"
-    mods["sculpture"].settings(coll).display = "PLAIN"
+    assert bpy.ops.object.manifold_display(mode="PLAIN") == {"FINISHED"}
     assert "manifold_display" not in mesh.color_attributes
     assert bpy.context.scene.display.shading.color_type == "MATERIAL"
 
@@ -177,7 +178,8 @@ def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
     assert [length for _, length, _ in rows] == [units.length(bpy.context.scene, x)
                                                  for x in report["border_lengths"]]
     # each rim in its own colour, the rest plain
-    s.display = "RIMS"
+    assert bpy.ops.object.manifold_display(mode="RIMS") == {"FINISHED"}
+    assert s.display == "RIMS"
     rgb = colors(mesh)
     border = ints(mesh, "manifold_border", "POINT")[corner_verts(mesh)]
     for k in range(1, report["borders"] + 1):
@@ -195,7 +197,10 @@ def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
         bpy.ops.object.manifold_select_rim(index=report["borders"] + 1)
     # the Topology panel: the display option, and a Select button per rim
     log = draw(ui.VIEW3D_PT_manifold_topology)
-    assert ("display") in [kw["property"] for name, kw in log if name == "prop"]
+    modes = [kw for name, kw in log
+             if name == "operator" and kw["operator"] == "object.manifold_display"]
+    assert [(kw["set"]["mode"], kw["depress"]) for kw in modes] == [
+        (mode, mode == "RIMS") for mode, _, _ in display.MODES]
     buttons = [kw for name, kw in log
                if name == "operator" and kw["operator"] == "object.manifold_select_rim"]
     assert [kw["set"]["index"] for kw in buttons] == list(range(1, report["borders"] + 1))
@@ -209,7 +214,7 @@ def test_features_coloured_by_kind(mods):
     assert bpy.ops.object.manifold_add_example(example="interruption") == {"FINISHED"}
     [coll] = [c for c in bpy.data.collections if sculpture.is_sculpture(c)]
     s = sculpture.settings(coll)
-    s.display = "KINDS"
+    assert bpy.ops.object.manifold_display(mode="KINDS") == {"FINISHED"}
     mesh = s.result.data
     kinds = ints(mesh, "manifold_kind", "FACE")
     # Interruption: a rim, a funnel, three tunnels and the connecting mesh
