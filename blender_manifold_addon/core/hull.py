@@ -12,6 +12,10 @@ from dataclasses import dataclass
 import numpy as np
 
 
+#: sine of the smallest turn that makes a corner
+_COLLINEAR = 1e-12
+
+
 def _chain(points: np.ndarray, order: np.ndarray) -> list[int]:
     """One half of the monotone chain: the lower hull of ``order`` (indices
     sorted by x, then y), turning left only."""
@@ -20,7 +24,10 @@ def _chain(points: np.ndarray, order: np.ndarray) -> list[int]:
         while len(chain) >= 2:
             o, a = points[chain[-2]], points[chain[-1]]
             b = points[i]
-            if (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]) > 0:
+            u, v = a - o, b - o
+            # a left turn by more than rounding: points on an edge, to the last
+            # bits, are not corners (as Qhull has it)
+            if u[0] * v[1] - u[1] * v[0] > _COLLINEAR * np.hypot(*u) * np.hypot(*v):
                 break
             chain.pop()
         chain.append(int(i))

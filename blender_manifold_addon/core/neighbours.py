@@ -1,12 +1,15 @@
 """Fixed-radius neighbours in numpy, without scipy: points binned into a
 uniform grid of cubic cells, sorted by cell key, so that every point within
-``radius`` of a query lies in the query's cell or the cells next to it.
+``radius`` (at most a cell) of a query lies in the query's cell or the 26
+cells around it.
 
-A query looks only into the neighbouring cells its ball reaches (per axis,
-the next cell only when the query is closer than ``radius`` to that side),
-so cells larger than the radius mean fewer look-ups and more candidates.
-``CellGrid.within`` gathers the candidate pairs a chunk of queries at a time
-and keeps those within the radius, so memory stays bounded by the chunk."""
+The queries of one cell look up its neighbours together, and only those the
+box of their queries comes within ``radius`` of. With normals on both sides,
+a cell is skipped when no normal in it can point against a query's (each
+cell knows the mean of its normals and their spread): on a smooth wall,
+the cells of the wall a query starts from. ``CellGrid.within`` gathers the
+candidate pairs a chunk of queries at a time and keeps those within the
+radius, so memory stays bounded by the chunk."""
 
 from itertools import product
 
@@ -145,9 +148,10 @@ class CellGrid:
         for lo in range(0, len(x), CHUNK):
             part = None if normals is None else normals[lo:lo + CHUNK]
             q, p = self._candidates(x[lo:lo + CHUNK], radius, part)
-            d = np.linalg.norm(self.points[p] - x[lo + q], axis=1)
-            keep = d <= radius
-            for acc, a in zip(out, (lo + q[keep], p[keep], d[keep])):
+            step = self.points[p] - x[lo + q]
+            d2 = np.einsum("ij,ij->i", step, step)
+            keep = d2 <= radius * radius  # squared, as a k-d tree compares
+            for acc, a in zip(out, (lo + q[keep], p[keep], np.sqrt(d2[keep]))):
                 acc.append(a)
         return tuple(np.concatenate(a) for a in out)
 

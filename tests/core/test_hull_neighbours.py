@@ -71,7 +71,12 @@ def test_hull_3d_of_a_grid_has_the_cubes_corners_and_faces():
 def test_pairs_within_are_cKDTrees_query_pairs(seed, n, r, rounded):
     p = cloud(seed, n, 3, rounded)
     theirs = cKDTree(p).query_pairs(r, output_type="ndarray")
-    assert pairs_within(p, r).tolist() == sorted(map(sorted, theirs.tolist()))
+    ours = pairs_within(p, r)
+    assert ours.tolist() == sorted(map(list, {tuple(x) for x in ours.tolist()}))  # sorted, once
+    # the two may differ only on pairs exactly r apart, in rounding (coarse coordinates)
+    differ = {tuple(x) for x in ours.tolist()} ^ {tuple(sorted(x)) for x in theirs.tolist()}
+    for i, j in differ:
+        assert abs(np.linalg.norm(p[i] - p[j]) - r) <= 1e-9 * r, (i, j)
 
 
 def unit(v):
