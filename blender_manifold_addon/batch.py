@@ -146,6 +146,8 @@ def run(args, report):
         values = kind.values(parse_settings(kind, args.set))
     except BadInput as err:
         return cli.fail(str(err))
+    if kind.errors(values):
+        return cli.fail(f"{kind.name}: {'; '.join(kind.errors(values))}")
     problem = cli.check_options(args)
     if problem:
         return cli.fail(problem)

@@ -6,7 +6,6 @@ import bpy
 
 from . import node_inputs, rim_curve
 from .generators import KINDS
-from .generators.rim import CURVE_PARAMS
 from .generators.nodes import group_for
 
 KIND_PROPERTY = "bma_feature"
@@ -37,7 +36,7 @@ def set_params(obj, values):
     ids = node_inputs.identifiers(mod.node_group)
     for name, value in values.items():
         node_inputs.write(mod, ids[kind.param(name).label], value)
-    if rim_curve.curve_data(obj) is not None and not CURVE_PARAMS.isdisjoint(values):
+    if rim_curve.curve_data(obj) is not None and not rim_curve.CURVE_PARAMS.isdisjoint(values):
         rim_curve.write(obj, get_params(obj))
     obj.update_tag()
 
@@ -64,8 +63,17 @@ def create(kind, values, *, location=(0.0, 0.0, 0.0), collection=None):
     return obj
 
 
+def errors(obj):
+    """Why a feature cannot be built as its inputs say, in words naming the
+    feature (a free rim whose curve doubles back, ...)."""
+    return [f"{obj.name}: {e}" for e in kind_of(obj).errors(get_params(obj))]
+
+
 def problems(obj):
     """What keeps a feature from being what its inputs say, in words naming
-    the feature and where (a rim's curve out of the rim's range, ...)."""
-    return rim_curve.problems(obj, get_params(obj)["radius"]) if rim_curve.has_curve(
-        kind_of(obj)) else []
+    the feature and where (a rim's curve out of the rim's range, ...): its
+    ``errors`` first."""
+    found = errors(obj)
+    if rim_curve.has_curve(kind_of(obj)):
+        found += rim_curve.problems(obj, get_params(obj)["radius"])
+    return found

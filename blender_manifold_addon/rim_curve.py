@@ -31,17 +31,28 @@ import math
 import bpy
 import numpy as np
 
-from .generators import rim
+from .generators import free_rim, rim
 from .generators.expr import NumpyMath
 
 #: on a rim: its curve's data (an ID property, which keeps the data alive)
 CURVE_PROPERTY = "bma_rim_curve"
 LOCKS = ("lock_location", "lock_rotation", "lock_scale")
+#: the kinds that come with a curve, and their control points
+SPECS = {"rim": rim.EIGHT, "twisted_rim": rim.EIGHT, "free_rim": free_rim.POINTS}
+#: the parameters a rim's curve stands for: the control points, relative to the radius
+CURVE_PARAMS = frozenset({"radius", *(prm.name for spec in SPECS.values()
+                                      for prm in spec.all_params)})
 
 
 def has_curve(kind):
     """Whether features of ``kind`` come with a curve."""
-    return kind is not None and kind.name in rim.CURVE_KINDS
+    return kind is not None and kind.name in SPECS
+
+
+def spec_of(obj):
+    """The control points of the rim ``obj``."""
+    from .features import kind_of  # features imports this module
+    return SPECS[kind_of(obj).name]
 
 
 def curve_data(obj):
@@ -71,12 +82,13 @@ def write(obj, values):
     """Put the rim's curve through the control points of ``values`` (every
     parameter of the rim), as a fresh spline if it is not the right kind."""
     data = curve_data(obj)
-    points = rim.control_points(NumpyMath(), values)
+    spec = spec_of(obj)
+    points = rim.control_points(NumpyMath(), values, spec)
     splines = data.splines
     if not (len(splines) == 1 and splines[0].type == "NURBS"
-            and len(splines[0].points) == rim.POINTS):
+            and len(splines[0].points) == spec.count):
         splines.clear()
-        splines.new("NURBS").points.add(rim.POINTS - 1)
+        splines.new("NURBS").points.add(spec.count - 1)
     spline = splines[0]
     for point, (x, y, z) in zip(spline.points, points):
         point.co = (x, y, z, 1.0)
@@ -101,12 +113,12 @@ def _clamped(expression, param):
     return f"min(max({expression}, {param.min!r}), {param.max!r})"
 
 
-def _expressions(k):
+def _expressions(spec, k):
     """(parameter, driver expression) of control point k's inputs; x, y, z
     are the point's coordinates, r the rim's radius (see ``rim.point_values``)."""
-    angle = 2.0 * math.pi * k / rim.POINTS
+    angle = 2.0 * math.pi * k / spec.count
     c, s = round(math.cos(angle), 15), round(math.sin(angle), 15)
-    out, turn, up = rim.point_params(k)
+    out, turn, up = spec.params(k)
     return ((out, _clamped("sqrt(x*x + y*y) / r", out)),
             (turn, _clamped(f"atan2({c!r}*y - {s!r}*x, {c!r}*x + {s!r}*y)", turn)),
             (up, _clamped("z / r", up)))
@@ -121,8 +133,9 @@ def _variable(driver, name, id_type, target, path):
 
 
 def _drive(obj, data, paths):
-    for k in range(rim.POINTS):
-        for param, expression in _expressions(k):
+    spec = spec_of(obj)
+    for k in range(spec.count):
+        for param, expression in _expressions(spec, k):
             obj.driver_remove(paths[param.name])
             driver = obj.driver_add(paths[param.name]).driver
             driver.type = "SCRIPTED"
@@ -136,7 +149,7 @@ def drivers(obj, paths):
     """The rim's drivers, one per control-point input (None where there is none)."""
     anim = obj.animation_data
     by_path = {fc.data_path: fc.driver for fc in (anim.drivers if anim else ())}
-    return [by_path.get(paths[p.name]) for p in rim.POINT_PARAMS]
+    return [by_path.get(paths[p.name]) for p in spec_of(obj).all_params]
 
 
 def link(obj, values, paths, collection=None):
@@ -170,7 +183,7 @@ def snap(obj, values):
 def free(obj, paths):
     """Drop the curve and its drivers: the control points keep their values
     and are plain inputs again."""
-    for param in rim.POINT_PARAMS:
+    for param in spec_of(obj).all_params:
         obj.driver_remove(paths[param.name])
     curve, data = curve_object(obj), curve_data(obj)
     del obj[CURVE_PROPERTY]
@@ -180,7 +193,7 @@ def free(obj, paths):
         bpy.data.curves.remove(data)
 
 
-def _spline_problems(data, radius):
+def _spline_problems(data, radius, spec):
     """What makes the curve another curve than the rim's, in words."""
     if len(data.splines) != 1:
         return [f"its curve has {len(data.splines)} splines; a rim follows one"]
@@ -194,9 +207,9 @@ def _spline_problems(data, radius):
                    f"{', Endpoint on' if spline.use_endpoint_u else ''}"
                    f"{', Bézier on' if spline.use_bezier_u else ''})")
     n = len(spline.points)
-    if n != rim.POINTS:
+    if n != spec.count:
         out.append(f"its curve has {n} control points; a rim's curve has exactly "
-                   f"{rim.POINTS} (subdividing or deleting points changes the count)")
+                   f"{spec.count} (subdividing or deleting points changes the count)")
         return out
     co = np.empty(4 * n)
     spline.points.foreach_get("co", co)
@@ -204,7 +217,7 @@ def _spline_problems(data, radius):
     for k in np.flatnonzero(np.abs(co[:, 3] - 1.0) > 1e-6):
         out.append(f"point {k + 1} has weight {co[k, 3]:.3g}; the rim takes every weight "
                    "as 1")
-    return out + rim.curve_problems(co[:, :3], radius)
+    return out + rim.curve_problems(co[:, :3], radius, spec)
 
 
 def problems(obj, radius):
@@ -220,5 +233,5 @@ def problems(obj, radius):
     elif not np.allclose(np.array(curve.matrix_world), np.array(obj.matrix_world), atol=1e-6):
         out.append(f"its curve {curve.name!r} was moved off the rim, which reads the points "
                    "in its own space")
-    out += _spline_problems(data, radius)
+    out += _spline_problems(data, radius, spec_of(obj))
     return [f"{obj.name}: {p}" for p in out]

@@ -337,6 +337,10 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
         _fail(s, BuildError(f"{s.connector.name} is in Edit Mode: leave it (Tab) to build "
                             f"{collection.name}", s.connector.name))
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    for obj in feature_objects(collection):
+        found = features.errors(obj)
+        if found:
+            _fail(s, BuildError("; ".join(found), obj.name))
     try:
         assembly = gather(collection, depsgraph)
     except AnchorError as err:

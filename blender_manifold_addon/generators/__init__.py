@@ -9,6 +9,7 @@ from . import branching_tunnel
 from . import bulb
 from . import cross_tunnel
 from . import dyck
+from . import free_rim
 from . import funnel
 from . import gabo
 from . import moebius_rim
@@ -29,6 +30,7 @@ KINDS = {k.name: k for k in (
     toroid.END,
     rim.KIND,
     twisted_rim.KIND,
+    free_rim.KIND,
     gabo.KIND,
     moebius_rim.KIND,
     saddle.KIND,

@@ -110,6 +110,12 @@ class Kind:
     #: what the classifier must say about the evaluated mesh: borders, sides, euler
     topology: dict = field(default_factory=dict)
     icon: str = "MESH_CYLINDER"
+    #: check(values) -> why a feature with these values cannot be built, in
+    #: words (empty when it can), for kinds whose ranges alone do not keep it valid
+    check: object = None
+
+    def errors(self, values):
+        return list(self.check(values)) if self.check is not None else []
 
     def test_thickness(self, values):
         """Wall thickness of the feature printed alone (batch builds, docs)."""

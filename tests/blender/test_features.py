@@ -78,7 +78,8 @@ def test_add_operator_places_a_live_feature_at_the_cursor(modules, name):
     obj = bpy.context.active_object
     assert features.kind_of(obj) is kind
     assert tuple(obj.location) == (1.0, -2.0, 3.0)
-    assert features.get_params(obj) == pytest.approx(kind.values(counts))
+    # a rim's curve stores its points in float32: the drivers read them back that close
+    assert features.get_params(obj) == pytest.approx(kind.values(counts), abs=1e-6)
     # the group is shared by all features of a kind
     assert op() == {"FINISHED"}
     assert features.modifier(bpy.context.active_object).node_group is \

@@ -11,7 +11,7 @@ import pytest
 
 from addon_state import MODULE
 
-RIMS = ["rim", "twisted_rim"]
+RIMS = ["rim", "twisted_rim", "free_rim"]
 
 
 def load(name):
@@ -96,9 +96,11 @@ def test_each_rim_gets_its_curve_a_periodic_cubic_b_spline(m, name):
     values = m.features.get_params(obj)
     co = curve_points(curve)
     assert np.allclose(co[:, 3], 1.0)
-    assert np.allclose(co[:, :3], m.rim.control_points(m.feature.NumpyMath(), values), atol=1e-6)
+    spec = m.rim_curve.SPECS[name]
+    assert np.allclose(co[:, :3], m.rim.control_points(m.feature.NumpyMath(), values, spec),
+                       atol=1e-6)
     drivers = m.rim_curve.drivers(obj, m.features.input_paths(obj))
-    assert len(drivers) == 3 * m.rim.POINTS
+    assert len(drivers) == 3 * spec.count
     # simple expressions run without Python: no auto-run needed, nor the add-on
     assert all(d is not None and d.is_valid and d.is_simple_expression for d in drivers)
     assert m.features.problems(obj) == []
@@ -135,7 +137,8 @@ def test_setting_parameters_moves_the_curve(m, name):
     assert values["out_2"] == pytest.approx(1.3, abs=1e-6)
     assert values["turn_4"] == pytest.approx(-0.2, abs=1e-6)
     assert np.allclose(curve_points(curve)[:, :3],
-                       m.rim.control_points(m.feature.NumpyMath(), values), atol=1e-5)
+                       m.rim.control_points(m.feature.NumpyMath(), values,
+                                            m.rim_curve.SPECS[name]), atol=1e-5)
     assert_follows_reference(m, obj)
 
 
@@ -286,3 +289,42 @@ def test_a_sculpture_build_reports_a_rim_that_does_not_follow_its_curve(m):
     m.rim_curve.curve_object(obj).data.splines[0].points[3].co[3] = 2.0
     warnings = sculpture.build(coll).report["warnings"]
     assert warnings == ["Rim: point 4 has weight 2; the rim takes every weight as 1"]
+
+
+def test_a_free_rim_whose_curve_doubles_back_stops_the_build_naming_its_points(m):
+    """Its wider ranges let the curve cross itself; the build says where and
+    keeps the last result, instead of making a broken solid."""
+    sculpture = load("sculpture")
+    coll = sculpture.new("Free")
+    obj = m.features.create(m.kinds["free_rim"], {}, collection=coll)
+    sculpture.settings(coll).levels = 1
+    assert sculpture.build(coll).report["solid"]["valid"]
+    result = sculpture.settings(coll).result.data
+    # points 6 and 7 swap places round the axis: each within ±30° of its own
+    points = m.rim_curve.curve_object(obj).data.splines[0].points
+    six, seven = tuple(points[5].co), tuple(points[6].co)
+    points[5].co, points[6].co = seven, six
+    bpy.context.view_layer.update()
+    values = m.features.get_params(obj)
+    assert abs(values["turn_6"]) < m.kinds["free_rim"].param("turn_6").max
+    with pytest.raises(sculpture.BuildError, match="doubles back where control points "
+                                                   r"[0-9, ]*\b6, 7\b") as err:
+        sculpture.build(coll)
+    assert err.value.object_name == "Free Rim"
+    assert sculpture.settings(coll).result.data == result
+    assert sculpture.settings(coll).last_error.startswith("Free Rim: the curve doubles back")
+    assert any("doubles back" in text for text in m.features.problems(obj))
+
+
+def test_batch_refuses_a_free_rim_that_doubles_back_naming_its_points():
+    import subprocess
+    import sys
+    from pathlib import Path
+    run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", "--feature",
+                          "free_rim", "--set", "turn_4=0.45", "--set", "turn_5=-0.45",
+                          "--levels", "1", "--quiet"],
+                         cwd=Path(__file__).resolve().parents[2], capture_output=True, text=True)
+    assert run.returncode == 2
+    (line,) = [text for text in run.stderr.splitlines() if text.startswith("error:")]
+    assert "free_rim: the curve doubles back where control points" in line
+    assert "4, 5" in line

@@ -147,3 +147,102 @@ def test_rim_with_every_point_turned_to_its_limit_stays_clear_of_itself(name, da
         values[up.name] = data.draw(corners([up.min, up.max]))
     fm = reference_mesh(kind, values)
     assert not has_self_intersections(fm.mesh.vertices, fm.mesh.triangles()), values
+
+
+# -- freer rims: more control points, wider ranges, and the exact check of the curve
+
+
+def sampled_rate(points, per_span=256):
+    """The rate x·y' − y·x' at which the curve turns round the axis, sampled
+    densely, with the 0-based span (``rim.turning_back``'s numbering) of each sample."""
+    n = len(points)
+    u = (np.arange(n * per_span) + 0.5) / (n * per_span)
+    (x, y, _), (tx, ty, _) = rim.spline(NumpyMath(), u, [tuple(p) for p in points])
+    span = (np.floor(n * u).astype(int) - 1) % n
+    return x * ty - y * tx, span
+
+
+def named_points(text):
+    """The 1-based control points a message names."""
+    listed = text.split("control points ")[1].split(" pull")[0]
+    return {int(k) for k in listed.split(", ")}
+
+
+@st.composite
+def curve_points(draw):
+    """Control points of any count, in ranges wider than the free rim's."""
+    n = draw(st.integers(4, 32))
+    floats = st.floats(-1.0, 1.0)
+    out = np.array(draw(st.lists(st.floats(0.2, 2.5), min_size=n, max_size=n)))
+    turn = np.array(draw(st.lists(floats, min_size=n, max_size=n))) * 1.5 * np.pi / n
+    up = np.array(draw(st.lists(floats, min_size=n, max_size=n)))
+    angle = 2 * np.pi * np.arange(n) / n + turn
+    return np.stack([out * np.cos(angle), out * np.sin(angle), up], axis=1)
+
+
+@settings(max_examples=100, deadline=None)
+@given(points=curve_points())
+def test_a_curve_that_passes_never_turns_back_and_one_that_fails_is_named_where(points):
+    """Whatever the count and the values: a curve ``crossings`` passes turns
+    round the axis at a positive rate everywhere (so, seen from above, it
+    runs once round and never crosses itself), and one it refuses turns back
+    in the spans it names, which it names by their control points."""
+    rate, span = sampled_rate(points)
+    spans = rim.turning_back(points)
+    found = rim.crossings(points)
+    if not spans:
+        assert found == [] and (rate > 0).all()
+        x, y, _ = rim.spline(NumpyMath(), np.arange(4096) / 4096, [tuple(p) for p in points])[0]
+        assert np.angle(np.roll(x + 1j * y, -1) / (x + 1j * y)).sum() == pytest.approx(2 * np.pi)
+        return
+    assert found and all("control points" in text or "all round" in text for text in found)
+    if len(spans) < len(points):
+        scale = np.abs(rate).max()
+        assert rate[np.isin(span, spans)].min() < 1e-3 * scale
+        # each named point pulls on a span that turns back
+        for text in found:
+            named = {k - 1 for k in named_points(text)}
+            assert all(any((s + i) % len(points) in named for i in range(4)) for s in spans)
+
+
+def test_the_free_rim_has_more_control_points_in_wider_ranges_than_the_rim():
+    free, eight = KINDS["free_rim"], KINDS["rim"]
+    count = sum(p.name.startswith("out_") for p in free.params)
+    assert count == 16 > sum(p.name.startswith("out_") for p in eight.params) == 8
+    for name in ("out_1", "turn_1", "up_1"):
+        assert free.param(name).min < eight.param(name).min
+        assert free.param(name).max > eight.param(name).max
+    assert np.degrees(free.param("turn_1").max) == pytest.approx(30.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(data=st.data())
+def test_a_free_rim_is_clear_of_itself_or_names_its_control_points(data):
+    """Over the free rim's whole range: its check passes and its ribbon runs
+    into nothing and its curve never turns back, or the check names the
+    control points where it fails."""
+    kind = KINDS["free_rim"]
+    values = kind.values(data.draw(param_values(kind, count_span=40)))
+    errors = kind.errors(values)
+    if errors:
+        assert all("control point" in text or "all round" in text for text in errors)
+        return
+    fm = reference_mesh(kind, values)
+    assert np.isfinite(fm.mesh.vertices).all()
+    assert not has_self_intersections(fm.mesh.vertices, fm.mesh.triangles()), values
+    points = rim.control_points(NumpyMath(), values, rim_points("free_rim"))
+    assert (sampled_rate(np.array(points))[0] > 0).all()
+
+
+def rim_points(name):
+    from blender_manifold_addon.generators import free_rim
+    return {"rim": rim.EIGHT, "free_rim": free_rim.POINTS}[name]
+
+
+def test_the_free_rims_check_names_swapped_points():
+    kind = KINDS["free_rim"]
+    assert kind.errors(kind.values()) == []
+    swapped = kind.values({"turn_9": 0.45, "turn_10": -0.45})
+    (text,) = kind.errors(swapped)
+    assert text.startswith("the curve doubles back where control points ")
+    assert {9, 10} <= named_points(text)
