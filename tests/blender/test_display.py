@@ -315,3 +315,15 @@ def test_batch_skeleton_picture_shows_every_kind(mods, tmp_path):
     assert run.returncode == 0, run.stderr
     counts = kind_pixels(picture(png), mods["display"])
     assert all(n > 200 for n in counts.values()), counts
+
+
+def test_gallery_skeleton_pictures_exist_and_are_not_blank(mods):
+    record = json.loads((ROOT / "docs" / "gallery" / "gallery.json").read_text())
+    for entry in record:
+        png = ROOT / entry["skeleton"]
+        assert png.name == f"{entry['name']}-skeleton.png"
+        rgb = picture(png)
+        background = rgb[0, 0]
+        assert (np.abs(rgb - background).max(axis=2) > 0.1).mean() > 0.05, entry["name"]
+        counts = kind_pixels(rgb, mods["display"])
+        assert sum(n > 100 for n in counts.values()) >= 1, entry["name"]
