@@ -35,11 +35,15 @@ PARAMS = {"top_radius": (-1.0, 3.0), "bottom_radius": (0.0, 2.0), "height": (0.5
 
 
 def run(operator, **options):
-    """The operator's result; a refusal (poll or an error report) is CANCELLED."""
+    """The operator's result; a refusal (poll or an error report) is CANCELLED.
+    Then the depsgraph is evaluated and its handlers run, as Blender's event loop
+    does after every operator and before the panels redraw."""
     try:
         return operator(**options)
     except RuntimeError:
         return {"CANCELLED"}
+    finally:
+        bpy.context.view_layer.update()
 
 
 class Session(RuleBasedStateMachine):

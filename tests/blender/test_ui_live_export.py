@@ -9,6 +9,8 @@ import os
 from types import SimpleNamespace
 
 import bpy
+import lib3mf
+import manifold3d
 import numpy as np
 import pytest
 
@@ -407,8 +409,6 @@ def test_obj_export_is_in_millimetres(mods, tmp_path):
 def test_3mf_export_is_the_solid_in_millimetres_on_the_bed(mods, tmp_path):
     """Read back with lib3mf: the result's points in mm, moved as one onto the bed
     (lowest point at z = 0, centred), its triangles, and a closed manifold."""
-    lib3mf = pytest.importorskip("lib3mf")
-    manifold3d = pytest.importorskip("manifold3d")
     sculpture = mods[0]
     coll, _, _ = built_tube(mods)
     path = tmp_path / "tube.3mf"

@@ -236,6 +236,24 @@ def test_the_checks_panel_claims_printable_only_for_what_was_checked(mods, live)
     assert "From an earlier build: the last one failed" in failed
 
 
+@pytest.mark.parametrize("deleted", ["feature", "connector"])
+def test_deleting_a_built_sculptures_object_ends_its_printable_claim(mods, live, deleted):
+    """Delete (X) after Build: the depsgraph update that follows (the event loop
+    runs it before the panels redraw) marks the sculpture changed, so the panel
+    no longer calls the old result printable."""
+    sculpture = mods[0]
+    ui = load("ui")
+    coll, low, _ = built(mods)
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    assert texts(draw(ui.VIEW3D_PT_manifold_checks))[:2] == ["Printable", "Yes"]
+    select(low if deleted == "feature" else sculpture.settings(coll).connector)
+    assert bpy.ops.object.delete() == {"FINISHED"}
+    bpy.context.view_layer.update()
+    select(sculpture.feature_objects(coll)[0])
+    shown = texts(draw(ui.VIEW3D_PT_manifold_checks))
+    assert shown[0].startswith("Changed since this build") and "Yes" not in shown
+
+
 # ---------------------------------------------------------------- 6, 10: modes, membership
 
 def test_adding_a_feature_from_edit_mode_leaves_edit_mode_first(mods):

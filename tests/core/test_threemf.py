@@ -3,6 +3,8 @@
 import os
 import zipfile
 
+import lib3mf
+import manifold3d
 import numpy as np
 import pytest
 
@@ -12,7 +14,6 @@ from blender_manifold_addon.core.threemf import write_3mf
 
 from .print_shapes import join, mushroom, tube
 
-lib3mf = pytest.importorskip("lib3mf")
 
 
 def read(path):
@@ -35,7 +36,6 @@ def metadata(model):
 
 
 def manifold_status(vertices, triangles):
-    manifold3d = pytest.importorskip("manifold3d")
     mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, np.float32),
                            tri_verts=np.ascontiguousarray(triangles, np.uint32))
     return manifold3d.Manifold(mesh).status().name
