@@ -73,6 +73,20 @@ def test_same_seed_gives_the_same_solid_bit_for_bit_and_another_seed_another(tmp
     assert solids[1, "a"] != solids[2, "a"]
 
 
+def test_a_perturbation_that_fails_its_print_checks_is_redrawn(tmp_path):
+    """Seed 1 at amount 0.1 folds the ring's sheet on its first draws (found by
+    trying seeds): those are rejected, and a later one is kept, valid."""
+    stl = tmp_path / "ring.stl"
+    run = batch(WHOLE, "--levels", 2, "--stl", stl, "--json", "--quiet", "--jitter", 1,
+                "--jitter-amount", 0.1)
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    rejected = report["jitter"]["rejected"]
+    assert rejected and all(r.startswith("print checks failed: ") for r in rejected)
+    assert report["jitter"]["attempt"] == len(rejected) + 1
+    assert report["solid"]["valid"] and manifold_of(stl).status().name == "NoError"
+
+
 def test_a_perturbation_too_large_to_build_is_a_clear_error_and_writes_nothing(tmp_path):
     stl = tmp_path / "out.stl"
     run = batch(WHOLE, "--levels", 1, "--stl", stl, "--quiet", "--jitter", 5,
