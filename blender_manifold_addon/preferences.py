@@ -2,8 +2,10 @@
 
 import bpy
 
+from .print_settings import PrinterFields
 
-class ManifoldPreferences(bpy.types.AddonPreferences):
+
+class ManifoldPreferences(PrinterFields, bpy.types.AddonPreferences):
     bl_idname = __package__
 
     thickness_mm: bpy.props.FloatProperty(
@@ -46,6 +48,8 @@ class ManifoldPreferences(bpy.types.AddonPreferences):
         layout.prop(self, "subdivision_levels")
         layout.prop(self, "live_rebuild")
         layout.prop(self, "live_face_limit")
+        layout.label(text="Printer (a sculpture can override it)", icon="MOD_BUILD")
+        self.draw_printer(layout)
 
 
 classes = (ManifoldPreferences,)

@@ -27,6 +27,7 @@ from .core.checks import MIN_WALL, finish
 from .core.errors import MeshError
 from .core.mesh import PolyMesh
 from .core.pipeline import build as core_build
+from .print_settings import PrintSettings
 
 CONNECTOR_PROPERTY = "bma_connector"
 RESULT_PROPERTY = "bma_result"
@@ -128,6 +129,8 @@ class SculptureSettings(bpy.types.PropertyGroup):
     last_problem: bpy.props.StringProperty(default="")
     #: ``fingerprint`` of what the result was built from, to tell a stale one
     built_from: bpy.props.StringProperty(default="")
+    printing: bpy.props.PointerProperty(type=PrintSettings, name="Print",
+                                        description="Pose, scale, printer and print checks")
 
 
 def settings(collection):
@@ -489,9 +492,17 @@ def _locate(err, assembly):
 def _move_connector(connector, positions_world):
     """The rubber sheet: anchored connector vertices go where their feature
     vertices are now, free ones where the sheet stretched them to."""
+    # only vertices that moved: the round trip to local space must not nudge
+    # the others (nor touch a connector nothing moved, such as Make Printable's)
+    moved = (positions_world != to_polymesh(connector.data, connector.matrix_world).vertices)
+    if not moved.any():
+        return
     to_local = np.array(connector.matrix_world.inverted(), dtype=np.float64)
     local = positions_world @ to_local[:3, :3].T + to_local[:3, 3]
-    connector.data.vertices.foreach_set("co", local.astype(np.float32).ravel())
+    co = np.empty(local.size, np.float32)
+    connector.data.vertices.foreach_get("co", co)
+    co = np.where(moved.any(axis=1)[:, None], local, co.reshape(-1, 3))
+    connector.data.vertices.foreach_set("co", co.astype(np.float32).ravel())
     connector.data.update()
 
 
@@ -530,7 +541,7 @@ def _new_result_mesh(collection, data):
             bpy.data.meshes.remove(old)
 
 
-classes = (SculptureSettings,)
+classes = (PrintSettings, SculptureSettings)
 
 
 def register():

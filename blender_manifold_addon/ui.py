@@ -12,9 +12,10 @@ import textwrap
 
 import bpy
 
-from . import display, features, live, node_inputs, rim_curve, sculpture, units
+from . import display, features, live, node_inputs, print_checks, rim_curve, sculpture, units
 from .generators import KINDS
 from .operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
+from .operators import printable
 from .operators.export import OPERATORS as EXPORT_OPERATORS
 from .operators.sculpt import active_sculpture
 
@@ -104,6 +105,34 @@ def check_rows(report, mm_per_unit, current=True):
     ]
 
 
+#: a finding's severity as an icon
+SEVERITY_ICONS = {"error": "CANCEL", "warning": "ERROR"}
+
+
+def _mm(value, unit="mm"):
+    return "None found" if value is None else f"{value:.2f} {unit}"
+
+
+def modelled_size(report, mm_per_unit, fit_mm=None):
+    """The print size as modelled, before a print check poses the piece: the
+    solid's box at the sculpture's scale, or fitted to ``fit_mm``."""
+    low, high = report["solid"]["bbox"]
+    size = [mm_per_unit * (b - a) for a, b in zip(low, high)]
+    k = fit_mm / max(size) if fit_mm and max(size) > 0 else 1.0
+    return print_checks.size_text({"size_mm": [k * v for v in size]})
+
+
+def print_rows(report):
+    """(label, value, icon) rows of a print check's figures, in millimetres."""
+    stable = ("Yes", "CHECKMARK") if report["stable"] else ("No", "ERROR")
+    return [("Pose", report["pose_mode"].title(), "NONE"),
+            ("Print size", print_checks.size_text(report), "NONE"),
+            ("Support area", f"{report['support_area_mm2']:.1f} mm²", "NONE"),
+            ("Stable", *stable),
+            ("Narrowest gap", _mm(report["min_gap_mm"]), "NONE"),
+            ("Narrowest bore", _mm(report["min_bore_mm"]), "NONE")]
+
+
 def _rows(layout, rows):
     col = layout.column(align=True)
     for label, value, *icon in rows:
@@ -181,6 +210,8 @@ class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         layout.operator("object.manifold_sculpture_new", icon="COLLECTION_NEW")
+        if printable.can_make_printable(context.active_object):
+            layout.operator("object.manifold_make_printable", icon="MOD_SOLIDIFY")
         coll = active_sculpture(context)
         if coll is None:
             layout.label(text="Select a sculpture's object", icon="INFO")
@@ -326,6 +357,45 @@ class VIEW3D_PT_manifold_checks(SculpturePanel, bpy.types.Panel):
                 box.alert = True
                 _message(box, problem, "ERROR")
         layout.operator("object.manifold_select_problem", icon="RESTRICT_SELECT_OFF")
+        _draw_print(layout, coll, s, report)
+
+
+def _draw_print(layout, coll, s, report):
+    """Pose, scale, printer, and the print checks' figures and findings."""
+    p = s.printing
+    col = layout.column()
+    col.use_property_split = True
+    col.use_property_decorate = False
+    col.prop(p, "pose")
+    col.prop(p, "scale")
+    if p.scale == "FIT":
+        col.prop(p, "fit_mm")
+    else:
+        col.prop(s, "mm_per_unit")
+    col.prop(p, "override_printer")
+    if p.override_printer:
+        p.draw_printer(col)
+    printed = print_checks.report_of(coll)
+    current = printed is not None and not print_checks.stale(coll)
+    if not current and report is not None and "solid" in report:
+        _rows(layout, [("Print size", modelled_size(report, s.mm_per_unit, p.fit()),
+                        "NONE")])
+    row = layout.row()
+    row.scale_y = 1.2
+    row.operator("object.manifold_print_checks", icon="CHECKMARK")
+    if printed is None:
+        return
+    if not current:
+        layout.label(text="Changed since these print checks: run them again",
+                     icon="QUESTION")
+    _rows(layout, print_rows(printed))
+    for i, finding in enumerate(printed["findings"]):
+        box = layout.box()
+        _message(box, f"{finding['check'].title()}: {finding['message']}",
+                 SEVERITY_ICONS[finding["severity"]])
+        if finding["indices"] and current:
+            box.operator("object.manifold_select_finding", text="Select",
+                         icon="RESTRICT_SELECT_OFF").index = i
 
 
 class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):

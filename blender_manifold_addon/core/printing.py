@@ -55,14 +55,25 @@ def bed_findings(size: np.ndarray, settings: PrinterSettings) -> list[Finding]:
                     value=float(size.max()))]
 
 
+def wall_findings(thinnest_mm: float | None, settings: PrinterSettings) -> list[Finding]:
+    if thinnest_mm is None or thinnest_mm >= settings.min_wall:
+        return []
+    return [Finding("wall", ERROR, f"the thinnest wall is {thinnest_mm:.2f} mm (less than "
+                    f"{settings.min_wall:g} mm): it would not print solid", element="none",
+                    value=thinnest_mm)]
+
+
 def check_print(vertices: np.ndarray, triangles: np.ndarray,
                 settings: PrinterSettings | None = None, mm_per_unit: float = 1.0,
                 pose: str = "model", fit_mm: float | None = None,
                 max_samples: int = clearance.MAX_SAMPLES,
-                memory: int | None = None) -> tuple[np.ndarray, PrintReport]:
+                memory: int | None = None,
+                thinnest_wall: float | None = None) -> tuple[np.ndarray, PrintReport]:
     """Pose and check the solid ``vertices`` (model units) / ``triangles``;
     ``memory`` bounds the bytes the gap and bore checks may use (default: the
-    memory available), beyond which they raise ``budget.BudgetError``."""
+    memory available), beyond which they raise ``budget.BudgetError``;
+    ``thinnest_wall`` (model units), where the build measured it, is held to
+    the printer's minimum wall at the printed scale."""
     settings = settings or PrinterSettings()
     if not mm_per_unit > 0 or (fit_mm is not None and not fit_mm > 0):
         raise ValueError(f"scale must be positive: mm_per_unit={mm_per_unit}, fit_mm={fit_mm}")
@@ -81,7 +92,9 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory)
     bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory)
     size = np.ptp(posed, axis=0)
-    findings = (bed_findings(size, settings) + stand.findings(settings)
+    wall = None if thinnest_wall is None else thinnest_wall * mm_per_unit
+    findings = (bed_findings(size, settings) + wall_findings(wall, settings)
+                + stand.findings(settings)
                 + gap.findings("gap", ERROR, settings.min_gap, 0.0, triangles,
                                "walls {width:.2f} mm apart (less than {limit:g} mm) would fuse")
                 + clearance.coarse_finding("gap", gap.samples, settings.min_gap / 2)

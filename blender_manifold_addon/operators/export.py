@@ -1,21 +1,23 @@
 """File → Export: the active sculpture's printable solid as binary STL, OBJ or
-3MF, in millimetres (a 3MF placed on the bed, as modelled). Files are written through ``core.io``, which writes a temporary
-file and renames it, so a failed export leaves any previous file intact.
+3MF, in millimetres (a 3MF as posed and scaled on the bed by the sculpture's
+print settings). Files are written to a temporary file and renamed, so a
+failed export leaves any previous file intact.
 
 Export writes only the truth: a result that is out of date (its sculpture
-changed since the build, or the last build failed) or that failed its print
+changed since the build, or the last build failed) or that failed its build
 checks is refused unless Export Anyway is ticked, as the command line refuses
-one without ``--allow-invalid``."""
+one without ``--allow-invalid``; a 3MF is refused too on an error of the
+print checks (which it runs if the last ones are stale)."""
 
 import os
 
 import bpy
+import numpy as np
 from bpy_extras.io_utils import ExportHelper
 
-from .. import live, sculpture
+from .. import live, print_checks, sculpture
+from ..blender_mesh import to_polymesh
 from ..core import io
-from ..core.pose import placement
-from ..core.printer import PrinterSettings
 from ..core.threemf import write_3mf
 from .modes import in_object_mode
 from .sculpt import NO_SCULPTURE, active_sculpture, refuse
@@ -48,17 +50,24 @@ class ExportSolid(ExportHelper):
             self.filepath = os.path.join(folder, name + self.filename_ext)
         return super().invoke(context, event)
 
+    def refusals(self, collection):
+        return sculpture.export_refusals(collection)
+
+    def write_file(self, collection):
+        """Write the file; returns the mesh written."""
+        return export(collection, self.filepath, self.write)
+
     def execute(self, context):
         coll = active_sculpture(context)
         live.wait_for_checks(coll)  # a live rebuild's slow checks: only a checked solid goes out
-        with in_object_mode(context):  # the connector's edits count
-            refusals = sculpture.export_refusals(coll)
-        if refusals and not self.anyway:
-            self.report({"ERROR"}, f"Nothing written: {'; '.join(refusals)} (or tick Export "
-                                   f"Anyway)")
-            return {"CANCELLED"}
         try:
-            mesh = export(coll, self.filepath, self.write)
+            with in_object_mode(context):  # the connector's edits count
+                refusals = self.refusals(coll)
+            if refusals and not self.anyway:
+                self.report({"ERROR"}, f"Nothing written: {'; '.join(refusals)} (or tick "
+                                       f"Export Anyway)")
+                return {"CANCELLED"}
+            mesh = self.write_file(coll)
         except (sculpture.ExportError, OSError, ValueError) as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
@@ -91,21 +100,46 @@ class EXPORT_MESH_OT_manifold_obj(ExportSolid, bpy.types.Operator):
     write = staticmethod(io.write_obj)
 
 
-def write_placed_3mf(path, mesh):
-    """``mesh`` (millimetres) as 3MF, standing as modelled on the bed, centred."""
-    vertices = mesh.vertices + placement(mesh.vertices, PrinterSettings())
-    write_3mf(path, vertices, mesh.triangles(), title=os.path.splitext(os.path.basename(path))[0])
+def sheet_of_triangles(mesh, poly):
+    """Per triangle of ``poly`` (the result ``mesh``'s faces fanned) 0 or 1: the
+    wall's sheet it lies on (rims go with the first)."""
+    attr = mesh.attributes.get(sculpture.SHEET_ATTRIBUTE)
+    if attr is None:
+        raise sculpture.ExportError(f"{mesh.name} has no {sculpture.SHEET_ATTRIBUTE} "
+                                    f"attribute: build it again for two materials")
+    sheet = np.zeros(len(mesh.polygons), np.int32)
+    attr.data.foreach_get("value", sheet)
+    return np.repeat(sheet == 2, poly.face_sizes - 2).astype(np.int64)
 
 
 class EXPORT_MESH_OT_manifold_3mf(ExportSolid, bpy.types.Operator):
     bl_idname = "export_mesh.manifold_3mf"
     bl_label = "Export Printable 3MF"
     bl_description = ("Write the active sculpture's printable solid as 3MF, in millimetres, "
-                      "standing as modelled on the bed")
+                      "posed and scaled on the bed as its print settings say")
 
     filename_ext = ".3mf"
     filter_glob: bpy.props.StringProperty(default="*.3mf", options={"HIDDEN"})
-    write = staticmethod(write_placed_3mf)
+    two_materials: bpy.props.BoolProperty(
+        name="Two materials", default=False,
+        description="Give the wall's two sheets a material each, so a two-colour print shows "
+                    "both sides (on a one-sided piece, the seam where the colour swaps)")
+
+    def refusals(self, collection):
+        out = super().refusals(collection)
+        if sculpture.result_of(collection) is None:
+            return out  # write_file says: build it first
+        return out + [f"the print checks of {collection.name} found: {e}"
+                      for e in print_checks.errors(print_checks.current_report(collection))]
+
+    def write_file(self, collection):
+        report = print_checks.current_report(collection)
+        mesh = sculpture.result_of(collection).data
+        poly = to_polymesh(mesh)
+        write_3mf(self.filepath, print_checks.posed_vertices(collection, report),
+                  poly.triangles(), title=collection.name,
+                  sheets=sheet_of_triangles(mesh, poly) if self.two_materials else None)
+        return poly
 
 
 OPERATORS = (EXPORT_MESH_OT_manifold_stl, EXPORT_MESH_OT_manifold_obj, EXPORT_MESH_OT_manifold_3mf)

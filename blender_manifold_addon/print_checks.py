@@ -1,0 +1,121 @@
+"""Print checks of a sculpture's result object: ``core.printing.check_print``
+on the built solid, with the sculpture's pose, scale and printer.
+
+``run`` stores the report on the sculpture (``PrintSettings.report``, JSON
+saved in the .blend) with each finding's faces restated as faces of the
+result object (the core checks its triangles), and writes the overhang map
+onto the result as a face attribute and a colour. The checks are slow, so
+they run on request (Run Print Checks, Make Printable, 3MF export), never on
+a live rebuild; ``stale`` tells a report of an older build or older settings.
+"""
+
+import functools
+import json
+
+import numpy as np
+
+from . import sculpture
+from .blender_mesh import to_polymesh
+from .core.findings import ERROR
+from .core.printing import check_print
+from .print_settings import printer_of
+
+#: per face of the result: 1 where it overhangs (as of the last print check)
+OVERHANG_ATTRIBUTE = "manifold_overhang"
+#: the same as a colour per face corner, for Viewport Shading → Color → Attribute
+OVERHANG_COLOR = "manifold_overhang_color"
+COLORS = {False: (0.8, 0.8, 0.8, 1.0), True: (0.9, 0.15, 0.1, 1.0)}
+
+
+def checked_key(collection) -> str:
+    """What a print check of the sculpture reads: its build and its print settings."""
+    s = sculpture.settings(collection)
+    p = s.printing
+    return json.dumps([s.built_from, s.mm_per_unit, p.pose, p.fit(),
+                       printer_of(p).as_dict()])
+
+
+def _result(collection):
+    obj = sculpture.result_of(collection)
+    if obj is None or obj.type != "MESH" or not len(obj.data.polygons):
+        raise sculpture.ExportError(f"{collection.name} has no printable result yet: build it "
+                                    f"first")
+    return obj
+
+
+def _thinnest_wall(collection):
+    """The build's thinnest wall, in model units, if it measured one."""
+    report = json.loads(sculpture.settings(collection).last_report or "{}")
+    return report.get("solid", {}).get("min_wall", {}).get("value")
+
+
+def run(collection) -> dict:
+    """Check the sculpture's result as a print; returns (and stores) the report."""
+    s = sculpture.settings(collection)
+    obj = _result(collection)
+    poly = to_polymesh(obj.data)
+    face_of = np.repeat(np.arange(poly.n_faces), poly.face_sizes - 2)
+    _, report = check_print(poly.vertices, poly.triangles(), printer_of(s.printing),
+                            s.mm_per_unit, s.printing.pose, s.printing.fit(),
+                            thinnest_wall=_thinnest_wall(collection))
+    out = report.as_dict()
+    for finding in out["findings"]:
+        if finding["element"] == "face":  # triangles → the result's faces
+            finding["indices"] = np.unique(face_of[finding["indices"]]).tolist()
+    over = np.zeros(poly.n_faces, bool)
+    over[face_of[report.overhang.mask.astype(bool)]] = True
+    _write_overhang(obj.data, over)
+    s.printing.report = json.dumps(out)
+    s.printing.checked_from = checked_key(collection)
+    return out
+
+
+def _write_overhang(mesh, over):
+    for name in (OVERHANG_ATTRIBUTE, OVERHANG_COLOR):
+        old = mesh.attributes.get(name)
+        if old is not None:
+            mesh.attributes.remove(old)
+    mesh.attributes.new(OVERHANG_ATTRIBUTE, "BOOLEAN", "FACE").data.foreach_set("value", over)
+    sizes = np.empty(len(mesh.polygons), np.int64)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    colour = np.where(np.repeat(over, sizes)[:, None], COLORS[True], COLORS[False])
+    mesh.color_attributes.new(OVERHANG_COLOR, "BYTE_COLOR", "CORNER").data.foreach_set(
+        "color", colour.astype(np.float32).ravel())
+    mesh.update()
+
+
+@functools.lru_cache(maxsize=8)
+def _parse(text):
+    return json.loads(text) if text else None
+
+
+def report_of(collection) -> dict | None:
+    """The last print check's report (shared: do not change it), or None."""
+    return _parse(sculpture.settings(collection).printing.report)
+
+
+def stale(collection) -> bool:
+    """Whether the last print check is of another build or other settings."""
+    p = sculpture.settings(collection).printing
+    return bool(p.report) and p.checked_from != checked_key(collection)
+
+
+def current_report(collection) -> dict:
+    """The print report of the result as it is now: the stored one, or a new check."""
+    report = report_of(collection)
+    return run(collection) if report is None or stale(collection) else report
+
+
+def errors(report) -> list[str]:
+    return [f["message"] for f in report["findings"] if f["severity"] == ERROR]
+
+
+def posed_vertices(collection, report) -> np.ndarray:
+    """The result's vertices in millimetres as the report poses them on the bed."""
+    poly = to_polymesh(_result(collection).data)
+    rotation = np.asarray(report["pose"])
+    return (poly.vertices * report["mm_per_unit"]) @ rotation.T + report["translation_mm"]
+
+
+def size_text(report) -> str:
+    return " × ".join(f"{v:.1f}" for v in report["size_mm"]) + " mm"
