@@ -6,6 +6,7 @@ connector (it stays in its own collections too), so the sculpture's build,
 checks, pose and export all apply and later edits to the object rebuild it.
 A mesh that does not build leaves nothing behind."""
 
+import bmesh
 import bpy
 
 from .. import features, print_checks, sculpture
@@ -83,14 +84,27 @@ class OBJECT_OT_manifold_select_finding(SculptureOperator, bpy.types.Operator):
         finding = findings[self.index]
         obj = sculpture.result_of(coll)
         to_object_mode(context)
-        sculpture.select_elements(obj, finding["element"], finding["indices"])
         for other in context.selected_objects:
             other.select_set(False)
+        obj.hide_set(False)
         obj.select_set(True)
         context.view_layer.objects.active = obj
         face = finding["element"] == "face"
         context.tool_settings.mesh_select_mode = (not face, False, face)
         bpy.ops.object.mode_set(mode="EDIT")
+        # in Edit Mode, as Select Rim does: writing a result's selection in Object
+        # Mode crashed Blender 5.0
+        bm = bmesh.from_edit_mesh(obj.data)
+        items = bm.faces if face else bm.verts
+        for seq in (bm.verts, bm.edges, bm.faces):
+            for item in seq:
+                item.select = False
+        on = set(finding["indices"])
+        for i, item in enumerate(items):
+            if i in on:
+                item.select_set(True)
+        bm.select_flush(True)
+        bmesh.update_edit_mesh(obj.data)
         self.report({"INFO"}, f"Selected {len(finding['indices'])} "
                               f"{'faces' if face else 'vertices'} of {obj.name}")
         return {"FINISHED"}
