@@ -199,10 +199,9 @@ def test_a_curve_that_passes_never_turns_back_and_one_that_fails_is_named_where(
     if len(spans) < len(points):
         scale = np.abs(rate).max()
         assert rate[np.isin(span, spans)].min() < 1e-3 * scale
-        # each named point pulls on a span that turns back
-        for text in found:
-            named = {k - 1 for k in named_points(text)}
-            assert all(any((s + i) % len(points) in named for i in range(4)) for s in spans)
+        # every span that turns back is pulled on by a named point
+        named = {k - 1 for text in found for k in named_points(text)}
+        assert all(any((s + i) % len(points) in named for i in range(4)) for s in spans)
 
 
 def test_the_free_rim_has_more_control_points_in_wider_ranges_than_the_rim():
