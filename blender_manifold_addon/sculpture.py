@@ -455,7 +455,12 @@ def select_elements(obj, element, indices):
     if features.kind_of(obj) is not None or obj.type != "MESH":
         return
     mesh = obj.data
-    for items in (mesh.vertices, mesh.edges, mesh.polygons):
+    # No edge selected is no edge selection layer. Writing edge "select" through
+    # foreach_set crashes Blender 5.0.1 on meshes whose layer it typed INT32_2D.
+    edges = mesh.attributes.get(".select_edge")
+    if edges is not None:
+        mesh.attributes.remove(edges)
+    for items in (mesh.vertices, mesh.polygons):
         items.foreach_set("select", np.zeros(len(items), dtype=bool))
     items = mesh.polygons if element == "face" else mesh.vertices
     flags = np.zeros(len(items), dtype=bool)

@@ -328,6 +328,20 @@ def test_failed_print_check_points_select_problem_at_the_faces(mods):
     assert [p.index for p in conn.data.polygons if p.select] == [1, 3]
 
 
+def test_select_problem_selects_on_a_mesh_made_by_from_pydata(mods):
+    """An artist's mesh from a script (``from_pydata``): Blender 5.0.1 types its
+    edge selection layer INT32_2D, and writing edge selection crashed it."""
+    sculpture = mods[0]
+    mesh = bpy.data.meshes.new("Scripted")
+    mesh.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 1)], [], [(0, 1, 2), (1, 3, 2)])
+    mesh.update()
+    obj = bpy.data.objects.new("Scripted", mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    sculpture.select_elements(obj, "face", [1])
+    assert [p.select for p in mesh.polygons] == [False, True]
+    assert not any(v.select for v in mesh.vertices) and not any(e.select for e in mesh.edges)
+
+
 def test_curved_bridge_makes_a_handle_between_two_upward_ports(mods):
     """Two funnels side by side, tops up: a straight band would lie flat
     between the tops; the curved tube rises out of one and into the other."""
