@@ -134,7 +134,8 @@ def section(record):
               "the automatic pose (the turn from the model; the least support among the "
               "stable candidates), the support area under its overhangs, and the narrowest "
               "gap between walls and the narrowest passage (bore) within the checks' reach "
-              "(twice the minimum gap, twice the minimum bore).", END]
+              "(twice the minimum gap, twice the minimum bore); blank for an example not "
+              "rebuilt since these columns came.", END]
     return "\n".join(lines)
 
 

@@ -5,6 +5,8 @@ import importlib.util
 import json
 from pathlib import Path
 
+import numpy as np
+
 from blender_manifold_addon import examples
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -33,3 +35,21 @@ def test_readme_gallery_is_the_generated_section():
     assert gallery.section(recorded()) in readme
     for name in examples.available():
         assert f"`{name}`" in readme
+
+
+def test_the_recorded_print_checks_give_pose_support_gap_and_bore():
+    """Every example the gallery builds runs the print checks; examples not
+    rebuilt since they were added keep their earlier record, without them.
+    (That they agree with a fresh build is tested with bpy, in
+    tests/blender/test_gallery_record.py.)"""
+    printed = [e for e in recorded() if "print" in e]
+    assert printed
+    for entry in printed:
+        p = entry["print"]
+        assert set(gallery.PRINT_FIELDS) == set(p), entry["name"]
+        assert p["pose_mode"] == gallery.PRINT_POSE, entry["name"]
+        r = np.array(p["pose"])
+        assert np.allclose(r @ r.T, np.eye(3), atol=1e-9) and np.linalg.det(r) > 0, entry["name"]
+        assert p["support_area_mm2"] >= 0 and len(p["size_mm"]) == 3, entry["name"]
+        for key in ("min_gap_mm", "min_bore_mm"):
+            assert p[key] is None or p[key] > 0, (entry["name"], key)
