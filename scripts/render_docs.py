@@ -85,8 +85,18 @@ def main(pictures=None):
             "its kind's test wall, size / 20 for most) and rendered headless. " + UNITS_NOTE, "",
             "| kind | test piece | parameters: default (range) | ports (for Bridge Ports) "
             "| topology |",
-            "|---|---|---|---|---|", *rows, ""]
-    (OUT / "features.md").write_text("\n".join(page))
+            "|---|---|---|---|---|", *rows, "", KEPT]
+    (OUT / "features.md").write_text("\n".join(page) + kept_text())
+
+
+KEPT = "<!-- generated above; the text below is written by hand and kept by render_docs.py -->"
+
+
+def kept_text():
+    """What follows KEPT on the current page: notes on kinds written by hand."""
+    path = OUT / "features.md"
+    text = path.read_text() if path.exists() else ""
+    return text.split(KEPT, 1)[1] if KEPT in text else "\n"
 
 
 CONNECTOR = (0.30, 0.55, 0.80, 1.0)
