@@ -153,8 +153,7 @@ def lighthouse(empty_scene):
 def test_jitter_operator_unfolds_the_symmetry_and_keeps_a_valid_build(lighthouse):
     import bpy
     sculpture = importlib.import_module(f"{MODULE}.sculpture")
-    op = bpy.types.OBJECT_OT_manifold_jitter
-    assert "UNDO" in op.bl_options and op.bl_description
+    assert bpy.types.OBJECT_OT_manifold_jitter.bl_description
     s = sculpture.settings(lighthouse)
     before = {o.name for o in sculpture.feature_objects(lighthouse)}
     assert s.symmetry == "CYCLIC"
@@ -166,6 +165,22 @@ def test_jitter_operator_unfolds_the_symmetry_and_keeps_a_valid_build(lighthouse
     expect = examples.module(THIRDS).EXPECT
     assert {k: report[k] for k in expect} == expect
     assert report["solid"]["valid"]
+
+
+def test_undo_takes_a_jitter_back(lighthouse):
+    """Undo steps pushed as the interface pushes them around an operator (the
+    headless file's window in the context): undo gives back the symmetric sculpture."""
+    import bpy
+    window = bpy.context.window_manager.windows[0]
+    before = state(lighthouse)
+    name = lighthouse.name
+    bpy.ops.ed.undo_push(message="Before")
+    assert bpy.ops.object.manifold_jitter(seed=3, amount=0.02) == {"FINISHED"}
+    bpy.ops.ed.undo_push(message="Jitter")
+    assert state(lighthouse) != before
+    with bpy.context.temp_override(window=window, screen=window.screen):
+        assert bpy.ops.ed.undo() == {"FINISHED"}
+    assert state(bpy.data.collections[name]) == before  # undo reloads: fresh Python objects
 
 
 def test_jitter_operator_that_finds_no_valid_perturbation_leaves_the_sculpture_as_it_was(
