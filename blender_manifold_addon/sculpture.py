@@ -78,14 +78,23 @@ class BuildError(Exception):
 SYMMETRY_ITEMS = [(k, k.replace("_", " ").title(), v) for k, v in GROUPS.items()]
 
 
+def levels_property(default=3):
+    """A build's Levels, bounded and worded alike wherever it is set."""
+    return bpy.props.IntProperty(name="Levels", default=default, min=0, soft_max=5, max=7,
+                                 description="Catmull-Clark levels before thickening; each "
+                                             "level quadruples the faces")
+
+
+def thickness_property():
+    """A build's Thickness, bounded and worded alike wherever it is set."""
+    return bpy.props.FloatProperty(name="Thickness (mm)", default=2.0, min=0.01, soft_max=20.0,
+                                   description="Printed wall thickness, in millimetres")
+
+
 class SculptureSettings(bpy.types.PropertyGroup):
     is_sculpture: bpy.props.BoolProperty(default=False)
-    levels: bpy.props.IntProperty(name="Levels", default=3, min=0, soft_max=5, max=7,
-                                  description="Catmull-Clark levels before thickening; each "
-                                              "level quadruples the faces")
-    thickness_mm: bpy.props.FloatProperty(name="Thickness (mm)", default=2.0, min=0.01,
-                                          soft_max=20.0,
-                                          description="Printed wall thickness, in millimetres")
+    levels: levels_property()
+    thickness_mm: thickness_property()
     mm_per_unit: bpy.props.FloatProperty(
         name="Scale (mm per unit)", default=25.0, min=1e-3, soft_max=1000.0,
         description="Printed size of one Blender unit, for the wall thickness and exports")

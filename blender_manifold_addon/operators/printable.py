@@ -133,12 +133,8 @@ class OBJECT_OT_manifold_make_printable(bpy.types.Operator):
                       "result, and run the print checks. The mesh itself is not changed")
     bl_options = {"REGISTER", "UNDO"}
 
-    levels: bpy.props.IntProperty(name="Levels", default=2, min=0, soft_max=5, max=7,
-                                  description="Catmull-Clark levels before thickening; each "
-                                              "level quadruples the faces")
-    thickness_mm: bpy.props.FloatProperty(name="Thickness (mm)", default=2.0, min=0.01,
-                                          soft_max=20.0,
-                                          description="Printed wall thickness, in millimetres")
+    levels: sculpture.levels_property(default=2)
+    thickness_mm: sculpture.thickness_property()
     mm_per_unit: bpy.props.FloatProperty(
         name="Scale (mm per unit)", default=25.0, min=1e-3, soft_max=1000.0,
         description="Printed size of one Blender unit (unset: from the scene's unit scale, "
