@@ -2,7 +2,7 @@
 
 import bpy
 
-from .print_settings import PrinterFields
+from .print_settings import PrinterFields, draw_printer
 
 
 class ManifoldPreferences(PrinterFields, bpy.types.AddonPreferences):
@@ -49,7 +49,7 @@ class ManifoldPreferences(PrinterFields, bpy.types.AddonPreferences):
         layout.prop(self, "live_rebuild")
         layout.prop(self, "live_face_limit")
         layout.label(text="Printer (a sculpture can override it)", icon="MOD_BUILD")
-        self.draw_printer(layout)
+        draw_printer(layout, self)
 
 
 classes = (ManifoldPreferences,)

@@ -18,7 +18,7 @@ from . import sculpture
 from .blender_mesh import to_polymesh
 from .core.findings import ERROR
 from .core.printing import check_print
-from .print_settings import printer_of
+from .print_settings import fit, printer_of
 
 #: per face of the result: 1 where it overhangs (as of the last print check)
 OVERHANG_ATTRIBUTE = "manifold_overhang"
@@ -31,7 +31,7 @@ def checked_key(collection) -> str:
     """What a print check of the sculpture reads: its build and its print settings."""
     s = sculpture.settings(collection)
     p = s.printing
-    return json.dumps([s.built_from, s.mm_per_unit, p.pose, p.fit(),
+    return json.dumps([s.built_from, s.mm_per_unit, p.pose, fit(p),
                        printer_of(p).as_dict()])
 
 
@@ -56,7 +56,7 @@ def run(collection) -> dict:
     poly = to_polymesh(obj.data)
     face_of = np.repeat(np.arange(poly.n_faces), poly.face_sizes - 2)
     _, report = check_print(poly.vertices, poly.triangles(), printer_of(s.printing),
-                            s.mm_per_unit, s.printing.pose, s.printing.fit(),
+                            s.mm_per_unit, s.printing.pose, fit(s.printing),
                             thinnest_wall=_thinnest_wall(collection))
     out = report.as_dict()
     for finding in out["findings"]:

@@ -51,15 +51,6 @@ class PrinterFields:
         name="Bed size (mm)", size=3, default=DEFAULT.bed_size, min=1.0, soft_max=1000.0,
         precision=0, description="Build volume, width × depth × height in millimetres")
 
-    def printer(self) -> PrinterSettings:
-        return PrinterSettings(min_wall=self.min_wall, min_gap=self.min_gap,
-                               min_bore=self.min_bore, overhang_angle=self.overhang_angle,
-                               bed_size=tuple(self.bed_size))
-
-    def draw_printer(self, layout):
-        for name in PRINTER_FIELDS:
-            layout.prop(self, name)
-
 
 class PrintSettings(PrinterFields, bpy.types.PropertyGroup):
     """A sculpture's print: pose, scale, its own printer and its last checks."""
@@ -71,24 +62,17 @@ class PrintSettings(PrinterFields, bpy.types.PropertyGroup):
     fit_mm: bpy.props.FloatProperty(
         name="Fit to (mm)", default=100.0, min=1.0, soft_max=1000.0, precision=1,
         description="Longest side of the posed piece, in millimetres, when the scale fits it")
+    #: set by the Override printer operator (``start_override``), not a checkbox: bpy
+    #: 4.2 crashes at exit under a PropertyGroup with Python functions (an update
+    #: callback, a method), so this module keeps them outside the classes
     override_printer: bpy.props.BoolProperty(
-        name="Override printer", default=False, update=lambda self, _: self.start_override(),
+        name="Override printer", default=False,
         description="Check this sculpture against its own printer settings instead of the "
                     "add-on preferences'")
     #: JSON of the last print check (``print_checks.run``), findings on the result's faces
     report: bpy.props.StringProperty(default="")
     #: what that check saw (``print_checks.checked_key``), to tell a stale one
     checked_from: bpy.props.StringProperty(default="")
-
-    def start_override(self):
-        """An override starts from the preferences' printer, to be changed from there."""
-        prefs = preferences()
-        if self.override_printer and prefs is not None:
-            for name in PRINTER_FIELDS:
-                setattr(self, name, getattr(prefs, name))
-
-    def fit(self) -> float | None:
-        return self.fit_mm if self.scale == "FIT" else None
 
 
 def preferences():
@@ -97,12 +81,38 @@ def preferences():
     return addon.preferences if addon is not None else None
 
 
+def printer(fields: PrinterFields) -> PrinterSettings:
+    """The printer the fields of the preferences or of an override say."""
+    return PrinterSettings(min_wall=fields.min_wall, min_gap=fields.min_gap,
+                           min_bore=fields.min_bore, overhang_angle=fields.overhang_angle,
+                           bed_size=tuple(fields.bed_size))
+
+
+def draw_printer(layout, fields: PrinterFields):
+    for name in PRINTER_FIELDS:
+        layout.prop(fields, name)
+
+
+def fit(print_settings: PrintSettings) -> float | None:
+    """The longest side to fit in mm, or None when the scale is mm per unit."""
+    return print_settings.fit_mm if print_settings.scale == "FIT" else None
+
+
+def start_override(print_settings: PrintSettings):
+    """Override the printer, starting from the preferences' printer."""
+    prefs = preferences()
+    if prefs is not None:
+        for name in PRINTER_FIELDS:
+            setattr(print_settings, name, getattr(prefs, name))
+    print_settings.override_printer = True
+
+
 def printer_of(print_settings: PrintSettings) -> PrinterSettings:
     """The printer a sculpture is checked against: its override, else the preferences'."""
     if print_settings.override_printer:
-        return print_settings.printer()
+        return printer(print_settings)
     prefs = preferences()
-    return prefs.printer() if prefs is not None else DEFAULT
+    return printer(prefs) if prefs is not None else DEFAULT
 
 
 classes = (PrintSettings,)

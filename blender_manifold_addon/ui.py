@@ -12,7 +12,8 @@ import textwrap
 
 import bpy
 
-from . import display, features, live, node_inputs, print_checks, rim_curve, sculpture, units
+from . import (display, features, live, node_inputs, print_checks, print_settings, rim_curve,
+               sculpture, units)
 from .generators import KINDS
 from .operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
 from .operators import printable
@@ -372,13 +373,15 @@ def _draw_print(layout, coll, s, report):
         col.prop(p, "fit_mm")
     else:
         col.prop(s, "mm_per_unit")
-    col.prop(p, "override_printer")
+    col.operator("object.manifold_override_printer", text="Override printer",
+                 icon="CHECKBOX_HLT" if p.override_printer else "CHECKBOX_DEHLT",
+                 depress=p.override_printer).on = not p.override_printer
     if p.override_printer:
-        p.draw_printer(col)
+        print_settings.draw_printer(col, p)
     printed = print_checks.report_of(coll)
     current = printed is not None and not print_checks.stale(coll)
     if not current and report is not None and "solid" in report:
-        _rows(layout, [("Print size", modelled_size(report, s.mm_per_unit, p.fit()),
+        _rows(layout, [("Print size", modelled_size(report, s.mm_per_unit, print_settings.fit(p)),
                         "NONE")])
     row = layout.row()
     row.scale_y = 1.2

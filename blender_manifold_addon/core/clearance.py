@@ -264,12 +264,18 @@ def clear_layers(grid: CellGrid, layers: int) -> np.ndarray:
     return out
 
 
+#: a sample ends a ray only if it looks back at it at least this much (the cosine):
+#: the wall across a passage does; a wall the ray grazes, such as the thickness
+#: strip along a rim beside the sheet it starts from, does not
+LOOKS_BACK = -0.2
+
+
 def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: np.ndarray, h: float
               ) -> tuple[np.ndarray, np.ndarray]:
     """The rays (of ``rays``, at ``x``) that came within ``h`` of a sample
     looking back at them, and the nearest such sample of each."""
     q, j, d = grid.within(x, h, nrm[rays])
-    back = (np.einsum("ij,ij->i", nrm[j], nrm[rays[q]]) < 0) & (d < h)
+    back = (np.einsum("ij,ij->i", nrm[j], nrm[rays[q]]) < LOOKS_BACK) & (d < h)
     q, j, d = q[back], j[back], d[back]
     order = np.lexsort((d, q))
     first = order[np.r_[True, q[order][1:] != q[order][:-1]]] if len(q) else order
@@ -308,7 +314,7 @@ def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
         good = ~_neighbours(triangles, s.face[hit], fb)
         hit, j_hit, facing = hit[good], j_hit[good], facing[good]
         along = np.einsum("ij,ij->i", s.points[j_hit] - s.points[hit], normals[s.face[j_hit]])
-        plane = np.where(facing < -0.2, along / np.minimum(facing, -0.2), depth[hit])
+        plane = along / facing
         width[hit] = plane
         other[hit] = s.points[hit] + plane[:, None] * nrm[hit]
         other_face[hit] = s.face[j_hit]

@@ -9,7 +9,7 @@ A mesh that does not build leaves nothing behind."""
 import bmesh
 import bpy
 
-from .. import features, print_checks, sculpture
+from .. import features, print_checks, print_settings, sculpture
 from ..blender_mesh import to_polymesh
 from ..core import budget
 from ..print_settings import POSE_ITEMS
@@ -51,6 +51,25 @@ class OBJECT_OT_manifold_print_checks(SculptureOperator, bpy.types.Operator):
             return {"CANCELLED"}
         level = "WARNING" if print_checks.errors(report) else "INFO"
         self.report({level}, f"Print checks of {coll.name}: {_summary(report)}")
+        return {"FINISHED"}
+
+
+class OBJECT_OT_manifold_override_printer(SculptureOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_override_printer"
+    bl_label = "Override Printer"
+    bl_description = ("Check this sculpture against its own printer settings, starting from "
+                      "the add-on preferences' (or go back to the preferences')")
+    bl_options = {"REGISTER", "UNDO"}
+
+    on: bpy.props.BoolProperty(name="Override", default=True,
+                               description="Use the sculpture's own printer settings")
+
+    def execute(self, context):
+        p = sculpture.settings(active_sculpture(context)).printing
+        if self.on:
+            print_settings.start_override(p)
+        else:
+            p.override_printer = False
         return {"FINISHED"}
 
 
@@ -208,5 +227,6 @@ def unregister_menu():
     bpy.types.VIEW3D_MT_object.remove(draw_object_menu)
 
 
-classes = (OBJECT_OT_manifold_print_checks, OBJECT_OT_manifold_select_finding,
+classes = (OBJECT_OT_manifold_print_checks, OBJECT_OT_manifold_override_printer,
+           OBJECT_OT_manifold_select_finding,
            OBJECT_OT_manifold_make_printable)

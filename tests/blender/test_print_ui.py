@@ -91,7 +91,8 @@ def test_preferences_start_from_the_core_printer_and_a_sculpture_can_override(pr
     assert bores and all("less than 50 mm" in f["message"] for f in bores
                          if f["element"] == "face")
 
-    p.override_printer = True  # starts from the preferences' printer
+    assert bpy.ops.object.manifold_override_printer(on=True) == {"FINISHED"}
+    assert p.override_printer  # and starts from the preferences' printer
     assert tuple(p.bed_size) == pytest.approx(tuple(prefs.bed_size)) and p.min_bore == 50
     p.bed_size, p.min_bore = (1000.0, 1000.0, 1000.0), 5.0
     checks().run(built)

@@ -3,6 +3,7 @@
 import json
 import re
 
+import manifold3d
 import numpy as np
 import pytest
 from hypothesis import example, given, settings
@@ -130,6 +131,22 @@ def test_tube_bore_is_twice_the_inner_apothem(n):
             # midway across, within half a side of the axis (the bed's centre)
             off_axis = np.array(f.location[:2]) - np.array(report.settings.bed_size[:2]) / 2
             assert np.linalg.norm(off_axis) <= 4 * np.sin(np.pi / n) + 1e-9
+
+
+def test_a_wall_leaning_over_a_floor_is_no_bore():
+    """A wall leaning 10° over a floor, finely meshed: rays from the floor by the
+    wall graze it (its samples look back at them only by cos 100°). Once those
+    ended a ray at its first step, a false passage two sample spacings across."""
+    lean = np.radians(80)
+    top = (5 + 20 * np.cos(lean), 3 + 20 * np.sin(lean))
+    section = [(0, 0), (40, 0), (40, 3), (5, 3), top, (top[0] - 3, top[1]), (2, 3), (0, 3)]
+    mesh = manifold3d.Manifold.extrude(manifold3d.CrossSection([np.array(section, float)]),
+                                       20.0).refine_to_length(1.0).to_mesh()
+    v = np.asarray(mesh.vert_properties)[:, [0, 2, 1]].astype(float)  # the section in xz
+    t = np.asarray(mesh.tri_verts)[:, [0, 2, 1]].astype(np.int64)
+    _, report = check_print(v, t, PrinterSettings(min_bore=5.0), pose="model")
+    assert report.bores.narrowest is None
+    assert "bore" not in checks(report)
 
 
 def test_spike_is_unstable_on_its_point_and_stable_on_its_side():
