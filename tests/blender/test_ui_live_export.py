@@ -162,6 +162,7 @@ def test_every_panel_draws_a_built_sculpture(ui, mods):
     assert "Two-sided" in topology and "Solid" in topology
     assert texts(logs["Print Checks"])[:2] == ["Printable", "Yes"]
     assert operators(logs["Print Checks"]) == ["object.manifold_select_problem",
+                                               "object.manifold_override_printer",
                                                "object.manifold_print_checks"]
     assert operators(logs["Export"]) == ["export_mesh.manifold_stl", "export_mesh.manifold_obj",
                                          "export_mesh.manifold_3mf"]
