@@ -76,8 +76,21 @@ class Wording:
         return f"subdivided-surface faces {listing(np.unique(faces))}"
 
 
-def manifold_status(vertices, triangles):
-    """manifold3d's verdict on the triangles as a closed solid."""
+def manifold_status(vertices, triangles, plan=None) -> str:
+    """manifold3d's verdict on the triangles as a closed solid. On finite
+    positions (as float32, as manifold3d reads them) it depends on the
+    triangles alone, so with ``plan`` (the object the build plan hangs its
+    arrays on, ``memo.cached``; these very ``triangles`` one of them)
+    manifold3d runs once per faces, and a rebuild that only moved vertices
+    gets the same verdict. Non-finite positions are rare and rejected
+    whatever the faces: manifold3d is asked again."""
+    if plan is None or not np.isfinite(vertices.astype(np.float32)).all():
+        return _manifold3d_status(vertices, triangles)
+    return memo.cached(plan, "manifold3d", (triangles,),
+                       lambda: [_manifold3d_status(vertices, triangles)])[0]
+
+
+def _manifold3d_status(vertices, triangles):
     try:
         import manifold3d
     except ImportError:
@@ -319,7 +332,7 @@ class SlowChecks:
     def run(self) -> Verdict:
         mesh = self.solid.mesh
         problems, found = [], []
-        status = manifold_status(mesh.vertices, self.triangles)
+        status = manifold_status(mesh.vertices, self.triangles, self.he)
         if status == UNCHECKED:
             problems.append("watertightness unchecked: manifold3d is not installed "
                             "(pip install manifold3d)")

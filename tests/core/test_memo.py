@@ -195,3 +195,31 @@ def test_a_plan_stays_within_its_bytes():
     other = surfaces.torus(10, 8).mesh
     kept = build(other, 2, THIN, plan=roomy).topology
     assert [value.topology for _, value in roomy.entries] == [kept]
+
+
+class Plan:
+    """What a build plan hangs its arrays on (``memo.cached``'s owner)."""
+
+
+@settings(max_examples=25, deadline=None)
+@given(data=st.data())
+def test_a_plan_gives_manifold3d_s_own_verdict_for_any_positions(data):
+    """The plan runs manifold3d once per triangles; for any later positions
+    (finite, NaN, infinite, beyond float32) and triangles that may be
+    broken, its verdict is what manifold3d says afresh."""
+    from blender_manifold_addon.core.checks import _manifold3d_status, manifold_status
+    solid = cold(surfaces.torus(8, 5).mesh, 1).solid.mesh
+    triangles = solid.triangles(np.int32)
+    if data.draw(st.booleans(), label="break the triangles"):
+        drop = data.draw(st.integers(0, len(triangles) - 1), label="dropped triangle")
+        triangles = np.delete(triangles, drop, axis=0)
+    plan = Plan()
+    special = st.sampled_from([np.nan, np.inf, -np.inf, 1e39, -3.5e38, 0.0])
+    for _ in range(3):
+        vertices = solid.vertices * data.draw(st.floats(0.5, 2.0), label="scale")
+        for _ in range(data.draw(st.integers(0, 2), label="special values")):
+            at = data.draw(st.integers(0, vertices.size - 1), label="where")
+            vertices.flat[at] = data.draw(special, label="value")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # float32 overflow
+            assert manifold_status(vertices, triangles, plan) == _manifold3d_status(vertices, triangles)
