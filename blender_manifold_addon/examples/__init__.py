@@ -31,6 +31,7 @@ NAMES = (
     "whole_three",
     "lighthouse",
     "wholly",
+    "wholly_partial_toroids",
     "saddle_chain",
     "wholly_toroid_ends",
     "sudanese_band",

@@ -30,7 +30,8 @@ This is the model of Figs. 12b and 13: nine sections, every tunnel an
 arched one. The paper's later refinements are ``saddle_chain`` (Fig. 15b)
 and ``wholly_toroid_ends`` (Fig. 15c), where a whole toroid at each end,
 a handle more than the end section it replaces, stands for the last two
-tunnels and their wall. (Fig. 14's chain of partial toroids is not modelled.)
+tunnels and their wall. Fig. 14's chain of partial toroids is
+``wholly_partial_toroids``.
 """
 
 import math
