@@ -2,9 +2,11 @@
 along the ring (from +x) and ``a`` around the tube (0 on the outer equator).
 
 * ``toroid_segment``: a partial torus, the tube swept through less than a
-  full turn (the paper's chain of partial toroids modelling *Wholly*). One
-  grid closed around the tube (u0 welded to u1) is an annulus: two borders
-  (the tube's end loops), two-sided, χ = 0, genus 0.
+  full turn: the paper's partial toroids modelling *Wholly* (Fig. 14), every
+  other tunnel of ``wholly_partial_toroids``, since a whole tube holds both
+  walls of its tunnel and neighbours must share theirs. One grid closed
+  around the tube (u0 welded to u1) is an annulus: two borders (the tube's
+  end loops), two-sided, χ = 0, genus 0.
 * ``toroid_end``: the end module of *Wholly*, a whole torus with one opening
   on its outer side where the next saddle attaches. The torus minus a
   rectangle (in phi and a) around the outer equator, as three grids:
