@@ -259,7 +259,10 @@ def write_results(rows, args, start, end):
         "(`sculpture.build` with the slow checks deferred), until the new result mesh and "
         "its quick checks (watertightness proof, shells, volume, folds, walls) are in the "
         "scene; *full* adds the slow checks (manifold3d, self-intersections), which live "
-        "rebuild runs on a worker thread while the artist goes on; *Blender* = the same "
+        "rebuild runs on a worker thread while the artist goes on (manifold3d's verdict "
+        "depends on the faces alone while the positions are finite, so the build plan "
+        "keeps it: a change that moves vertices only, as here, does not ask it again; "
+        "`checks.manifold_status`); *Blender* = the same "
         "change written into the control mesh, then Subdivision Surface (limit surface "
         "off) + Solidify (Complex) evaluated. Ratios are ours / Blender (below 1: we are "
         "faster).",
@@ -280,7 +283,7 @@ def write_results(rows, args, start, end):
         "reading the features and the connector into one control mesh, *check* = the quick "
         "checks, *write* = the result mesh into Blender (a new mesh here; a live rebuild "
         "of the same faces writes positions only), and the slow checks' two parts on their "
-        "own):",
+        "own, manifold3d as it runs on new faces):",
         "",
         "| levels | " + " | ".join(STAGES + CHECK_PARTS).replace("_", "-") + " |",
         "|---|" + "---|" * len(STAGES + CHECK_PARTS),

@@ -313,7 +313,9 @@ def write_results(rows, cluster, args, start, end):
         "Simple only on the orientable torus (it is wrong on single-sided input). Ratios are "
         "ours / Blender (below 1: we are faster). Every run moves all control vertices "
         "first, as a live edit does; both sides keep only what the faces decide (Blender "
-        "its OpenSubdiv topology, ours the build plan, `core/memo.py`). *Cold*: the first "
+        "its OpenSubdiv topology, ours the build plan, `core/memo.py`, which holds "
+        "manifold3d's verdict too: on finite positions it depends on the faces alone). "
+        "*Cold*: the first "
         "build of faces new to each side (ours with checks, against Complex). Memory is the "
         "peak RSS growth of one (cold) build in a fresh process, against Complex.",
         "",
