@@ -3,9 +3,9 @@
 A live rebuild moves vertices, not faces. Everything that depends only on
 which vertices the faces use — the half-edges, each subdivision level's
 children, the solid's faces and triangles, its shells, the patches of the
-self-intersection test — is computed once and reused while the faces stay
-the same, as Blender's Subdivision Surface keeps its OpenSubdiv topology
-between evaluations.
+self-intersection test, manifold3d's verdict on finite positions — is
+computed once and reused while the faces stay the same, as Blender's
+Subdivision Surface keeps its OpenSubdiv topology between evaluations.
 
 Two pieces: ``Recent`` finds the entry of a control mesh by the content of
 its face arrays (the root), and ``cached`` hangs derived results on an
