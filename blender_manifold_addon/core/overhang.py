@@ -63,7 +63,7 @@ class Overhang:
         if not len(self.faces):
             return []
         return [Finding("overhang", WARNING,
-                        f"{len(self.faces)} faces ({self.area_mm2:.1f} mm²) lean more than "
+                        f"{len(self.faces)} triangles ({self.area_mm2:.1f} mm²) lean more than "
                         f"{settings.overhang_angle:g}° from the vertical and need support under "
                         f"{self.support_area_mm2:.1f} mm²", self.faces,
                         value=self.support_area_mm2)]

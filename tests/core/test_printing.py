@@ -55,6 +55,9 @@ CORNER_LEAN = np.degrees(np.arcsin(1 / np.sqrt(3)))
 def test_cube_on_a_corner_overhangs_on_three_faces_below_their_lean():
     _, report = check_print(*on_corner(), PrinterSettings(overhang_angle=CORNER_LEAN - 1))
     assert len(report.overhang.faces) == 6  # three squares, two triangles each
+    # the message counts what its indices are: triangles
+    finding = next(f for f in report.findings if f.check == "overhang")
+    assert finding.message.startswith("6 triangles (") and len(finding.indices) == 6
     assert report.overhang.area_mm2 == pytest.approx(3 * S * S)
     # seen from above the lower half projects to the regular hexagon of area √3 s²
     assert report.overhang.support_area_mm2 == pytest.approx(np.sqrt(3) * S * S)
