@@ -717,20 +717,34 @@ def _certified(xyz, patches, normal, cone):
     cos = c * m - np.sqrt(np.clip(1 - c * c, 0, 1)) * np.sqrt(np.clip(1 - m * m, 0, 1))
     good = (c > 0) & (m > 0) & (cos > _CONE_MARGIN)
     ok = np.bincount(reg, weights=~good, minlength=n_r) == 0
-    # (2) the boundary
+    # (2) the boundary, a batch of whole regions at a time (the temporaries
+    # stay small, and each region's sums are added up as in one go)
     count, start, end = patches.boundary or region_boundaries(patches, normal.shape[1])
-    r = np.repeat(np.arange(len(count)), count)
-    u = [np.repeat(x, count) for x in axis]
-    c = [np.repeat(x, count) for x in center]
-    a, b = ([np.take(xyz[k], ends) - c[k] for k in range(3)] for ends in (start, end))
-    au, bu = _dot(a, u), _dot(b, u)
-    turn = (u[0] * (a[1] * b[2] - a[2] * b[1]) + u[1] * (a[2] * b[0] - a[0] * b[2])
-            + u[2] * (a[0] * b[1] - a[1] * b[0]))
-    along = _dot(a, b) - au * bu
-    positive = turn > _TURN_MARGIN * np.sqrt((_dot(a, a) - au * au) * (_dot(b, b) - bu * bu))
-    total = np.bincount(r, weights=np.arctan2(turn, along), minlength=n_r)
-    ok &= np.bincount(r, weights=~positive, minlength=n_r) == 0
+    first = np.concatenate([[0], np.cumsum(count)])
+    total = np.empty(len(count))
+    for r0, r1 in _batches(first):
+        e0, e1, n = first[r0], first[r1], count[r0:r1]
+        r = np.repeat(np.arange(r1 - r0), n)
+        u = [np.repeat(x[r0:r1], n) for x in axis]
+        a, b = ([np.take(xyz[k], ends[e0:e1]) - np.repeat(center[k][r0:r1], n)
+                 for k in range(3)] for ends in (start, end))
+        au, bu = _dot(a, u), _dot(b, u)
+        turn = (u[0] * (a[1] * b[2] - a[2] * b[1]) + u[1] * (a[2] * b[0] - a[0] * b[2])
+                + u[2] * (a[0] * b[1] - a[1] * b[0]))
+        along = _dot(a, b) - au * bu
+        positive = turn > _TURN_MARGIN * np.sqrt((_dot(a, a) - au * au) * (_dot(b, b) - bu * bu))
+        total[r0:r1] = np.bincount(r, weights=np.arctan2(turn, along), minlength=r1 - r0)
+        ok[r0:r1] &= np.bincount(r, weights=~positive, minlength=r1 - r0) == 0
     return ok & (np.abs(total - 2 * np.pi) < np.pi) & (count > 0)
+
+
+def _batches(first, size=_CHUNK):
+    """Consecutive ranges ``(r0, r1)`` of the runs of items ``first[r]`` to
+    ``first[r + 1]``, of about ``size`` items each (at least one run)."""
+    # the run holding every size-th item starts a batch
+    held = np.searchsorted(first, np.arange(first[0], first[-1], size), side="right") - 1
+    bounds = np.unique(np.concatenate([[0], held, [len(first) - 1]])).tolist()
+    return list(zip(bounds[:-1], bounds[1:]))
 
 
 def _frames(normal, along):
@@ -789,18 +803,20 @@ def _apart(frame, lo, hi, i, j, eps):
     the patches' ``frame``s."""
     centre = np.einsum("ap,akp->kp", (lo + hi) / 2, frame)
     half = (hi - lo) / 2
+    # each side's frame and half box gathered once, for all five planes
+    sides = [(frame[:, :, x], half[:, x]) for x in (i, j)]
+    fi = sides[0][0]
     # the two mean normals, and the line between the centres as seen along
     # the first (it parts neighbours on one sheet)
-    line = centre[:, j] - centre[:, i]
-    n0 = frame[0][:, i]
-    line -= _dot(line, n0) * n0
+    gap_vector = centre[:, j] - centre[:, i]
+    n0 = fi[0]
+    line = gap_vector - _dot(gap_vector, n0) * n0
     with np.errstate(invalid="ignore", divide="ignore"):
         line /= np.sqrt(_dot(line, line))
     apart = np.zeros(len(i), dtype=bool)
-    gap_vector = centre[:, i] - centre[:, j]
-    for u in (n0, frame[0][:, j], line, frame[1][:, i], frame[2][:, i]):
-        reach = [_dot(np.abs(np.einsum("kp,akp->ap", u, frame[:, :, x])), half[:, x])
-                 for x in (i, j)]
+    for u in (n0, sides[1][0][0], line, fi[1], fi[2]):
+        reach = [_dot(np.abs(np.einsum("kp,akp->ap", u, f)), h) for f, h in sides]
+        # the sign of the centres' difference does not matter here
         gap = np.abs(_dot(u, gap_vector))
         apart |= gap - reach[0] - reach[1] > eps
     return apart
