@@ -755,33 +755,34 @@ def _frames(normal, along):
     return np.stack([normal, along, _cross(normal, along)])
 
 
-def _separated(p, first, normal, along, box, i, j, eps):
+def _separated(p, runs, normal, extent, box, i, j, eps):
     """Which patch pairs (i, j) a plane separates by more than ``eps``, from
     boxes in each patch's own frame (its mean normal, then its first edge):
     planes across either's mean normal, across the first one's frame or
     across the line between their centres. ``p[corner][axis]`` are the
-    triangles' corners, ``along`` (3, T) each triangle's patch normal.
+    triangles' corners, ``runs`` (start, count) each patch's triangles among
+    them, ``extent`` (lo, hi) each patch's corners' projections onto its
+    normal.
 
     A first pass bounds each box across the normal by the patch's ordinary
     bounding box ``box`` (lo, hi); only the pairs it leaves get the exact
     extents from the corners (the normal's is exact from the start)."""
-    starts = first[:-1]
-    frame = _frames(normal, [p[1][k][starts] - p[0][k][starts] for k in range(3)])
+    start, count = runs
+    frame = _frames(normal, [p[1][k][start] - p[0][k][start] for k in range(3)])
     # the box across the normal contains the bounding box's projection
     centre, half = (box[0] + box[1]) / 2, (box[1] - box[0]) / 2
     mid = np.einsum("akp,kp->ap", frame, centre)
     reach = np.einsum("akp,kp->ap", np.abs(frame), half)
     lo, hi = mid - reach, mid + reach
-    lo[:1], hi[:1] = _extent(p, [along], starts)
+    lo[0], hi[0] = extent
     apart = _apart(frame, lo, hi, i, j, eps)
     rest = np.flatnonzero(~apart)
     if rest.size:
         used = np.unique(np.concatenate([i[rest], j[rest]]))
-        count = np.diff(first)[used]
-        rows = np.repeat(first[used], count) + _ranks(count)
-        corners = [[np.take(p[c][k], rows) for k in range(3)] for c in range(3)]
-        axes = [[np.repeat(frame[a, k, used], count) for k in range(3)] for a in (1, 2)]
-        lo[1:, used], hi[1:, used] = _extent(corners, axes, np.cumsum(count) - count)
+        for r0, r1, _, q, offsets in _corner_batches(p, start[used], count[used]):
+            u = used[r0:r1]
+            axes = [[np.repeat(frame[a, k, u], count[u]) for k in range(3)] for a in (1, 2)]
+            lo[1:, u], hi[1:, u] = _extent(q, axes, offsets)
         apart[rest] = _apart(frame, lo, hi, i[rest], j[rest], eps)
     return apart
 
@@ -822,24 +823,53 @@ def _apart(frame, lo, hi, i, j, eps):
     return apart
 
 
-def _run_boxes(p, starts, eps):
-    """Bounding boxes (lo, hi), (3, runs), grown by ``eps``, of the runs of
-    triangles (corners ``p[corner][axis]``) from ``starts``."""
-    lo = np.array([np.minimum.reduceat(np.minimum(np.minimum(p[0][k], p[1][k]), p[2][k]), starts)
-                   for k in range(3)])
-    hi = np.array([np.maximum.reduceat(np.maximum(np.maximum(p[0][k], p[1][k]), p[2][k]), starts)
-                   for k in range(3)])
-    return lo - eps, hi + eps
+def _corner_batches(p, start, count):
+    """The corners of runs of triangles, a batch of whole runs at a time:
+    yields ``(r0, r1, rows, q, offsets)`` for runs ``r0:r1`` (triangles
+    ``start[r]`` on, ``count[r]`` of them; never none), where ``rows`` (a
+    slice where they follow each other in ``p``) are their triangles one run
+    after another, ``q[corner][axis]`` those triangles' corners and
+    ``offsets`` where each run starts among them."""
+    first = np.concatenate([[0], np.cumsum(count)])
+    for r0, r1 in _batches(first):
+        n, offsets = count[r0:r1], first[r0:r1] - first[r0]
+        s = start[r0:r1]
+        if (s[1:] == s[:-1] + n[:-1]).all():
+            rows = slice(s[0], s[0] + first[r1] - first[r0])
+            q = [[x[rows] for x in c] for c in p]
+        else:
+            rows = np.repeat(s - offsets, n) + np.arange(first[r1] - first[r0])
+            q = [[np.take(x, rows) for x in c] for c in p]
+        yield r0, r1, rows, q, offsets
 
 
-def _mean_normals(cross, starts, count):
-    """Unit mean normal (3, runs) of the runs of triangles from ``starts``,
-    and it repeated for each of their triangles (a run without a mean
-    normal gets none: nothing is cleared with it)."""
-    normal = np.add.reduceat(cross, starts, axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        normal /= np.sqrt(_dot(normal, normal))
-    return normal, [np.repeat(n, count) for n in normal]
+def _measured(p, cross, runs, area2=None):
+    """Per run of triangles (``runs``: start, count), with corners
+    ``p[corner][axis]`` and normals ``cross`` (3, T): the bounding box (lo,
+    hi) (3, runs); the unit mean normal (3, runs) (a run without one gets
+    none: nothing is cleared with it); the least and greatest projections
+    (2, runs) of the corners onto it; and, given twice the areas ``area2``,
+    the least component along it of the triangles' unit normals (else None)."""
+    start, count = runs
+    lo, hi, normal = np.empty((3, 3, len(start)))
+    extent = np.empty((2, len(start)))
+    cone = None if area2 is None else np.empty(len(start))
+    for r0, r1, rows, q, offsets in _corner_batches(p, start, count):
+        for k in range(3):
+            x = q[0][k], q[1][k], q[2][k]
+            lo[k, r0:r1] = np.minimum.reduceat(np.minimum(np.minimum(x[0], x[1]), x[2]), offsets)
+            hi[k, r0:r1] = np.maximum.reduceat(np.maximum(np.maximum(x[0], x[1]), x[2]), offsets)
+        c = cross[:, rows]
+        n = np.add.reduceat(c, offsets, axis=1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            n /= np.sqrt(_dot(n, n))
+        normal[:, r0:r1] = n
+        along = [np.repeat(x, count[r0:r1]) for x in n]
+        extent[:, r0:r1] = np.concatenate(_extent(q, [along], offsets))
+        if area2 is not None:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                cone[r0:r1] = np.minimum.reduceat(_dot(c, along) / area2[rows], offsets)
+    return lo, hi, normal, extent, cone
 
 
 def _split(p, cross, i, j, runs, split, eps):
@@ -865,18 +895,15 @@ def _split(p, cross, i, j, runs, split, eps):
     r, across = _ranks(m), parts[b][pair]
     base = np.cumsum(parts) - parts
     si, sj = base[a][pair] + r // across, base[b][pair] + r % across
-    # the parts' triangles gathered one run after another
-    rows = np.repeat(sub_start, sub_count) + _ranks(sub_count)
-    q = [[np.take(p[c][x], rows) for x in range(3)] for c in range(3)]
-    offsets = np.cumsum(sub_count) - sub_count
-    lo, hi = _run_boxes(q, offsets, eps)
+    lo, hi, normal, extent, _ = _measured(p, cross, (sub_start, sub_count))
+    lo -= eps
+    hi += eps
     meet = np.ones(len(si), dtype=bool)
     for x in range(3):
         meet &= (lo[x, si] <= hi[x, sj]) & (lo[x, sj] <= hi[x, si])
     si, sj = si[meet], sj[meet]
     if len(si):
-        normal, along = _mean_normals(np.take(cross, rows, axis=1), offsets, sub_count)
-        keep = ~_separated(q, np.r_[offsets, len(rows)], normal, along, (lo, hi), si, sj, eps)
+        keep = ~_separated(p, (sub_start, sub_count), normal, extent, (lo, hi), si, sj, eps)
         si, sj = si[keep], sj[keep]
     return si, sj, (sub_start, sub_count, lo, hi), split[used][owner]
 
@@ -889,15 +916,12 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     count = np.diff(first)
     starts = first[:-1]
     p = corner_coordinates(vertices, tri) if corners is None else corners
-    lo, hi = _run_boxes(p, starts, 0.0)
+    cross, area2 = triangle_normals(p) if normals is None else normals
+    lo, hi, normal, extent, cone = _measured(p, cross, (starts, count), area2)
     size = float(np.max(hi.max(axis=1) - lo.min(axis=1)))
     eps = max(rel_tol, _NOISE) * size
     lo -= eps
     hi += eps
-    cross, area2 = triangle_normals(p) if normals is None else normals
-    normal, along = _mean_normals(cross, starts, count)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cone = np.minimum.reduceat(_dot(cross, along) / area2, starts)
     certified = _certified([np.ascontiguousarray(vertices[:, k]) for k in range(3)], patches,
                            normal, cone)
     table = _region_table(patches.region, patches.member, n_p, keep=certified)
@@ -906,7 +930,8 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     keep = np.flatnonzero(~shared.any(axis=(1, 2)))
     i, j = i[keep], j[keep]
     if len(i):
-        keep = np.flatnonzero(~_separated(p, first, normal, along, (lo, hi), i, j, eps))
+        keep = np.flatnonzero(~_separated(p, (starts, count), normal, extent, (lo, hi), i, j,
+                                          eps))
         i, j = i[keep], j[keep]
     # a patch in no certified region keeps all pairs within itself: it stays whole
     alone = np.flatnonzero(table[:, 0] < 0)
@@ -924,14 +949,17 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     lone = len(part_start) + np.arange(len(alone))
     # the triangles of each pair's runs that reach into the other's box
     own, other = np.concatenate([i, j, lone]), np.concatenate([j, i, lone])
-    rows = np.repeat(start[own], run_count[own]) + _ranks(run_count[own])
-    o = np.repeat(other, run_count[own])
-    reach = np.ones(len(rows), dtype=bool)
-    for k in range(3):
-        x = [np.take(p[c][k], rows) for c in range(3)]
-        reach &= (np.minimum(np.minimum(x[0], x[1]), x[2]) <= hi[k, o])
-        reach &= (np.maximum(np.maximum(x[0], x[1]), x[2]) >= lo[k, o])
-    rows = np.unique(rows[reach])
+    reaching = [np.empty(0, dtype=np.int64)]
+    for r0, r1, rows, q, _ in _corner_batches(p, start[own], run_count[own]):
+        o = np.repeat(other[r0:r1], run_count[own[r0:r1]])
+        reach = np.ones(len(o), dtype=bool)
+        for k in range(3):
+            x = q[0][k], q[1][k], q[2][k]
+            reach &= (np.minimum(np.minimum(x[0], x[1]), x[2]) <= hi[k, o])
+            reach &= (np.maximum(np.maximum(x[0], x[1]), x[2]) >= lo[k, o])
+        reach = np.flatnonzero(reach)
+        reaching.append(reach + rows.start if isinstance(rows, slice) else rows[reach])
+    rows = np.unique(np.concatenate(reaching))
     # runs are disjoint, so a triangle's run is the last one starting at or before it
     n_t = np.int64(len(tri))
     a, b = start[own], start[other]
