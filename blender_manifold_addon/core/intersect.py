@@ -82,11 +82,14 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, 
         rows, allowed, size = _unresolved(vertices, triangles, patches, rel_tol, corners,
                                           normals)
     geo = _Geometry(vertices, triangles, rel_tol, rows=rows, size=size)
+    if allowed is not None:
+        # each row's run looked up once, not once per candidate pair
+        allowed = allowed(geo.ids)
     found = []
     n_found = 0
     for i, j in _candidate_pairs(geo):
         if allowed is not None:
-            keep = np.flatnonzero(allowed(geo.ids[i], geo.ids[j]))
+            keep = np.flatnonzero(allowed(i, j))
             i, j = i[keep], j[keep]
         i, j = _narrow_phase(geo, i, j)
         if i.size:
@@ -824,12 +827,12 @@ def _apart(frame, lo, hi, i, j, eps):
 
 
 def _corner_batches(p, start, count):
-    """The corners of runs of triangles, a batch of whole runs at a time:
-    yields ``(r0, r1, rows, q, offsets)`` for runs ``r0:r1`` (triangles
-    ``start[r]`` on, ``count[r]`` of them; never none), where ``rows`` (a
-    slice where they follow each other in ``p``) are their triangles one run
-    after another, ``q[corner][axis]`` those triangles' corners and
-    ``offsets`` where each run starts among them."""
+    """Per-triangle arrays ``p[c][k]`` (such as corners) of runs of
+    triangles, a batch of whole runs at a time: yields ``(r0, r1, rows, q,
+    offsets)`` for runs ``r0:r1`` (triangles ``start[r]`` on, ``count[r]`` of
+    them; never none), where ``rows`` (a slice where they follow each other)
+    are their triangles one run after another, ``q[c][k]`` those triangles'
+    entries and ``offsets`` where each run starts among them."""
     first = np.concatenate([[0], np.cumsum(count)])
     for r0, r1 in _batches(first):
         n, offsets = count[r0:r1], first[r0:r1] - first[r0]
@@ -910,7 +913,8 @@ def _split(p, cross, i, j, runs, split, eps):
 
 def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     """What is left to test once certified regions and separated patch pairs
-    are cleared: (triangle rows, test of which of their pairs, model size)."""
+    are cleared: (triangle rows, test of which of their pairs given the ids of
+    the rows kept, model size)."""
     first = patches.first
     n_p = len(first) - 1
     count = np.diff(first)
@@ -949,16 +953,26 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     lone = len(part_start) + np.arange(len(alone))
     # the triangles of each pair's runs that reach into the other's box
     own, other = np.concatenate([i, j, lone]), np.concatenate([j, i, lone])
+    # each triangle's box once (a run pairs with several), in the order of
+    # the runs used, and which triangle it is
+    used, inv = np.unique(own, return_inverse=True)
+    n_used = run_count[used]
+    base = np.cumsum(n_used) - n_used
+    tri_box = np.empty((2, 3, int(n_used.sum())))
+    for r0, r1, _, q, offsets in _corner_batches(p, start[used], n_used):
+        t = slice(base[r0], base[r0] + int(n_used[r0:r1].sum()))
+        for k in range(3):
+            x = q[0][k], q[1][k], q[2][k]
+            np.minimum(np.minimum(x[0], x[1]), x[2], out=tri_box[0, k, t])
+            np.maximum(np.maximum(x[0], x[1]), x[2], out=tri_box[1, k, t])
+    tri_row = np.repeat(start[used] - base, n_used) + np.arange(tri_box.shape[2])
     reaching = [np.empty(0, dtype=np.int64)]
-    for r0, r1, rows, q, _ in _corner_batches(p, start[own], run_count[own]):
+    for r0, r1, boxes, b, _ in _corner_batches(tri_box, base[inv], run_count[own]):
         o = np.repeat(other[r0:r1], run_count[own[r0:r1]])
         reach = np.ones(len(o), dtype=bool)
         for k in range(3):
-            x = q[0][k], q[1][k], q[2][k]
-            reach &= (np.minimum(np.minimum(x[0], x[1]), x[2]) <= hi[k, o])
-            reach &= (np.maximum(np.maximum(x[0], x[1]), x[2]) >= lo[k, o])
-        reach = np.flatnonzero(reach)
-        reaching.append(reach + rows.start if isinstance(rows, slice) else rows[reach])
+            reach &= (b[0][k] <= hi[k, o]) & (b[1][k] >= lo[k, o])
+        reaching.append(tri_row[boxes][reach])
     rows = np.unique(np.concatenate(reaching))
     # runs are disjoint, so a triangle's run is the last one starting at or before it
     n_t = np.int64(len(tri))
@@ -966,9 +980,13 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     keys = np.unique(np.minimum(a, b) * n_t + np.maximum(a, b))
     run_starts = np.unique(a)
 
-    def allowed(a, b):
-        la = run_starts[np.searchsorted(run_starts, a, side="right") - 1]
-        lb = run_starts[np.searchsorted(run_starts, b, side="right") - 1]
-        return _contains(keys, np.minimum(la, lb) * n_t + np.maximum(la, lb))
+    def allowed(ids):
+        """The test of which pairs ``(i, j)`` of the triangles ``ids`` are left."""
+        run = run_starts[np.searchsorted(run_starts, ids, side="right") - 1]
+
+        def test(i, j):
+            a, b = run[i], run[j]
+            return _contains(keys, np.minimum(a, b) * n_t + np.maximum(a, b))
+        return test
 
     return rows, allowed, size
