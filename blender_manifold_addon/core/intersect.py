@@ -782,7 +782,7 @@ def _separated(p, runs, normal, extent, box, i, j, eps):
     rest = np.flatnonzero(~apart)
     if rest.size:
         used = np.unique(np.concatenate([i[rest], j[rest]]))
-        for r0, r1, _, q, offsets in _corner_batches(p, start[used], count[used]):
+        for r0, r1, _, q, offsets in _run_batches(p, start[used], count[used]):
             u = used[r0:r1]
             axes = [[np.repeat(frame[a, k, u], count[u]) for k in range(3)] for a in (1, 2)]
             lo[1:, u], hi[1:, u] = _extent(q, axes, offsets)
@@ -826,7 +826,7 @@ def _apart(frame, lo, hi, i, j, eps):
     return apart
 
 
-def _corner_batches(p, start, count):
+def _run_batches(p, start, count):
     """Per-triangle arrays ``p[c][k]`` (such as corners) of runs of
     triangles, a batch of whole runs at a time: yields ``(r0, r1, rows, q,
     offsets)`` for runs ``r0:r1`` (triangles ``start[r]`` on, ``count[r]`` of
@@ -857,7 +857,7 @@ def _measured(p, cross, runs, area2=None):
     lo, hi, normal = np.empty((3, 3, len(start)))
     extent = np.empty((2, len(start)))
     cone = None if area2 is None else np.empty(len(start))
-    for r0, r1, rows, q, offsets in _corner_batches(p, start, count):
+    for r0, r1, rows, q, offsets in _run_batches(p, start, count):
         for k in range(3):
             x = q[0][k], q[1][k], q[2][k]
             lo[k, r0:r1] = np.minimum.reduceat(np.minimum(np.minimum(x[0], x[1]), x[2]), offsets)
@@ -959,7 +959,7 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     n_used = run_count[used]
     base = np.cumsum(n_used) - n_used
     tri_box = np.empty((2, 3, int(n_used.sum())))
-    for r0, r1, _, q, offsets in _corner_batches(p, start[used], n_used):
+    for r0, r1, _, q, offsets in _run_batches(p, start[used], n_used):
         t = slice(base[r0], base[r0] + int(n_used[r0:r1].sum()))
         for k in range(3):
             x = q[0][k], q[1][k], q[2][k]
@@ -967,7 +967,7 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
             np.maximum(np.maximum(x[0], x[1]), x[2], out=tri_box[1, k, t])
     tri_row = np.repeat(start[used] - base, n_used) + np.arange(tri_box.shape[2])
     reaching = [np.empty(0, dtype=np.int64)]
-    for r0, r1, boxes, b, _ in _corner_batches(tri_box, base[inv], run_count[own]):
+    for r0, r1, boxes, b, _ in _run_batches(tri_box, base[inv], run_count[own]):
         o = np.repeat(other[r0:r1], run_count[own[r0:r1]])
         reach = np.ones(len(o), dtype=bool)
         for k in range(3):
