@@ -46,8 +46,9 @@ REL_TOL = 1e-9
 # Triangles spanning more grid cells than this move to a coarser level (if
 # there are enough of them to be worth it).
 _MAX_CELLS = 64
-# Raw grid pairs handled at once: each chunk's arrays (a few MB) stay in
-# cache, and memory is bounded by the per-triangle arrays whatever the mesh.
+# Raw grid pairs (and triangles or edges of the patch tests) handled at once:
+# each chunk's arrays (a few MB) stay in cache, and memory is bounded by the
+# per-triangle arrays whatever the mesh.
 _CHUNK = 1 << 16
 # Relative size of rounding noise in the distances: no tolerance goes below.
 _NOISE = 64 * np.finfo(float).eps
@@ -741,11 +742,11 @@ def _certified(xyz, patches, normal, cone):
     return ok & (np.abs(total - 2 * np.pi) < np.pi) & (count > 0)
 
 
-def _batches(first, size=_CHUNK):
+def _batches(first):
     """Consecutive ranges ``(r0, r1)`` of the runs of items ``first[r]`` to
-    ``first[r + 1]``, of about ``size`` items each (at least one run)."""
-    # the run holding every size-th item starts a batch
-    held = np.searchsorted(first, np.arange(first[0], first[-1], size), side="right") - 1
+    ``first[r + 1]``, of about ``_CHUNK`` items each (at least one run)."""
+    # the run holding every _CHUNK-th item starts a batch
+    held = np.searchsorted(first, np.arange(first[0], first[-1], _CHUNK), side="right") - 1
     bounds = np.unique(np.concatenate([[0], held, [len(first) - 1]])).tolist()
     return list(zip(bounds[:-1], bounds[1:]))
 

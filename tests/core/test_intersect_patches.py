@@ -267,3 +267,23 @@ def test_quartered_patches_report_exactly_what_the_plain_test_reports(monkeypatc
     assert len(plain)
     fast = self_intersections(mesh.vertices, mesh.triangles(), patches=solid_patches(result, 3))
     assert np.array_equal(fast, plain)
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 100])
+def test_patch_tests_in_small_batches_report_the_same_pairs(monkeypatch, chunk):
+    # the patch tests work a batch of whole runs (patches, parts, regions'
+    # boundaries) at a time: batches of one run, of a few runs, and runs
+    # larger than a batch must all clear and keep exactly the same
+    result = build(spiral_strip(gap=0.08), 2, 0.1, check=False)
+    mesh = result.solid.mesh
+    groups = solid_patches(result, 2)
+    whole = self_intersections(mesh.vertices, mesh.triangles(), patches=groups)
+    assert len(whole)
+    rows = intersect._unresolved(*intersect._validated(mesh.vertices, mesh.triangles()), groups,
+                                 intersect.REL_TOL)[0]
+    assert 0 < len(rows) < len(mesh.triangles())
+    monkeypatch.setattr(intersect, "_CHUNK", chunk)
+    assert np.array_equal(self_intersections(mesh.vertices, mesh.triangles(), patches=groups),
+                          whole)
+    assert np.array_equal(intersect._unresolved(
+        *intersect._validated(mesh.vertices, mesh.triangles()), groups, intersect.REL_TOL)[0], rows)
