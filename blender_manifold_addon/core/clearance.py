@@ -30,7 +30,8 @@ cells of the wall they start from (nothing there looks back at them):
   and the spacing (``min_bore``/10) bounds the accuracy of curved walls.
 
 The work is bounded: beyond ``MAX_SAMPLES`` the spacing grows until they
-fit, and a warning says how coarse it got; the bores' grid grows its cells
+fit (or, for a mesh of more than half as many triangles, until there are
+two samples per triangle), and a warning says how coarse it got; the bores' grid grows its cells
 beyond ``MAX_CELLS``. What that needs is estimated before anything is
 sampled, and a check that would need more memory than is free is refused
 with the numbers (``budget.BudgetError``)."""
@@ -79,11 +80,10 @@ def _corner_first(p: np.ndarray) -> np.ndarray:
     return p[np.arange(len(p))[:, None], (first[:, None] + np.arange(3)) % 3]
 
 
-def _cuts(p: np.ndarray, spacing: float) -> np.ndarray:
-    """Cuts along the first corner's two edges: cells of the grid they make
-    are no wider than ``spacing`` (m, 2)."""
-    edges = np.linalg.norm(p[:, 1:] - p[:, :1], axis=2)
-    return np.maximum(1, np.ceil(np.sqrt(2) * edges / spacing)).astype(np.int64)
+def _cuts(widths: np.ndarray, spacing: float) -> np.ndarray:
+    """Cuts along the first corner's two edges, ``widths`` (m, 2) being √2 times
+    their lengths: cells of the grid they make are no wider than ``spacing`` (m, 2)."""
+    return np.maximum(1, np.ceil(widths / spacing)).astype(np.int64)
 
 
 def _grid(k1: int, k2: int) -> np.ndarray:
@@ -118,12 +118,18 @@ def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
     """Samples at most about ``spacing`` apart (coarser if more than
     ``max_samples``): per triangle the cell centres of a grid along the two
     edges at its squarest corner, so a sliver gets a row, not a square.
+    Every triangle keeps a sample, so a mesh of more than ``max_samples / 2``
+    triangles may have twice as many samples as triangles (a budget of one
+    per triangle would leave only the widest triangle's spacing, too coarse
+    for the rest).
     ``memory`` bounds the bytes the check may use (``check_memory``)."""
     p = _corner_first(vertices[triangles])
-    cuts = _cuts(p, spacing)
-    while _count(cuts) > max_samples:
-        spacing *= 1.05 * np.sqrt(_count(cuts) / max_samples)
-        cuts = _cuts(p, spacing)
+    widths = np.sqrt(2) * np.linalg.norm(p[:, 1:] - p[:, :1], axis=2)
+    most = max(max_samples, 2 * len(p))
+    cuts = _cuts(widths, spacing)
+    while _count(cuts) > most:
+        spacing *= 1.05 * np.sqrt(_count(cuts) / most)
+        cuts = _cuts(widths, spacing)
     check_memory(_count(cuts), spacing, memory)
     pairs, which = np.unique(cuts, axis=0, return_inverse=True)
     which = which.ravel()

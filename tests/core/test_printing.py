@@ -247,6 +247,17 @@ def test_sampling_beyond_the_budget_gets_coarser_and_says_so():
     assert {f.check for f in report.findings if "sampled every" in f.message} == {"gap", "bore"}
 
 
+def test_a_mesh_of_more_triangles_than_the_budget_gets_two_samples_a_triangle():
+    """(The spacing used to grow without end: at one sample per triangle the
+    count no longer falls below a budget smaller than that.)"""
+    v, t = box((0, 0, 0), (40, 40, 40))
+    s = surface_samples(v, t, 0.5, max_samples=len(t) // 2)
+    assert set(s.face) == set(range(len(t))) and len(s.points) <= 2 * len(t)
+    assert s.spacing > 0.5
+    _, report = check_print(v, t, max_samples=len(t) // 2)
+    assert {f.check for f in report.findings if "sampled every" in f.message} == {"gap", "bore"}
+
+
 def test_print_checks_beyond_the_memory_budget_are_refused_with_the_numbers():
     v, t = box((0, 0, 0), (40, 40, 40))
     n = len(surface_samples(v, t, 0.25).points)  # the gap check's, at half the 0.5 mm gap
