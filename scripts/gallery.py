@@ -59,9 +59,7 @@ def mm(value):
 
 
 def print_cells(entry):
-    p = entry.get("print")
-    if p is None:
-        return "| | | | "
+    p = entry["print"]
     return (f"| {turn(p['pose'])} | {p['support_area_mm2']:.0f} | {mm(p['min_gap_mm'])} "
             f"| {mm(p['min_bore_mm'])} ")
 
@@ -134,8 +132,7 @@ def section(record):
               "the automatic pose (the turn from the model; the least support among the "
               "stable candidates), the support area under its overhangs, and the narrowest "
               "gap between walls and the narrowest passage (bore) within the checks' reach "
-              "(twice the minimum gap, twice the minimum bore); blank for an example not "
-              "rebuilt since these columns came.", END]
+              "(twice the minimum gap, twice the minimum bore).", END]
     return "\n".join(lines)
 
 

@@ -38,13 +38,11 @@ def test_readme_gallery_is_the_generated_section():
 
 
 def test_the_recorded_print_checks_give_pose_support_gap_and_bore():
-    """Every example the gallery builds runs the print checks; examples not
-    rebuilt since they were added keep their earlier record, without them.
-    (That they agree with a fresh build is tested with bpy, in
-    tests/blender/test_gallery_record.py.)"""
-    printed = [e for e in recorded() if "print" in e]
-    assert printed
-    for entry in printed:
+    """Every recorded example has the print checks of its gallery build (the
+    automatic pose, support area, narrowest gap and bore). (That they agree
+    with a fresh build is tested with bpy, in tests/blender/test_gallery_record.py.)"""
+    for entry in recorded():
+        assert "print" in entry, f"{entry['name']}: no print checks recorded (rebuild it)"
         p = entry["print"]
         assert set(gallery.PRINT_FIELDS) == set(p), entry["name"]
         assert p["pose_mode"] == gallery.PRINT_POSE, entry["name"]

@@ -34,7 +34,7 @@ def test_the_recorded_print_checks_are_those_of_a_fresh_build():
     import pytest
 
     record = json.loads((ROOT / "docs/gallery/gallery.json").read_text())
-    entry = min((e for e in record if e["name"] in examples.available() and "print" in e),
+    entry = min((e for e in record if e["name"] in examples.available()),
                 key=lambda e: e["solid"]["faces"])
     run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", entry["name"],
                           "--levels", str(entry["levels"]), "--json", "--quiet",
