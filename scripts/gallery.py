@@ -51,7 +51,7 @@ def turn(rotation):
     else:
         axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
     axis = axis / np.linalg.norm(axis)
-    return f"{angle:.0f}° about ({', '.join(f'{c:.2f}' for c in axis + 0.0)})"
+    return f"{angle:.0f}° about ({', '.join(f'{round(c, 2) + 0.0:.2f}' for c in axis)})"
 
 
 def mm(value):

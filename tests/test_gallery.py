@@ -51,3 +51,14 @@ def test_the_recorded_print_checks_give_pose_support_gap_and_bore():
         assert p["support_area_mm2"] >= 0 and len(p["size_mm"]) == 3, entry["name"]
         for key in ("min_gap_mm", "min_bore_mm"):
             assert p[key] is None or p[key] > 0, (entry["name"], key)
+
+
+def test_a_turn_is_said_in_degrees_about_an_axis_without_minus_zero():
+    """A turn about z, the axis a hair off it: (0.00, 0.00, 1.00), never -0.00."""
+    axis = np.array([-1e-4, 0.0, 1.0]) / np.linalg.norm([-1e-4, 0.0, 1.0])
+    k = -np.cross(np.eye(3), axis).T  # k @ v = axis × v
+    quarter = np.eye(3) + k + k @ k
+    half = 2 * np.outer(axis, axis) - np.eye(3)
+    assert gallery.turn(quarter) == "90° about (0.00, 0.00, 1.00)"
+    assert gallery.turn(half) == "180° about (0.00, 0.00, 1.00)"
+    assert gallery.turn(np.eye(3)) == "as modelled"
