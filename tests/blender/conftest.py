@@ -120,3 +120,30 @@ def no_errors_printed(capfd):
     if found:
         pytest.fail(f"the test printed {' and '.join(map(repr, found))}:\n{printed.text}",
                     pytrace=False)
+
+
+# ---------------------------------------------------------------- the end of the run
+
+#: Blender 4.2's bpy module, in a pytest run where hypothesis ran while the add-on was
+#: enabled, often segfaults after the last test (exit 139, every test passed): its
+#: exit stops freeing Blender's own interface classes part-way, and the C++ destructors
+#: of its space types free the rest after Python has ended (``bpy_class_free`` in
+#: ``~SpaceType``). In probe runs neither hypothesis without the add-on nor the add-on
+#: without hypothesis ever did it, both together half the time; 4.5 and later never do. The add-on's own exits are tested where a user
+#: meets them, in subprocesses that must exit 0 (the batch, the install probe), so on
+#: 4.2 this process ends with pytest's status once pytest has written its report.
+EXITS_BEFORE_BLENDER = bpy.app.version < (4, 3)
+EXIT_STATUS = pytest.StashKey[int]()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    session.config.stash[EXIT_STATUS] = int(exitstatus)
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_unconfigure(config):
+    if EXITS_BEFORE_BLENDER and EXIT_STATUS in config.stash:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        shutil.rmtree(USER_RESOURCES, ignore_errors=True)  # atexit does not run
+        os._exit(config.stash[EXIT_STATUS])
