@@ -26,7 +26,6 @@ live_rebuild.md beside this script.
 
 import argparse
 import math
-import os
 import platform
 import statistics
 import sys
@@ -53,6 +52,7 @@ from blender_manifold_addon.core.thicken import patches  # noqa: E402
 from blender_manifold_addon.core.topology import orientation_flips  # noqa: E402
 from blender_manifold_addon.core.validate import validate  # noqa: E402
 from blender_manifold_addon.generators import KINDS  # noqa: E402
+from machine import load_text, state  # noqa: E402  (beside this script)
 
 FUNNELS = 8
 RING_RADIUS = 3.0
@@ -217,7 +217,7 @@ def main():
     ap.add_argument("--levels", type=int, nargs="+", default=[2, 3])
     ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args()
-    start = machine()
+    start = state()
     bpy.ops.wm.read_homefile(use_empty=True)
     coll, changed = ring_sculpture()
     ours = Ours(coll, changed)
@@ -228,15 +228,7 @@ def main():
         rows.append(row)
         print(" ".join(f"{k}={v:.1f}" if isinstance(v, float) else f"{k}={v}"
                        for k, v in row.items()), flush=True)
-    write_results(rows, args, start, machine())
-
-
-def machine():
-    return {"cores": os.cpu_count(), "load": os.getloadavg()}
-
-
-def _load(m):
-    return " / ".join(f"{x:.1f}" for x in m["load"])
+    write_results(rows, args, start, state())
 
 
 def write_results(rows, args, start, end):
@@ -247,10 +239,8 @@ def write_results(rows, args, start, end):
         f"{start['cores']} cores, {platform.python_implementation()} "
         f"{platform.python_version()}, bpy {bpy.app.version_string}, median of "
         f"{args.repeat} runs.",
-        f"Load average (1 / 5 / 15 min) at the start {_load(start)}, at the end "
-        f"{_load(end)}: the machine was shared with other engineers' test runs, so absolute "
-        "times are inflated and noisy; each ratio compares the two sides measured in the "
-        "same run, interleaved, under the same load.",
+        load_text(start, end, "each ratio compares the two sides measured in the same run, "
+                              "interleaved, under the same load"),
         "Rerun: `.venv/bin/python benchmarks/live_rebuild.py`.",
         "",
         f"A ring of {FUNNELS} funnels ({FUNNEL['segments']} × {FUNNEL['rings']} quads each), "

@@ -29,7 +29,6 @@ sides. Results are printed and written to pipeline_vs_blender.md beside this scr
 
 import argparse
 import json
-import os
 import platform
 import resource
 import statistics
@@ -41,6 +40,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
+
+from machine import load_text, state  # noqa: E402  (beside this script)
 
 #: of the torus and the band; the cluster sets its own
 CASE_THICKNESS = THICKNESS = 0.05
@@ -196,11 +197,6 @@ def median_runs(runner, levels, repeat, cold=False):
         "faces": runs[0]["faces"], "valid": runs[0]["valid"]}
 
 
-def machine():
-    """Cores and load at the start: the machine may be shared."""
-    return {"cores": os.cpu_count(), "load": os.getloadavg()}
-
-
 def cluster_mesh():
     """The control mesh of the 24-disk Dyck cluster, as its sculpture gathers it."""
     import bpy
@@ -246,7 +242,7 @@ def main():
     if args.one:
         one(args.one[0], args.one[1], int(args.one[2]))
         return
-    start = machine()
+    start = state()
     rows = []
     for case in ("torus", "moebius"):
         ours, blender = Ours(case), Blender(case)
@@ -285,11 +281,7 @@ def main():
     if cluster:
         print(json.dumps({k: round(v, 2) if isinstance(v, float) else v
                           for k, v in cluster.items()}), flush=True)
-    write_results(rows, cluster, args, start, machine())
-
-
-def _load(m):
-    return " / ".join(f"{x:.1f}" for x in m["load"])
+    write_results(rows, cluster, args, start, state())
 
 
 def write_results(rows, cluster, args, start, end):
@@ -300,10 +292,8 @@ def write_results(rows, cluster, args, start, end):
         f"{start['cores']} cores, {platform.python_implementation()} "
         f"{platform.python_version()}, median of {args.repeat} runs (half that at level 4); "
         f"thickness {CASE_THICKNESS} (the cluster: its own, 2 mm at 14 mm per unit).",
-        f"Load average (1 / 5 / 15 min) at the start {_load(start)}, at the end "
-        f"{_load(end)}: the machine was shared with other engineers' test runs, so absolute "
-        "times are inflated and noisy; each ratio compares the two sides measured in the "
-        "same run, under the same load.",
+        load_text(start, end, "each ratio compares the two sides measured in the same run, "
+                              "under the same load"),
         "Rerun: `.venv/bin/python benchmarks/pipeline_vs_blender.py`.",
         "",
         "*build* = validate + subdivide + thicken + the write into a Blender mesh (only the "

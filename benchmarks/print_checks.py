@@ -38,6 +38,7 @@ from blender_manifold_addon.core.io import read_stl  # noqa: E402
 from blender_manifold_addon.core.overhang import face_frames  # noqa: E402
 from blender_manifold_addon.core.printer import PrinterSettings  # noqa: E402
 from blender_manifold_addon.core.printing import check_print  # noqa: E402
+from machine import load_text, state  # noqa: E402  (beside this script)
 
 
 def built(name, folder):
@@ -91,7 +92,7 @@ def main(argv=None):
     import bpy  # noqa: F401  (mathutils comes with it)
 
     settings = PrinterSettings()
-    load_start = os.getloadavg()
+    start = state()
     rows = []
     with tempfile.TemporaryDirectory() as folder:
         for name in args.names:
@@ -113,23 +114,21 @@ def main(argv=None):
                          "min_bore": report.bores.narrowest})
             print({k: (round(x[0], 2), round(x[1], 2)) if isinstance(x, tuple) else x
                    for k, x in rows[-1].items()}, flush=True)
-    write(rows, args.repeat, load_start, os.getloadavg())
+    write(rows, args.repeat, start, state())
 
 
 def fmt(x):
     return "none within reach" if x is None else f"{x:.2f}"
 
 
-def write(rows, repeat, load_start, load_end):
+def write(rows, repeat, start, end):
     lines = ["# Print checks: ours against Blender's BVH ray casts", "",
              f"Measured {time.strftime('%Y-%m-%d %H:%M', time.gmtime())} UTC on "
              f"{platform.machine()}, {os.cpu_count()} cores, CPython "
              f"{platform.python_version()}, bpy {__import__('bpy').app.version_string}, "
-             f"median of {repeat} runs. Load average (1 / 5 / 15 min) at the start "
-             f"{' / '.join(f'{x:.1f}' for x in load_start)}, at the end "
-             f"{' / '.join(f'{x:.1f}' for x in load_end)}: the machine was shared, so "
-             f"wall-clock times are inflated and noisy; CPU seconds are this process's own. "
-             f"Rerun: `.venv/bin/python benchmarks/print_checks.py`.", "",
+             f"median of {repeat} runs. "
+             + load_text(start, end, "CPU seconds are this process's own")
+             + " Rerun: `.venv/bin/python benchmarks/print_checks.py`.", "",
              "Each example as built at its gallery level, in millimetres, default printer "
              "settings. *all checks* = `check_print` with the automatic pose; *gaps*, "
              "*bores* = those checks alone (samples every min_gap/2 and min_bore/10); "
