@@ -125,7 +125,12 @@ def dirty_sculptures(objects, collections=()):
         s = sculpture.settings(coll)
         feature_names = {o.name for o in sculpture.feature_objects(coll)}
         if not feature_names:
-            continue  # nothing to build yet: a fresh sculpture must not show an error
+            # nothing to build: a fresh sculpture must not show an error, and a built
+            # one whose features are all gone keeps its result, out of date
+            if s.built_from and sculpture.fingerprint(coll) != s.built_from:
+                _changed.add(coll.session_uid)
+                _built.pop(coll.session_uid, None)
+            continue
         touched = coll.name in collections or (s.connector is not None
                                                and s.connector.name in objects)
         if sculpture.connector_in_edit_mode(coll):

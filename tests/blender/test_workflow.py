@@ -236,20 +236,22 @@ def test_the_checks_panel_claims_printable_only_for_what_was_checked(mods, live)
     assert "From an earlier build: the last one failed" in failed
 
 
-@pytest.mark.parametrize("deleted", ["feature", "connector"])
+@pytest.mark.parametrize("deleted", ["feature", "connector", "every feature"])
 def test_deleting_a_built_sculptures_object_ends_its_printable_claim(mods, live, deleted):
     """Delete (X) after Build: the depsgraph update that follows (the event loop
     runs it before the panels redraw) marks the sculpture changed, so the panel
-    no longer calls the old result printable."""
+    no longer calls the old result printable, also when no feature is left."""
     sculpture = mods[0]
     ui = load("ui")
     coll, low, _ = built(mods)
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     assert texts(draw(ui.VIEW3D_PT_manifold_checks))[:2] == ["Printable", "Yes"]
-    select(low if deleted == "feature" else sculpture.settings(coll).connector)
+    gone = {"feature": [low], "connector": [sculpture.settings(coll).connector],
+            "every feature": sculpture.feature_objects(coll)}[deleted]
+    select(*gone)
     assert bpy.ops.object.delete() == {"FINISHED"}
     bpy.context.view_layer.update()
-    select(sculpture.feature_objects(coll)[0])
+    select(sculpture.result_of(coll))
     shown = texts(draw(ui.VIEW3D_PT_manifold_checks))
     assert shown[0].startswith("Changed since this build") and "Yes" not in shown
 
