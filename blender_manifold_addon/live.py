@@ -107,6 +107,13 @@ def changed_since_build(collection):
     return collection.session_uid in _changed
 
 
+def out_of_date(collection):
+    """Whether the sculpture is not what its result was built from (in Edit Mode
+    the connector's mesh data lags its edit: taken as changed)."""
+    return sculpture.connector_in_edit_mode(collection) \
+        or sculpture.fingerprint(collection) != sculpture.settings(collection).built_from
+
+
 def dirty_sculptures(objects, collections=()):
     """The live sculptures to rebuild after an update of the objects named in
     ``objects`` (their geometry or transform) and the collections named in
@@ -127,7 +134,7 @@ def dirty_sculptures(objects, collections=()):
         if not feature_names:
             # nothing to build: a fresh sculpture must not show an error, and a built
             # one whose features are all gone keeps its result, out of date
-            if s.built_from and sculpture.fingerprint(coll) != s.built_from:
+            if s.built_from and out_of_date(coll):
                 _changed.add(coll.session_uid)
                 _built.pop(coll.session_uid, None)
             continue
@@ -330,9 +337,8 @@ def on_load(*_):
     sculpture.forget_plans()
     _forget_checks()  # of the file before; a running one finishes unread
     for coll in bpy.data.collections:
-        if sculpture.is_sculpture(coll) and sculpture.settings(coll).last_report and (
-                sculpture.connector_in_edit_mode(coll)
-                or sculpture.fingerprint(coll) != sculpture.settings(coll).built_from):
+        if sculpture.is_sculpture(coll) and sculpture.settings(coll).last_report \
+                and out_of_date(coll):
             _changed.add(coll.session_uid)
 
 

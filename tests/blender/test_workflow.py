@@ -256,6 +256,22 @@ def test_deleting_a_built_sculptures_object_ends_its_printable_claim(mods, live,
     assert shown[0].startswith("Changed since this build") and "Yes" not in shown
 
 
+def test_a_sculpture_without_features_takes_its_connector_into_edit_mode_quietly(mods, live):
+    """Every feature deleted, then the connector edited: the depsgraph handler
+    reads no edit-mode mesh data (it has none to read) and prints nothing."""
+    sculpture = mods[0]
+    coll, _, _ = built(mods)
+    select(*sculpture.feature_objects(coll))
+    assert bpy.ops.object.delete() == {"FINISHED"}
+    bm = edit(sculpture.settings(coll).connector)
+    bm.verts.ensure_lookup_table()
+    bm.verts[0].co.z += 0.1
+    bmesh.update_edit_mesh(sculpture.settings(coll).connector.data)
+    bpy.context.view_layer.update()
+    assert load("live").changed_since_build(coll)
+    bpy.ops.object.mode_set(mode="OBJECT")
+
+
 # ---------------------------------------------------------------- 6, 10: modes, membership
 
 def test_adding_a_feature_from_edit_mode_leaves_edit_mode_first(mods):
