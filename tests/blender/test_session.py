@@ -12,7 +12,8 @@ step that
 - no object is in Edit Mode while the context is in Object Mode.
 
 Objects are picked by name each step: a reload makes every reference stale.
-``MANIFOLD_SESSION_EXAMPLES`` runs more sessions than the default.
+The same 100 sessions every run (derandomized; 25 missed two bugs that other seeds
+found at once); ``MANIFOLD_SESSION_EXAMPLES`` sets another count.
 """
 
 import os
@@ -304,7 +305,7 @@ class Session(RuleBasedStateMachine):
 
 def test_a_random_session_never_breaks(empty_scene, no_errors_printed, tmp_path):
     Session.printed, Session.folder = no_errors_printed, str(tmp_path)
-    examples = int(os.environ.get("MANIFOLD_SESSION_EXAMPLES", "25"))
+    examples = int(os.environ.get("MANIFOLD_SESSION_EXAMPLES", "100"))
     run_state_machine_as_test(Session, settings=settings(
         max_examples=examples, stateful_step_count=40, deadline=None, derandomize=True,
         suppress_health_check=list(HealthCheck), database=None))
