@@ -129,9 +129,10 @@ def no_errors_printed(capfd):
 #: exit stops freeing Blender's own interface classes part-way, and the C++ destructors
 #: of its space types free the rest after Python has ended (``bpy_class_free`` in
 #: ``~SpaceType``). In probe runs neither hypothesis without the add-on nor the add-on
-#: without hypothesis ever did it, both together half the time; 4.5 and later never do. The add-on's own exits are tested where a user
-#: meets them, in subprocesses that must exit 0 (the batch, the install probe), so on
-#: 4.2 this process ends with pytest's status once pytest has written its report.
+#: without hypothesis ever did it, both together half the time; 4.5 and later never
+#: do. The add-on's own exits are tested where a user meets them, in subprocesses that
+#: must exit 0 (the batch, the install probe), so on 4.2 this process ends with
+#: pytest's status once pytest has written its report.
 EXITS_BEFORE_BLENDER = bpy.app.version < (4, 3)
 EXIT_STATUS = pytest.StashKey[int]()
 
