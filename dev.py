@@ -36,10 +36,11 @@ BLENDERS = {
     "5.3": (ROOT / ".venv-blender53", ROOT / "requirements-blender53.txt", "3.13"),
 }
 MAIN = BLENDERS["5.0"]
-# On 4.5 and 5.0, between the full runs on 4.2, 5.2 and 5.3: installing the zip, the
+# On 5.0, between the full runs on 4.2, 4.5, 5.2 and 5.3: installing the zip, the
 # compatibility layer, every feature kind built, a random artist's session, and one example.
 SMOKE = ["tests/blender/test_install.py", "tests/blender/test_registration.py",
          "tests/blender/test_node_inputs.py", "tests/blender/test_features.py",
+         "tests/blender/test_session.py",
          "tests/blender/test_examples.py::test_example_builds_a_valid_solid_with_the_topology_of_its_construction"
          "[dyck_ring_5]"]
 DIST = ROOT / "dist"
@@ -144,9 +145,8 @@ def cmd_test(args):
     # longest first, so that the runs share the cores evenly
     runs = [
         *((f"integration tests on Blender {name}", python[name], ["tests/blender"])
-          for name in ("4.2 LTS", "5.2 LTS", "5.3")),
-        *((f"install, feature and example tests on Blender {name}", python[name], SMOKE)
-          for name in ("4.5 LTS", "5.0")),
+          for name in ("4.2 LTS", "4.5 LTS", "5.2 LTS", "5.3")),
+        ("install, feature, session and example tests on Blender 5.0", python["5.0"], SMOKE),
         ("core and package tests on numpy 1.26 (no Blender needed)", python["5.0"], core),
         ("core and package tests on Python 3.13 and numpy 2", python["5.3"], core),
     ]

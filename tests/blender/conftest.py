@@ -124,16 +124,18 @@ def no_errors_printed(capfd):
 
 # ---------------------------------------------------------------- the end of the run
 
-#: Blender 4.2's bpy module, in a pytest run where hypothesis ran while the add-on was
-#: enabled, often segfaults after the last test (exit 139, every test passed): its
-#: exit stops freeing Blender's own interface classes part-way, and the C++ destructors
-#: of its space types free the rest after Python has ended (``bpy_class_free`` in
-#: ``~SpaceType``). In probe runs neither hypothesis without the add-on nor the add-on
-#: without hypothesis ever did it, both together half the time; 4.5 and later never
-#: do. The add-on's own exits are tested where a user meets them, in subprocesses that
-#: must exit 0 (the batch, the install probe), so on 4.2 this process ends with
-#: pytest's status once pytest has written its report.
-EXITS_BEFORE_BLENDER = bpy.app.version < (4, 3)
+#: Two Blenders' bpy modules do not end a long pytest run on their own, every test
+#: passed: 4.2's, where hypothesis ran while the add-on was enabled, often segfaults
+#: (exit 139): its exit stops freeing Blender's own interface classes part-way, and the
+#: C++ destructors of its space types free the rest after Python has ended
+#: (``bpy_class_free`` in ``~SpaceType``; in probe runs neither hypothesis without the
+#: add-on nor the add-on without hypothesis did it, both together half the time); 4.5's
+#: hangs in the destructor of a global state whose "delayed close" thread still waits on
+#: it. The full runs on 5.2 and 5.3 exit cleanly. The add-on's own exits are tested
+#: where a user meets them, in subprocesses that must exit 0 (the batch, the install
+#: probe), so on those two this process ends with pytest's status once pytest has
+#: written its report.
+EXITS_BEFORE_BLENDER = bpy.app.version[:2] in {(4, 2), (4, 5)}
 EXIT_STATUS = pytest.StashKey[int]()
 
 
