@@ -247,6 +247,39 @@ def float32_problem(points, thickness, say=Wording()):
             f"{say.length(thickness)}: move the model nearer the origin")
 
 
+def wall_size_problem(positions, thickness, say=Wording()):
+    """Why a wall of ``thickness`` cannot be built around the surface at
+    ``positions``, or None: one at least as thick as the model is wide has
+    offsets that swallow the model's own shape (its points collapse and
+    overlap), whatever the other checks make of it."""
+    extent = float(np.ptp(positions, axis=0).max()) if len(positions) else 0.0
+    if thickness < extent:
+        return None
+    return (f"the wall, {say.length(thickness)} thick, is as thick as the whole model is "
+            f"wide ({say.length(extent)}): scale the model up or make the wall thinner")
+
+
+def coinciding_points_problem(points):
+    """Why the solid's points, as float32 writes them, are not the solid
+    checked, or None: two distinct points that round to the same float32
+    point are one point in an STL, which has no indices, so the faces the
+    checks proved closed are not the file's."""
+    p32 = np.ascontiguousarray(points, dtype=np.float32) + np.float32(0.0)  # -0.0 is 0.0
+    bits = p32.view(np.uint32).astype(np.uint64)
+    key = (bits[:, 0] << np.uint64(32) | bits[:, 1]) ^ (bits[:, 2] * np.uint64(0x9E3779B97F4A7C15))
+    order = np.argsort(key)
+    same = np.flatnonzero(key[order][1:] == key[order][:-1])
+    if not len(same):
+        return None
+    a, b = order[same], order[same + 1]
+    clash = int(np.count_nonzero((p32[a] == p32[b]).all(axis=1)))
+    if not clash:
+        return None
+    return (f"{clash} points of the solid fall on another point as float32 (the precision of "
+            f"STL), so the file would not be the solid checked: the wall is too thick or the "
+            f"model too small for it")
+
+
 def shell_labels(solid, surface, topology, expected):
     """Shell of every solid face, as the construction made them: one per
     surface component, two (outer and inner) for a closed two-sided one.
@@ -338,6 +371,9 @@ class SlowChecks:
                             "(pip install manifold3d)")
         elif status != "NoError":
             problems.append(f"manifold3d rejects the solid: {status}")
+        coinciding = coinciding_points_problem(mesh.vertices)
+        if coinciding:
+            problems.append(coinciding)
         inter = {"count": None, "pairs": []}
         bad = np.zeros(0, np.int64)
         if self.intersections:
@@ -385,9 +421,10 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
                          lambda: [watertight_problem(mesh)])[0]
     if closed:
         problems.append(closed)
-    precision = float32_problem(mesh.vertices, solid.thickness, say)
-    if precision:
-        problems.append(precision)
+    for problem in (wall_size_problem(positions, solid.thickness, say),
+                    float32_problem(mesh.vertices, solid.thickness, say)):
+        if problem:
+            problems.append(problem)
 
     shells = []
     expected = expected_shells(topology)

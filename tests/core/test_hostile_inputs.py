@@ -56,6 +56,34 @@ def test_a_thin_wall_on_the_same_sphere_is_valid(tmp_path):
     assert run.returncode == 0, run.stderr
 
 
+@pytest.mark.parametrize("scale", [1e-8, 1e-30])
+def test_a_model_smaller_than_its_wall_is_refused_and_nothing_written(tmp_path, scale):
+    """Found by the CLI fuzz test: a disk with holes of 1e-8 or 1e-30 units under the
+    default wall of 2 passed every check, yet its STL, welded by position, was no
+    closed solid (its offset points collapsed onto each other)."""
+    disk = surfaces.disk_with_bands((), holes=(0,)).mesh
+    tiny = PolyMesh(disk.vertices * scale, disk.corner_verts, disk.face_offsets)
+    run = built(tmp_path, tiny, "--levels", 0, "--no-intersections")
+    assert run.returncode == 1, run.stderr
+    assert any("as thick as the whole model" in line for line in run.stderr.splitlines()
+               if line.startswith("check failed:")), run.stderr
+    assert not (tmp_path / "out.stl").exists()
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2 ** 32 - 1), st.integers(2, 200), st.booleans())
+def test_points_that_fall_together_as_float32_are_found_in_any_order(seed, n, clash):
+    from blender_manifold_addon.core.checks import coinciding_points_problem
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(n, 3)) * rng.choice([1e-20, 1.0, 1e6])
+    if clash:  # a copy of one point, apart in float64 only
+        points = np.vstack([points, points[:1] * (1 + 1e-12)])
+    found = coinciding_points_problem(points[rng.permutation(len(points))])
+    assert (found is not None) == clash
+    if clash:
+        assert found.startswith("1 points of the solid fall on another point")
+
+
 # ---------------------------------------------------------------- 2: float32 as written
 
 @pytest.mark.parametrize("offset", [1e6, 1e7])

@@ -2,7 +2,7 @@
 (the tests may use scipy; the add-on may not, Blender does not bundle it)."""
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.spatial import ConvexHull, cKDTree
 
@@ -24,6 +24,9 @@ def cloud(seed, n, dims, rounded=False):
 @given(seeds, st.integers(3, 300), st.booleans())
 def test_hull_2d_is_scipys_counter_clockwise(seed, n, rounded):
     p = cloud(seed, n, 2, rounded)
+    d = p - p[0]
+    # points on one line have no 2D hull for scipy (that case has its own test below)
+    assume(np.any(np.outer(d[:, 0], d[:, 1]) != np.outer(d[:, 1], d[:, 0])))
     ours = hull_2d(p)
     theirs = ConvexHull(p).vertices
     # scipy may name another of two equal points: compare the corners' coordinates
