@@ -8,9 +8,10 @@ check is one small function; ``check_solid`` runs them all and collects a
 The checks come in two parts, so that a live rebuild never waits for the
 slow one: ``quick_checks`` (our own watertightness proof, shells, volume,
 folds, walls: milliseconds once the build plan is warm) gives a ``Report``
-marked ``pending`` and the ``SlowChecks`` still to run (manifold3d and the
-self-intersection test), which touch only arrays and so may run on another
-thread; ``finish`` merges their ``Verdict`` into the report."""
+marked ``pending`` and the ``SlowChecks`` still to run (manifold3d, points
+that fall together as float32, and the self-intersection test), which touch
+only arrays and so may run on another thread; ``finish`` merges their
+``Verdict`` into the report."""
 
 from dataclasses import dataclass, field, replace
 
