@@ -266,14 +266,11 @@ def coinciding_points_problem(points):
     point are one point in an STL, which has no indices, so the faces the
     checks proved closed are not the file's."""
     p32 = np.ascontiguousarray(points, dtype=np.float32) + np.float32(0.0)  # -0.0 is 0.0
-    bits = p32.view(np.uint32).astype(np.uint64)
-    key = (bits[:, 0] << np.uint64(32) | bits[:, 1]) ^ (bits[:, 2] * np.uint64(0x9E3779B97F4A7C15))
-    order = np.argsort(key)
-    same = np.flatnonzero(key[order][1:] == key[order][:-1])
-    if not len(same):
-        return None
-    a, b = order[same], order[same + 1]
-    clash = int(np.count_nonzero((p32[a] == p32[b]).all(axis=1)))
+    bits = p32.view(np.uint32)
+    # sorted by their bits, equal points are neighbours
+    order = np.lexsort((bits[:, 2], bits[:, 0].astype(np.uint64) << np.uint64(32) | bits[:, 1]))
+    ordered = bits[order]
+    clash = int(np.count_nonzero((ordered[1:] == ordered[:-1]).all(axis=1)))
     if not clash:
         return None
     return (f"{clash} points of the solid fall on another point as float32 (the precision of "
