@@ -85,7 +85,7 @@ def manifold_status(vertices, triangles, plan=None) -> str:
     manifold3d runs once per faces, and a rebuild that only moved vertices
     gets the same verdict. Non-finite positions are rare and rejected
     whatever the faces: manifold3d is asked again."""
-    if plan is None or not np.isfinite(vertices.astype(np.float32)).all():
+    if plan is None or not np.isfinite(np.asarray(vertices, dtype=np.float32)).all():
         return _manifold3d_status(vertices, triangles)
     return memo.cached(plan, "manifold3d", (triangles,),
                        lambda: [_manifold3d_status(vertices, triangles)])[0]
@@ -363,13 +363,15 @@ class SlowChecks:
     def run(self) -> Verdict:
         mesh = self.solid.mesh
         problems, found = [], []
-        status = manifold_status(mesh.vertices, self.triangles, self.he)
+        # the points as float32 writes them, once for both checks that read them so
+        points = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
+        status = manifold_status(points, self.triangles, self.he)
         if status == UNCHECKED:
             problems.append("watertightness unchecked: manifold3d is not installed "
                             "(pip install manifold3d)")
         elif status != "NoError":
             problems.append(f"manifold3d rejects the solid: {status}")
-        coinciding = coinciding_points_problem(mesh.vertices)
+        coinciding = coinciding_points_problem(points)
         if coinciding:
             problems.append(coinciding)
         inter = {"count": None, "pairs": []}
