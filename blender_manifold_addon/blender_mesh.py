@@ -8,12 +8,13 @@ from .generators.feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, FeatureMes
 
 
 def _attribute(mesh, name, dtype, width=1):
+    """Attribute ``name`` as an array (rows of ``width``), or None."""
     attr = mesh.attributes.get(name)
     if attr is None:
         return None
     out = np.empty(len(attr.data) * width, dtype=dtype)
-    attr.data.foreach_get("vector" if width == 3 else "value", out)
-    return out.reshape(-1, 3) if width == 3 else out
+    attr.data.foreach_get("vector" if dtype == np.float32 and width == 3 else "value", out)
+    return out.reshape(-1, width) if width > 1 else out
 
 
 def to_polymesh(mesh, matrix=None):
@@ -72,14 +73,35 @@ def write_polymesh(poly, name):
 
 
 def same_faces(mesh, poly):
-    """Whether the Blender mesh has exactly the faces of ``poly``."""
+    """Whether the Blender mesh has exactly the faces of ``poly``.
+
+    Blender's face starts read about 100× slower than its attributes (5 ms
+    for 192,000 faces), so the attributes decide where they can: with the
+    same corners, a face of ``poly`` ends where one of Blender's does if the
+    edge Blender keeps at its last corner runs back to its first vertex. A
+    face going on would run to the next face's first vertex instead, another
+    vertex wherever consecutive faces start at different ones (elsewhere the
+    starts are read). Equal face counts leave Blender no other face ends."""
     if (len(mesh.vertices), len(mesh.loops), len(mesh.polygons)) != (
             poly.n_vertices, poly.n_corners, poly.n_faces):
         return False
-    starts = np.empty(poly.n_faces, dtype=np.int64)
-    mesh.polygons.foreach_get("loop_start", starts)
-    return bool(np.array_equal(_attribute(mesh, ".corner_vert", np.int32), poly.corner_verts)
-                and np.array_equal(starts, poly.face_offsets[:-1]))
+    if not poly.n_faces:
+        return True
+    corners = poly.corner_verts
+    if not np.array_equal(_attribute(mesh, ".corner_vert", np.int32), corners):
+        return False
+    starts = poly.face_offsets[:-1]
+    first = np.take(corners, starts)
+    if np.any(first[1:] == first[:-1]):
+        read = np.empty(poly.n_faces, dtype=np.int32)
+        mesh.polygons.foreach_get("loop_start", read)
+        return bool(np.array_equal(read, starts))
+    last = poly.face_offsets[1:] - 1
+    at = 2 * np.take(_attribute(mesh, ".corner_edge", np.int32), last)
+    ends = _attribute(mesh, ".edge_verts", np.int32, 2).ravel()  # a row gather is slower
+    a, b = np.take(ends, at), np.take(ends, at + 1)
+    there = np.take(corners, last)
+    return bool(np.all(((a == there) & (b == first)) | ((a == first) & (b == there))))
 
 
 def write_positions(mesh, poly):
