@@ -33,21 +33,6 @@ class Solid:
     thickness: float
 
 
-def _per_corner(he, values):
-    """Per-face ``values`` at every corner."""
-    if he.quads:
-        return np.repeat(values, 4)
-    return np.take(values, he.face)
-
-
-def vertex_normals(he, corner_area, n_v):
-    """Area-weighted normals from ``corner_area`` (3, corners): each face's
-    vector area at its corners, counted on the corner's side."""
-    n = np.stack([np.bincount(he.vert, weights=a, minlength=n_v) for a in corner_area], axis=1)
-    length = np.sqrt(n[:, 0] ** 2 + n[:, 1] ** 2 + n[:, 2] ** 2)
-    return n / np.maximum(length, 1e-300)[:, None]
-
-
 def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     """Build the closed solid of wall thickness ``thickness`` around the
     surface given by ``positions``, connectivity ``he`` and corner ``sides``.
@@ -57,32 +42,78 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     the least-squares sense over its faces (area-weighted), so a crease of
     90° gets d = t/2 · √2 instead of thinning the wall. ``max_stretch`` caps
     d / (t/2) at sharp spikes."""
-    corner_verts = he.vert
     faces = solid_faces(he, sides)
-    area_vec = PolyMesh(positions, corner_verts, faces.surface_offsets).vector_areas()
+    area_vec = PolyMesh(positions, he.vert, faces.surface_offsets).vector_areas()
     n_v = len(positions)
-    # per coordinate: contiguous arrays instead of rows of (n, 3) ones
-    corner_area = [_per_corner(he, area_vec[:, k]) * sides for k in range(3)]
-    normals = vertex_normals(he, corner_area, n_v)
+    normals = np.empty((n_v, 3))
+    stretch = np.empty(n_v)
+    # a last face of no area, which the stars' padding points at
+    a = [np.append(area_vec[:, k], 0.0) for k in range(3)]
+    inverse = 1.0 / np.maximum(np.sqrt(a[0] ** 2 + a[1] ** 2 + a[2] ** 2), 1e-300)
+    for star in vertex_stars(he, sides):
+        at = [np.take(x, star.face) for x in a]
+        total = np.stack([np.einsum("ij,ij->i", x, star.sign) for x in at], axis=1)
+        length = np.sqrt(np.einsum("ij,ij->i", total, total))
+        n = total / np.maximum(length, 1e-300)[:, None]
+        normals[star.vertices] = n
+        # with w a face's area and cos its angle to the normal, d cos = t/2 in
+        # the least-squares sense is d = t/2 · Σ w cos / Σ w cos²; Σ w cos is
+        # the unnormalised normal's length, and the sides cancel in
+        # w cos² = (vector area · normal)² / w
+        dot = at[0] * n[:, :1] + at[1] * n[:, 1:2] + at[2] * n[:, 2:]
+        dot *= dot
+        stretch[star.vertices] = length / np.maximum(
+            np.einsum("ij,ij->i", dot, np.take(inverse, star.face)), 1e-300)
     half = 0.5 * thickness
-    if even:
-        # per corner: face area w times cos, the cosine between face and
-        # vertex normal, and w cos² = (w cos)² / w
-        w_cos = sum(a * np.take(normals[:, k], corner_verts) for k, a in enumerate(corner_area))
-        w = _per_corner(he, np.sqrt(area_vec[:, 0] ** 2 + area_vec[:, 1] ** 2
-                                    + area_vec[:, 2] ** 2))
-        stretch = np.bincount(corner_verts, weights=w_cos, minlength=n_v) / np.maximum(
-            np.bincount(corner_verts, weights=w_cos * w_cos / w, minlength=n_v), 1e-300)
-        dist = half * np.clip(stretch, 1.0, max_stretch)
-    else:
-        dist = np.full(n_v, half)
+    dist = half * np.clip(stretch, 1.0, max_stretch) if even else np.full(n_v, half)
     shift = normals * dist[:, None]
-    points = np.empty((2 * n_v, 3))
-    points[0::2] = positions + shift
-    points[1::2] = positions - shift
     # rounded as STL files and Blender meshes hold them, so the checks see what is written
-    mesh = PolyMesh(points.astype(np.float32).astype(np.float64), faces.corners, faces.offsets)
+    points = np.empty((2 * n_v, 3), dtype=np.float32)
+    np.add(positions, shift, out=points[0::2])
+    np.subtract(positions, shift, out=points[1::2])
+    mesh = PolyMesh(points.astype(np.float64), faces.corners, faces.offsets)
     return Solid(mesh, faces.source, faces.sheet, normals, area_vec, thickness)
+
+
+@dataclass
+class Star:
+    """The faces around some of the vertices, one row each (``vertices``:
+    their indices, or a slice): ``face`` (rows padded with the index one
+    past the last face) and the corner's side there (0 in the padding)."""
+    vertices: object
+    face: np.ndarray
+    sign: np.ndarray
+
+
+def vertex_stars(he, sides):
+    """The ``Star`` tables of every vertex of ``he``, once per connectivity:
+    vertices of at most four corners (nearly all, after one subdivision) in
+    one table, the rest padded to the widest of them in another. Gathering
+    along these rows sums a vertex's faces several times faster than a
+    scatter over its corners."""
+    return memo.cached(he, "vertex stars", (sides,), lambda: _vertex_stars(he, sides))
+
+
+def _vertex_stars(he, sides):
+    order = np.argsort(he.vert, kind="stable")
+    count = np.bincount(he.vert, minlength=he.n_vertices)
+    rank = np.arange(len(order)) - np.repeat(np.cumsum(count) - count, count)
+    stars = []
+    for chosen in (count <= 4, count > 4):
+        vertices = np.flatnonzero(chosen)
+        if not len(vertices):
+            continue
+        row = np.full(he.n_vertices, -1)
+        row[vertices] = np.arange(len(vertices))
+        corner = order[chosen[he.vert[order]]]
+        at = (row[he.vert[corner]], rank[chosen[he.vert[order]]])
+        face = np.full((len(vertices), max(int(count[vertices].max()), 1)), he.n_faces)
+        sign = np.zeros(face.shape)
+        face[at] = he.face[corner]
+        sign[at] = sides[corner]
+        stars.append(Star(slice(None) if len(vertices) == he.n_vertices else vertices,
+                          face, sign))
+    return stars
 
 
 @dataclass
