@@ -352,8 +352,6 @@ class SlowChecks:
     he: object
     sides: np.ndarray
     triangles: np.ndarray
-    corners: tuple
-    normals: tuple
     #: surface faces per patch of the self-intersection test (``patch_block``),
     #: or None to test triangle against triangle
     block: int | None
@@ -380,8 +378,9 @@ class SlowChecks:
             groups = None
             if self.block is not None and status == "NoError":
                 groups = patches(self.solid, self.he, self.sides, self.block)
-            pairs = self_intersections(mesh.vertices, self.triangles, patches=groups,
-                                       corners=self.corners, normals=self.normals)
+            # the triangles' corners and normals made again here, not kept from the quick
+            # checks: held while manifold3d runs, they added 40 MB (level 3 torus) to its peak
+            pairs = self_intersections(mesh.vertices, self.triangles, patches=groups)
             tri_face = np.searchsorted(np.cumsum(mesh.face_sizes - 2), pairs, side="right")
             src = self.solid.source_face[tri_face].reshape(-1, 2)
             inter = {"count": int(len(pairs)), "pairs": src[:20].tolist()}
@@ -480,8 +479,7 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
                     self_intersections={"count": None, "pairs": []}, min_wall=wall,
                     bad_surface_faces=np.asarray(folds["faces"], dtype=np.int64), pending=True)
     block = None if levels is None else patch_block(surface, levels)
-    return report, SlowChecks(solid, surface, he, sides, triangles, corners, normals, block,
-                              intersections, say)
+    return report, SlowChecks(solid, surface, he, sides, triangles, block, intersections, say)
 
 
 def check_solid(solid, surface, topology, *, levels=None, intersections=True,
