@@ -22,6 +22,7 @@ import numpy as np
 
 from . import memo
 from .mesh import HalfEdges, PolyMesh
+from .stars import stars
 
 
 @dataclass
@@ -50,8 +51,7 @@ def _sum_by(index, values, n):
 def _face_points(p, he):
     corners = np.take(p, he.vert, axis=0)
     if he.quads:
-        q = corners.reshape(-1, 4, 3)
-        return (q[:, 0] + q[:, 1] + q[:, 2] + q[:, 3]) * 0.25
+        return np.einsum("ijk->ik", corners.reshape(-1, 4, 3)) * 0.25
     size = np.bincount(he.face, minlength=he.n_faces)
     return _sum_by(he.face, corners, he.n_faces) / size[:, None]
 
@@ -94,15 +94,42 @@ def _edge_points(p, he, fp, sharp):
     return out
 
 
+def _rings(he):
+    """Per ``stars.Star``: the points around each row's vertex, as indices
+    into its level's vertex points followed by its face points, and their
+    weights in the smooth vertex rule's sum of edge neighbours and face
+    points. Each corner's face point counts once, and the neighbours before
+    and after it half (a neighbour across an edge of two faces is met twice)
+    or whole (across a border edge); the padding weighs nothing."""
+    def compute():
+        out = []
+        for star in stars(he):
+            c = np.maximum(star.corner, 0)
+            pad = star.corner < 0
+            before = he.prev[c]
+            index = np.concatenate([he.vert[he.next[c]], he.vert[before],
+                                    he.n_vertices + he.face[c]], axis=1)
+            weight = np.concatenate([np.where(he.twin[c] < 0, 1.0, 0.5),
+                                     np.where(he.twin[before] < 0, 1.0, 0.5),
+                                     np.ones(c.shape)], axis=1)
+            weight[np.tile(pad, 3)] = 0.0
+            out.append((star.vertices, index, weight))
+        return out
+    return memo.cached(he, "rings", (), compute)
+
+
 def _vertex_points(p, he, fp, sharp, keep_corners):
     n_v = len(p)
     st = _stencil(he)
     a, b = st.ends
     valence = st.valence
-    nb_sum = _sum_by(a, np.take(p, b, axis=0), n_v) + _sum_by(b, np.take(p, a, axis=0), n_v)
-    fp_sum = _sum_by(he.vert, np.take(fp, he.face, axis=0), n_v)
+    around = np.empty((n_v, 3))  # the sum of edge neighbours and face points
+    for k in range(3):
+        both = np.concatenate([p[:, k], fp[:, k]])
+        for vertices, index, weight in _rings(he):
+            around[vertices, k] = np.einsum("ij,ij->i", np.take(both, index), weight)
     n = np.maximum(valence, 1)[:, None].astype(np.float64)
-    out = ((n - 2.0) * p + (nb_sum + fp_sum) / n) / n
+    out = ((n - 2.0) * p + around / n) / n
 
     # Edges count as sharp on borders and where a crease is set.
     is_sharp = he.edge_border | (sharp > 0)

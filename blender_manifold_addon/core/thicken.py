@@ -18,6 +18,7 @@ import numpy as np
 from . import memo
 from .intersect import Patches, region_boundaries
 from .mesh import PolyMesh
+from .stars import stars
 
 
 @dataclass
@@ -50,20 +51,20 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     # a last face of no area, which the stars' padding points at
     a = [np.append(area_vec[:, k], 0.0) for k in range(3)]
     inverse = 1.0 / np.maximum(np.sqrt(a[0] ** 2 + a[1] ** 2 + a[2] ** 2), 1e-300)
-    for star in vertex_stars(he, sides):
-        at = [np.take(x, star.face) for x in a]
-        total = np.stack([np.einsum("ij,ij->i", x, star.sign) for x in at], axis=1)
+    for vertices, face, sign in _face_stars(he, sides):
+        at = [np.take(x, face) for x in a]
+        total = np.stack([np.einsum("ij,ij->i", x, sign) for x in at], axis=1)
         length = np.sqrt(np.einsum("ij,ij->i", total, total))
         n = total / np.maximum(length, 1e-300)[:, None]
-        normals[star.vertices] = n
+        normals[vertices] = n
         # with w a face's area and cos its angle to the normal, d cos = t/2 in
         # the least-squares sense is d = t/2 · Σ w cos / Σ w cos²; Σ w cos is
         # the unnormalised normal's length, and the sides cancel in
         # w cos² = (vector area · normal)² / w
         dot = at[0] * n[:, :1] + at[1] * n[:, 1:2] + at[2] * n[:, 2:]
         dot *= dot
-        stretch[star.vertices] = length / np.maximum(
-            np.einsum("ij,ij->i", dot, np.take(inverse, star.face)), 1e-300)
+        stretch[vertices] = length / np.maximum(
+            np.einsum("ij,ij->i", dot, np.take(inverse, face)), 1e-300)
     half = 0.5 * thickness
     dist = half * np.clip(stretch, 1.0, max_stretch) if even else np.full(n_v, half)
     shift = normals * dist[:, None]
@@ -75,45 +76,14 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     return Solid(mesh, faces.source, faces.sheet, normals, area_vec, thickness)
 
 
-@dataclass
-class Star:
-    """The faces around some of the vertices, one row each (``vertices``:
-    their indices, or a slice): ``face`` (rows padded with the index one
-    past the last face) and the corner's side there (0 in the padding)."""
-    vertices: object
-    face: np.ndarray
-    sign: np.ndarray
-
-
-def vertex_stars(he, sides):
-    """The ``Star`` tables of every vertex of ``he``, once per connectivity:
-    vertices of at most four corners (nearly all, after one subdivision) in
-    one table, the rest padded to the widest of them in another. Gathering
-    along these rows sums a vertex's faces several times faster than a
-    scatter over its corners."""
-    return memo.cached(he, "vertex stars", (sides,), lambda: _vertex_stars(he, sides))
-
-
-def _vertex_stars(he, sides):
-    order = np.argsort(he.vert, kind="stable")
-    count = np.bincount(he.vert, minlength=he.n_vertices)
-    rank = np.arange(len(order)) - np.repeat(np.cumsum(count) - count, count)
-    stars = []
-    for chosen in (count <= 4, count > 4):
-        vertices = np.flatnonzero(chosen)
-        if not len(vertices):
-            continue
-        row = np.full(he.n_vertices, -1)
-        row[vertices] = np.arange(len(vertices))
-        corner = order[chosen[he.vert[order]]]
-        at = (row[he.vert[corner]], rank[chosen[he.vert[order]]])
-        face = np.full((len(vertices), max(int(count[vertices].max()), 1)), he.n_faces)
-        sign = np.zeros(face.shape)
-        face[at] = he.face[corner]
-        sign[at] = sides[corner]
-        stars.append(Star(slice(None) if len(vertices) == he.n_vertices else vertices,
-                          face, sign))
-    return stars
+def _face_stars(he, sides):
+    """Per ``stars.Star``: each row's faces (padded with the index one past
+    the last face) and corner sides (0 in the padding), once per
+    connectivity."""
+    def compute():
+        return [(star.vertices, star.of(he.face, he.n_faces), star.of(sides, 0).astype(float))
+                for star in stars(he)]
+    return memo.cached(he, "face stars", (sides,), compute)
 
 
 @dataclass

@@ -1,0 +1,48 @@
+"""Each vertex's corners as rows of a table, once per connectivity.
+
+Summing something over the faces around every vertex is a scatter over the
+corners (``np.bincount``); gathering along rows of a table of each vertex's
+corners and summing the rows is several times faster. After one subdivision
+nearly every vertex has at most four corners, so those share one table of
+width four and the few others another, padded to the widest of them."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import memo
+
+
+@dataclass
+class Star:
+    """The corners around some vertices, one row each: ``vertices`` (their
+    indices, or a slice for all) and ``corner`` (n, width), padded with -1."""
+    vertices: object
+    corner: np.ndarray
+
+    def of(self, values: np.ndarray, fill) -> np.ndarray:
+        """``values`` (one per corner) along the rows; ``fill`` in the padding."""
+        return np.where(self.corner >= 0, np.take(values, self.corner), fill)
+
+
+def stars(he) -> list[Star]:
+    """The ``Star`` tables of every vertex of ``he`` (cached on it)."""
+    return memo.cached(he, "stars", (), lambda: _stars(he))
+
+
+def _stars(he):
+    order = np.argsort(he.vert, kind="stable")
+    count = np.bincount(he.vert, minlength=he.n_vertices)
+    rank = np.arange(len(order)) - np.repeat(np.cumsum(count) - count, count)
+    out = []
+    for chosen in (count <= 4, count > 4):
+        vertices = np.flatnonzero(chosen)
+        if not len(vertices):
+            continue
+        row = np.full(he.n_vertices, -1)
+        row[vertices] = np.arange(len(vertices))
+        mine = chosen[he.vert[order]]
+        corner = np.full((len(vertices), max(int(count[vertices].max()), 1)), -1)
+        corner[row[he.vert[order[mine]]], rank[mine]] = order[mine]
+        out.append(Star(slice(None) if len(vertices) == he.n_vertices else vertices, corner))
+    return out

@@ -1,0 +1,73 @@
+"""Vertex stars (``core.stars``): each vertex's row holds exactly its corners, so sums
+along the rows equal sums scattered over the corners, for any surface, winding and
+numbering; the subdivision's rings weigh each edge neighbour once and each face point
+once, as the smooth vertex rule sums them over edges and faces."""
+
+import numpy as np
+from hypothesis import given, settings, strategies as st
+
+from blender_manifold_addon.core.mesh import PolyMesh
+from blender_manifold_addon.core.stars import stars
+from blender_manifold_addon.core.subdivide import _rings
+from blender_manifold_addon.core.validate import validate
+
+from . import surfaces
+from .strategies import any_surfaces, face_flips
+
+
+def fan_and_pentagon():
+    """Seven triangles round one vertex and a pentagon: n-gons, valence 7 and 2."""
+    ring = [(np.cos(a), np.sin(a), 0.0) for a in np.linspace(0, 2 * np.pi, 8)[:-1]]
+    points = [(0.0, 0.0, 0.3)] + ring + [(2.0, 0.5, 0.0), (2.2, 1.2, 0.0), (1.4, 1.6, 0.0)]
+    faces = [[0, 1 + i, 1 + (i + 1) % 7] for i in range(7)] + [[1, 8, 9, 10, 2]]
+    return PolyMesh.from_faces(np.array(points), faces)
+
+
+@st.composite
+def meshes(draw):
+    """Surfaces of every kind, n-gons among them, some faces flipped, vertices renumbered."""
+    mesh = draw(st.one_of(any_surfaces().map(lambda s: s.mesh), st.just(fan_and_pentagon())))
+    mesh = mesh.flipped(draw(face_flips(mesh.n_faces)))
+    order = np.random.default_rng(draw(st.integers(0, 2 ** 16))).permutation(mesh.n_vertices)
+    new = np.empty_like(order)
+    new[order] = np.arange(len(order))
+    return PolyMesh(mesh.vertices[order], new[mesh.corner_verts], mesh.face_offsets)
+
+
+@settings(max_examples=40, deadline=None)
+@given(meshes(), st.integers(0, 2 ** 16))
+def test_rows_sum_what_a_scatter_over_the_corners_sums(mesh, seed):
+    he, _ = validate(mesh)
+    values = np.random.default_rng(seed).random(he.n_halfedges)
+    summed = np.full(he.n_vertices, np.nan)
+    held = []
+    for star in stars(he):
+        summed[star.vertices] = star.of(values, 0.0).sum(axis=1)
+        held.append(star.corner[star.corner >= 0])
+    assert np.allclose(summed, np.bincount(he.vert, weights=values, minlength=he.n_vertices))
+    held = np.sort(np.concatenate(held))
+    assert np.array_equal(held, np.arange(he.n_halfedges))  # every corner once
+
+
+@settings(max_examples=40, deadline=None)
+@given(meshes(), st.integers(0, 2 ** 16))
+def test_rings_weigh_every_edge_neighbour_and_face_once(mesh, seed):
+    he, _ = validate(mesh)
+    rng = np.random.default_rng(seed)
+    point, face_point = rng.random(he.n_vertices), rng.random(he.n_faces)
+    a, b = he.edge_verts[:, 0], he.edge_verts[:, 1]
+    n = he.n_vertices
+    expected = (np.bincount(a, weights=point[b], minlength=n)
+                + np.bincount(b, weights=point[a], minlength=n)
+                + np.bincount(he.vert, weights=face_point[he.face], minlength=n))
+    both = np.concatenate([point, face_point])
+    got = np.full(n, np.nan)
+    for vertices, index, weight in _rings(he):
+        got[vertices] = (both[index] * weight).sum(axis=1)
+    assert np.allclose(got, expected)
+
+
+def test_a_regular_mesh_has_one_table_of_width_four():
+    he, _ = validate(surfaces.torus(12, 6).mesh)
+    [star] = stars(he)
+    assert star.vertices == slice(None) and star.corner.shape == (he.n_vertices, 4)
