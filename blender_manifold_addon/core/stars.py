@@ -10,8 +10,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import memo
-
 
 @dataclass
 class Star:
@@ -26,11 +24,8 @@ class Star:
 
 
 def stars(he) -> list[Star]:
-    """The ``Star`` tables of every vertex of ``he`` (cached on it)."""
-    return memo.cached(he, "stars", (), lambda: _stars(he))
-
-
-def _stars(he):
+    """The ``Star`` tables of every vertex of ``he``. Not cached: callers
+    keep what they derive from them (faces, neighbours) in the build plan."""
     order = np.argsort(he.vert, kind="stable")
     count = np.bincount(he.vert, minlength=he.n_vertices)
     rank = np.arange(len(order)) - np.repeat(np.cumsum(count) - count, count)

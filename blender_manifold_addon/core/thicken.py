@@ -48,19 +48,19 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     n_v = len(positions)
     normals = np.empty((n_v, 3))
     stretch = np.empty(n_v)
-    # a last face of no area, which the stars' padding points at
-    a = [np.append(area_vec[:, k], 0.0) for k in range(3)]
+    # each face's vector area as it counts on either side, then a face of no
+    # area for the stars' padding (see ``_face_stars``)
+    a = [np.concatenate([area_vec[:, k], -area_vec[:, k], [0.0]]) for k in range(3)]
     inverse = 1.0 / np.maximum(np.sqrt(a[0] ** 2 + a[1] ** 2 + a[2] ** 2), 1e-300)
-    for vertices, face, sign in _face_stars(he, sides):
+    for vertices, face in _face_stars(he, sides):
         at = [np.take(x, face) for x in a]
-        total = np.stack([np.einsum("ij,ij->i", x, sign) for x in at], axis=1)
+        total = np.stack([np.einsum("ij->i", x) for x in at], axis=1)
         length = np.sqrt(np.einsum("ij,ij->i", total, total))
         n = total / np.maximum(length, 1e-300)[:, None]
         normals[vertices] = n
         # with w a face's area and cos its angle to the normal, d cos = t/2 in
         # the least-squares sense is d = t/2 · Σ w cos / Σ w cos²; Σ w cos is
-        # the unnormalised normal's length, and the sides cancel in
-        # w cos² = (vector area · normal)² / w
+        # the unnormalised normal's length, and w cos² = (vector area · normal)² / w
         dot = at[0] * n[:, :1] + at[1] * n[:, 1:2] + at[2] * n[:, 2:]
         dot *= dot
         stretch[vertices] = length / np.maximum(
@@ -77,12 +77,13 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
 
 
 def _face_stars(he, sides):
-    """Per ``stars.Star``: each row's faces (padded with the index one past
-    the last face) and corner sides (0 in the padding), once per
-    connectivity."""
+    """Per ``stars.Star``: its vertices, and each row's faces as indices into
+    the faces' values on the reference side (f), then on the other (n_f + f),
+    then one past them (the padding), once per connectivity."""
     def compute():
-        return [(star.vertices, star.of(he.face, he.n_faces), star.of(sides, 0).astype(float))
-                for star in stars(he)]
+        n_f = he.n_faces
+        return [(star.vertices,
+                 star.of(he.face + np.where(sides < 0, n_f, 0), 2 * n_f)) for star in stars(he)]
     return memo.cached(he, "face stars", (sides,), compute)
 
 
