@@ -107,18 +107,25 @@ class PolyMesh:
         return np.stack([cv[first], cv[first + step + 1], cv[first + step + 2]],
                         axis=1).astype(dtype, copy=False)
 
-    def vector_areas(self):
+    def quad_columns(self):
+        """The four corners of every face of an all-quad mesh, as contiguous
+        columns (what ``vector_areas`` gathers along)."""
+        q = self.corner_verts.reshape(-1, 4)
+        return [np.ascontiguousarray(q[:, j]) for j in range(4)]
+
+    def vector_areas(self, columns=None):
         """Vector area of every face: half the sum of corner cross products,
         well defined for non-planar n-gons; a quad fast path since subdivided
-        meshes are all quads."""
+        meshes are all quads (``columns``: their ``quad_columns``, where the
+        caller keeps them)."""
         p = self.vertices
-        if self.is_uniform(4):
+        if columns is not None or self.is_uniform(4):
             # per coordinate: contiguous gathers, no (F, 4, 3) copy
-            q = self.corner_verts.reshape(-1, 4)
+            q = self.quad_columns() if columns is None else columns
             xyz = [np.ascontiguousarray(p[:, k]) for k in range(3)]
-            d = [[np.take(x, q[:, a]) - np.take(x, q[:, b]) for x in xyz]
+            d = [[np.take(x, q[a]) - np.take(x, q[b]) for x in xyz]
                  for a, b in ((2, 0), (3, 1))]
-            out = np.empty((len(q), 3))
+            out = np.empty((len(q[0]), 3))
             for k in range(3):
                 i, j = (k + 1) % 3, (k + 2) % 3
                 out[:, k] = 0.5 * (d[0][i] * d[1][j] - d[0][j] * d[1][i])

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import memo
 from .mesh import HalfEdges, PolyMesh
-from .stars import stars
+from .stars import row_sums, stars
 
 
 @dataclass
@@ -127,7 +127,7 @@ def _vertex_points(p, he, fp, sharp, keep_corners):
     for k in range(3):
         both = np.concatenate([p[:, k], fp[:, k]])
         for vertices, index, weight in _rings(he):
-            around[vertices, k] = np.einsum("ij,ij->i", np.take(both, index), weight)
+            around[vertices, k] = row_sums(np.take(both, index) * weight)
     n = np.maximum(valence, 1)[:, None].astype(np.float64)
     out = ((n - 2.0) * p + around / n) / n
 

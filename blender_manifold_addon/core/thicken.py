@@ -18,7 +18,7 @@ import numpy as np
 from . import memo
 from .intersect import Patches, region_boundaries
 from .mesh import PolyMesh
-from .stars import stars
+from .stars import row_sums, stars
 
 
 @dataclass
@@ -44,7 +44,9 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     90° gets d = t/2 · √2 instead of thinning the wall. ``max_stretch`` caps
     d / (t/2) at sharp spikes."""
     faces = solid_faces(he, sides)
-    area_vec = PolyMesh(positions, he.vert, faces.surface_offsets).vector_areas()
+    surface = PolyMesh(positions, he.vert, faces.surface_offsets)
+    area_vec = surface.vector_areas(
+        memo.cached(he, "quad columns", (), surface.quad_columns) if he.quads else None)
     n_v = len(positions)
     normals = np.empty((n_v, 3))
     stretch = np.empty(n_v)
@@ -54,7 +56,7 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     inverse = 1.0 / np.maximum(np.sqrt(a[0] ** 2 + a[1] ** 2 + a[2] ** 2), 1e-300)
     for vertices, face in _face_stars(he, sides):
         at = [np.take(x, face) for x in a]
-        total = np.stack([np.einsum("ij->i", x) for x in at], axis=1)
+        total = np.stack([row_sums(x) for x in at], axis=1)
         length = np.sqrt(np.einsum("ij,ij->i", total, total))
         n = total / np.maximum(length, 1e-300)[:, None]
         normals[vertices] = n
@@ -63,8 +65,8 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
         # the unnormalised normal's length, and w cos² = (vector area · normal)² / w
         dot = at[0] * n[:, :1] + at[1] * n[:, 1:2] + at[2] * n[:, 2:]
         dot *= dot
-        stretch[vertices] = length / np.maximum(
-            np.einsum("ij,ij->i", dot, np.take(inverse, face)), 1e-300)
+        dot *= np.take(inverse, face)
+        stretch[vertices] = length / np.maximum(row_sums(dot), 1e-300)
     half = 0.5 * thickness
     dist = half * np.clip(stretch, 1.0, max_stretch) if even else np.full(n_v, half)
     shift = normals * dist[:, None]
