@@ -121,10 +121,12 @@ def watertight_problem(mesh) -> str | None:
     if twice:
         return (f"{twice} edges of the solid are used twice in the same direction: its "
                 f"faces are not consistently oriented")
-    opposite = b * n + a
-    at = np.minimum(np.searchsorted(keys, opposite), len(keys) - 1)
-    open_edges = int(np.count_nonzero(keys[at] != opposite)) if len(keys) else 0
-    if open_edges:
+    # the keys are distinct now, and so are their opposites: the edges are
+    # closed under reversal exactly when both sort alike (a search of each
+    # opposite among the keys took ten times as long)
+    opposite = np.sort(b * n + a)
+    if not np.array_equal(opposite, keys):
+        open_edges = len(keys) - len(np.intersect1d(keys, opposite, assume_unique=True))
         return f"{open_edges} edges of the solid have one face only: it is not closed"
     return None
 

@@ -51,7 +51,11 @@ def test_leaving_any_faces_out_opens_the_solid(name, data):
     gone = data.draw(st.sets(st.integers(0, mesh.n_faces - 1), min_size=1,
                              max_size=mesh.n_faces - 1))
     faces = [f for i, f in enumerate(mesh.faces()) if i not in gone]
-    assert "is not closed" in watertight_problem(PolyMesh.from_faces(mesh.vertices, faces))
+    problem = watertight_problem(PolyMesh.from_faces(mesh.vertices, faces))
+    assert "is not closed" in problem
+    edges = {(f[k], f[(k + 1) % len(f)]) for f in faces for k in range(len(f))}
+    alone = sum((b, a) not in edges for a, b in edges)
+    assert problem.startswith(f"{alone} edges of the solid have one face only")
 
 
 @given(st.sampled_from(sorted(SURFACES)), st.integers(0, 2))
