@@ -269,9 +269,16 @@ def coinciding_points_problem(points):
     checks proved closed are not the file's."""
     p32 = np.ascontiguousarray(points, dtype=np.float32) + np.float32(0.0)  # -0.0 is 0.0
     bits = p32.view(np.uint32)
+    xy = bits[:, 0].astype(np.uint64) << np.uint64(32) | bits[:, 1]
+    # equal points have equal x and y: sorting those bits alone (a plain sort,
+    # twenty times a lexsort's speed) leaves the few points to compare whole
+    s = np.sort(xy)
+    shared = np.isin(xy, s[1:][s[1:] == s[:-1]])
+    if not shared.any():
+        return None
     # sorted by their bits, equal points are neighbours
-    order = np.lexsort((bits[:, 2], bits[:, 0].astype(np.uint64) << np.uint64(32) | bits[:, 1]))
-    ordered = bits[order]
+    order = np.lexsort((bits[shared, 2], xy[shared]))
+    ordered = bits[shared][order]
     clash = int(np.count_nonzero((ordered[1:] == ordered[:-1]).all(axis=1)))
     if not clash:
         return None
