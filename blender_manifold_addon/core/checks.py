@@ -77,18 +77,57 @@ class Wording:
         return f"subdivided-surface faces {listing(np.unique(faces))}"
 
 
-def manifold_status(vertices, triangles, plan=None) -> str:
+def manifold_status(vertices, triangles, plan=None, shell=None) -> str:
     """manifold3d's verdict on the triangles as a closed solid. On finite
     positions (as float32, as manifold3d reads them) it depends on the
     triangles alone, so with ``plan`` (the object the build plan hangs its
     arrays on, ``memo.cached``; these very ``triangles`` one of them)
     manifold3d runs once per faces, and a rebuild that only moved vertices
     gets the same verdict. Non-finite positions are rare and rejected
-    whatever the faces: manifold3d is asked again."""
-    if plan is None or not np.isfinite(np.asarray(vertices, dtype=np.float32)).all():
+    whatever the faces: manifold3d is asked again. ``shell`` (a function
+    giving a label per triangle) lets manifold3d take the shells one at a
+    time (``shell_pieces``)."""
+    finite = np.isfinite(np.asarray(vertices, dtype=np.float32)).all()
+    if not finite:
         return _manifold3d_status(vertices, triangles)
-    return memo.cached(plan, "manifold3d", (triangles,),
-                       lambda: [_manifold3d_status(vertices, triangles)])[0]
+
+    def verdict():
+        for piece in shell_pieces(len(vertices), triangles,
+                                  None if shell is None else shell()):
+            status = _manifold3d_status(vertices[piece[0]], piece[1])
+            if status != "NoError":
+                return [status]
+        return ["NoError"]
+    return verdict()[0] if plan is None else memo.cached(plan, "manifold3d", (triangles,),
+                                                         verdict)[0]
+
+
+def shell_pieces(n_vertices, triangles, shell=None):
+    """(vertices, triangles renumbered into them) of each shell in turn, or
+    (all vertices as a slice, the triangles) when a vertex lies on triangles
+    of two shells (or ``shell`` is None). Shells that share no vertex share no edge either, and
+    manifold3d pairs edges by their end vertices: its verdict on the whole
+    is the worst of theirs, and its memory (about 280 bytes a triangle, above
+    what the build holds) that of the largest one."""
+    whole = [(slice(None), triangles)]
+    tri = np.asarray(triangles)
+    if shell is None or len(tri) == 0 or tri.min() < 0 or tri.max() >= n_vertices:
+        return whole
+    shell = np.asarray(shell)
+    if shell.min() == shell.max():
+        return whole
+    vertex_shell = np.full(n_vertices, -1, dtype=shell.dtype)
+    vertex_shell[tri] = shell[:, None]
+    if not (vertex_shell[tri] == shell[:, None]).all():
+        return whole
+    return (_renumbered(tri[shell == s], vertex_shell == s) for s in np.unique(shell))
+
+
+def _renumbered(tri, used):
+    vertices = np.flatnonzero(used)
+    number = np.zeros(len(used), dtype=tri.dtype)
+    number[vertices] = np.arange(len(vertices), dtype=tri.dtype)
+    return vertices, number[tri]
 
 
 def _manifold3d_status(vertices, triangles):
@@ -361,6 +400,8 @@ class SlowChecks:
     he: object
     sides: np.ndarray
     triangles: np.ndarray
+    #: the shell of each face of the solid (``shell_labels``)
+    shell: np.ndarray
     #: surface faces per patch of the self-intersection test (``patch_block``),
     #: or None to test triangle against triangle
     block: int | None
@@ -372,7 +413,9 @@ class SlowChecks:
         problems, found = [], []
         # the points as float32 writes them, once for both checks that read them so
         points = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
-        status = manifold_status(points, self.triangles, self.he)
+        # asked only when manifold3d runs; the triangles are fans in face order
+        status = manifold_status(points, self.triangles, self.he,
+                                 lambda: np.repeat(self.shell, mesh.face_sizes - 2))
         if status == UNCHECKED:
             problems.append("watertightness unchecked: manifold3d is not installed "
                             "(pip install manifold3d)")
@@ -488,7 +531,8 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
                     self_intersections={"count": None, "pairs": []}, min_wall=wall,
                     bad_surface_faces=np.asarray(folds["faces"], dtype=np.int64), pending=True)
     block = None if levels is None else patch_block(surface, levels)
-    return report, SlowChecks(solid, surface, he, sides, triangles, block, intersections, say)
+    return report, SlowChecks(solid, surface, he, sides, triangles, label, block, intersections,
+                              say)
 
 
 def check_solid(solid, surface, topology, *, levels=None, intersections=True,
