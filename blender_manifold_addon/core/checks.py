@@ -87,7 +87,8 @@ def manifold_status(vertices, triangles, plan=None, shell=None) -> str:
     whatever the faces: manifold3d is asked again. ``shell`` (a function
     giving a label per triangle) lets manifold3d take the shells one at a
     time (``shell_pieces``)."""
-    finite = np.isfinite(np.asarray(vertices, dtype=np.float32)).all()
+    with np.errstate(over="ignore"):  # beyond float32 is infinite there: not finite
+        finite = np.isfinite(np.asarray(vertices, dtype=np.float32)).all()
     if not finite:
         return _manifold3d_status(vertices, triangles)
 
