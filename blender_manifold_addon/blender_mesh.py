@@ -90,18 +90,22 @@ def same_faces(mesh, poly):
     corners = poly.corner_verts
     if not np.array_equal(_attribute(mesh, ".corner_vert", np.int32), corners):
         return False
+    # an all-quad mesh (every solid of a subdivided surface) has its face ends at strides
+    quads = poly.is_uniform(4)
     starts = poly.face_offsets[:-1]
-    first = np.take(corners, starts)
+    first = corners[0::4] if quads else np.take(corners, starts)
     if np.any(first[1:] == first[:-1]):
         read = np.empty(poly.n_faces, dtype=np.int32)
         mesh.polygons.foreach_get("loop_start", read)
         return bool(np.array_equal(read, starts))
     last = poly.face_offsets[1:] - 1
-    at = 2 * np.take(_attribute(mesh, ".corner_edge", np.int32), last)
-    ends = _attribute(mesh, ".edge_verts", np.int32, 2).ravel()  # a row gather is slower
-    a, b = np.take(ends, at), np.take(ends, at + 1)
-    there = np.take(corners, last)
-    return bool(np.all(((a == there) & (b == first)) | ((a == first) & (b == there))))
+    there = corners[3::4] if quads else np.take(corners, last)
+    edge = _attribute(mesh, ".corner_edge", np.int32)
+    edge = edge[3::4] if quads else np.take(edge, last)
+    # an edge's two vertices (int32) as one int64; both orders are tried, so
+    # the byte order does not matter (corners are int64: ``PolyMesh``)
+    ends = np.take(_attribute(mesh, ".edge_verts", np.int32, 2).view(np.int64).ravel(), edge)
+    return bool(np.all((ends == (there | first << 32)) | (ends == (first | there << 32))))
 
 
 def write_positions(mesh, poly):

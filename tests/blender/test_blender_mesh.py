@@ -30,8 +30,11 @@ def regrouped_faces(draw):
     sizes = draw(st.lists(st.integers(3, 6), min_size=1, max_size=8))
     corners = np.array(draw(st.lists(st.integers(0, n - 1), min_size=sum(sizes),
                                      max_size=sum(sizes))))
-    other = draw(st.permutations(sizes).filter(lambda s: list(s) != sizes)
-                 if len(set(sizes)) > 1 else st.just(None))
+    others = [st.permutations(sizes).filter(lambda s: list(s) != sizes)] \
+        if len(set(sizes)) > 1 else []
+    if sum(sizes) == 4 * len(sizes) and set(sizes) != {4}:
+        others.append(st.just([4] * len(sizes)))  # all quads: read at strides
+    other = draw(st.one_of(others)) if others else None
     return n, corners, sizes, other
 
 
@@ -70,5 +73,18 @@ def test_faces_starting_at_one_vertex_are_told_apart_too(blender_mesh):
     try:
         assert blender_mesh.same_faces(mesh, written)
         assert not blender_mesh.same_faces(mesh, poly(6, corners, [3, 4]))
+    finally:
+        bpy.data.meshes.remove(mesh)
+
+
+@pytest.mark.parametrize("sizes, other", [([3, 5, 4], [4, 4, 4]), ([4, 4, 4], [5, 3, 4]),
+                                          ([4, 6, 3, 3], [4, 4, 4, 4])])
+def test_quads_and_other_faces_over_the_same_corners_are_told_apart(blender_mesh, sizes, other):
+    corners = np.arange(sum(sizes)) % 7
+    written = poly(7, corners, sizes)
+    mesh = blender_mesh.write_polymesh(written, "regrouped")
+    try:
+        assert blender_mesh.same_faces(mesh, written)
+        assert not blender_mesh.same_faces(mesh, poly(7, corners, other))
     finally:
         bpy.data.meshes.remove(mesh)
