@@ -51,19 +51,20 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     normals = np.empty((n_v, 3))
     stretch = np.empty(n_v)
     # each face's vector area as it counts on either side, then a face of no
-    # area for the stars' padding (see ``_face_stars``)
-    a = [np.concatenate([area_vec[:, k], -area_vec[:, k], [0.0]]) for k in range(3)]
-    inverse = 1.0 / np.maximum(np.sqrt(a[0] ** 2 + a[1] ** 2 + a[2] ** 2), 1e-300)
+    # area for the stars' padding (see ``_face_stars``); gathered as rows of
+    # three (about 4× faster than a gather per coordinate)
+    a = np.concatenate([area_vec, -area_vec, np.zeros((1, 3))])
+    inverse = 1.0 / np.maximum(np.sqrt(np.einsum("ij,ij->i", a, a)), 1e-300)
     for vertices, face in _face_stars(he, sides):
-        at = [np.take(x, face) for x in a]
-        total = np.stack([row_sums(x) for x in at], axis=1)
+        at = np.take(a, face, axis=0)
+        total = np.einsum("vik->vk", at)  # sums along the rows (``sum`` is several times slower)
         length = np.sqrt(np.einsum("ij,ij->i", total, total))
         n = total / np.maximum(length, 1e-300)[:, None]
         normals[vertices] = n
         # with w a face's area and cos its angle to the normal, d cos = t/2 in
         # the least-squares sense is d = t/2 · Σ w cos / Σ w cos²; Σ w cos is
         # the unnormalised normal's length, and w cos² = (vector area · normal)² / w
-        dot = at[0] * n[:, :1] + at[1] * n[:, 1:2] + at[2] * n[:, 2:]
+        dot = np.einsum("vik,vk->vi", at, n)
         dot *= dot
         dot *= np.take(inverse, face)
         stretch[vertices] = length / np.maximum(row_sums(dot), 1e-300)
