@@ -212,14 +212,18 @@ def cluster_mesh():
 
 def cluster_row(repeat):
     """Ours with every check against Blender's Complex mode on the cluster, at its
-    gallery levels; warm (the faces built once before) and cold."""
+    gallery levels; warm (the faces built once before) and cold (faces new to each
+    side, after one such build of each)."""
     global THICKNESS
     example, mesh, s = cluster_mesh()
     THICKNESS = s.thickness_mm / s.mm_per_unit
     ours, blender = Ours("cluster", mesh), Blender("cluster", "complex", mesh)
     levels = example.LEVELS
-    oc = median_runs(ours, levels, 1, cold=True)
-    bc = median_runs(blender, levels, 1, cold=True)
+    # one build of each first, as the torus and band rows have had: the process's
+    # own first costs (imports, its heap's first growth) are on neither side
+    ours.run(levels, cold=True), blender.run(levels, cold=True)
+    oc = median_runs(ours, levels, repeat, cold=True)
+    bc = median_runs(blender, levels, repeat, cold=True)
     o = median_runs(ours, levels, repeat)
     b = median_runs(blender, levels, repeat)
     return {"levels": levels, "control_faces": mesh.n_faces, "our_faces": o["faces"],
@@ -333,7 +337,8 @@ def write_results(rows, cluster, args, start, end):
             f"faces) at its gallery level {c['levels']}, ours with every check (printable: "
             f"{'yes' if c['ours_valid'] else 'no'}) against Subdivision Surface + Solidify "
             f"Complex on the same control mesh; warm: median of {args.cluster_repeat} runs "
-            "after one, cold: the first build.",
+            "after one; cold: median of as many builds of faces new to each side, after one "
+            "such build of each.",
             "",
             "| solid faces (ours / Blender) | ours ms (build) | Complex ms | ratio "
             "| cold: ours ms | cold: Complex ms | cold ratio |",

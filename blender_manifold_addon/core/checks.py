@@ -317,8 +317,8 @@ def coinciding_points_problem(points):
     if not shared.any():
         return None
     # sorted by their bits, equal points are neighbours
-    order = np.lexsort((bits[shared, 2], xy[shared]))
-    ordered = bits[shared][order]
+    candidates = bits[shared]
+    ordered = candidates[np.lexsort((candidates[:, 2], xy[shared]))]
     clash = int(np.count_nonzero((ordered[1:] == ordered[:-1]).all(axis=1)))
     if not clash:
         return None

@@ -54,13 +54,16 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     # area for the stars' padding (see ``_face_stars``); gathered as rows of
     # three (about 4× faster than a gather per coordinate)
     a = np.concatenate([area_vec, -area_vec, np.zeros((1, 3))])
-    inverse = 1.0 / np.maximum(np.sqrt(np.einsum("ij,ij->i", a, a)), 1e-300)
+    if even:
+        inverse = 1.0 / np.maximum(np.sqrt(np.einsum("ij,ij->i", a, a)), 1e-300)
     for vertices, face in _face_stars(he, sides):
         at = np.take(a, face, axis=0)
         total = np.einsum("vik->vk", at)  # sums along the rows (``sum`` is several times slower)
         length = np.sqrt(np.einsum("ij,ij->i", total, total))
         n = total / np.maximum(length, 1e-300)[:, None]
         normals[vertices] = n
+        if not even:
+            continue
         # with w a face's area and cos its angle to the normal, d cos = t/2 in
         # the least-squares sense is d = t/2 · Σ w cos / Σ w cos²; Σ w cos is
         # the unnormalised normal's length, and w cos² = (vector area · normal)² / w
