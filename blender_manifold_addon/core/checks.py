@@ -13,6 +13,7 @@ that fall together as float32, and the self-intersection test), which touch
 only arrays and so may run on another thread; ``finish`` merges their
 ``Verdict`` into the report."""
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -77,7 +78,8 @@ class Wording:
         return f"subdivided-surface faces {listing(np.unique(faces))}"
 
 
-def manifold_status(vertices, triangles, plan=None, shell=None) -> str:
+def manifold_status(vertices, triangles, plan=None,
+                    shell: Callable[[], np.ndarray] | None = None) -> str:
     """manifold3d's verdict on the triangles as a closed solid. On finite
     positions (as float32, as manifold3d reads them) it depends on the
     triangles alone, so with ``plan`` (the object the build plan hangs its
@@ -103,13 +105,13 @@ def manifold_status(vertices, triangles, plan=None, shell=None) -> str:
                                                          verdict)[0]
 
 
-def shell_pieces(n_vertices, triangles, shell=None):
+def shell_pieces(n_vertices: int, triangles: np.ndarray, shell: np.ndarray | None = None):
     """(vertices, triangles renumbered into them) of each shell in turn, or
     (all vertices as a slice, the triangles) when a vertex lies on triangles
-    of two shells (or ``shell`` is None). Shells that share no vertex share no edge either, and
-    manifold3d pairs edges by their end vertices: its verdict on the whole
-    is the worst of theirs, and its memory (about 280 bytes a triangle, above
-    what the build holds) that of the largest one."""
+    of two shells (or ``shell`` is None). Shells that share no vertex share
+    no edge either, and manifold3d pairs edges by their end vertices: its
+    verdict on the whole is the worst of theirs, and its memory (about 280
+    bytes a triangle, above what the build holds) that of the largest one."""
     whole = [(slice(None), triangles)]
     tri = np.asarray(triangles)
     if shell is None or len(tri) == 0 or tri.min() < 0 or tri.max() >= n_vertices:

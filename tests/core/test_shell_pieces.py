@@ -37,7 +37,8 @@ def rows(triangles):
 @given(any_surfaces(), st.integers(0, 2 ** 32 - 1))
 def test_the_pieces_are_the_shells_and_together_the_whole(surface, seed):
     points, triangles, shell = renumbered(slow_checks(surface), seed)
-    pieces = [(np.arange(len(points))[v], t) for v, t in shell_pieces(len(points), triangles, shell)]
+    pieces = [(np.arange(len(points))[v], t)  # the whole's vertices are a slice
+              for v, t in shell_pieces(len(points), triangles, shell)]
     assert len(pieces) == len(np.unique(shell))
     seen = np.concatenate([vertices for vertices, _ in pieces])
     assert len(seen) == len(np.unique(seen)) == len(np.unique(triangles))
