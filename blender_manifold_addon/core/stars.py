@@ -43,6 +43,23 @@ def stars(he) -> list[Star]:
     return out
 
 
+#: rows of star tables worked on at a time: the temporaries of a block stay in
+#: the cache and in memory already mapped (thickening whole tables of a level-3
+#: surface took about twice as long, most of it faulting in fresh pages)
+BLOCK = 16384
+
+
+def row_blocks(vertices, *tables: np.ndarray, size: int | None = None):
+    """(their vertices, their rows of each table) for blocks of ``size`` rows
+    (default ``BLOCK``) of a star's ``tables`` (``Star.vertices`` says whose
+    rows they are)."""
+    size = size or BLOCK
+    for lo in range(0, len(tables[0]), size):
+        part = slice(lo, lo + size)
+        yield (part if isinstance(vertices, slice) else vertices[part],
+               *(table[part] for table in tables))
+
+
 def row_sums(table: np.ndarray) -> np.ndarray:
     """The sums of the rows of a (n, width) float table: a product with ones
     (BLAS), about three times as fast as ``sum(axis=1)`` or ``einsum``."""

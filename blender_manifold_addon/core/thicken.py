@@ -18,7 +18,7 @@ import numpy as np
 from . import memo
 from .intersect import Patches, region_boundaries
 from .mesh import PolyMesh
-from .stars import row_sums, stars
+from .stars import row_blocks, row_sums, stars
 
 
 @dataclass
@@ -56,7 +56,8 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     a = np.concatenate([area_vec, -area_vec, np.zeros((1, 3))])
     if even:
         inverse = 1.0 / np.maximum(np.sqrt(np.einsum("ij,ij->i", a, a)), 1e-300)
-    for vertices, face in _face_stars(he, sides):
+    for vertices, face in (block for star in _face_stars(he, sides)
+                           for block in row_blocks(*star)):
         at = np.take(a, face, axis=0)
         total = np.einsum("vik->vk", at)  # sums along the rows (``sum`` is several times slower)
         length = np.sqrt(np.einsum("ij,ij->i", total, total))

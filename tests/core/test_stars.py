@@ -7,7 +7,9 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from blender_manifold_addon.core.mesh import PolyMesh
-from blender_manifold_addon.core.stars import stars
+from blender_manifold_addon.core import stars as stars_module
+from blender_manifold_addon.core.pipeline import build
+from blender_manifold_addon.core.stars import row_blocks, stars
 from blender_manifold_addon.core.subdivide import _rings
 from blender_manifold_addon.core.validate import validate
 
@@ -71,3 +73,31 @@ def test_a_regular_mesh_has_one_table_of_width_four():
     he, _ = validate(surfaces.torus(12, 6).mesh)
     [star] = stars(he)
     assert star.vertices == slice(None) and star.corner.shape == (he.n_vertices, 4)
+
+
+@settings(max_examples=40, deadline=None)
+@given(meshes(), st.integers(1, 9))
+def test_row_blocks_give_every_row_once_with_its_vertex(mesh, size):
+    he, _ = validate(mesh)
+    for star in stars(he):
+        blocks = list(row_blocks(star.vertices, star.corner, -star.corner, size=size))
+        assert all(len(rows) <= size for _, rows, _ in blocks)
+        whose = np.arange(he.n_vertices)[star.vertices]
+        assert np.array_equal(np.concatenate([np.arange(he.n_vertices)[v] for v, _, _ in blocks]),
+                              whose)
+        assert np.array_equal(np.concatenate([rows for _, rows, _ in blocks]), star.corner)
+        assert np.array_equal(np.concatenate([neg for _, _, neg in blocks]), -star.corner)
+
+
+@settings(max_examples=15, deadline=None)
+@given(meshes(), st.integers(1, 7))
+def test_a_solid_thickened_in_blocks_is_the_solid_thickened_whole(mesh, size):
+    whole = build(mesh, 1, 0.05, check=False).solid
+    before = stars_module.BLOCK
+    stars_module.BLOCK = size
+    try:
+        blocks = build(mesh, 1, 0.05, check=False).solid
+    finally:
+        stars_module.BLOCK = before
+    assert np.array_equal(blocks.mesh.vertices, whole.mesh.vertices)
+    assert np.array_equal(blocks.normals, whole.normals)
