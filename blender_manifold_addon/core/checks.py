@@ -173,20 +173,38 @@ def watertight_problem(mesh) -> str | None:
     return None
 
 
-def face_products(mesh, p, normals):
-    """Per face of ``mesh``, summed over its fan triangles (in face order,
-    corners ``p`` from ``intersect.corner_coordinates``, ``normals`` from
-    ``intersect.triangle_normals`` of them): twice its vector area (3, F),
-    six times the signed volume it spans with the origin, and twice its
-    area."""
-    cross, area2 = normals
-    six = p[0][0] * cross[0] + p[0][1] * cross[1] + p[0][2] * cross[2]
-    if mesh.is_uniform(4):
-        # two triangles per face: add neighbours instead of a reduceat
-        return cross[:, 0::2] + cross[:, 1::2], six[0::2] + six[1::2], area2[0::2] + area2[1::2]
-    starts = np.r_[0, np.cumsum(mesh.face_sizes - 2)[:-1]]
-    return (np.add.reduceat(cross, starts, axis=1), np.add.reduceat(six, starts),
-            np.add.reduceat(area2, starts))
+#: faces ``face_products`` works on at a time: a block's triangle corners stay
+#: in the cache (at level 3 the whole torus's are 28 MB)
+FACE_BLOCK = 16384
+
+
+def face_products(mesh, triangles, block: int | None = None):
+    """Per face of ``mesh``, summed over its fan ``triangles`` (in face
+    order): twice its vector area (3, F), six times the signed volume it
+    spans with the origin, and twice its area; and how many triangles have
+    no area. Faces go ``block`` at a time (default ``FACE_BLOCK``)."""
+    n_f = mesh.n_faces
+    tri_end = np.cumsum(mesh.face_sizes - 2)
+    quads = mesh.is_uniform(4)
+    columns = [np.ascontiguousarray(mesh.vertices[:, k]) for k in range(3)]
+    vector, six, area = np.empty((3, n_f)), np.empty(n_f), np.empty(n_f)
+    flat = 0
+    size = block or FACE_BLOCK
+    for lo in range(0, n_f, size):
+        hi = min(lo + size, n_f)
+        first = tri_end[lo - 1] if lo else 0
+        p = corner_coordinates(None, triangles[first:tri_end[hi - 1]], columns)
+        cross, area2 = triangle_normals(p)
+        flat += int(np.count_nonzero(area2 == 0))
+        volume = p[0][0] * cross[0] + p[0][1] * cross[1] + p[0][2] * cross[2]
+        if quads:  # two triangles per face: add neighbours instead of a reduceat
+            vector[:, lo:hi] = cross[:, 0::2] + cross[:, 1::2]
+            six[lo:hi], area[lo:hi] = volume[0::2] + volume[1::2], area2[0::2] + area2[1::2]
+            continue
+        starts = np.r_[first, tri_end[lo:hi - 1]] - first
+        vector[:, lo:hi] = np.add.reduceat(cross, starts, axis=1)
+        six[lo:hi], area[lo:hi] = np.add.reduceat(volume, starts), np.add.reduceat(area2, starts)
+    return vector, six, area, flat
 
 
 def folded_faces(solid, surface_area, face_area2):
@@ -433,8 +451,8 @@ class SlowChecks:
             groups = None
             if self.block is not None and status == "NoError":
                 groups = patches(self.solid, self.he, self.sides, self.block)
-            # the triangles' corners and normals made again here, not kept from the quick
-            # checks: held while manifold3d runs, they added 40 MB (level 3 torus) to its peak
+            # the triangles' corners and normals are made here, after manifold3d: held
+            # while it ran they added 40 MB (level 3 torus) to its peak
             pairs = self_intersections(mesh.vertices, self.triangles, patches=groups)
             tri_face = np.searchsorted(np.cumsum(mesh.face_sizes - 2), pairs, side="right")
             src = self.solid.source_face[tri_face].reshape(-1, 2)
@@ -485,9 +503,7 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
     label, comp_of_shell, shell_genus = memo.cached(
         he, "shells", (solid.source_face, solid.sheet, mesh.corner_verts, surface.control_face,
                        topology), lambda: shell_structure(solid, surface, topology, expected))
-    corners = corner_coordinates(mesh.vertices, triangles)
-    normals = triangle_normals(corners)
-    face_area2, six, area2 = face_products(mesh, corners, normals)
+    face_area2, six, area2, flat = face_products(mesh, triangles)
     volumes = np.bincount(label, weights=six, minlength=len(comp_of_shell)) / 6.0
     genus = int(shell_genus.sum())
     for ci, (count, g) in enumerate(expected):
@@ -501,7 +517,6 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
         if problem:
             problems.append(f"surface component {ci} {problem}")
 
-    flat = int(np.count_nonzero(normals[1] == 0))
     if flat:
         problems.append(f"{flat} triangles have zero area as written (in float32)")
 

@@ -114,10 +114,12 @@ def has_self_intersections(vertices, triangles, *, rel_tol=REL_TOL):
     return len(self_intersections(vertices, triangles, max_pairs=1, rel_tol=rel_tol)) > 0
 
 
-def corner_coordinates(vertices, triangles):
+def corner_coordinates(vertices, triangles, columns=None):
     """The triangles' corners as contiguous arrays ``p[corner][axis]`` (T,):
-    per-coordinate work on them is several times faster than on (T, 3, 3)."""
-    xyz = [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
+    per-coordinate work on them is several times faster than on (T, 3, 3).
+    ``columns``: the vertices' coordinates as three arrays, where the caller
+    has them."""
+    xyz = columns or [np.ascontiguousarray(vertices[:, k]) for k in range(3)]
     return [[np.take(xyz[k], triangles[:, c]) for k in range(3)] for c in range(3)]
 
 

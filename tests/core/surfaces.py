@@ -248,3 +248,11 @@ def projective_plane(n=4):
     x, y, z = on_sphere.T
     placed = np.stack([x * y, x * z, y * y - z * z], axis=1) + 0.05 * on_sphere ** 2
     return Surface(PolyMesh.from_faces(placed, list(kept.values())), euler=1, borders=0, sides=1)
+
+
+def fan_and_pentagon():
+    """Seven triangles round one vertex and a pentagon: n-gons, valence 7 and 2."""
+    ring = [(np.cos(a), np.sin(a), 0.0) for a in np.linspace(0, 2 * np.pi, 8)[:-1]]
+    points = [(0.0, 0.0, 0.3)] + ring + [(2.0, 0.5, 0.0), (2.2, 1.2, 0.0), (1.4, 1.6, 0.0)]
+    faces = [[0, 1 + i, 1 + (i + 1) % 7] for i in range(7)] + [[1, 8, 9, 10, 2]]
+    return PolyMesh.from_faces(np.array(points), faces)

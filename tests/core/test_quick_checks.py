@@ -8,11 +8,12 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from blender_manifold_addon.core.checks import finish, watertight_problem
+from blender_manifold_addon.core.checks import face_products, finish, watertight_problem
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
 
-from .surfaces import cube_sphere, torus, twisted_ring
+from .strategies import any_surfaces
+from .surfaces import cube_sphere, fan_and_pentagon, torus, twisted_ring
 
 SURFACES = {"torus": lambda: torus(12, 6), "cube": cube_sphere,
             "moebius": lambda: twisted_ring(1, 16, 2), "annulus": lambda: twisted_ring(2, 16, 2)}
@@ -73,3 +74,20 @@ def test_quick_and_slow_checks_on_a_thread_make_the_synchronous_report(name, lev
     done = finish(deferred.report, verdict[0])
     assert done.as_dict() == whole.report.as_dict()
     assert np.array_equal(done.bad_surface_faces, whole.report.bad_surface_faces)
+
+
+@given(st.one_of(any_surfaces().map(lambda s: s.mesh), st.just(fan_and_pentagon())),
+       st.sampled_from([0, 1]), st.integers(1, 7))
+@settings(max_examples=20, deadline=None)
+def test_face_products_in_blocks_are_those_of_all_faces_at_once(control, levels, block):
+    """Triangles and a pentagon at level 0 (a fan of three), quads after subdividing."""
+    mesh = build(control, levels, 0.05, check=False).solid.mesh
+    triangles = mesh.triangles(np.int32)
+    whole = face_products(mesh, triangles, block=mesh.n_faces)
+    blocks = face_products(mesh, triangles, block=block)
+    for a, b in zip(whole[:3], blocks[:3]):
+        assert np.array_equal(a, b)
+    assert whole[3] == blocks[3]
+    # twice the vector areas sum to the faces' own, and twice the areas are at least their length
+    assert np.allclose(whole[0].T, 2 * mesh.vector_areas(), atol=1e-12)
+    assert np.all(whole[2] >= np.linalg.norm(whole[0], axis=0) - 1e-12)

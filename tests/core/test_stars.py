@@ -17,18 +17,10 @@ from . import surfaces
 from .strategies import any_surfaces, face_flips
 
 
-def fan_and_pentagon():
-    """Seven triangles round one vertex and a pentagon: n-gons, valence 7 and 2."""
-    ring = [(np.cos(a), np.sin(a), 0.0) for a in np.linspace(0, 2 * np.pi, 8)[:-1]]
-    points = [(0.0, 0.0, 0.3)] + ring + [(2.0, 0.5, 0.0), (2.2, 1.2, 0.0), (1.4, 1.6, 0.0)]
-    faces = [[0, 1 + i, 1 + (i + 1) % 7] for i in range(7)] + [[1, 8, 9, 10, 2]]
-    return PolyMesh.from_faces(np.array(points), faces)
-
-
 @st.composite
 def meshes(draw):
     """Surfaces of every kind, n-gons among them, some faces flipped, vertices renumbered."""
-    mesh = draw(st.one_of(any_surfaces().map(lambda s: s.mesh), st.just(fan_and_pentagon())))
+    mesh = draw(st.one_of(any_surfaces().map(lambda s: s.mesh), st.just(surfaces.fan_and_pentagon())))
     mesh = mesh.flipped(draw(face_flips(mesh.n_faces)))
     order = np.random.default_rng(draw(st.integers(0, 2 ** 16))).permutation(mesh.n_vertices)
     new = np.empty_like(order)
