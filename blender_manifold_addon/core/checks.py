@@ -322,6 +322,10 @@ def wall_size_problem(positions, thickness, say=Wording()):
             f"wide ({say.length(extent)}): scale the model up or make the wall thinner")
 
 
+#: odd 64-bit multipliers (from splitmix64) that mix a point's three float32 words
+_MIX = np.array([0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB], dtype=np.uint64)
+
+
 def coinciding_points_problem(points):
     """Why the solid's points, as float32 writes them, are not the solid
     checked, or None: two distinct points that round to the same float32
@@ -329,16 +333,19 @@ def coinciding_points_problem(points):
     checks proved closed are not the file's."""
     p32 = np.ascontiguousarray(points, dtype=np.float32) + np.float32(0.0)  # -0.0 is 0.0
     bits = p32.view(np.uint32)
-    xy = bits[:, 0].astype(np.uint64) << np.uint64(32) | bits[:, 1]
-    # equal points have equal x and y: sorting those bits alone (a plain sort,
-    # twenty times a lexsort's speed) leaves the few points to compare whole
-    s = np.sort(xy)
-    shared = np.isin(xy, s[1:][s[1:] == s[:-1]])
-    if not shared.any():
+    # equal points have equal hashes of their three words: sorting the hashes
+    # (a plain sort, twenty times a lexsort's speed) leaves the few points to
+    # compare whole. A hash of all three, as points mirrored in a plane share
+    # the other two (half of a torus's share x and y)
+    words = bits.astype(np.uint64)
+    hashed = words[:, 0] * _MIX[0] + words[:, 1] * _MIX[1] + words[:, 2] * _MIX[2]
+    s = np.sort(hashed)
+    twice = s[1:][s[1:] == s[:-1]]
+    if not len(twice):
         return None
+    candidates = bits[np.isin(hashed, twice)]
     # sorted by their bits, equal points are neighbours
-    candidates = bits[shared]
-    ordered = candidates[np.lexsort((candidates[:, 2], xy[shared]))]
+    ordered = candidates[np.lexsort(candidates.T[::-1])]
     clash = int(np.count_nonzero((ordered[1:] == ordered[:-1]).all(axis=1)))
     if not clash:
         return None

@@ -71,9 +71,14 @@ def test_a_model_smaller_than_its_wall_is_refused_and_nothing_written(tmp_path, 
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.integers(0, 2 ** 32 - 1), st.integers(2, 200), st.booleans(), st.booleans())
-def test_points_that_fall_together_as_float32_are_found_in_any_order(seed, n, clash, line):
+@given(st.integers(0, 2 ** 32 - 1), st.integers(2, 200), st.booleans(), st.booleans(),
+       st.booleans())
+def test_points_that_fall_together_as_float32_are_found_in_any_order(seed, n, clash, line,
+                                                                     collide):
+    from blender_manifold_addon.core import checks
     from blender_manifold_addon.core.checks import coinciding_points_problem
+    if collide:  # every point's hash alike: the whole comparison alone decides
+        mix, checks._MIX = checks._MIX, np.zeros(3, dtype=np.uint64)
     rng = np.random.default_rng(seed)
     points = rng.normal(size=(n, 3)) * rng.choice([1e-20, 1.0, 1e6])
     if clash:  # a copy of one point, apart in float64 only
@@ -81,7 +86,11 @@ def test_points_that_fall_together_as_float32_are_found_in_any_order(seed, n, cl
     if line:  # points that share x and y only: apart
         points = np.vstack([points, points[1:2] * [1.0, 1.0, 2.0] + [0.0, 0.0, 1.0],
                             points[1:2] * [1.0, 1.0, 3.0] + [0.0, 0.0, 2.0]])
-    found = coinciding_points_problem(points[rng.permutation(len(points))])
+    try:
+        found = coinciding_points_problem(points[rng.permutation(len(points))])
+    finally:
+        if collide:
+            checks._MIX = mix
     assert (found is not None) == clash
     if clash:
         assert found.startswith("1 points of the solid fall on another point")
