@@ -315,7 +315,8 @@ def wall_size_problem(positions, thickness, say=Wording()):
     ``positions``, or None: one at least as thick as the model is wide has
     offsets that swallow the model's own shape (its points collapse and
     overlap), whatever the other checks make of it."""
-    extent = float(np.ptp(positions, axis=0).max()) if len(positions) else 0.0
+    # per coordinate: several times faster than along axis 0 of (V, 3)
+    extent = max(float(np.ptp(positions[:, k])) for k in range(3)) if len(positions) else 0.0
     if thickness < extent:
         return None
     return (f"the wall, {say.length(thickness)} thick, is as thick as the whole model is "
