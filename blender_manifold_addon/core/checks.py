@@ -123,6 +123,9 @@ def shell_pieces(n_vertices: int, triangles: np.ndarray, shell: np.ndarray | Non
     vertex_shell[tri] = shell[:, None]
     if not (vertex_shell[tri] == shell[:, None]).all():
         return whole
+    # a pass over the labels per shell: far less than manifold3d's own work on
+    # it, and nothing held meanwhile beyond the piece (sorting by shell first
+    # held 5 MB more at level 3, over Blender's peak)
     return (_renumbered(tri[shell == s], vertex_shell == s) for s in np.unique(shell))
 
 

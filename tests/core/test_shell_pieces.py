@@ -9,7 +9,13 @@ from hypothesis import strategies as st
 from blender_manifold_addon.core.checks import _manifold3d_status, manifold_status, shell_pieces
 from blender_manifold_addon.core.pipeline import build
 
+from . import surfaces
 from .strategies import any_surfaces
+
+#: surfaces of every kind, and one of three closed components: six shells
+SOLIDS = st.one_of(any_surfaces(), st.just(surfaces.union(
+    surfaces.torus(8, 5), surfaces.union(surfaces.torus(9, 4), surfaces.cube_sphere(),
+                                         shift=(0.0, 0.0, 10.0)))))
 
 
 def slow_checks(surface):
@@ -34,7 +40,7 @@ def rows(triangles):
 
 
 @settings(max_examples=30, deadline=None)
-@given(any_surfaces(), st.integers(0, 2 ** 32 - 1))
+@given(SOLIDS, st.integers(0, 2 ** 32 - 1))
 def test_the_pieces_are_the_shells_and_together_the_whole(surface, seed):
     points, triangles, shell = renumbered(slow_checks(surface), seed)
     pieces = [(np.arange(len(points))[v], t)  # the whole's vertices are a slice
@@ -51,7 +57,7 @@ def test_the_pieces_are_the_shells_and_together_the_whole(surface, seed):
 
 
 @settings(max_examples=30, deadline=None)
-@given(any_surfaces(), st.data())
+@given(SOLIDS, st.data())
 def test_a_hole_in_any_shell_is_found(surface, data):
     points, triangles, shell = renumbered(slow_checks(surface), data.draw(st.integers(0, 99)))
     broken = data.draw(st.sampled_from(sorted(set(shell.tolist()))), label="shell")
@@ -63,7 +69,7 @@ def test_a_hole_in_any_shell_is_found(surface, data):
 
 
 @settings(max_examples=30, deadline=None)
-@given(any_surfaces(), st.data())
+@given(SOLIDS, st.data())
 def test_shells_that_share_a_vertex_go_to_manifold3d_whole(surface, data):
     points, triangles, shell = renumbered(slow_checks(surface), data.draw(st.integers(0, 99)))
     labels = sorted(set(shell.tolist()))
