@@ -109,9 +109,10 @@ def shell_pieces(n_vertices: int, triangles: np.ndarray, shell: np.ndarray | Non
     """(vertices, triangles renumbered into them) of each shell in turn, or
     (all vertices as a slice, the triangles) when a vertex lies on triangles
     of two shells (or ``shell`` is None). Shells that share no vertex share
-    no edge either, and manifold3d pairs edges by their end vertices: its
-    verdict on the whole is the worst of theirs, and its memory (about 280
-    bytes a triangle, above what the build holds) that of the largest one."""
+    no edge either, and manifold3d pairs edges by their end vertices: it
+    accepts the whole exactly when it accepts each of them, and its memory
+    (about 280 bytes a triangle, above what the build holds) is then that of
+    the largest one."""
     whole = [(slice(None), triangles)]
     tri = np.asarray(triangles)
     if shell is None or len(tri) == 0 or tri.min() < 0 or tri.max() >= n_vertices:
