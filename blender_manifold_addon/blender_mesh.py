@@ -98,10 +98,12 @@ def same_faces(mesh, poly):
         read = np.empty(poly.n_faces, dtype=np.int32)
         mesh.polygons.foreach_get("loop_start", read)
         return bool(np.array_equal(read, starts))
-    last = poly.face_offsets[1:] - 1
-    there = corners[3::4] if quads else np.take(corners, last)
     edge = _attribute(mesh, ".corner_edge", np.int32)
-    edge = edge[3::4] if quads else np.take(edge, last)
+    if quads:
+        there, edge = corners[3::4], edge[3::4]
+    else:
+        last = poly.face_offsets[1:] - 1
+        there, edge = np.take(corners, last), np.take(edge, last)
     # an edge's two vertices (int32) as one int64; both orders are tried, so
     # the byte order does not matter (corners are int64: ``PolyMesh``)
     ends = np.take(_attribute(mesh, ".edge_verts", np.int32, 2).view(np.int64).ravel(), edge)

@@ -197,7 +197,7 @@ def face_products(mesh, triangles, block: int | None = None):
     for lo in range(0, n_f, size):
         hi = min(lo + size, n_f)
         first = tri_end[lo - 1] if lo else 0
-        p = corner_coordinates(None, triangles[first:tri_end[hi - 1]], columns)
+        p = corner_coordinates(mesh.vertices, triangles[first:tri_end[hi - 1]], columns)
         cross, area2 = triangle_normals(p)
         flat += int(np.count_nonzero(area2 == 0))
         volume = p[0][0] * cross[0] + p[0][1] * cross[1] + p[0][2] * cross[2]
