@@ -20,7 +20,8 @@ Each run first moves every control vertex (a scale by a factor new to the run), 
 live edit does, so neither side can reuse a result: both keep only what the faces alone
 decide (Blender's Subdivision Surface its OpenSubdiv topology, ours the arrays in
 ``core/memo.py``). The cold columns time the first build of faces new to each side (a
-fresh Blender object; our cache emptied). Each figure is the median of --repeat runs.
+fresh Blender object; our cache emptied). Each figure is the median of --repeat runs,
+the sides taking turns run by run.
 Peak memory is measured per case in a fresh subprocess (peak RSS during the build minus
 RSS just before it). The core count and load average at the start are recorded: the
 machine may be shared, and the ratios, measured in one run, see the same load on both
@@ -73,12 +74,13 @@ def scale(run):
 
 
 class Ours:
-    def __init__(self, case, mesh=None):
+    def __init__(self, case, mesh=None, check=True):
         from blender_manifold_addon.core import memo, pipeline
         self.pipeline, self.runs = pipeline, 0
         self.mesh = control_mesh(case) if mesh is None else mesh
         self.plan = memo.Recent(2)  # this case's build plan, as a sculpture keeps one
         self.data = None  # the Blender mesh the result goes into
+        self.check = check  # with every print check, or the build alone
 
     def write(self, solid, cold):
         """The solid into Blender, as ``sculpture`` writes a result."""
@@ -91,8 +93,9 @@ class Ours:
             bpy.data.meshes.remove(self.data)
         self.data = blender_mesh.write_polymesh(solid, "ours")
 
-    def run(self, levels, check=True, cold=False):
+    def run(self, levels, check=None, cold=False):
         from blender_manifold_addon.core.mesh import PolyMesh
+        check = self.check if check is None else check
         self.runs += 1
         mesh = PolyMesh(self.mesh.vertices * scale(self.runs), self.mesh.corner_verts,
                         self.mesh.face_offsets)
@@ -191,10 +194,17 @@ def memory(tool, case, levels):
     return json.loads(out.stdout.strip().splitlines()[-1])["peak_mb"]
 
 
-def median_runs(runner, levels, repeat, cold=False):
-    runs = [runner.run(levels, cold=cold) for _ in range(repeat)]
-    return {k: statistics.median(r[k] for r in runs) for k in ("build", "check")} | {
-        "faces": runs[0]["faces"], "valid": runs[0]["valid"]}
+def median_runs(runners, levels, repeat, cold=False):
+    """Each runner's medians over ``repeat`` runs, the runners taking turns: a
+    change in the host's speed (it moved 2× within minutes on 2026-12-24)
+    then falls on every side alike, where back-to-back blocks of runs let it
+    fall on one."""
+    runs = [[] for _ in runners]
+    for _ in range(repeat):
+        for runner, mine in zip(runners, runs):
+            mine.append(runner.run(levels, cold=cold))
+    return [{k: statistics.median(r[k] for r in mine) for k in ("build", "check")} | {
+        "faces": mine[0]["faces"], "valid": mine[0]["valid"]} for mine in runs]
 
 
 def cluster_mesh():
@@ -222,10 +232,8 @@ def cluster_row(repeat):
     # one build of each first, as the torus and band rows have had: the process's
     # own first costs (imports, its heap's first growth) are on neither side
     ours.run(levels, cold=True), blender.run(levels, cold=True)
-    oc = median_runs(ours, levels, repeat, cold=True)
-    bc = median_runs(blender, levels, repeat, cold=True)
-    o = median_runs(ours, levels, repeat)
-    b = median_runs(blender, levels, repeat)
+    oc, bc = median_runs((ours, blender), levels, repeat, cold=True)
+    o, b = median_runs((ours, blender), levels, repeat)
     return {"levels": levels, "control_faces": mesh.n_faces, "our_faces": o["faces"],
             "blender_faces": b["faces"], "ours_valid": o["valid"],
             "ours_ms": 1e3 * (o["build"] + o["check"]), "ours_build_ms": 1e3 * o["build"],
@@ -250,27 +258,28 @@ def main():
     rows = []
     for case in ("torus", "moebius"):
         ours, blender = Ours(case), Blender(case)
-        simple = Blender(case, "simple") if case == "torus" else None
-        for runner in (ours, blender, simple):
-            if runner is not None:
-                runner.run(1)  # warm up imports and caches
+        # the build alone against Simple, on the orientable torus only
+        alone, simple = (Ours(case, check=False), Blender(case, "simple")) \
+            if case == "torus" else (None, None)
+        runners = [r for r in (ours, blender, alone, simple) if r is not None]
+        for runner in runners:
+            runner.run(1)  # warm up imports and caches
         for levels in args.levels:
             repeat = max(1, args.repeat if levels < 4 else args.repeat // 2)
-            ours.run(levels), blender.run(levels)  # the faces of this level seen once
-            o = median_runs(ours, levels, repeat)
-            b = median_runs(blender, levels, repeat)
+            for runner in runners:  # the faces of this level seen once
+                runner.run(levels)
+            # each ratio from its own two sides taking turns
+            o, b = median_runs((ours, blender), levels, repeat)
             row = {"case": case, "levels": levels, "our_faces": o["faces"],
                    "blender_faces": b["faces"], "ours_build_ms": 1e3 * o["build"],
                    "ours_check_ms": 1e3 * o["check"], "blender_ms": 1e3 * b["build"],
                    "ratio_checked": (o["build"] + o["check"]) / b["build"]}
             if simple is not None:
-                simple.run(levels)
-                sm = median_runs(simple, levels, repeat)
-                row |= {"simple_ms": 1e3 * sm["build"],
-                        "ratio_build_simple": o["build"] / sm["build"]}
+                a, sm = median_runs((alone, simple), levels, repeat)
+                row |= {"alone_ms": 1e3 * a["build"], "simple_ms": 1e3 * sm["build"],
+                        "ratio_build_simple": a["build"] / sm["build"]}
             b_valid = blender.run(levels, check=True)["valid"]
-            oc = median_runs(ours, levels, repeat, cold=True)
-            bc = median_runs(blender, levels, repeat, cold=True)
+            oc, bc = median_runs((ours, blender), levels, repeat, cold=True)
             row |= {"ours_cold_ms": 1e3 * (oc["build"] + oc["check"]),
                     "blender_cold_ms": 1e3 * bc["build"],
                     "ratio_cold": (oc["build"] + oc["check"]) / bc["build"],
@@ -294,7 +303,8 @@ def write_results(rows, cluster, args, start, end):
         "",
         f"Measured {time.strftime('%Y-%m-%d %H:%M')} on {platform.machine()}, "
         f"{start['cores']} cores, {platform.python_implementation()} "
-        f"{platform.python_version()}, median of {args.repeat} runs (half that at level 4); "
+        f"{platform.python_version()}, median of {args.repeat} runs (half that at level 4), "
+        "the sides taking turns run by run; "
         f"thickness {CASE_THICKNESS} (the cluster: its own, 2 mm at 14 mm per unit).",
         load_text(start, end, "each ratio compares the two sides measured in the same run, "
                               "under the same load"),
@@ -304,7 +314,9 @@ def write_results(rows, cluster, args, start, end):
         "positions when the faces are those already there); *checks* = our watertightness "
         "proof, manifold3d, shells and genus, folds, walls, self-intersections. "
         "*Complex* and *Simple* are Blender's Solidify modes after Subdivision Surface; "
-        "Simple only on the orientable torus (it is wrong on single-sided input). Ratios are "
+        "Simple only on the orientable torus (it is wrong on single-sided input). Each ratio "
+        "is measured with its two sides taking turns run by run: ours with every check "
+        "against Complex, the *build alone* (no checks run) against Simple. Ratios are "
         "ours / Blender (below 1: we are faster). Every run moves all control vertices "
         "first, as a live edit does; both sides keep only what the faces decide (Blender "
         "its OpenSubdiv topology, ours the build plan, `core/memo.py`, which holds "
@@ -314,18 +326,19 @@ def write_results(rows, cluster, args, start, end):
         "peak RSS growth of one (cold) build in a fresh process, against Complex.",
         "",
         "| case | levels | solid faces (ours / Blender) | ours build ms | ours checks ms "
-        "| Complex ms | Simple ms | build / Simple | build+checks / Complex | cold: ours ms "
+        "| Complex ms | build+checks / Complex | ours build alone ms | Simple ms "
+        "| build alone / Simple | cold: ours ms "
         "| cold: Complex ms | cold ratio | ours MB (build / +checks) | Complex MB "
         "| Complex result accepted by manifold3d |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        simple = (f"{r['simple_ms']:.1f} | {r['ratio_build_simple']:.2f}"
-                  if "simple_ms" in r else "– | –")
+        simple = (f"{r['alone_ms']:.1f} | {r['simple_ms']:.1f} | {r['ratio_build_simple']:.2f}"
+                  if "simple_ms" in r else "– | – | –")
         lines.append(
             f"| {r['case']} | {r['levels']} | {r['our_faces']} / {r['blender_faces']} "
             f"| {r['ours_build_ms']:.1f} | {r['ours_check_ms']:.1f} | {r['blender_ms']:.1f} "
-            f"| {simple} | {r['ratio_checked']:.2f} "
+            f"| {r['ratio_checked']:.2f} | {simple} "
             f"| {r['ours_cold_ms']:.1f} | {r['blender_cold_ms']:.1f} | {r['ratio_cold']:.2f} "
             f"| {r['ours_mb']:.0f} / {r['ours_checked_mb']:.0f} "
             f"| {r['blender_mb']:.0f} | {'yes' if r['blender_manifold_ok'] else 'no'} |")

@@ -47,39 +47,53 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     surface = PolyMesh(positions, he.vert, faces.surface_offsets)
     area_vec = surface.vector_areas(
         memo.cached(he, "quad columns", (), surface.quad_columns) if he.quads else None)
-    n_v = len(positions)
+    n_v, n_f = len(positions), len(area_vec)
     normals = np.empty((n_v, 3))
-    stretch = np.empty(n_v)
-    # each face's vector area as it counts on either side, then a face of no
-    # area for the stars' padding (see ``_face_stars``); gathered as rows of
-    # three (about 4× faster than a gather per coordinate)
-    a = np.concatenate([area_vec, -area_vec, np.zeros((1, 3))])
+    # per row: a face's vector area as it counts on either side, and one over
+    # its area; then a face of no area for the stars' padding (see
+    # ``_face_stars``). Rows of four float64 are gathered about twice as fast
+    # as rows of three (numpy copies 32-byte rows whole), and four times as
+    # fast as a gather per coordinate.
+    # (``empty``, not ``zeros``: a calloc of this size is fresh pages, faulted in)
+    a = np.empty((2 * n_f + 1, 4))
+    a[:n_f, :3] = area_vec
+    np.negative(area_vec, out=a[n_f:-1, :3])
+    a[-1] = 0.0
     if even:
-        inverse = 1.0 / np.maximum(np.sqrt(np.einsum("ij,ij->i", a, a)), 1e-300)
+        a[:n_f, 3] = 1.0 / np.maximum(np.sqrt(np.einsum("ij,ij->i", area_vec, area_vec)),
+                                      1e-300)
+        a[n_f:-1, 3] = a[:n_f, 3]
+    half = 0.5 * thickness
+    # each vertex's two points, v+ and v-, as rows 2v and 2v + 1, written block
+    # by block (no whole-surface temporaries: those were fresh memory to fault
+    # in on every build)
+    points = np.empty((2 * n_v, 3))
+    plus, minus = points[0::2], points[1::2]
     for vertices, face in (block for star in _face_stars(he, sides)
                            for block in row_blocks(*star)):
         at = np.take(a, face, axis=0)
-        total = np.einsum("vik->vk", at)  # sums along the rows (``sum`` is several times slower)
+        # sums along the rows (``sum`` is several times slower)
+        total = np.einsum("vik->vk", at[:, :, :3])
         length = np.sqrt(np.einsum("ij,ij->i", total, total))
         n = total / np.maximum(length, 1e-300)[:, None]
         normals[vertices] = n
-        if not even:
-            continue
-        # with w a face's area and cos its angle to the normal, d cos = t/2 in
-        # the least-squares sense is d = t/2 · Σ w cos / Σ w cos²; Σ w cos is
-        # the unnormalised normal's length, and w cos² = (vector area · normal)² / w
-        dot = np.einsum("vik,vk->vi", at, n)
-        dot *= dot
-        dot *= np.take(inverse, face)
-        stretch[vertices] = length / np.maximum(row_sums(dot), 1e-300)
-    half = 0.5 * thickness
-    dist = half * np.clip(stretch, 1.0, max_stretch) if even else np.full(n_v, half)
-    shift = normals * dist[:, None]
-    # rounded as STL files and Blender meshes hold them, so the checks see what is written
-    points = np.empty((2 * n_v, 3), dtype=np.float32)
-    np.add(positions, shift, out=points[0::2])
-    np.subtract(positions, shift, out=points[1::2])
-    mesh = PolyMesh(points.astype(np.float64), faces.corners, faces.offsets)
+        if even:
+            # with w a face's area and cos its angle to the normal, d cos = t/2 in
+            # the least-squares sense is d = t/2 · Σ w cos / Σ w cos²; Σ w cos is
+            # the unnormalised normal's length, and w cos² = (vector area · normal)² / w
+            dot = np.einsum("vik,vk->vi", at[:, :, :3], n)
+            dot *= dot
+            dot *= at[:, :, 3]
+            shift = n * (half * np.clip(length / np.maximum(row_sums(dot), 1e-300), 1.0,
+                                        max_stretch))[:, None]
+        else:
+            shift = n * half
+        p = positions[vertices]
+        # rounded as STL files and Blender meshes hold them, so the checks see
+        # what is written
+        plus[vertices] = (p + shift).astype(np.float32)
+        minus[vertices] = (p - shift).astype(np.float32)
+    mesh = PolyMesh(points, faces.corners, faces.offsets)
     return Solid(mesh, faces.source, faces.sheet, normals, area_vec, thickness)
 
 
