@@ -81,15 +81,23 @@ def test_row_blocks_give_every_row_once_with_its_vertex(mesh, size):
         assert np.array_equal(np.concatenate([neg for _, _, neg in blocks]), -star.corner)
 
 
-@settings(max_examples=15, deadline=None)
-@given(meshes(), st.integers(1, 7))
-def test_a_solid_thickened_in_blocks_is_the_solid_thickened_whole(mesh, size):
-    whole = build(mesh, 1, 0.05, check=False).solid
+@settings(max_examples=20, deadline=None)
+@given(meshes(), st.integers(1, 7), st.booleans())
+def test_a_solid_thickened_in_blocks_is_the_solid_thickened_whole(mesh, size, even):
+    whole = build(mesh, 1, 0.05, even=even, check=False).solid
     before = stars_module.BLOCK
     stars_module.BLOCK = size
     try:
-        blocks = build(mesh, 1, 0.05, check=False).solid
+        blocks = build(mesh, 1, 0.05, even=even, check=False).solid
     finally:
         stars_module.BLOCK = before
     assert np.array_equal(blocks.mesh.vertices, whole.mesh.vertices)
     assert np.array_equal(blocks.normals, whole.normals)
+    # every point as float32 holds it (what STL files and Blender meshes write)
+    points = blocks.mesh.vertices
+    assert np.array_equal(points.astype(np.float32).astype(np.float64), points)
+    # each vertex's two points lie either side of it along its normal
+    surface = build(mesh, 1, check=False).surface.positions
+    along = np.einsum("ij,ij->i", points[0::2] - points[1::2], blocks.normals)
+    assert np.all(along > 0)
+    np.testing.assert_allclose(0.5 * (points[0::2] + points[1::2]), surface, atol=1e-6)
