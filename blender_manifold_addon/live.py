@@ -24,9 +24,12 @@ update that leaving Edit Mode brings rebuilds it.
 A live rebuild builds at the sculpture's Live Levels and never waits for the
 slow print checks (manifold3d, self-intersections): it writes the result and
 the quick checks at once, marked pending ("checking…"), and hands the slow
-ones to one worker thread, which touches only numpy arrays and manifold3d
-(both release the GIL), never bpy. A timer on the main thread (headless:
-``poll_checks``, called directly) writes their verdict. Each sculpture has at
+ones to one worker thread, which touches only numpy arrays, never bpy, and
+has manifold3d run in a helper process (``core.referee``: manifold3d holds
+the GIL while it works, which on this thread would stop the interface for
+its whole run, about 2 s on the largest gallery piece). A timer on the main
+thread (headless: ``poll_checks``, called directly) writes their verdict.
+Each sculpture has at
 most one check that counts, the one of its latest build: any newer build
 drops it (the generation), so a stale check that finishes late is ignored.
 Build and the batch run every check themselves; export waits for a pending
@@ -42,6 +45,7 @@ import numpy as np
 from bpy.app.handlers import persistent
 
 from . import sculpture
+from .core import referee
 from .core.checks import Verdict
 
 #: seconds after the last change before the rebuild starts
@@ -235,7 +239,7 @@ def _run_checks(slow):
     """On the worker thread: no bpy here."""
     if before_check is not None:
         before_check()
-    return slow.run()
+    return slow.run(referee.ask)
 
 
 def _start_checks(collection, outcome):
@@ -371,6 +375,7 @@ def unregister():
         # a running check is pure numpy: let it end before the module goes
         _worker.shutdown(wait=True, cancel_futures=True)
         _worker = None
+    referee.close()
     _pending.clear()
     _built.clear()
     _changed.clear()

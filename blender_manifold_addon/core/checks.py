@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import memo
+from .referee import UNCHECKED, in_process
 from .errors import listing
 from .graph import relabel
 from .intersect import corner_coordinates, self_intersections, triangle_normals
@@ -53,7 +54,6 @@ class Report:
                 "self_intersections": self.self_intersections, "min_wall": self.min_wall}
 
 
-UNCHECKED = "unchecked"
 #: manifold3d's verdict while the slow checks run
 CHECKING = "checking"
 
@@ -79,7 +79,8 @@ class Wording:
 
 
 def manifold_status(vertices, triangles, plan=None,
-                    shell: Callable[[], np.ndarray] | None = None) -> str:
+                    shell: Callable[[], np.ndarray] | None = None,
+                    ask: Callable[[np.ndarray, np.ndarray], str] = in_process) -> str:
     """manifold3d's verdict on the triangles as a closed solid. On finite
     positions (as float32, as manifold3d reads them) it depends on the
     triangles alone, so with ``plan`` (the object the build plan hangs its
@@ -88,16 +89,17 @@ def manifold_status(vertices, triangles, plan=None,
     gets the same verdict. Non-finite positions are rare and rejected
     whatever the faces: manifold3d is asked again. ``shell`` (a function
     giving a label per triangle) lets manifold3d take the shells one at a
-    time (``shell_pieces``)."""
+    time (``shell_pieces``). ``ask`` gives manifold3d's status of a piece
+    (``referee.in_process``, or ``referee.ask`` off this process)."""
     with np.errstate(over="ignore"):  # beyond float32 is infinite there: not finite
         finite = np.isfinite(np.asarray(vertices, dtype=np.float32)).all()
     if not finite:
-        return _manifold3d_status(vertices, triangles)
+        return ask(vertices, triangles)
 
     def verdict():
         for piece in shell_pieces(len(vertices), triangles,
                                   None if shell is None else shell()):
-            status = _manifold3d_status(vertices[piece[0]], piece[1])
+            status = ask(vertices[piece[0]], piece[1])
             if status != "NoError":
                 return [status]
         return ["NoError"]
@@ -135,23 +137,6 @@ def _renumbered(tri, used):
     number = np.zeros(len(used), dtype=tri.dtype)
     number[vertices] = np.arange(len(vertices), dtype=tri.dtype)
     return vertices, number[tri]
-
-
-def _manifold3d_status(vertices, triangles):
-    try:
-        import manifold3d
-    except ImportError:
-        return UNCHECKED
-    tri = np.ascontiguousarray(triangles)
-    # the binding takes writable arrays only (it copies them anyway)
-    tri = tri.view(np.uint32) if tri.dtype == np.int32 and tri.flags.writeable \
-        else tri.astype(np.uint32)
-    try:
-        mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
-                               tri_verts=tri)
-        return manifold3d.Manifold(mesh).status().name
-    except Exception as err:  # manifold3d 4.x raises ManifoldError where 3.x gave a status
-        return f"{type(err).__name__}: {err}"
 
 
 def watertight_problem(mesh) -> str | None:
@@ -425,9 +410,10 @@ class Verdict:
 @dataclass
 class SlowChecks:
     """manifold3d's verdict and the self-intersection test of one solid.
-    ``run`` reads only arrays (never changing them) and calls manifold3d and
-    numpy, which release the GIL: it may run on a worker thread while the
-    next build goes on."""
+    ``run`` reads only arrays (never changing them): it may run on a worker
+    thread while the next build goes on. numpy lets other threads run
+    between and within its steps; manifold3d holds the GIL while it works,
+    so a worker passes ``referee.ask`` to have a helper process run it."""
     solid: object
     surface: object
     he: object
@@ -441,14 +427,16 @@ class SlowChecks:
     intersections: bool
     say: Wording = field(default_factory=Wording)
 
-    def run(self) -> Verdict:
+    def run(self, ask: Callable[[np.ndarray, np.ndarray], str] = in_process) -> Verdict:
+        """The verdict, manifold3d's status of each piece given by ``ask``
+        (``manifold_status``)."""
         mesh = self.solid.mesh
         problems, found = [], []
         # the points as float32 writes them, once for both checks that read them so
         points = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
         # asked only when manifold3d runs; the triangles are fans in face order
         status = manifold_status(points, self.triangles, self.he,
-                                 lambda: np.repeat(self.shell, mesh.face_sizes - 2))
+                                 lambda: np.repeat(self.shell, mesh.face_sizes - 2), ask)
         if status == UNCHECKED:
             problems.append("watertightness unchecked: manifold3d is not installed "
                             "(pip install manifold3d)")

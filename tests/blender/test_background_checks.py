@@ -5,6 +5,7 @@ The worker is real; ``live.before_check`` only holds it back, as a slow check
 would. A live rebuild at Live Levels is a draft that export refuses."""
 
 import json
+import os
 import threading
 import time
 
@@ -218,6 +219,28 @@ def test_unregister_with_a_pending_check_waits_for_the_worker(live, gates, mods)
     finally:
         opener.join()
     assert live._worker is None and live._checks == {}
+
+
+def test_live_checks_have_manifold3d_run_in_the_helper_which_unregister_ends(live, mods):
+    """manifold3d holds the GIL while it works: on the worker thread it would
+    stop the interface, so a live check has the helper process
+    (``core.referee``) run it; the add-on's unregister ends the helper."""
+    sculpture = mods[0]
+    referee = load("core.referee")
+    referee.close()
+    coll, _ = live_tube(mods)  # built in this process, as Build does
+    assert referee.helper().pid() is None
+    s = sculpture.settings(coll)
+    s.live_levels = 1  # faces new to the sculpture's plan: manifold3d is asked of them
+    live.on_settings_change()
+    assert live.rebuild_pending() == [coll]
+    live.wait_for_checks(coll)
+    report = solid_report(sculpture, coll)
+    assert report["valid"] and report["manifold"] == "NoError"
+    assert referee.helper().pid() not in (None, os.getpid())
+    assert referee.helper().broken is None
+    disable_addon()
+    assert referee.helper().pid() is None
 
 
 # ---------------------------------------------------------------- draft level

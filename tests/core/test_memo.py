@@ -207,7 +207,8 @@ def test_a_plan_gives_manifold3d_s_own_verdict_for_any_positions(data):
     """The plan runs manifold3d once per triangles; for any later positions
     (finite, NaN, infinite, beyond float32) and triangles that may be
     broken, its verdict is what manifold3d says afresh."""
-    from blender_manifold_addon.core.checks import _manifold3d_status, manifold_status
+    from blender_manifold_addon.core.checks import manifold_status
+    from blender_manifold_addon.core.referee import in_process
     solid = cold(surfaces.torus(8, 5).mesh, 1).solid.mesh
     triangles = solid.triangles(np.int32)
     if data.draw(st.booleans(), label="break the triangles"):
@@ -222,4 +223,4 @@ def test_a_plan_gives_manifold3d_s_own_verdict_for_any_positions(data):
             vertices.flat[at] = data.draw(special, label="value")
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # float32 overflow
-            assert manifold_status(vertices, triangles, plan) == _manifold3d_status(vertices, triangles)
+            assert manifold_status(vertices, triangles, plan) == in_process(vertices, triangles)

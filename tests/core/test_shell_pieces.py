@@ -6,7 +6,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from blender_manifold_addon.core.checks import _manifold3d_status, manifold_status, shell_pieces
+from blender_manifold_addon.core.checks import manifold_status, shell_pieces
+from blender_manifold_addon.core.referee import in_process
 from blender_manifold_addon.core.pipeline import build
 
 from . import surfaces
@@ -53,7 +54,7 @@ def test_the_pieces_are_the_shells_and_together_the_whole(surface, seed):
         assert np.array_equal(np.unique(local), np.arange(len(vertices)))
     assert rows(np.concatenate([v[t] for v, t in pieces])) == rows(triangles)
     assert manifold_status(points, triangles, None, lambda: shell) == "NoError" \
-        == _manifold3d_status(points, triangles)
+        == in_process(points, triangles)
 
 
 @settings(max_examples=30, deadline=None)
@@ -65,7 +66,7 @@ def test_a_hole_in_any_shell_is_found(surface, data):
     triangles, shell = np.delete(triangles, drop, axis=0), np.delete(shell, drop)
     status = manifold_status(points, triangles, None, lambda: shell)
     assert status != "NoError"
-    assert status == _manifold3d_status(points, triangles)
+    assert status == in_process(points, triangles)
 
 
 @settings(max_examples=30, deadline=None)
@@ -83,4 +84,4 @@ def test_shells_that_share_a_vertex_go_to_manifold3d_whole(surface, data):
     (vertices, local), = shell_pieces(len(points), triangles, shell)
     assert np.array_equal(np.asarray(points[vertices])[local], points[triangles])
     assert manifold_status(points, triangles, None, lambda: shell) \
-        == _manifold3d_status(points, triangles)
+        == in_process(points, triangles)
