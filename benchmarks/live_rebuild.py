@@ -25,6 +25,7 @@ live_rebuild.md beside this script.
 """
 
 import argparse
+import concurrent.futures
 import math
 import platform
 import statistics
@@ -45,6 +46,7 @@ addon.register()
 
 from blender_manifold_addon import connect, features, sculpture  # noqa: E402
 from blender_manifold_addon.blender_mesh import write_polymesh  # noqa: E402
+from blender_manifold_addon.core import referee  # noqa: E402
 from blender_manifold_addon.core.checks import finish, manifold_status, patch_block  # noqa: E402
 from blender_manifold_addon.core.intersect import self_intersections  # noqa: E402
 from blender_manifold_addon.core.pipeline import build as core_build  # noqa: E402
@@ -63,6 +65,11 @@ TOP_RADII = (0.85, 0.95)
 STAGES = ("evaluate", "gather", "validate", "subdivide", "thicken", "check", "write")
 #: the two largest parts of the check stage, timed on their own
 CHECK_PARTS = ("manifold3d", "self_intersections")
+#: seconds between the main thread's wake-ups while the slow checks run, as an
+#: interface's redraws and timers would wake it
+TICK = 0.01
+#: where the stall is measured with manifold3d run: as live rebuild runs it, and here
+ASKS = {"helper": referee.ask, "here": referee.in_process}
 
 
 def ring_sculpture():
@@ -107,6 +114,26 @@ class Ours:
         slow = time.perf_counter() - start - live
         sculpture.finish_checks(self.coll, outcome, verdict)
         return live, slow, outcome.report
+
+    def stall(self, ask):
+        """For faces new to the plan (emptied first): (seconds of the build on the
+        main thread, the worst lateness of a ``TICK`` on the main thread while the
+        slow checks run on a worker thread, manifold3d's status given by ``ask``)."""
+        sculpture.plan_of(self.coll).clear()
+        self.change()
+        start = time.perf_counter()
+        outcome = sculpture.build(self.coll, levels=sculpture.settings(self.coll).live_levels,
+                                  defer_checks=True)
+        built = time.perf_counter() - start
+        late = 0.0
+        with concurrent.futures.ThreadPoolExecutor(1) as pool:
+            verdict = pool.submit(outcome.deferred.pending.run, ask)
+            while not verdict.done():
+                tick = time.perf_counter()
+                time.sleep(TICK)
+                late = max(late, time.perf_counter() - tick - TICK)
+        sculpture.finish_checks(self.coll, outcome, verdict.result())
+        return built, late
 
     def stages(self):
         """The steps of ``sculpture.build``, one by one (seconds per stage)."""
@@ -199,6 +226,7 @@ def measure(levels, repeat, ours, blender, coll):
         ours_runs.append(ours.run())
         blender_runs.append(blender.run())
     stage_runs = [ours.stages() for _ in range(repeat)]
+    stalls = {name: [ours.stall(ask) for _ in range(repeat)] for name, ask in ASKS.items()}
     report = ours_runs[-1][2]
     row = {"levels": levels, "control_faces": report["faces"],
            "our_faces": report["solid"]["faces"], "blender_faces": blender_runs[-1][1],
@@ -207,6 +235,9 @@ def measure(levels, repeat, ours, blender, coll):
            "full_ms": 1e3 * median(t + slow for t, slow, _ in ours_runs),
            "blender_ms": 1e3 * median(t for t, _ in blender_runs)}
     row |= {f"{k}_ms": 1e3 * median(r[k] for r in stage_runs) for k in STAGES + CHECK_PARTS}
+    row["cold_build_ms"] = 1e3 * median(b for b, _ in stalls["helper"])
+    row |= {f"late_{name}_ms": 1e3 * median(late for _, late in runs)
+            for name, runs in stalls.items()}
     row["ratio"] = row["ours_ms"] / row["blender_ms"]
     row["ratio_full"] = row["full_ms"] / row["blender_ms"]
     return row
@@ -281,6 +312,24 @@ def write_results(rows, args, start, end):
     for r in rows:
         lines.append(f"| {r['levels']} | " + " | ".join(f"{r[f'{k}_ms']:.1f}"
                                                          for k in STAGES + CHECK_PARTS) + " |")
+    lines += [
+        "",
+        "What stops the interface after a change of faces (ms, medians; the build plan "
+        "emptied first, so manifold3d runs): *build* = the live rebuild on the main thread "
+        "until the result and its quick checks are in the scene; then, while the slow "
+        f"checks run on the worker thread, the worst lateness of a {1e3 * TICK:.0f} ms "
+        "timer on the main thread (an interface's redraws and timers wait as long), with "
+        "manifold3d run in the helper process as live rebuild runs it (`core.referee`), and "
+        "for contrast in this process, where it holds the GIL throughout; *Blender* stops "
+        "the interface for its whole evaluation, on every change (the table's first):",
+        "",
+        "| levels | build | worst lateness, helper | worst lateness, manifold3d here "
+        "| Blender |",
+        "|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(f"| {r['levels']} | {r['cold_build_ms']:.1f} | {r['late_helper_ms']:.1f} "
+                     f"| {r['late_here_ms']:.1f} | {r['blender_ms']:.1f} |")
     (HERE / "live_rebuild.md").write_text("\n".join(lines) + "\n")
 
 
