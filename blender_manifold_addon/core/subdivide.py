@@ -48,12 +48,15 @@ def _sum_by(index, values, n):
     return out
 
 
-def _face_points(p, he):
+def _face_points(p, he, out):
     corners = np.take(p, he.vert, axis=0)
     if he.quads:
-        return np.einsum("ijk->ik", corners.reshape(-1, 4, 3)) * 0.25
+        np.einsum("ijk->ik", corners.reshape(-1, 4, 3), out=out)
+        out *= 0.25
+        return out
     size = np.bincount(he.face, minlength=he.n_faces)
-    return _sum_by(he.face, corners, he.n_faces) / size[:, None]
+    np.divide(_sum_by(he.face, corners, he.n_faces), size[:, None], out=out)
+    return out
 
 
 @dataclass
@@ -79,11 +82,11 @@ def _stencil(he):
     return memo.cached(he, "stencil", (), compute)
 
 
-def _edge_points(p, he, fp, sharp):
+def _edge_points(p, he, fp, sharp, out):
     st = _stencil(he)
-    mid = 0.5 * (np.take(p, st.ends[0], axis=0) + np.take(p, st.ends[1], axis=0))
+    mid = np.add(np.take(p, st.ends[0], axis=0), np.take(p, st.ends[1], axis=0), out=out)
+    mid *= 0.5
     inner = st.inner
-    out = mid.copy()
     smooth = 0.5 * mid[inner] + 0.25 * (np.take(fp, st.faces[0], axis=0)
                                         + np.take(fp, st.faces[1], axis=0))
     if sharp.any():
@@ -118,7 +121,7 @@ def _rings(he):
     return memo.cached(he, "rings", (), compute)
 
 
-def _vertex_points(p, he, fp, sharp, keep_corners):
+def _vertex_points(p, he, fp, sharp, keep_corners, out):
     n_v = len(p)
     st = _stencil(he)
     a, b = st.ends
@@ -129,7 +132,10 @@ def _vertex_points(p, he, fp, sharp, keep_corners):
         for vertices, index, weight in _rings(he):
             around[vertices, k] = row_sums(np.take(both, index) * weight)
     n = np.maximum(valence, 1)[:, None].astype(np.float64)
-    out = ((n - 2.0) * p + around / n) / n
+    around /= n
+    np.multiply(n - 2.0, p, out=out)
+    out += around
+    out /= n
 
     # Edges count as sharp on borders and where a crease is set.
     is_sharp = he.edge_border | (sharp > 0)
@@ -155,7 +161,8 @@ def _vertex_points(p, he, fp, sharp, keep_corners):
     w = np.where(special, s_sum / np.maximum(n_sharp, 1), 0.0)
     w[corner & (n_sharp < 3)] = 1.0  # kept corners are fully sharp
     w = np.clip(w, 0.0, 1.0)[:, None]
-    return np.where(special[:, None], (1.0 - w) * out + w * sharp_pos, out)
+    out[:] = np.where(special[:, None], (1.0 - w) * out + w * sharp_pos, out)
+    return out
 
 
 def _refine_topology(he):
@@ -231,9 +238,13 @@ def _refine_sides(he, sides):
 def refine(level, keep_corners=False):
     """One Catmull-Clark step."""
     p, he, sharp = level.positions, level.he, level.sharpness
-    fp = _face_points(p, he)
-    ep = _edge_points(p, he, fp, sharp)
-    vp = _vertex_points(p, he, fp, sharp, keep_corners)
+    # written in place into the child's positions: vertex points, edge points, face points
+    n_v, n_e = he.n_vertices, he.n_edges
+    points = np.empty((n_v + n_e + he.n_faces, 3))
+    vp, ep, fp = points[:n_v], points[n_v:n_v + n_e], points[n_v + n_e:]
+    _face_points(p, he, fp)
+    _edge_points(p, he, fp, sharp, ep)
+    _vertex_points(p, he, fp, sharp, keep_corners, vp)
     child_sharp = np.zeros(2 * he.n_edges + he.n_halfedges)
     child_sharp[:2 * he.n_edges] = np.repeat(np.maximum(sharp - 1.0, 0.0), 2)
     # child face h is the quad at parent half-edge h
@@ -241,7 +252,7 @@ def refine(level, keep_corners=False):
         he, "refine", (level.sides, level.control_face),
         lambda: (_refine_topology(he), _refine_sides(he, level.sides),
                  level.control_face[he.face]))
-    return Level(np.concatenate([vp, ep, fp]), child, child_sharp, sides, control_face)
+    return Level(points, child, child_sharp, sides, control_face)
 
 
 def subdivide(mesh, he, sides, levels, *, creases=None, keep_corners=False, progress=None):
