@@ -755,9 +755,23 @@ def _batches(first):
 
 def _frames(normal, along):
     """Orthonormal frames (3 axes, 3 components, M): the first axis is
-    ``normal`` (3, M), the second ``along`` (3, M) made perpendicular to it."""
-    along = along - _dot(along, normal) * normal
-    along /= np.sqrt(_dot(along, along))
+    ``normal`` (3, M; unit, or zero for a patch of no area), the second
+    ``along`` (3, M) made perpendicular to it, or where ``along`` has no part
+    across the normal (an edge along it, or of no length), the coordinate
+    axis farthest from the normal, made so."""
+    along = np.array(along, dtype=np.float64)
+    edge = np.sqrt(_dot(along, along))
+    along -= _dot(along, normal) * normal
+    length = np.sqrt(_dot(along, along))
+    parallel = np.flatnonzero(length <= 1e-9 * edge)
+    if parallel.size:
+        n = normal[:, parallel]
+        axis = np.zeros_like(n)
+        axis[np.argmin(np.abs(n), axis=0), np.arange(parallel.size)] = 1.0
+        axis -= _dot(axis, n) * n
+        along[:, parallel] = axis
+        length[parallel] = np.sqrt(_dot(axis, axis))
+    along /= length
     return np.stack([normal, along, _cross(normal, along)])
 
 

@@ -28,6 +28,13 @@ import numpy as np
 UNCHECKED = "unchecked"
 
 
+def _points(vertices):
+    """The vertices as float32 rows, as manifold3d reads them: beyond
+    float32's range a coordinate is infinite, which manifold3d rejects."""
+    with np.errstate(over="ignore"):
+        return np.ascontiguousarray(vertices, dtype=np.float32).reshape(-1, 3)
+
+
 def in_process(vertices, triangles) -> str:
     """manifold3d's status of the triangles (T, 3) on the vertices (V, 3) as
     one solid (``NoError`` when it takes them), asked in this process."""
@@ -40,8 +47,7 @@ def in_process(vertices, triangles) -> str:
     tri = tri.view(np.uint32) if tri.dtype == np.int32 and tri.flags.writeable \
         else tri.astype(np.uint32)
     try:
-        mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(vertices, dtype=np.float32),
-                               tri_verts=tri)
+        mesh = manifold3d.Mesh(vert_properties=_points(vertices), tri_verts=tri)
         return manifold3d.Manifold(mesh).status().name
     except Exception as err:  # manifold3d 4.x raises ManifoldError where 3.x gave a status
         return f"{type(err).__name__}: {err}"
@@ -51,7 +57,7 @@ def _message(vertices, triangles):
     """What the helper is sent: a line of the two counts, then the points
     as float32 and the triangles as uint32 (as ``in_process`` converts
     them), row after row."""
-    points = np.ascontiguousarray(vertices, dtype=np.float32).reshape(-1, 3)
+    points = _points(vertices)
     tri = np.ascontiguousarray(triangles).reshape(-1, 3)
     tri = tri.view(np.uint32) if tri.dtype == np.int32 else tri.astype(np.uint32)
     return f"{len(points)} {len(tri)}\n".encode(), points, tri

@@ -287,3 +287,38 @@ def test_patch_tests_in_small_batches_report_the_same_pairs(monkeypatch, chunk):
                           whole)
     assert np.array_equal(intersect._unresolved(
         *intersect._validated(mesh.vertices, mesh.triangles()), groups, intersect.REL_TOL)[0], rows)
+
+
+UNIT = st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.dot(v, v) > 1e-6).map(
+    lambda v: np.asarray(v) / np.linalg.norm(v))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(UNIT, st.sampled_from(["any", "along the normal", "none"]),
+                          st.tuples(*[st.floats(-10, 10)] * 3), st.floats(-5, 5)),
+                min_size=1, max_size=6),
+       st.booleans())
+def test_patch_frames_are_orthonormal_whatever_the_first_edge(patches, flat):
+    """A patch's frame (its normal, then its first edge across it) is
+    orthonormal also where that edge runs along the normal or has no length;
+    a patch of no area (zero normal) gets finite axes."""
+    from blender_manifold_addon.core.intersect import _frames
+    normal = np.stack([n for n, _, _, _ in patches], axis=1)
+    along = np.stack([n * s if kind == "along the normal" else
+                      np.zeros(3) if kind == "none" else np.asarray(e)
+                      for n, kind, e, s in patches], axis=1)
+    if flat:
+        normal[:, 0] = 0.0
+    with np.errstate(divide="raise", invalid="raise"):
+        frame = _frames(normal, along)
+    assert np.isfinite(frame).all()
+    gram = np.einsum("akm,bkm->abm", frame, frame)
+    whole = slice(1, None) if flat else slice(None)
+    np.testing.assert_allclose(gram[:, :, whole],
+                               np.broadcast_to(np.eye(3)[:, :, None], gram[:, :, whole].shape),
+                               atol=1e-9)
+    # where the first edge has a part across the normal, the second axis follows it
+    across = along - np.einsum("km,km->m", along, normal) * normal
+    keep = np.linalg.norm(across, axis=0) > 1e-6 * np.maximum(np.linalg.norm(along, axis=0), 1)
+    keep[0] &= not flat
+    assert np.all(np.einsum("km,km->m", frame[1], across)[keep] > 0)

@@ -23,7 +23,7 @@ from . import surfaces
 from .strategies import any_surfaces
 
 DAMAGE = ("none", "drop", "flip", "duplicate", "out of range", "negative", "not finite",
-          "int64", "empty")
+          "beyond float32", "int64", "empty")
 
 
 def damaged(points, triangles, damage, at):
@@ -42,6 +42,8 @@ def damaged(points, triangles, damage, at):
         triangles[at, 1] = -1
     elif damage == "not finite":
         points[triangles[at, 2]] = np.nan
+    elif damage == "beyond float32":
+        points[triangles[at, 2], 0] = 1e39
     elif damage == "int64":
         triangles = triangles.astype(np.int64)
     elif damage == "empty":
