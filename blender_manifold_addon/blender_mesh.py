@@ -88,7 +88,10 @@ def same_faces(mesh, poly):
     if not poly.n_faces:
         return True
     corners = poly.corner_verts
-    if not np.array_equal(_attribute(mesh, ".corner_vert", np.int32), corners):
+    # compared as int32, as Blender holds them (twice as fast as int32 against
+    # int64): the vertex counts agree, so every corner of a valid mesh fits
+    if not np.array_equal(_attribute(mesh, ".corner_vert", np.int32),
+                          corners.astype(np.int32)):
         return False
     # an all-quad mesh (every solid of a subdivided surface) has its face ends at strides
     quads = poly.is_uniform(4)

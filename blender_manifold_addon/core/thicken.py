@@ -60,9 +60,12 @@ def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
     np.negative(area_vec, out=a[n_f:-1, :3])
     a[-1] = 0.0
     if even:
-        a[:n_f, 3] = 1.0 / np.maximum(np.sqrt(np.einsum("ij,ij->i", area_vec, area_vec)),
-                                      1e-300)
-        a[n_f:-1, 3] = a[:n_f, 3]
+        inverse = np.einsum("ij,ij->i", area_vec, area_vec)
+        np.sqrt(inverse, out=inverse)
+        np.maximum(inverse, 1e-300, out=inverse)
+        np.divide(1.0, inverse, out=inverse)
+        a[:n_f, 3] = inverse
+        a[n_f:-1, 3] = inverse
     half = 0.5 * thickness
     # each vertex's two points, v+ and v-, as rows 2v and 2v + 1, written block
     # by block (no whole-surface temporaries: those were fresh memory to fault
