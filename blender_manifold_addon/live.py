@@ -29,9 +29,9 @@ has manifold3d run in a helper process (``core.referee``: manifold3d holds
 the GIL while it works, which on this thread would stop the interface for
 its whole run, about 2 s on the largest gallery piece). A timer on the main
 thread (headless: ``poll_checks``, called directly) writes their verdict.
-Each sculpture has at
-most one check that counts, the one of its latest build: any newer build
-drops it (the generation), so a stale check that finishes late is ignored.
+Each sculpture has at most one check that counts, the one of its latest
+build: any newer build drops it (the generation), so a stale check that
+finishes late is ignored.
 Build and the batch run every check themselves; export waits for a pending
 one (``wait_for_checks``).
 """
@@ -372,7 +372,8 @@ def unregister():
             bpy.app.timers.unregister(timer)
     _forget_checks()
     if _worker is not None:
-        # a running check is pure numpy: let it end before the module goes
+        # a running check reads arrays and waits on the helper: let it end
+        # before the module goes, then end the helper
         _worker.shutdown(wait=True, cancel_futures=True)
         _worker = None
     referee.close()

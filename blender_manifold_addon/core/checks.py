@@ -19,10 +19,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import memo
-from .referee import UNCHECKED, in_process
 from .errors import listing
 from .graph import relabel
 from .intersect import corner_coordinates, self_intersections, triangle_normals
+from .referee import UNCHECKED, in_process
 from .thicken import patches
 
 

@@ -184,4 +184,5 @@ def close():
 
 
 def helper() -> Helper:
+    """This process's helper (its process id, why it cannot be used)."""
     return _helper

@@ -90,6 +90,11 @@ def test_the_asking_process_goes_on_while_the_helper_works():
     assert wakes >= 20, wakes
 
 
+def a_small_solid():
+    solid = build(surfaces.torus(8, 5).mesh, 1, 0.05, check=False).solid.mesh
+    return solid.vertices, solid.triangles(np.int32)
+
+
 def test_a_helper_that_died_is_started_again():
     points, triangles = a_small_solid()
     assert referee.ask(points, triangles) == "NoError"
@@ -100,11 +105,6 @@ def test_a_helper_that_died_is_started_again():
     assert referee.ask(points, triangles) == "NoError"
     assert referee.helper().pid() not in (None, first)
     assert referee.helper().broken is None
-
-
-def a_small_solid():
-    solid = build(surfaces.torus(8, 5).mesh, 1, 0.05, check=False).solid.mesh
-    return solid.vertices, solid.triangles(np.int32)
 
 
 def test_without_an_interpreter_for_the_helper_the_answer_comes_from_here(monkeypatch,
