@@ -35,6 +35,15 @@ def _points(vertices):
         return np.ascontiguousarray(vertices, dtype=np.float32).reshape(-1, 3)
 
 
+def _triangles(triangles, writable=False):
+    """The triangles as uint32 rows, as manifold3d reads them (int32 and
+    uint32 ones as they are; a negative index wraps, as it does in the
+    binding); ``writable``: an array the binding will take."""
+    tri = np.ascontiguousarray(triangles).reshape(-1, 3)
+    same = tri.dtype in (np.int32, np.uint32) and (tri.flags.writeable or not writable)
+    return tri.view(np.uint32) if same else tri.astype(np.uint32)
+
+
 def in_process(vertices, triangles) -> str:
     """manifold3d's status of the triangles (T, 3) on the vertices (V, 3) as
     one solid (``NoError`` when it takes them), asked in this process."""
@@ -42,12 +51,10 @@ def in_process(vertices, triangles) -> str:
         import manifold3d
     except ImportError:
         return UNCHECKED
-    tri = np.ascontiguousarray(triangles)
-    # the binding takes writable arrays only (it copies them anyway)
-    tri = tri.view(np.uint32) if tri.dtype == np.int32 and tri.flags.writeable \
-        else tri.astype(np.uint32)
     try:
-        mesh = manifold3d.Mesh(vert_properties=_points(vertices), tri_verts=tri)
+        # the binding takes writable arrays only (it copies them anyway)
+        mesh = manifold3d.Mesh(vert_properties=_points(vertices),
+                               tri_verts=_triangles(triangles, writable=True))
         return manifold3d.Manifold(mesh).status().name
     except Exception as err:  # manifold3d 4.x raises ManifoldError where 3.x gave a status
         return f"{type(err).__name__}: {err}"
@@ -57,9 +64,7 @@ def _message(vertices, triangles):
     """What the helper is sent: a line of the two counts, then the points
     as float32 and the triangles as uint32 (as ``in_process`` converts
     them), row after row."""
-    points = _points(vertices)
-    tri = np.ascontiguousarray(triangles).reshape(-1, 3)
-    tri = tri.view(np.uint32) if tri.dtype == np.int32 else tri.astype(np.uint32)
+    points, tri = _points(vertices), _triangles(triangles)
     return f"{len(points)} {len(tri)}\n".encode(), points, tri
 
 
@@ -149,8 +154,10 @@ class Helper:
             return self.process.pid if running else None
 
     def close(self):
+        """End the helper process, if one runs; the next ``ask`` starts one."""
         with self.lock:
             self._stop()
+            self.broken = None
 
     def _stop(self):
         if self.process is not None:
@@ -180,7 +187,6 @@ def ask(vertices, triangles) -> str:
 def close():
     """End the helper process, if one runs (the next ``ask`` starts one)."""
     _helper.close()
-    _helper.broken = None
 
 
 def helper() -> Helper:
