@@ -1,13 +1,17 @@
 """Editing a sculpture's connecting mesh: bands between ports, anchors,
 facets. The operators in ``operators/connect.py`` are thin wrappers."""
 
+from dataclasses import dataclass
+
 import bmesh
 import numpy as np
 
 from . import features, sculpture
 from .assembly import tube as tubes
 from .assembly.bridge import arc, bridge, inner_points
-from .assembly.combine import port_vertices
+from .assembly.combine import Anchors, AnchorError, port_vertices, with_faces
+from .assembly.preview import Change, compare, shape
+from .core.mesh import PolyMesh
 from .blender_mesh import evaluated_feature
 
 
@@ -99,11 +103,18 @@ def append_faces(connector, points_world, faces, anchors):
     return indices
 
 
-def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False,
-             arc_a=None, arc_b=None, rows=1, depsgraph=None):
-    """Bridge port ``port_a`` of feature ``obj_a`` to ``port_b`` of ``obj_b``
-    (names) with a band of faces anchored at both ends. ``arc_a``/``arc_b``
-    = (start, count) bridge only part of a loop (then the band is open)."""
+@dataclass
+class Addition:
+    """New connector vertices (world space) anchored as ``anchors`` (uid 0:
+    free), and faces over them (indices into ``points``)."""
+    points: np.ndarray
+    faces: list
+    anchors: Anchors
+
+
+def band_addition(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False,
+                  arc_a=None, arc_b=None, rows=1, depsgraph=None):
+    """The band ``add_band`` adds, without adding it."""
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     sculpture.ensure_uids(sculpture.feature_objects(collection))
@@ -125,8 +136,56 @@ def add_band(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False
         points = np.vstack([points, inner])
         uid, port = np.r_[uid, np.zeros(len(inner), np.int64)], np.r_[port, np.zeros(len(inner))]
         fraction = np.r_[fraction, np.zeros(len(inner))]
+    return Addition(points, band.faces, Anchors(uid.astype(np.int64), port.astype(np.int64),
+                                                fraction))
+
+
+def add(collection, addition):
+    """Add ``addition`` to the sculpture's connector; returns the new vertices' indices."""
     connector, _ = sculpture.ensure_connector(collection)
-    return append_faces(connector, points, band.faces, (uid, port, fraction))
+    a = addition.anchors
+    return append_faces(connector, addition.points, addition.faces,
+                        (a.feature, a.port, a.fraction))
+
+
+def add_band(collection, obj_a, port_a, obj_b, port_b, **options):
+    """Bridge port ``port_a`` of feature ``obj_a`` to ``port_b`` of ``obj_b``
+    (names) with a band of faces anchored at both ends. ``arc_a``/``arc_b``
+    = (start, count) bridge only part of a loop (then the band is open);
+    ``twist``, ``reverse``, ``rows``: see ``assembly.bridge``."""
+    return add(collection, band_addition(collection, obj_a, port_a, obj_b, port_b, **options))
+
+
+def preview(collection, sheet, before=False, depsgraph=None):
+    """What replacing the connector's sheet by ``sheet`` (world-space
+    PolyMesh, Anchors) does to the sculpture's topology (``preview.Change``),
+    from the faces alone; ``before`` is the sheet to compare with (default:
+    the connector's). Raises ``MeshError`` (a ValueError) where the sculpture
+    before cannot be gathered or is no 2-manifold."""
+    import bpy
+    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+    before = sculpture.gather(collection, depsgraph, sheet=before).mesh
+    try:
+        after = sculpture.gather(collection, depsgraph, sheet=sheet).mesh
+    except AnchorError as err:
+        return Change(shape(before), None, str(err))
+    return compare(before, after)
+
+
+def preview_addition(collection, addition, depsgraph=None):
+    """What adding ``addition`` to the connector does (``preview``)."""
+    sheet = sculpture.connector_sheet(collection)
+    offset = 0 if sheet is None else sheet[0].n_vertices
+    faces = [[v + offset for v in f] for f in addition.faces]
+    return preview(collection, with_faces(sheet, addition.points, faces, addition.anchors),
+                   depsgraph=depsgraph)
+
+
+def without_last_faces(sheet, count):
+    """The sheet (PolyMesh, Anchors) without its last ``count`` faces."""
+    mesh, anchors = sheet
+    keep = mesh.face_offsets[:len(mesh.face_offsets) - count]
+    return PolyMesh(mesh.vertices, mesh.corner_verts[:keep[-1]], keep), anchors
 
 
 def port_end(obj, number, depsgraph):
@@ -138,11 +197,9 @@ def port_end(obj, number, depsgraph):
     return loop, tubes.outward(loop, fm.mesh.vertices[fm.port > 0].mean(axis=0))
 
 
-def add_tube(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b=None, rows=None,
-             row_length=1.0, depsgraph=None):
-    """A curved tube of quads from port ``port_a`` of ``obj_a`` to ``port_b``
-    of ``obj_b`` (loops of equal length), leaving and entering each port along
-    its way out (``out_a``/``out_b`` override it); see ``assembly.tube``."""
+def tube_addition(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b=None,
+                  rows=None, row_length=1.0, depsgraph=None):
+    """The tube ``add_tube`` adds, without adding it."""
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     sculpture.ensure_uids(sculpture.feature_objects(collection))
@@ -158,13 +215,22 @@ def add_tube(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b=None
                 np.zeros(k, np.int64)]
     port = np.r_[np.full(n, na), np.full(n, nb), np.zeros(k, np.int64)]
     fraction = np.r_[np.arange(n) / n, t.order / n, np.zeros(k)]
-    connector, _ = sculpture.ensure_connector(collection)
-    return append_faces(connector, points, t.faces, (uid, port, fraction))
+    return Addition(points, t.faces, Anchors(uid.astype(np.int64), port.astype(np.int64),
+                                             fraction))
 
 
-def anchor_nearest(collection, vertices, max_distance, depsgraph=None):
-    """Anchor connector ``vertices`` to the nearest port vertex of any feature
-    within ``max_distance``; returns how many were anchored."""
+def add_tube(collection, obj_a, port_a, obj_b, port_b, **options):
+    """A curved tube of quads from port ``port_a`` of ``obj_a`` to ``port_b``
+    of ``obj_b`` (loops of equal length), leaving and entering each port along
+    its way out (``out_a``/``out_b`` override it); ``rows``, ``row_length``:
+    see ``assembly.tube``."""
+    return add(collection, tube_addition(collection, obj_a, port_a, obj_b, port_b, **options))
+
+
+def nearest_anchors(collection, vertices, max_distance, depsgraph=None):
+    """Where connector ``vertices`` anchor: each to the nearest port vertex of
+    any feature within ``max_distance``. Returns (the vertices that anchor,
+    their Anchors)."""
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     feats = sculpture.feature_objects(collection)
@@ -190,7 +256,22 @@ def anchor_nearest(collection, vertices, max_distance, depsgraph=None):
             uid[better], port[better] = obj[sculpture.UID_PROPERTY], number
             frac[better] = k[better] / len(ring)
     hit = best <= max_distance
-    chosen = np.asarray(vertices, dtype=np.int64)[hit]
-    if len(chosen):
-        sculpture.write_anchors(connector.data, chosen, uid[hit], port[hit], frac[hit])
-    return int(hit.sum())
+    return np.asarray(vertices, dtype=np.int64)[hit], Anchors(uid[hit], port[hit], frac[hit])
+
+
+def anchored(sheet, vertices, anchors):
+    """The sheet (PolyMesh, Anchors) with ``vertices`` anchored as ``anchors``."""
+    mesh, old = sheet
+    new = Anchors(old.feature.copy(), old.port.copy(), old.fraction.copy())
+    new.feature[vertices], new.port[vertices] = anchors.feature, anchors.port
+    new.fraction[vertices] = anchors.fraction
+    return mesh, new
+
+
+def write_anchors(collection, vertices, anchors):
+    """Anchor connector ``vertices`` as ``anchors`` say."""
+    if len(vertices):
+        connector = sculpture.settings(collection).connector
+        sculpture.write_anchors(connector.data, vertices, anchors.feature, anchors.port,
+                                anchors.fraction)
+

@@ -270,9 +270,20 @@ def write_anchors(mesh, vertices, feature_uid, port, fraction):
     mesh.update()
 
 
-def gather(collection, depsgraph, weld=None):
+def connector_sheet(collection):
+    """The connector's mesh in world space and its anchors, or None for no
+    connector (or one without vertices)."""
+    connector = connector_of(collection)
+    if connector is None or not len(connector.data.vertices):
+        return None
+    return to_polymesh(connector.data, connector.matrix_world), read_anchors(connector.data)
+
+
+def gather(collection, depsgraph, weld=None, sheet=False):
     """The sculpture's parts as one control mesh (``assembly.Assembly``);
-    ``weld`` overrides the sculpture's Merge Coinciding Borders."""
+    ``weld`` overrides the sculpture's Merge Coinciding Borders, ``sheet``
+    (world-space PolyMesh, Anchors) stands in for the connector's (None: no
+    connector), to preview a change of it."""
     s = settings(collection)
     feats = feature_objects(collection)
     ensure_uids(feats)
@@ -281,10 +292,10 @@ def gather(collection, depsgraph, weld=None):
         fm = evaluated_feature(obj, depsgraph)
         parts.append(Part(obj.name, fm.mesh, obj[UID_PROPERTY], fm.port, fm.port_index))
     conn, anchors = None, None
-    connector = connector_of(collection)
-    if connector is not None and len(connector.data.vertices):
-        conn = Part(connector.name, to_polymesh(connector.data, connector.matrix_world))
-        anchors = read_anchors(connector.data)
+    sheet = connector_sheet(collection) if sheet is False else sheet
+    if sheet is not None and sheet[0].n_vertices:
+        name = getattr(connector_of(collection), "name", f"{collection.name} Connector")
+        conn, anchors = Part(name, sheet[0]), sheet[1]
     sym = group(s.symmetry, s.symmetry_order)
     return combine(parts, conn, anchors, sym,
                    weld_features=s.weld_features if weld is None else weld)

@@ -263,3 +263,22 @@ def replicate(piece, vorigin, forigin, symmetry, shared=()):
     selected = border_vertices(piece) | np.isin(vorigin[:, 0], list(shared))
     mesh, v = weld(copies_mesh, v, np.tile(selected, copies))
     return mesh, v, f[keep_face.ravel()]
+
+
+def with_faces(sheet, points, faces, added):
+    """A connector sheet ``(PolyMesh, Anchors)`` (or None) with new vertices
+    at ``points``, anchored as ``added``, and new ``faces``, which index the
+    old vertices then the new ones."""
+    if sheet is None:
+        sheet = PolyMesh(np.zeros((0, 3)), np.zeros(0, np.int64), np.zeros(1, np.int64)), \
+            Anchors(*(np.zeros(0, t) for t in (np.int64, np.int64, np.float64)))
+    mesh, anchors = sheet
+    faces = [list(f) for f in faces]
+    sizes = np.array([len(f) for f in faces], dtype=np.int64)
+    new = PolyMesh(np.vstack([mesh.vertices, np.asarray(points, np.float64).reshape(-1, 3)]),
+                   np.concatenate([mesh.corner_verts,
+                                   np.array([v for f in faces for v in f], np.int64)]),
+                   np.concatenate([mesh.face_offsets, mesh.face_offsets[-1] + np.cumsum(sizes)]))
+    return new, Anchors(*(np.concatenate([old, np.asarray(more, old.dtype)]) for old, more in
+                          zip((anchors.feature, anchors.port, anchors.fraction),
+                              (added.feature, added.port, added.fraction))))

@@ -90,9 +90,12 @@ def _rims(before, tb, after, ta):
     return gone, sum(1 for k in new if k not in old)
 
 
+NUMBERS = "zero one two three four five six seven eight nine ten".split()
+
+
 def _count(n, one, many):
-    """``one`` for 1, else ``many`` with # replaced by ``n``."""
-    return one if n == 1 else many.replace("#", str(n))
+    """``one`` for 1, else ``many`` with # replaced by ``n`` (in words up to ten)."""
+    return one if n == 1 else many.replace("#", NUMBERS[n] if n < len(NUMBERS) else str(n))
 
 
 def _rim_words(gone, new, b0, b1):
@@ -108,7 +111,7 @@ def _rim_words(gone, new, b0, b1):
     elif gone and not new:
         words.append(_count(gone, "closes a rim", "closes # rims"))
     elif gone or new:
-        words.append(f"turns {gone} rims into {new}")
+        words.append(f"turns {_count(gone, 'one rim', '# rims')} into {_count(new, 'one', '#')}")
     if b1 - b0 != new - gone:  # places moved: say the counts only
         return [f"borders {b0} → {b1}"]
     return words

@@ -7,7 +7,7 @@ import bmesh
 import bpy
 
 from .. import connect, features, rim_curve, sculpture, units
-from ..assembly.combine import AnchorError
+from ..assembly.preview import compare
 from .modes import in_object_mode, to_object_mode
 
 NO_SCULPTURE = "Select an object of a sculpture, or make one with New Sculpture"
@@ -33,6 +33,48 @@ class SculptureOperator:
     @classmethod
     def poll(cls, context):
         return active_sculpture(context) is not None or refuse(cls, NO_SCULPTURE)
+
+
+def preview_property():
+    """Where an operator keeps its topology preview for its redo panel."""
+    return bpy.props.StringProperty(options={"HIDDEN", "SKIP_SAVE"})
+
+
+def draw_with_preview(op, names):
+    """The redo panel: the operator's properties ``names``, then what it does
+    to the topology, before → after."""
+    layout = op.layout
+    layout.use_property_split = True
+    for name in names:
+        layout.prop(op, name)
+    if op.topology:
+        box = layout.box()
+        for i, line in enumerate(op.topology.split("\n")):
+            box.label(text=line, icon="MOD_SUBSURF" if i == 0 else "BLANK1")
+
+
+class Previewing:
+    """An operator whose redo panel says what it does to the topology."""
+
+    def foresee(self, preview, *args):
+        """Run ``preview(*args)`` (a ``preview.Change``) before the change is
+        made and keep it for the redo panel; returns it as a report's end. A
+        sculpture that cannot be classified as it is gets no preview (the
+        build will say why), and the operator goes on."""
+        try:
+            change = preview(*args)
+        except ValueError as err:
+            self.topology = f"No topology preview: {err}"
+            return ""
+        self.topology = change.line().replace(": ", "\n", 1)
+        if change.after is None:
+            self.report({"WARNING"}, f"The result {change.words()[0]}")
+        return f": {change.line()}"
+
+
+def with_preview(description, change):
+    """A tooltip: the operator's description, then what it would do now."""
+    return f"{description}.\nNow: {change.line()}"
 
 
 def move_into(obj, collection):
@@ -150,7 +192,23 @@ def _bridge_sculpture(context):
     return sculpture.of_object(second) or sculpture.of_object(first) or active_sculpture(context)
 
 
-class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
+def _bridge_arcs(props):
+    return dict(arc_a=(props.start_a, props.count_a), arc_b=(props.start_b, props.count_b)) \
+        if props.use_arcs else {}
+
+
+def _bridge_addition(props, first, second, coll):
+    """The faces a bridge with the options ``props`` (the operator's, or a
+    button's for its tooltip) adds (``connect.Addition``), not added yet."""
+    if props.curved:
+        return connect.tube_addition(coll, first, props.port_a, second, props.port_b,
+                                     rows=props.rows if props.rows > 1 else None)
+    return connect.band_addition(coll, first, props.port_a, second, props.port_b,
+                                 twist=props.twist, reverse=props.reverse, rows=props.rows,
+                                 **_bridge_arcs(props))
+
+
+class OBJECT_OT_manifold_bridge(SculptureOperator, Previewing, bpy.types.Operator):
     bl_idname = "object.manifold_bridge"
     bl_label = "Bridge Ports"
     bl_description = ("Join a port of the selected feature to a port of the active one with "
@@ -186,6 +244,7 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
     move_in: bpy.props.BoolProperty(
         name="Move Features In", default=False,
         description="Move a feature that is in no sculpture into this one, to bridge it")
+    topology: preview_property()
 
     @classmethod
     def poll(cls, context):
@@ -210,27 +269,43 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, bpy.types.Operator):
                 self.report({"ERROR"}, f"{obj.name} is in no sculpture: tick Move Features In "
                                        f"to move it into {coll.name}")
                 return {"CANCELLED"}
-        arcs = dict(arc_a=(self.start_a, self.count_a), arc_b=(self.start_b, self.count_b)) \
-            if self.use_arcs else {}
         _, remade = sculpture.ensure_connector(coll)
         try:
             connect.check_bridge(coll, first, self.port_a, second, self.port_b,
-                                 **({} if self.curved else arcs))
+                                 **({} if self.curved else _bridge_arcs(self)))
             for obj in outside:
                 move_into(obj, coll)
-            if self.curved:
-                new = connect.add_tube(coll, first, self.port_a, second, self.port_b,
-                                       rows=self.rows if self.rows > 1 else None)
-            else:
-                new = connect.add_band(coll, first, self.port_a, second, self.port_b,
-                                       twist=self.twist, reverse=self.reverse, rows=self.rows,
-                                       **arcs)
+            addition = _bridge_addition(self, first, second, coll)
         except ValueError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
+        said = self.foresee(connect.preview_addition, coll, addition)
+        new = connect.add(coll, addition)
         self.report({"INFO"}, f"Added {len(new)} connector vertices"
-                              + (f" ({remade})" if remade else ""))
+                              + (f" ({remade})" if remade else "") + said)
         return {"FINISHED"}
+
+    @classmethod
+    def description(cls, context, properties):
+        """The tooltip: what bridging the ports as ``properties`` say does now."""
+        first, second = _bridge_pair(context)
+        coll = _bridge_sculpture(context)
+        if coll is None or first is None or any(sculpture.of_object(o) is not coll
+                                                for o in (first, second)):
+            return cls.bl_description
+        try:
+            return with_preview(cls.bl_description, connect.preview_addition(
+                coll, _bridge_addition(properties, first, second, coll)))
+        except ValueError:
+            return cls.bl_description
+
+    def draw(self, context):
+        names = ["port_a", "port_b", "curved", "rows"]
+        if not self.curved:
+            names += ["twist", "reverse", "use_arcs"]
+            if self.use_arcs:
+                names += ["start_a", "count_a", "start_b", "count_b"]
+        draw_with_preview(self, names + ["move_in"])
 
 
 def _connector_edit(cls, context):
@@ -241,7 +316,7 @@ def _connector_edit(cls, context):
     return True
 
 
-class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
+class OBJECT_OT_manifold_anchor(SculptureOperator, Previewing, bpy.types.Operator):
     bl_idname = "object.manifold_anchor_selected"
     bl_label = "Anchor to Features"
     bl_description = ("Attach the selected connector vertices to the nearest feature port "
@@ -250,6 +325,7 @@ class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
     max_distance: bpy.props.FloatProperty(
         name="Max Distance", default=0.1, min=0.0, subtype="DISTANCE",
         description="Anchor a vertex only to a port vertex at most this far away")
+    topology: preview_property()
 
     @classmethod
     def poll(cls, context):
@@ -259,11 +335,29 @@ class OBJECT_OT_manifold_anchor(SculptureOperator, bpy.types.Operator):
         obj = context.edit_object
         bpy.ops.object.mode_set(mode="OBJECT")  # the selection reaches the mesh data
         picked = [v.index for v in obj.data.vertices if v.select]
-        count = _anchor_and_edit(context, picked, self.max_distance)
+        count, said = anchor_and_edit(self, context, picked, self.max_distance)
         self.report({"INFO"}, f"Anchored {count} of {len(picked)} vertices"
                               + _too_far(context, count, len(picked), self.max_distance,
-                                         "raise Max Distance"))
+                                         "raise Max Distance") + said)
         return {"FINISHED"}
+
+    def draw(self, context):
+        draw_with_preview(self, ["max_distance"])
+
+
+def anchor_and_edit(op, context, picked, distance, new_faces=0):
+    """Anchor the picked connector vertices (in Object Mode), saying first
+    what that and the connector's last ``new_faces`` faces (just made) do
+    to the topology, then back to Edit Mode. Returns (how many, the
+    report's end)."""
+    coll = active_sculpture(context)
+    chosen, anchors = connect.nearest_anchors(coll, picked, distance)
+    sheet = sculpture.connector_sheet(coll)
+    said = op.foresee(connect.preview, coll, connect.anchored(sheet, chosen, anchors),
+                      connect.without_last_faces(sheet, new_faces))
+    connect.write_anchors(coll, chosen, anchors)
+    bpy.ops.object.mode_set(mode="EDIT")
+    return len(chosen), said
 
 
 def _too_far(context, count, picked, distance, fix):
@@ -274,14 +368,7 @@ def _too_far(context, count, picked, distance, fix):
             f"every feature port vertex ({fix})")
 
 
-def _anchor_and_edit(context, picked, distance):
-    """Anchor the picked connector vertices (in object mode), then back to Edit Mode."""
-    count = connect.anchor_nearest(active_sculpture(context), picked, distance)
-    bpy.ops.object.mode_set(mode="EDIT")
-    return count
-
-
-class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
+class OBJECT_OT_manifold_facet(SculptureOperator, Previewing, bpy.types.Operator):
     bl_idname = "object.manifold_make_facet"
     bl_label = "Make Facet"
     bl_description = ("Make one face through the selected connector vertices in the order "
@@ -291,6 +378,7 @@ class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
     snap_distance: bpy.props.FloatProperty(
         name="Anchor Within", default=1e-4, min=0.0, subtype="DISTANCE",
         description="Anchor a corner to a port vertex at most this far away (snapped onto it)")
+    topology: preview_property()
 
     @classmethod
     def poll(cls, context):
@@ -313,11 +401,15 @@ class OBJECT_OT_manifold_facet(SculptureOperator, bpy.types.Operator):
         picked = [v.index for v in order]
         bmesh.update_edit_mesh(obj.data)
         bpy.ops.object.mode_set(mode="OBJECT")  # the new face reaches the mesh data
-        count = _anchor_and_edit(context, picked, self.snap_distance)
+        count, said = anchor_and_edit(self, context, picked, self.snap_distance, new_faces=1)
         self.report({"INFO"}, f"Facet with {len(picked)} corners, {count} anchored"
                               + _too_far(context, count, len(picked), self.snap_distance,
-                                         "snap them onto the ports, or raise Anchor Within"))
+                                         "snap them onto the ports, or raise Anchor Within")
+                              + said)
         return {"FINISHED"}
+
+    def draw(self, context):
+        draw_with_preview(self, ["snap_distance"])
 
 
 class OBJECT_OT_manifold_select_problem(SculptureOperator, bpy.types.Operator):
@@ -362,16 +454,36 @@ class OBJECT_OT_manifold_count_coinciding(SculptureOperator, bpy.types.Operator)
         coll = active_sculpture(context)
         try:
             with in_object_mode(context):  # the connector's edits reach its mesh
-                depsgraph = context.evaluated_depsgraph_get()
-                apart, merged = (sculpture.gather(coll, depsgraph, weld=weld).mesh.n_vertices
-                                 for weld in (False, True))
-        except AnchorError as err:
+                apart, merged, change = coinciding(coll, context.evaluated_depsgraph_get())
+        except ValueError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
         self.report({"INFO"}, f"{apart - merged} border vertices of {coll.name} coincide"
                               + ("" if sculpture.settings(coll).weld_features else
-                                 ": tick Merge Coinciding Borders to weld them"))
+                                 ": tick Merge Coinciding Borders to weld them")
+                              + f" (merged: {change.line()})")
         return {"FINISHED"}
+
+    @classmethod
+    def description(cls, context, properties):
+        """The tooltip: what merging the coinciding borders does now."""
+        coll = active_sculpture(context)
+        if coll is None or sculpture.connector_in_edit_mode(coll):
+            return cls.bl_description
+        try:
+            change = coinciding(coll, context.evaluated_depsgraph_get())[2]
+        except ValueError:
+            return cls.bl_description
+        return f"{cls.bl_description}.\nMerging them: {change.line()}"
+
+
+def coinciding(coll, depsgraph):
+    """(Vertices apart, vertices merged, ``preview.Change`` from apart to
+    merged) of the sculpture's control mesh with Merge Coinciding Borders
+    off and on. Raises ``MeshError`` (a ValueError) where it cannot be
+    gathered or classified."""
+    apart, merged = (sculpture.gather(coll, depsgraph, weld=weld).mesh for weld in (False, True))
+    return apart.n_vertices, merged.n_vertices, compare(apart, merged)
 
 
 classes = (OBJECT_OT_manifold_sculpture_new, OBJECT_OT_manifold_count_coinciding, OBJECT_OT_manifold_build,

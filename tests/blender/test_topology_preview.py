@@ -1,0 +1,91 @@
+"""The topology preview of the connecting operators: what their redo panel and
+report say before the change is made is what the build then reports."""
+
+import importlib
+import re
+
+import bpy
+import pytest
+
+from addon_state import MODULE
+from test_units import reports
+
+FIGURES = re.compile(r"b (-?\d+) → (-?\d+), s (\d) → (\d), χ (-?\d+) → (-?\d+), "
+                     r"genus (-?\d+) → (-?\d+)")
+
+
+def load(name):
+    return importlib.import_module(f"{MODULE}.{name}")
+
+
+def after(line):
+    """(b, s, χ, genus) after the change, from a preview line."""
+    found = FIGURES.search(line)
+    assert found, line
+    return tuple(int(found.group(k)) for k in (2, 4, 6, 8))
+
+
+def built(sculpture, coll):
+    """(b, s, χ, genus) the build reports, whose solid has the genus the
+    surface's topology asks for (a twisted band may run through itself:
+    that fails the print checks, not the topology)."""
+    r = sculpture.build(coll).report
+    assert r["solid"]["genus"] == r["solid"]["expected_genus"]
+    return r["borders"], r["sides"], r["euler"], r["genus"]
+
+
+def said(printed):
+    """The preview at the end of the operator's last report line."""
+    lines = reports(printed)
+    assert lines, "the operator said nothing"
+    return lines[-1]
+
+
+class Button:
+    """The options a button holds, for an operator's tooltip."""
+    port_a, port_b, twist, reverse, rows, curved = "top", "bottom", 0, False, 1, False
+    use_arcs, start_a, count_a, start_b, count_b = False, 0, 4, 0, 4
+
+    def __init__(self, **options):
+        self.__dict__.update(options)
+
+
+@pytest.fixture
+def two_funnels(empty_scene):
+    sculpture, features, kinds = load("sculpture"), load("features"), load("generators").KINDS
+    coll = sculpture.new("Pair")
+    s = sculpture.settings(coll)
+    s.levels, s.thickness_mm, s.mm_per_unit, s.live = 1, 2.0, 20.0, False
+    low = features.create(kinds["funnel"], {"segments": 8, "rings": 2}, collection=coll)
+    high = features.create(kinds["funnel"], {"segments": 8, "rings": 2, "bottom_radius": 1.5,
+                                             "top_radius": 0.6},
+                           location=(0.0, 0.0, 2.5), collection=coll)
+    for obj in bpy.context.selected_objects:
+        obj.select_set(False)
+    low.select_set(True)
+    high.select_set(True)
+    bpy.context.view_layer.objects.active = high
+    bpy.context.view_layer.update()
+    return sculpture, coll, low, high
+
+
+@pytest.mark.parametrize("options", [{}, {"reverse": True, "twist": 3}, {"curved": True},
+                                     {"use_arcs": True, "start_a": 0, "count_a": 3,
+                                      "start_b": 0, "count_b": 3}])
+def test_bridge_ports_says_what_the_build_then_reports(two_funnels, options,
+                                                      no_errors_printed):
+    """The tooltip before, the report after: the same figures, which the build
+    then reports (and an open band is told apart from a closed one)."""
+    sculpture, coll, low, high = two_funnels
+    op = load("operators.sculpt").OBJECT_OT_manifold_bridge
+    before = built(sculpture, coll)
+    tooltip = op.description(bpy.context, Button(**options))
+    assert tooltip.startswith(op.bl_description) and f"b {before[0]} → " in tooltip
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_bridge(port_a="top", port_b="bottom", **options) \
+        == {"FINISHED"}
+    line = said(no_errors_printed)
+    assert after(line) == after(tooltip) == built(sculpture, coll)
+    words = line.split(": ")[-1]
+    assert words == ("joins two pieces into one, joins two rims into one" if options.get(
+        "use_arcs") else "joins two pieces into one, closes two rims"), line
