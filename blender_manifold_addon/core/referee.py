@@ -13,10 +13,19 @@ the interpreter running us (in Blender its own Python, ``sys.executable``)
 and our ``sys.path``, kept for later solids, closed with ``close`` or at
 exit. Where it cannot be started or breaks, ``ask`` answers ``in_process``:
 the verdict is the same, only the stall comes back. The helper runs
-``in_process`` itself, so both answer alike by construction."""
+``in_process`` itself, so both answer alike by construction.
+
+Every message on the pipe is framed (a mark, the question's id, its length),
+and an answer is taken only for the question asked: whatever else reaches
+the pipe (an interpreter's banner on the helper's stdout) makes the helper
+broken, never another solid's verdict. A helper that does not answer in a
+time scaled to the solid (stopped, stuck) is ended and the answer comes from
+here."""
 
 import atexit
 import json
+import os
+import struct
 import subprocess
 import sys
 import threading
@@ -60,39 +69,66 @@ def in_process(vertices, triangles) -> str:
         return f"{type(err).__name__}: {err}"
 
 
-def _message(vertices, triangles):
-    """What the helper is sent: a line of the two counts, then the points
-    as float32 and the triangles as uint32 (as ``in_process`` converts
-    them), row after row."""
-    points, tri = _points(vertices), _triangles(triangles)
-    return f"{len(points)} {len(tri)}\n".encode(), points, tri
+#: the start of every message either way: a helper's stdout with anything
+#: else on it (an interpreter's banner, a library's print) is a broken helper
+MAGIC = b"BMA1"
+#: a question: MAGIC, its id, the counts of points and triangles; then the
+#: points as float32 and the triangles as uint32, row after row
+QUESTION = struct.Struct("<4sQQQ")
+#: an answer: MAGIC, the id of the question it answers, the status's length
+#: in bytes; then the status in UTF-8
+ANSWER = struct.Struct("<4sQI")
+#: the longest status an answer may carry (manifold3d's are a few words)
+LONGEST_STATUS = 1 << 16
 
 
-def _read(stream, n, dtype):
-    data = np.empty((n, 3), dtype=dtype)
-    view = memoryview(data.reshape(-1)).cast("B") if n else b""
+class Garbled(ValueError):
+    """The helper's answer is not one: a broken helper."""
+
+
+def _read_exactly(stream, view):
     done = 0
     while done < len(view):
         got = stream.readinto(view[done:])
         if not got:
-            raise EOFError("the asking process closed the pipe")
+            raise EOFError("the other process closed the pipe")
         done += got
+
+
+def _read(stream, n, dtype):
+    data = np.empty((n, 3), dtype=dtype)
+    if n:
+        _read_exactly(stream, memoryview(data.reshape(-1)).cast("B"))
     return data
 
 
+def _read_frame(stream, frame):
+    head = bytearray(frame.size)
+    _read_exactly(stream, memoryview(head))
+    fields = frame.unpack(head)
+    if fields[0] != MAGIC:
+        raise Garbled(f"the helper's pipe holds {bytes(head)!r}, not a message")
+    return fields[1:]
+
+
 def serve(inp=None, out=None):
-    """The helper's loop: one solid in, its status out as a line, until the
-    asking process closes the pipe."""
+    """The helper's loop: one solid in, its status out, until the asking
+    process closes the pipe. Answers go to what stdout is at the start;
+    anything printed later goes to stderr."""
     inp = inp or sys.stdin.buffer
-    out = out or sys.stdout.buffer
+    if out is None:
+        sys.stdout.flush()
+        out = os.fdopen(os.dup(1), "wb")
+        os.dup2(2, 1)
     while True:
-        head = inp.readline()
-        if not head:
+        try:
+            ident, n_points, n_triangles = _read_frame(inp, QUESTION)
+        except EOFError:
             return
-        n_points, n_triangles = (int(x) for x in head.split())
         points = _read(inp, n_points, np.float32)
         triangles = _read(inp, n_triangles, np.uint32)
-        out.write(in_process(points, triangles).encode("unicode_escape") + b"\n")
+        status = in_process(points, triangles).encode()[:LONGEST_STATUS]
+        out.write(ANSWER.pack(MAGIC, ident, len(status)) + status)
         out.flush()
 
 
@@ -104,13 +140,23 @@ _CHILD = ("import importlib, json, sys; sys.path[:0] = json.loads(sys.argv[1]); 
 
 
 class Helper:
-    """The helper process and the pipe to it; one question at a time."""
+    """The helper process and the pipe to it; one question at a time. A
+    question unanswered after ``timeout(triangles)`` seconds ends the helper
+    (a stopped process, a stuck library): the answer then comes from here."""
 
-    def __init__(self):
+    def __init__(self, seconds=10.0, seconds_per_triangle=20e-6):
         self.lock = threading.Lock()
         self.process = None
         #: why the helper cannot be used (then ``ask`` answers here), or None
         self.broken = None
+        self.seconds, self.seconds_per_triangle = seconds, seconds_per_triangle
+        #: the id of the last question asked
+        self.asked = 0
+
+    def timeout(self, n_triangles: int) -> float:
+        """Seconds a question on ``n_triangles`` triangles may take (manifold3d
+        takes about 2 µs a triangle here; ten times that, and a start)."""
+        return self.seconds + self.seconds_per_triangle * n_triangles
 
     def start(self):
         package = Path(__file__).resolve().parents[1]
@@ -130,6 +176,9 @@ class Helper:
                     if fresh:
                         self.start()
                     return self._exchange(vertices, triangles)
+                except TimeoutError:
+                    self._stop()
+                    break
                 except (OSError, EOFError, ValueError) as err:
                     self._stop()
                     if fresh:
@@ -137,15 +186,41 @@ class Helper:
         return in_process(vertices, triangles)
 
     def _exchange(self, vertices, triangles):
-        head, points, tri = _message(vertices, triangles)
-        pipe = self.process.stdin
-        for part in (head, points, tri):
-            pipe.write(part)  # the arrays are C-contiguous: written from their memory
-        pipe.flush()
-        line = self.process.stdout.readline()
-        if not line:
-            raise EOFError(f"the helper process ended (exit status {self.process.wait()})")
-        return line.rstrip(b"\n").decode("unicode_escape")
+        points, tri = _points(vertices), _triangles(triangles)
+        self.asked += 1
+        ident, process = self.asked, self.process
+        # the watch kills a helper that does not answer in time: the pipe's
+        # read or write then ends, on every system
+        late = threading.Event()
+
+        def end():
+            late.set()
+            process.kill()
+
+        watch = threading.Timer(self.timeout(len(tri)), end)
+        watch.start()
+        try:
+            pipe = process.stdin
+            pipe.write(QUESTION.pack(MAGIC, ident, len(points), len(tri)))
+            for part in (points, tri):
+                pipe.write(part)  # the arrays are C-contiguous: written from their memory
+            pipe.flush()
+            answered, length = _read_frame(process.stdout, ANSWER)
+            if answered != ident or length > LONGEST_STATUS:
+                raise Garbled(f"the helper answered question {answered} ({length} bytes) "
+                              f"to question {ident}")
+            status = bytearray(length)
+            _read_exactly(process.stdout, memoryview(status))
+            return status.decode()
+        except (OSError, EOFError, ValueError) as err:
+            if late.is_set():
+                raise TimeoutError(f"no answer in {self.timeout(len(tri)):.3g} s") from err
+            if isinstance(err, EOFError):
+                raise EOFError(f"the helper process ended "
+                               f"(exit status {process.wait()})") from None
+            raise
+        finally:
+            watch.cancel()
 
     def pid(self) -> int | None:
         """The helper's process id while it runs."""

@@ -133,3 +133,71 @@ def test_slow_checks_through_the_helper_give_the_verdict_of_checks_here(surface)
     there = finish(again.report, again.pending.run(referee.ask))
     assert there.as_dict() == here.as_dict()
     assert there.valid and there.manifold == "NoError"
+
+
+def flipped(points, triangles):
+    return damaged(points, triangles, "flip", 0)
+
+
+START_BANNER = "print('a banner on the helper interpreter stdout')\n"
+
+#: prints as manifold3d is first imported, i.e. while the helper serves
+IMPORT_BANNER = """
+import sys
+
+class Banner:
+    def find_spec(self, name, path=None, target=None):
+        if name == "manifold3d":
+            print("manifold3d: a library banner on stdout", flush=True)
+        return None
+
+sys.meta_path.insert(0, Banner())
+"""
+
+
+@pytest.mark.parametrize("banner", [START_BANNER, IMPORT_BANNER], ids=["at start", "on import"])
+def test_what_the_helper_prints_never_passes_for_a_verdict(banner, tmp_path, monkeypatch):
+    """A helper interpreter with a ``sitecustomize`` that prints on stdout:
+    every verdict is still manifold3d's for that solid. Printed as the
+    interpreter starts, it makes the helper broken (the answers come from
+    here); printed while the helper serves, it goes to stderr."""
+    (tmp_path / "sitecustomize.py").write_text(banner)
+    monkeypatch.setenv("PYTHONPATH", str(tmp_path))
+    helper = referee.Helper()
+    try:
+        points, triangles = a_small_solid()
+        bad = flipped(points, triangles)
+        for _ in range(2):
+            assert helper.ask(*bad) == referee.in_process(*bad) != "NoError"
+            assert helper.ask(points, triangles) == "NoError"
+        assert (helper.broken is not None) == (banner == START_BANNER), helper.broken
+        if banner == START_BANNER:
+            assert "not a message" in helper.broken
+    finally:
+        helper.close()
+
+
+def test_a_stopped_helper_is_ended_and_the_answer_comes_from_here():
+    """A SIGSTOPped helper: ``ask`` returns after the timeout with this
+    process's verdict, the helper is ended, and the next ``ask`` starts one."""
+    helper = referee.Helper(seconds=0.5, seconds_per_triangle=0)
+    try:
+        points, triangles = a_small_solid()
+        assert helper.ask(points, triangles) == "NoError"
+        stopped = helper.pid()
+        os.kill(stopped, signal.SIGSTOP)
+        bad = flipped(points, triangles)
+        assert helper.ask(*bad) == referee.in_process(*bad) != "NoError"
+        assert helper.pid() is None and helper.broken is None
+        with pytest.raises(ProcessLookupError):
+            os.kill(stopped, 0)
+        assert helper.ask(*bad) == referee.in_process(*bad)
+        assert helper.pid() not in (None, stopped)
+    finally:
+        helper.close()
+
+
+def test_the_timeout_grows_with_the_solid():
+    helper = referee.Helper()
+    assert helper.timeout(0) == helper.seconds
+    assert helper.timeout(10 ** 6) > helper.timeout(10 ** 3) > helper.seconds
