@@ -17,7 +17,7 @@ import bpy
 from . import display, examples, features, jitter, sculpture
 from .core import io, outputs, printing
 from .core.budget import BudgetError
-from .core.cli import wants_print_checks
+from .core.cli import memory_limit, wants_print_checks
 from .core.findings import ERROR
 from .core.threemf import write_3mf
 
@@ -221,8 +221,7 @@ def print_checks(collection, args):
     try:
         return printing.check_print(mesh.vertices, mesh.triangles(), pose=args.pose or "model",
                                     fit_mm=args.fit_mm,
-                                    memory=None if args.max_memory is None
-                                    else int(args.max_memory * 1e9))
+                                    memory=memory_limit(args))
     except BudgetError as err:
         raise BadInput(f"{collection.name}: {err}") from None
 
@@ -242,8 +241,7 @@ def build_each(collections, args, modelling, out, progress):
             s.thickness_mm = args.thickness
         def build():
             return sculpture.build(coll, progress=progress, min_wall=args.min_wall,
-                                   memory=None if args.max_memory is None
-                                   else int(args.max_memory * 1e9))
+                                   memory=memory_limit(args))
         jittered = None
         try:
             if args.jitter is None:

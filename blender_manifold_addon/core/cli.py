@@ -50,7 +50,7 @@ def add_build_options(p):
                         f"(default {MIN_WALL})")
     p.add_argument("--max-memory", type=float, metavar="GB",
                    help="refuse a build that would need more memory than this "
-                        "(default: the memory available)")
+                        "(default: the memory available; inf: no bound)")
     p.add_argument("--allow-invalid", action="store_true",
                    help="write the output and exit 0 even when a print check fails "
                         "(the failures are still listed)")
@@ -65,6 +65,12 @@ def add_build_options(p):
                    help="scale the print so that its longest side is this long")
     p.add_argument("--3mf", dest="three_mf", metavar="OUT.3mf",
                    help="write the solid, posed on the bed, as 3MF in millimetres")
+
+
+def memory_limit(args) -> float | None:
+    """The bytes ``--max-memory`` allows (infinite for ``inf`` or more GB than
+    a float holds as bytes), or None for the memory available."""
+    return None if args.max_memory is None else args.max_memory * 1e9
 
 
 def wants_print_checks(args):
@@ -193,8 +199,7 @@ def run_build(mesh, args, thickness, source):
             result = build(mesh, args.levels, thickness, even=not args.no_even,
                            keep_corners=args.keep_corners,
                            intersections=not args.no_intersections, min_wall=args.min_wall,
-                           memory=None if args.max_memory is None else int(
-                               args.max_memory * 1e9), progress=progress)
+                           memory=memory_limit(args), progress=progress)
         for w in caught:
             print(f"warning: {w.message}", file=sys.stderr)
     except MeshError as err:
@@ -242,5 +247,4 @@ def print_checks(result, args):
     return printing.check_print(solid.vertices, solid.triangles(),
                                 mm_per_unit=getattr(args, "mm_per_unit", 1.0),
                                 pose=args.pose or "model", fit_mm=args.fit_mm,
-                                memory=None if args.max_memory is None
-                                else int(args.max_memory * 1e9))
+                                memory=memory_limit(args))

@@ -171,6 +171,8 @@ def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, ev
         progress("thickening", 0.5)
     result.solid = thicken(surface.positions, surface.he, surface.sides, thickness, even=even)
     lap("thicken")
+    if check and intersections:
+        budget.check_pairs(mesh, levels, result.solid.mesh, memory)
     if check:
         def check_progress(stage, fraction):
             if progress:

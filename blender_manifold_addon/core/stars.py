@@ -4,7 +4,9 @@ Summing something over the faces around every vertex is a scatter over the
 corners (``np.bincount``); gathering along rows of a table of each vertex's
 corners and summing the rows is several times faster. After one subdivision
 nearly every vertex has at most four corners, so those share one table of
-width four and the few others another, padded to the widest of them."""
+width four; the others go in tables by width, each padded to at most twice
+its rows' corners (one vertex of a thousand corners among ones of six would
+otherwise pad every row to a thousand)."""
 
 from dataclasses import dataclass
 
@@ -29,11 +31,12 @@ def stars(he) -> list[Star]:
     order = np.argsort(he.vert, kind="stable")
     count = np.bincount(he.vert, minlength=he.n_vertices)
     rank = np.arange(len(order)) - np.repeat(np.cumsum(count) - count, count)
+    # a row's table: width 4 up to four corners, else the next power of two
+    width = np.maximum(4, 1 << np.ceil(np.log2(np.maximum(count, 1))).astype(np.int64))
     out = []
-    for chosen in (count <= 4, count > 4):
+    for w in np.unique(width):
+        chosen = width == w
         vertices = np.flatnonzero(chosen)
-        if not len(vertices):
-            continue
         row = np.full(he.n_vertices, -1)
         row[vertices] = np.arange(len(vertices))
         mine = chosen[he.vert[order]]
