@@ -44,8 +44,9 @@ import blender_manifold_addon as addon  # noqa: E402
 
 addon.register()
 
-from blender_manifold_addon import connect, features, sculpture  # noqa: E402
-from blender_manifold_addon.blender_mesh import write_polymesh  # noqa: E402
+from blender_manifold_addon.model import features, sculpture  # noqa: E402
+from blender_manifold_addon.services import connect  # noqa: E402
+from blender_manifold_addon.bl.mesh import write_polymesh  # noqa: E402
 from blender_manifold_addon.core import referee  # noqa: E402
 from blender_manifold_addon.core.checks import finish, manifold_status, patch_block  # noqa: E402
 from blender_manifold_addon.core.intersect import self_intersections  # noqa: E402

@@ -85,7 +85,7 @@ class Ours:
     def write(self, solid, cold):
         """The solid into Blender, as ``sculpture`` writes a result."""
         import bpy
-        from blender_manifold_addon import blender_mesh
+        from blender_manifold_addon.bl import mesh as blender_mesh
         if not cold and self.data is not None and blender_mesh.same_faces(self.data, solid):
             blender_mesh.write_positions(self.data, solid)
             return

@@ -12,14 +12,18 @@ def _class_registry():
     """Blender's (register, unregister) pair for every class the add-on defines."""
     import bpy
 
-    from . import operators, preferences, sculpture, ui
+    from . import operators
+    from .ui import preferences, panels
+    from .model import sculpture
 
     return bpy.utils.register_classes_factory(
-        (*preferences.classes, *sculpture.classes, *operators.classes, *ui.classes))
+        (*preferences.classes, *sculpture.classes, *operators.classes, *panels.classes))
 
 
 def register():
-    from . import live, operators, sculpture
+    from .services import live
+    from . import operators
+    from .model import sculpture
 
     register_classes, _ = _class_registry()
     register_classes()
@@ -29,7 +33,9 @@ def register():
 
 
 def unregister():
-    from . import live, operators, sculpture
+    from .services import live
+    from . import operators
+    from .model import sculpture
 
     live.unregister()
     operators.unregister_menus()

@@ -99,8 +99,8 @@ def feature_mesh(kind, values):
     """Create the feature in a fresh empty scene and read back its evaluated mesh."""
     import bpy
 
-    from . import features
-    from .blender_mesh import evaluated_feature
+    from .model import features
+    from .bl.mesh import evaluated_feature
 
     bpy.ops.wm.read_homefile(use_empty=True)
     obj = features.create(kind, values)
@@ -160,7 +160,7 @@ def run(args, report):
 
 def build_sculptures(args, report):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
-    from . import sculpture_batch as sb
+    from .headless import sculpture_batch as sb
 
     problem = cli.check_options(args) or sb.jitter_problem(args)
     if problem:

@@ -22,7 +22,8 @@ import bpy
 import numpy as np
 from mathutils import Euler, Matrix
 
-from . import connect, features, sculpture
+from .services import connect
+from .model import features, sculpture
 from .generators import KINDS
 
 

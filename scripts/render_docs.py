@@ -20,8 +20,9 @@ sys.path.insert(0, str(ROOT))
 import bpy  # noqa: E402
 
 import blender_manifold_addon  # noqa: E402
-from blender_manifold_addon import features, render, sculpture  # noqa: E402
-from blender_manifold_addon.blender_mesh import evaluated_feature, write_polymesh  # noqa: E402
+from blender_manifold_addon.bl import render  # noqa: E402
+from blender_manifold_addon.model import features, sculpture  # noqa: E402
+from blender_manifold_addon.bl.mesh import evaluated_feature, write_polymesh  # noqa: E402
 from blender_manifold_addon.core.pipeline import build  # noqa: E402
 from blender_manifold_addon.generators import KINDS  # noqa: E402
 

@@ -5,7 +5,7 @@ free the control points from it."""
 
 import bpy
 
-from .. import features, rim_curve
+from ..model import features, rim_curve
 from ..generators import KINDS
 from .modes import to_object_mode
 

@@ -5,10 +5,10 @@ import bmesh
 import bpy
 import numpy as np
 
-from .. import display, sculpture
+from ..services import display
+from ..model import sculpture
 from .modes import to_object_mode
-from .sculpt import (NO_SCULPTURE, SculptureOperator, _connector_edit, active_sculpture,
-                     build_with_progress, refuse)
+from .sculpt import NO_SCULPTURE, SculptureOperator, _connector_edit, active_sculpture, build_with_progress, refuse
 
 
 def border_labels(obj):

@@ -3,7 +3,8 @@
 
 import bpy
 
-from .. import examples, sculpture
+from .. import examples
+from ..model import sculpture
 from .modes import to_object_mode
 from .sculpt import build_with_progress
 

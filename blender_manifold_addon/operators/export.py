@@ -15,8 +15,9 @@ import bpy
 import numpy as np
 from bpy_extras.io_utils import ExportHelper
 
-from .. import live, print_checks, sculpture
-from ..blender_mesh import to_polymesh
+from ..services import live, print_checks
+from ..model import sculpture
+from ..bl.mesh import to_polymesh
 from ..core import io
 from ..core.threemf import write_3mf
 from .modes import in_object_mode

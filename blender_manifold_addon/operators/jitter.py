@@ -2,7 +2,7 @@
 
 import bpy
 
-from .. import jitter
+from ..services import jitter
 from .modes import in_object_mode
 from .sculpt import SculptureOperator, active_sculpture, build_with_progress
 

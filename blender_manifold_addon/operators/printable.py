@@ -9,10 +9,11 @@ A mesh that does not build leaves nothing behind."""
 import bmesh
 import bpy
 
-from .. import features, print_checks, print_settings, sculpture
-from ..blender_mesh import to_polymesh
+from ..model import features, print_settings, sculpture
+from ..services import print_checks
+from ..bl.mesh import to_polymesh
 from ..core import budget
-from ..print_settings import POSE_ITEMS
+from ..model.print_settings import POSE_ITEMS
 from .modes import to_object_mode
 from .sculpt import NO_SCULPTURE, SculptureOperator, active_sculpture, build_with_progress, refuse
 

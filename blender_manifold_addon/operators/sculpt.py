@@ -6,7 +6,9 @@ import json
 import bmesh
 import bpy
 
-from .. import connect, features, rim_curve, sculpture, units
+from ..services import connect
+from ..model import features, rim_curve, sculpture
+from ..bl import units
 from ..assembly.preview import compare
 from .modes import in_object_mode, to_object_mode
 

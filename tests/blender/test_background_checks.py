@@ -20,7 +20,7 @@ from test_ui_live_export import draw, texts
 
 @pytest.fixture
 def mods(empty_scene):
-    return load("sculpture"), load("connect"), load("features"), load("generators").KINDS
+    return load("model.sculpture"), load("services.connect"), load("model.features"), load("generators").KINDS
 
 
 class Gates:
@@ -63,7 +63,7 @@ class Gates:
 
 @pytest.fixture
 def live(mods):
-    module = load("live")
+    module = load("services.live")
     module.rebuild_pending()
     return module
 
@@ -118,7 +118,7 @@ def checks_panel(ui):
 
 def test_a_live_change_shows_checking_then_the_verdict(live, gates, mods):
     sculpture, _, features, _ = mods
-    ui = load("ui")
+    ui = load("ui.panels")
     coll, low = live_tube(mods)
     change(live, features, low, top_radius=1.1)
     shown = checks_panel(ui)
@@ -138,7 +138,7 @@ def test_a_live_change_shows_checking_then_the_verdict(live, gates, mods):
 
 def test_a_stale_check_finishing_late_never_overwrites_a_newer_result(live, gates, mods):
     sculpture, _, features, _ = mods
-    ui = load("ui")
+    ui = load("ui.panels")
     coll, low = live_tube(mods)
     change(live, features, low, top_radius=1.1)
     gates.entered(0)  # the first check runs (held) ...
@@ -248,7 +248,7 @@ def test_live_checks_have_manifold3d_run_in_the_helper_which_unregister_ends(liv
 def test_live_levels_make_a_draft_that_export_refuses_and_build_makes_whole(live, mods,
                                                                             tmp_path):
     sculpture, _, features, _ = mods
-    ui = load("ui")
+    ui = load("ui.panels")
     coll, low = live_tube(mods)
     s = sculpture.settings(coll)
     s.live_levels = 1  # under the sculpture's 2

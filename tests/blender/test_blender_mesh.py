@@ -13,7 +13,7 @@ from test_sculpture import load
 
 @pytest.fixture
 def blender_mesh(empty_scene):
-    return load("blender_mesh")
+    return load("bl.mesh")
 
 
 def distinct_runs(corners, sizes):

@@ -24,8 +24,8 @@ examples = importlib.import_module("blender_manifold_addon.examples")
 
 @pytest.fixture
 def mods(empty_scene):
-    return {n: importlib.import_module(f"{MODULE}.{n}")
-            for n in ("sculpture", "display", "ui", "generators")}
+    return {n.rsplit(".", 1)[-1]: importlib.import_module(f"{MODULE}.{n}")
+            for n in ("model.sculpture", "services.display", "ui.panels", "generators")}
 
 
 def ints(mesh, name, domain):
@@ -164,7 +164,7 @@ def rim_lengths(mesh):
 
 
 def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
-    sculpture, ui, display = mods["sculpture"], mods["ui"], mods["display"]
+    sculpture, ui, display = mods["sculpture"], mods["panels"], mods["display"]
     assert bpy.ops.object.manifold_add_example(example="dyck_ring_5") == {"FINISHED"}
     [coll] = [c for c in bpy.data.collections if sculpture.is_sculpture(c)]
     s = sculpture.settings(coll)
@@ -174,7 +174,7 @@ def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
     assert report["borders"] > 1
     mesh = s.result.data
     assert np.allclose(report["border_lengths"], rim_lengths(mesh), rtol=1e-4)
-    units = importlib.import_module(f"{MODULE}.units")
+    units = importlib.import_module(f"{MODULE}.bl.units")
     assert [length for _, length, _ in rows] == [units.length(bpy.context.scene, x)
                                                  for x in report["border_lengths"]]
     # each rim in its own colour, the rest plain

@@ -236,7 +236,7 @@ def draws_examples(menu, submenu):
 
 def test_add_example_operator_models_and_builds_it_in_the_scene(empty_scene):
     import bpy
-    module = importlib.import_module(f"{MODULE}.sculpture")
+    module = importlib.import_module(f"{MODULE}.model.sculpture")
     menu = bpy.types.VIEW3D_MT_manifold_examples
     assert draws_examples(bpy.types.VIEW3D_MT_manifold_add, menu.bl_idname)
     assert bpy.ops.object.manifold_add_example(example=SMALLEST) == {"FINISHED"}

@@ -22,8 +22,8 @@ def addon_modules():
     """The add-on's own modules, as Blender imported them (bl_ext....)."""
     def load(name):
         return importlib.import_module(f"{MODULE}.{name}")
-    return (load("features"), load("generators").KINDS, load("generators.feature"),
-            load("blender_mesh"))
+    return (load("model.features"), load("generators").KINDS, load("generators.feature"),
+            load("bl.mesh"))
 
 
 def kind_names():

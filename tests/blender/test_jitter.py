@@ -122,8 +122,8 @@ def test_jitter_of_a_feature_test_piece_is_refused():
 
 def state(coll):
     """Everything of a sculpture the artist could tell apart."""
-    sculpture = importlib.import_module(f"{MODULE}.sculpture")
-    features = importlib.import_module(f"{MODULE}.features")
+    sculpture = importlib.import_module(f"{MODULE}.model.sculpture")
+    features = importlib.import_module(f"{MODULE}.model.features")
     s = sculpture.settings(coll)
     feats = {o.name: (np.array(o.matrix_world).round(9).tolist(), features.get_params(o))
              for o in sculpture.feature_objects(coll)}
@@ -140,7 +140,7 @@ def state(coll):
 @pytest.fixture
 def lighthouse(empty_scene):
     import bpy
-    sculpture = importlib.import_module(f"{MODULE}.sculpture")
+    sculpture = importlib.import_module(f"{MODULE}.model.sculpture")
     assert bpy.ops.object.manifold_add_example(example=THIRDS, build=False) == {"FINISHED"}
     coll = next(c for c in bpy.data.collections if sculpture.is_sculpture(c))
     sculpture.settings(coll).levels = 2
@@ -152,7 +152,7 @@ def lighthouse(empty_scene):
 
 def test_jitter_operator_unfolds_the_symmetry_and_keeps_a_valid_build(lighthouse):
     import bpy
-    sculpture = importlib.import_module(f"{MODULE}.sculpture")
+    sculpture = importlib.import_module(f"{MODULE}.model.sculpture")
     assert bpy.types.OBJECT_OT_manifold_jitter.bl_description
     s = sculpture.settings(lighthouse)
     before = {o.name for o in sculpture.feature_objects(lighthouse)}

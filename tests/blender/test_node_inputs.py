@@ -11,7 +11,7 @@ from addon_state import MODULE
 
 @pytest.fixture
 def node_inputs(empty_scene):
-    return importlib.import_module(f"{MODULE}.node_inputs")
+    return importlib.import_module(f"{MODULE}.bl.node_inputs")
 
 
 @pytest.fixture

@@ -26,7 +26,7 @@ def rim(empty_scene):
 
 
 def test_the_old_rim_reads_its_saved_inputs(rim):
-    features = load("features")
+    features = load("model.features")
     values = features.get_params(rim)
     assert values["radius"] == pytest.approx(1.5)
     assert values["out_3"] == pytest.approx(1.2, abs=1e-6)
@@ -35,7 +35,7 @@ def test_the_old_rim_reads_its_saved_inputs(rim):
 
 
 def test_the_old_curve_still_drives_the_rim(rim):
-    features, rim_curve = load("features"), load("rim_curve")
+    features, rim_curve = load("model.features"), load("model.rim_curve")
     drivers = rim_curve.drivers(rim, features.input_paths(rim))
     assert None not in drivers and all(d.is_valid for d in drivers)
     point = rim_curve.curve_data(rim).splines[0].points[2]  # control point 3
@@ -48,7 +48,7 @@ def test_the_old_curve_still_drives_the_rim(rim):
 
 
 def test_the_old_sculpture_builds_as_it_was_saved(rim):
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     coll = sculpture.of_object(rim)
     saved = json.loads(sculpture.settings(coll).last_report)
     report = sculpture.build(coll).report

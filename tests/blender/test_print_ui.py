@@ -22,7 +22,7 @@ manifold3d = pytest.importorskip("manifold3d")
 
 @pytest.fixture
 def mods(empty_scene):
-    return load("sculpture"), load("connect"), load("features"), load("generators").KINDS
+    return load("model.sculpture"), load("services.connect"), load("model.features"), load("generators").KINDS
 
 
 @pytest.fixture
@@ -36,7 +36,7 @@ def built(mods):
 
 
 def checks():
-    return load("print_checks")
+    return load("services.print_checks")
 
 
 def findings_of(coll, check=None):
@@ -77,7 +77,7 @@ def test_preferences_start_from_the_core_printer_and_a_sculpture_can_override(pr
     for name in ("min_wall", "min_gap", "min_bore", "overhang_angle", "bed_size"):
         assert type(prefs).bl_rna.properties[name].description
 
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     p = sculpture.settings(built).printing
     size = np.array(checks().run(built)["size_mm"])
     assert not findings_of(built, "bed")
@@ -101,7 +101,7 @@ def test_preferences_start_from_the_core_printer_and_a_sculpture_can_override(pr
 
 
 def test_the_thinnest_wall_is_held_to_the_printers_minimum(prefs, built):
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     s = sculpture.settings(built)
     thinnest = json.loads(s.last_report)["solid"]["min_wall"]["value"] * s.mm_per_unit
     prefs.min_wall = thinnest * 0.99
@@ -114,7 +114,7 @@ def test_the_thinnest_wall_is_held_to_the_printers_minimum(prefs, built):
 
 
 def test_pose_and_fit_decide_the_print_size(built):
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     s = sculpture.settings(built)
     as_modelled = np.array(checks().run(built)["size_mm"])
     bbox = np.array(json.loads(s.last_report)["solid"]["bbox"])
@@ -134,7 +134,7 @@ def test_pose_and_fit_decide_the_print_size(built):
 
 def test_findings_are_listed_with_select_buttons_that_select_their_faces(mods, built):
     sculpture = mods[0]
-    ui = load("ui")
+    ui = load("ui.panels")
     log = draw(ui.VIEW3D_PT_manifold_checks)
     assert "object.manifold_print_checks" in operators(log)
     assert "Print size" in texts(log)  # before any print check: the size as modelled
@@ -267,7 +267,7 @@ def moebius_band(name="Band", segments=24, radius=1.0, width=0.4):
 
 
 def assert_printable_from(obj, sides):
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     coll = sculpture.of_object(obj)
     assert coll is not None and coll.name == f"{obj.name} Printable"
     report = json.loads(sculpture.settings(coll).last_report)
@@ -300,7 +300,7 @@ def test_make_printable_on_a_hand_made_moebius_band(mods, tmp_path):
     _, back, triangles, _ = read_3mf(path)
     assert solid_of(back, triangles).status() == manifold3d.Error.NoError
     assert back[:, 2].min() == pytest.approx(0.0, abs=1e-4)
-    assert load("sculpture").settings(coll).printing.pose == "model"
+    assert load("model.sculpture").settings(coll).printing.pose == "model"
 
 
 def test_make_printable_on_an_imported_obj(mods):
@@ -312,7 +312,7 @@ def test_make_printable_on_an_imported_obj(mods):
                                                   pose="stand") == {"FINISHED"}
     control = load("core.pipeline").build(load("core.io").read_obj(path), 0).topology.summary()
     coll = assert_printable_from(obj, sides=control["sides"])
-    s = load("sculpture").settings(coll)
+    s = load("model.sculpture").settings(coll)
     assert (s.mm_per_unit, s.printing.pose) == (1.0, "stand")
     assert checks().report_of(coll)["pose_mode"] == "stand"
 
@@ -347,14 +347,14 @@ def test_bad_input_is_refused_and_the_object_left_as_it_was(mods, make, options,
     after = mesh_arrays(obj.data)
     assert np.array_equal(after[0], before[0]) and after[1] == before[1]
     assert snapshot() == data and list(obj.users_collection) == homes
-    assert load("sculpture").of_object(obj) is None
+    assert load("model.sculpture").of_object(obj) is None
 
 
 def test_make_printable_is_only_offered_for_a_plain_mesh(mods, built):
     assert not bpy.ops.object.manifold_make_printable.poll()  # a feature is active
     obj = moebius_band()
     assert bpy.ops.object.manifold_make_printable.poll()
-    assert "object.manifold_make_printable" in operators(draw(load("ui").VIEW3D_PT_manifold_sculpture))
+    assert "object.manifold_make_printable" in operators(draw(load("ui.panels").VIEW3D_PT_manifold_sculpture))
     bpy.context.view_layer.objects.active = None
     assert not bpy.ops.object.manifold_make_printable.poll()
     assert obj.name in bpy.data.objects
@@ -370,7 +370,7 @@ def test_findings_and_the_overhang_map_survive_save_and_reload(mods, built, tmp_
     coll = bpy.data.collections["Tube"]
     assert checks().report_of(coll) == report
     assert not checks().stale(coll)
-    mesh = load("sculpture").settings(coll).result.data
+    mesh = load("model.sculpture").settings(coll).result.data
     flags = np.zeros(len(mesh.polygons), bool)
     mesh.attributes[checks().OVERHANG_ATTRIBUTE].data.foreach_get("value", flags)
     [overhang] = findings_of(coll, "overhang")

@@ -35,7 +35,7 @@ def faces_by_edge(mesh):
 
 @pytest.mark.parametrize("example", ["dyck_ring_5", "interruption"])
 def test_the_result_carries_its_sheets_and_border_loops(empty_scene, example):
-    sculpture = importlib.import_module(f"{MODULE}.sculpture")
+    sculpture = importlib.import_module(f"{MODULE}.model.sculpture")
     assert bpy.ops.object.manifold_add_example(example=example) == {"FINISHED"}
     [coll] = [c for c in bpy.data.collections if sculpture.is_sculpture(c)]
     s = sculpture.settings(coll)

@@ -22,12 +22,12 @@ def load(name):
 def m(empty_scene):
     """The add-on's modules, as Blender imported them."""
     class Modules:
-        features = load("features")
-        rim_curve = load("rim_curve")
+        features = load("model.features")
+        rim_curve = load("model.rim_curve")
         kinds = load("generators").KINDS
         rim = load("generators.rim")
         feature = load("generators.feature")
-        blender_mesh = load("blender_mesh")
+        blender_mesh = load("bl.mesh")
         classify = staticmethod(load("core.topology").classify)
         validate = staticmethod(load("core.validate").validate)
     return Modules
@@ -231,7 +231,7 @@ def test_free_control_points_gives_the_sliders_back(m):
 
 def test_the_features_panel_shows_the_rim_while_its_curve_is_edited(m):
     from test_ui_live_export import draw, operators, texts
-    panel = load("ui").VIEW3D_PT_manifold_features
+    panel = load("ui.panels").VIEW3D_PT_manifold_features
     obj = make(m, "rim")
     edit_points(m.rim_curve.curve_object(obj), [2])
     log = draw(panel)
@@ -247,7 +247,7 @@ def test_the_features_panel_shows_the_rim_while_its_curve_is_edited(m):
 
 def test_editing_the_curve_rebuilds_a_live_sculpture(m):
     from test_sculpture import result_points
-    sculpture, live = load("sculpture"), load("live")
+    sculpture, live = load("model.sculpture"), load("services.live")
     coll = sculpture.new("Sculpture")
     sculpture.settings(coll).levels = 1
     obj = m.features.create(m.kinds["rim"], {"segments": 16}, collection=coll)
@@ -281,7 +281,7 @@ def test_batch_sets_a_rims_control_points():
 
 
 def test_a_sculpture_build_reports_a_rim_that_does_not_follow_its_curve(m):
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     coll = sculpture.new("Rimmed")
     obj = m.features.create(m.kinds["rim"], {}, collection=coll)
     sculpture.settings(coll).levels = 1
@@ -294,7 +294,7 @@ def test_a_sculpture_build_reports_a_rim_that_does_not_follow_its_curve(m):
 def test_a_free_rim_whose_curve_doubles_back_stops_the_build_naming_its_points(m):
     """Its wider ranges let the curve cross itself; the build says where and
     keeps the last result, instead of making a broken solid."""
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     coll = sculpture.new("Free")
     obj = m.features.create(m.kinds["free_rim"], {}, collection=coll)
     sculpture.settings(coll).levels = 1

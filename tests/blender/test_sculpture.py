@@ -20,7 +20,7 @@ def load(name):
 
 @pytest.fixture
 def mods(empty_scene):
-    return load("sculpture"), load("connect"), load("features"), load("generators").KINDS
+    return load("model.sculpture"), load("services.connect"), load("model.features"), load("generators").KINDS
 
 
 def funnel(features, kinds, coll, z=0.0, angle=0.0, **values):
@@ -126,7 +126,7 @@ def test_save_reload_rebuild_gives_the_same_result(mods, tmp_path):
     path = str(tmp_path / "tube.blend")
     bpy.ops.wm.save_as_mainfile(filepath=path)
     bpy.ops.wm.open_mainfile(filepath=path)
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     coll = bpy.data.collections["Tube"]
     assert sculpture.is_sculpture(coll)
     sculpture.build(coll)

@@ -56,9 +56,9 @@ class Session(RuleBasedStateMachine):
         super().__init__()
         self.printed.forget()  # what an earlier (failed) session printed is its own
         bpy.ops.wm.read_homefile(use_empty=True)
-        self.sculpture, self.ui, self.features = load("sculpture"), load("ui"), load("features")
-        self.live = load("live")
-        prefs = bpy.context.preferences.addons[load("sculpture").__package__].preferences
+        self.sculpture, self.ui, self.features = load("model.sculpture"), load("ui.panels"), load("model.features")
+        self.live = load("services.live")
+        prefs = bpy.context.preferences.addons[load("names").PACKAGE].preferences
         prefs.subdivision_levels = 1
         self.exports, self.here = 0, tempfile.mkdtemp(dir=self.folder)  # a folder per session
 

@@ -95,17 +95,17 @@ def shown(panel):
 
 @pytest.fixture
 def mods(empty_scene):
-    return load("sculpture"), load("connect"), load("features"), load("generators").KINDS
+    return load("model.sculpture"), load("services.connect"), load("model.features"), load("generators").KINDS
 
 
 @pytest.fixture
 def ui(mods):
-    return load("ui")
+    return load("ui.panels")
 
 
 @pytest.fixture
 def live(mods):
-    module = load("live")
+    module = load("services.live")
     module.rebuild_pending()  # what earlier steps of a test's setup left pending
     return module
 
@@ -235,7 +235,7 @@ def test_the_report_is_parsed_once_per_build(ui, mods):
 
 def test_the_inputs_shown_are_the_feature_parameters(mods):
     _, _, features, kinds = mods
-    node_inputs = load("node_inputs")
+    node_inputs = load("bl.node_inputs")
     coll, low, _ = built_tube(mods)
     inputs = node_inputs.shown(features.modifier(low))
     assert [label for label, *_ in inputs] == [p.label for p in kinds["funnel"].params]
@@ -356,7 +356,7 @@ def test_a_new_live_sculpture_builds_once_it_has_a_feature(live, mods):
 
 def test_written_meshes_pass_blenders_own_validation(mods):
     sculpture = mods[0]
-    blender_mesh, PolyMesh = load("blender_mesh"), load("core.mesh").PolyMesh
+    blender_mesh, PolyMesh = load("bl.mesh"), load("core.mesh").PolyMesh
     coll, _, _ = built_tube(mods)
     result = sculpture.settings(coll).result.data
     solid = json.loads(sculpture.settings(coll).last_report)["solid"]

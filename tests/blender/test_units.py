@@ -23,7 +23,7 @@ SCENES = {"millimetres": ("METRIC", 0.001, "MILLIMETERS"),
 
 @pytest.fixture
 def mods(empty_scene):
-    return load("sculpture"), load("features"), load("generators").KINDS, load("units")
+    return load("model.sculpture"), load("model.features"), load("generators").KINDS, load("bl.units")
 
 
 def set_units(scene, system, scale, unit):
@@ -55,7 +55,7 @@ def modifier_subtype(node_inputs, mod, identifier):
 def test_feature_inputs_are_distances_and_angles_in_the_panel_and_the_redo_panel(
         mods, kind_name):
     _, features, kinds, _ = mods
-    node_inputs = load("node_inputs")
+    node_inputs = load("bl.node_inputs")
     kind = kinds[kind_name]
     assert getattr(bpy.ops.object, f"manifold_add_{kind_name}")() == {"FINISHED"}
     obj = bpy.context.active_object
@@ -79,7 +79,7 @@ def test_the_socket_identifiers_are_those_old_files_and_drivers_use(mods):
     _, features, kinds, _ = mods
     assert bpy.ops.object.manifold_add_tunnel() == {"FINISHED"}
     tree = features.modifier(bpy.context.active_object).node_group
-    ids = load("node_inputs").identifiers(tree)
+    ids = load("bl.node_inputs").identifiers(tree)
     # the identifiers new_socket gives in interface order; the saved files rely on them
     assert list(ids.values()) == [f"Socket_{k + 1}" for k in range(len(kinds["tunnel"].params))]
 
@@ -160,7 +160,7 @@ FUNNELS = {"millimetres": dict(bottom_radius=10.0, top_radius=18.0, height=15.0)
 def test_build_report_and_panels_say_print_sizes_in_mm_and_one_volume_unit(
         mods, scene_name, no_errors_printed):
     sculpture, _, _, units = mods
-    ui = load("ui")
+    ui = load("ui.panels")
     system, scale, unit = SCENES[scene_name]
     set_units(bpy.context.scene, system, scale, unit)
     coll, funnel = sculpture_of_a_funnel(mods, **FUNNELS[scene_name])
@@ -187,7 +187,7 @@ def test_build_report_and_panels_say_print_sizes_in_mm_and_one_volume_unit(
     assert not any("cm³" in t or "m³" in t.replace("mm³", "") for t in drawn + built)
     # the batch JSON's print volume is the same figure, in the same unit
     batch_report = dict(report)
-    load("sculpture_batch").add_millimetres(batch_report, s.mm_per_unit)
+    load("headless.sculpture_batch").add_millimetres(batch_report, s.mm_per_unit)
     assert batch_report["solid"]["mm"]["volume"] == pytest.approx(volume_mm3)
 
     export = " ".join(texts(draw(ui.VIEW3D_PT_manifold_export)))
@@ -267,7 +267,7 @@ def ridge_sculpture(mods, thickness_mm):
     faces = [(2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1) for i in range(len(RIDGE_X) - 1)]
     free = np.zeros(len(verts), np.int64)
     # (not Mesh.from_pydata: in Blender 5.0.1 its edges' selection cannot be written)
-    load("connect").append_faces(s.connector, verts, faces, (free, free, np.zeros(len(verts))))
+    load("services.connect").append_faces(s.connector, verts, faces, (free, free, np.zeros(len(verts))))
     bpy.context.view_layer.objects.active = s.connector
     return coll, s.connector
 
@@ -286,7 +286,7 @@ def test_check_findings_name_the_connector_faces_that_select_problem_selects(
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     said = " ".join(reports(no_errors_printed))
     assert said.startswith("Warning: Built Ridge, but print checks failed")
-    problems = ui_problems = load("ui").report_of(coll)["solid"]["problems"]
+    problems = ui_problems = load("ui.panels").report_of(coll)["solid"]["problems"]
     assert any("turn over" in p for p in problems), problems
     text = " ".join(problems)
     assert "subdivided-surface" not in text and "surface vertex" not in text
@@ -308,7 +308,7 @@ def test_check_findings_name_the_connector_faces_that_select_problem_selects(
 def test_check_findings_name_the_features(mods):
     sculpture = mods[0]
     from test_sculpture import tube
-    coll, low, high = tube((sculpture, load("connect"), mods[1], mods[2]))
+    coll, low, high = tube((sculpture, load("services.connect"), mods[1], mods[2]))
     sculpture.settings(coll).thickness_mm = 40.0
     problems = sculpture.build(coll).report["solid"]["problems"]
     text = " ".join(problems)
@@ -352,10 +352,10 @@ def test_a_bad_assembly_is_said_at_the_objects_vertices_not_the_combined_meshs(
     and not by its index in the mesh gathered from all the objects."""
     sculpture = mods[0]
     from test_sculpture import tube
-    coll, low, _ = tube((sculpture, load("connect"), mods[1], mods[2]))
+    coll, low, _ = tube((sculpture, load("services.connect"), mods[1], mods[2]))
     conn = sculpture.settings(coll).connector
     pts = [(5.0, 0.0, 0.0), (6.0, 0.0, 0.0), (5.0, 1.0, 0.0), (4.0, 0.0, 0.0), (5.0, -1.0, 0.0)]
-    load("connect").append_faces(conn, np.array(pts), [[0, 1, 2], [0, 3, 4]],
+    load("services.connect").append_faces(conn, np.array(pts), [[0, 1, 2], [0, 3, 4]],
                                  (np.zeros(5, np.int64), np.zeros(5, np.int64), np.zeros(5)))
     tie = len(conn.data.vertices) - 5
     combined = sculpture.gather(coll, bpy.context.evaluated_depsgraph_get())

@@ -17,12 +17,12 @@ from test_ui_live_export import draw, texts
 
 @pytest.fixture
 def mods(empty_scene):
-    return load("sculpture"), load("connect"), load("features"), load("generators").KINDS
+    return load("model.sculpture"), load("services.connect"), load("model.features"), load("generators").KINDS
 
 
 @pytest.fixture
 def live(mods):
-    module = load("live")
+    module = load("services.live")
     module.rebuild_pending()
     return module
 
@@ -91,7 +91,7 @@ def test_build_and_count_in_connector_edit_mode_take_the_edits_in(mods):
     bmesh.update_edit_mesh(conn.data)
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     assert conn.mode == "EDIT"
-    report = load("ui").report_of(coll)
+    report = load("ui.panels").report_of(coll)
     assert report["faces"] == 2 * 12 * 2 + faces - 1  # two funnels' faces, the band's less one
     assert bpy.ops.object.manifold_count_coinciding() == {"FINISHED"}
     assert conn.mode == "EDIT"
@@ -213,7 +213,7 @@ def test_export_refuses_a_result_its_sculpture_changed_since(mods, stl):
 
 def test_the_checks_panel_claims_printable_only_for_what_was_checked(mods, live):
     sculpture, _, features, _ = mods
-    ui = load("ui")
+    ui = load("ui.panels")
     coll, low, high = tube(mods)
     select(low)
     never = texts(draw(ui.VIEW3D_PT_manifold_checks))
@@ -242,7 +242,7 @@ def test_deleting_a_built_sculptures_object_ends_its_printable_claim(mods, live,
     runs it before the panels redraw) marks the sculpture changed, so the panel
     no longer calls the old result printable, also when no feature is left."""
     sculpture = mods[0]
-    ui = load("ui")
+    ui = load("ui.panels")
     coll, low, _ = built(mods)
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     assert texts(draw(ui.VIEW3D_PT_manifold_checks))[:2] == ["Printable", "Yes"]
@@ -268,7 +268,7 @@ def test_a_sculpture_without_features_takes_its_connector_into_edit_mode_quietly
     bm.verts[0].co.z += 0.1
     bmesh.update_edit_mesh(sculpture.settings(coll).connector.data)
     bpy.context.view_layer.update()
-    assert load("live").changed_since_build(coll)
+    assert load("services.live").changed_since_build(coll)
     bpy.ops.object.mode_set(mode="OBJECT")
 
 
@@ -296,7 +296,7 @@ def test_new_sculpture_leaves_another_sculptures_features_where_they_are(mods):
 # ---------------------------------------------------------------- 8, 11: limits, tooltips
 
 def evaluated_points(obj):
-    fm = load("blender_mesh").evaluated_feature(obj)
+    fm = load("bl.mesh").evaluated_feature(obj)
     return fm.mesh.vertices
 
 
@@ -314,14 +314,14 @@ def test_a_feature_input_past_its_range_acts_as_the_end_of_the_range(mods, name,
 def test_live_rebuild_skips_a_build_past_the_face_limit(live, mods, prefs):
     sculpture, _, features, _ = mods
     coll, low, _ = built(mods)
-    faces = load("ui").report_of(coll)["solid"]["faces"]
+    faces = load("ui.panels").report_of(coll)["solid"]["faces"]
     prefs.live_face_limit = 1000
     features.set_params(low, {"top_radius": 1.1})
     bpy.context.view_layer.update()
     assert live.rebuild_pending() == [coll]
     error = sculpture.settings(coll).last_error
     assert "would have about" in error and "press Build" in error
-    assert load("ui").report_of(coll)["solid"]["faces"] == faces  # nothing built
+    assert load("ui.panels").report_of(coll)["solid"]["faces"] == faces  # nothing built
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     assert sculpture.settings(coll).last_error == ""
 
@@ -382,7 +382,7 @@ def test_a_failed_print_check_says_where_select_problem_points(mods):
 
 def test_a_reloaded_file_knows_which_results_are_out_of_date(mods, tmp_path):
     sculpture, _, features, _ = mods
-    ui = load("ui")
+    ui = load("ui.panels")
     path = str(tmp_path / "two.blend")
     built(mods)
     stale, _, _ = tube(mods)  # a second sculpture, "Tube.001", changed after its build
@@ -419,6 +419,6 @@ def test_a_connector_deleted_in_the_viewport_is_gone_from_the_build(mods):
     assert bpy.ops.object.delete() == {"FINISHED"}
     select(sculpture.feature_objects(coll)[0])
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
-    report = load("ui").report_of(coll)
+    report = load("ui.panels").report_of(coll)
     assert (report["components"], report["faces"]) == (2, 2 * 12 * 2)  # two funnels, no band
     assert s.result.name in coll.objects

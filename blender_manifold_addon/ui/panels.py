@@ -12,13 +12,14 @@ import textwrap
 
 import bpy
 
-from . import (display, features, live, node_inputs, print_checks, print_settings, rim_curve,
-               sculpture, units)
-from .generators import KINDS
-from .operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
-from .operators import printable
-from .operators.export import OPERATORS as EXPORT_OPERATORS
-from .operators.sculpt import active_sculpture
+from ..services import display, live, print_checks
+from ..model import features, print_settings, rim_curve, sculpture
+from ..bl import node_inputs, units
+from ..generators import KINDS
+from ..operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
+from ..operators import printable
+from ..operators.export import OPERATORS as EXPORT_OPERATORS
+from ..operators.sculpt import active_sculpture
 
 SIDES = {1: "One-sided", 2: "Two-sided"}
 #: symmetry groups whose size is set by the order n

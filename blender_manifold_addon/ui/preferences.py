@@ -2,11 +2,12 @@
 
 import bpy
 
-from .print_settings import PrinterFields, draw_printer
+from .. import names
+from ..model.print_settings import PrinterFields, draw_printer
 
 
 class ManifoldPreferences(PrinterFields, bpy.types.AddonPreferences):
-    bl_idname = __package__
+    bl_idname = names.PACKAGE
 
     thickness_mm: bpy.props.FloatProperty(
         name="Thickness (mm)",

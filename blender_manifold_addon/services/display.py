@@ -14,8 +14,8 @@ import hashlib
 import bpy
 import numpy as np
 
-from . import features
-from .core import labels, seam
+from ..model import features
+from ..core import labels, seam
 
 #: integer attributes of the result mesh, for display and scripts: per face
 #: the sheet of the wall (1 or 2; 0 on rims) and the feature kind (``KIND_CODES``),
@@ -226,7 +226,7 @@ def skeleton(assembly, name):
     all) as new objects in the scene: its faces, flat, in the colours of
     their kinds (colour attribute ``COLOR_ATTRIBUTE``), and its edges as dark
     wires; the caller removes them (``remove``)."""
-    from .blender_mesh import write_polymesh
+    from ..bl.mesh import write_polymesh
 
     faces = write_polymesh(assembly.mesh, name)
     faces.polygons.foreach_set("use_smooth", np.zeros(len(faces.polygons), dtype=bool))

@@ -6,13 +6,13 @@ from dataclasses import dataclass
 import bmesh
 import numpy as np
 
-from . import features, sculpture
-from .assembly import tube as tubes
-from .assembly.bridge import arc, bridge, inner_points
-from .assembly.combine import Anchors, AnchorError, port_vertices, with_faces
-from .assembly.preview import Change, compare, shape
-from .core.mesh import PolyMesh
-from .blender_mesh import evaluated_feature
+from ..model import features, sculpture
+from ..assembly import tube as tubes
+from ..assembly.bridge import arc, bridge, inner_points
+from ..assembly.combine import Anchors, AnchorError, port_vertices, with_faces
+from ..assembly.preview import Change, compare, shape
+from ..core.mesh import PolyMesh
+from ..bl.mesh import evaluated_feature
 
 
 def port_number(obj, name):

@@ -44,9 +44,9 @@ import bpy
 import numpy as np
 from bpy.app.handlers import persistent
 
-from . import sculpture
-from .core import referee
-from .core.checks import Verdict
+from ..model import sculpture
+from ..core import referee
+from ..core.checks import Verdict
 
 #: seconds after the last change before the rebuild starts
 DEBOUNCE = 0.15

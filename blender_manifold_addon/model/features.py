@@ -4,9 +4,10 @@ comes with a curve object that drives its control points (``rim_curve``)."""
 
 import bpy
 
-from . import node_inputs, rim_curve
-from .generators import KINDS
-from .generators.nodes import group_for
+from ..bl import node_inputs
+from . import rim_curve
+from ..generators import KINDS
+from ..generators.nodes import group_for
 
 KIND_PROPERTY = "bma_feature"
 MODIFIER_NAME = "Manifold Feature"

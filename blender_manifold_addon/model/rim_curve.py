@@ -31,8 +31,8 @@ import math
 import bpy
 import numpy as np
 
-from .generators import free_rim, rim
-from .generators.expr import NumpyMath
+from ..generators import free_rim, rim
+from ..generators.expr import NumpyMath
 
 #: on a rim: its curve's data (an ID property, which keeps the data alive)
 CURVE_PROPERTY = "bma_rim_curve"

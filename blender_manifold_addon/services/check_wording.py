@@ -7,9 +7,9 @@ selects."""
 
 import numpy as np
 
-from . import units
-from .core.checks import Wording
-from .core.errors import listing
+from ..bl import units
+from ..core.checks import Wording
+from ..core.errors import listing
 
 
 def _and(items):

@@ -33,16 +33,16 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
-from . import features, rim_curve, sculpture
-from .assembly.combine import SEAM_TOLERANCE, AnchorError, border_vertices, is_invariant
-from .assembly.noise import SmoothField
-from .assembly.symmetry import group, rotation
-from .blender_mesh import evaluated_feature, write_polymesh
-from .core.errors import MeshError
-from .core.mesh import PolyMesh
-from .core.topology import classify
-from .core.validate import validate
-from .core.weld import merge_targets
+from ..model import features, rim_curve, sculpture
+from ..assembly.combine import SEAM_TOLERANCE, AnchorError, border_vertices, is_invariant
+from ..assembly.noise import SmoothField
+from ..assembly.symmetry import group, rotation
+from ..bl.mesh import evaluated_feature, write_polymesh
+from ..core.errors import MeshError
+from ..core.mesh import PolyMesh
+from ..core.topology import classify
+from ..core.validate import validate
+from ..core.weld import merge_targets
 
 #: perturbations drawn before giving up
 ATTEMPTS = 8

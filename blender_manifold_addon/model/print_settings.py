@@ -7,8 +7,9 @@ preferences and a sculpture's override; their defaults are
 
 import bpy
 
-from .core.pose import MODES
-from .core.printer import PrinterSettings
+from .. import names
+from ..core.pose import MODES
+from ..core.printer import PrinterSettings
 
 DEFAULT = PrinterSettings()
 
@@ -77,7 +78,7 @@ class PrintSettings(PrinterFields, bpy.types.PropertyGroup):
 
 def preferences():
     """The add-on preferences, or None where the add-on is not enabled."""
-    addon = bpy.context.preferences.addons.get(__package__)
+    addon = bpy.context.preferences.addons.get(names.PACKAGE)
     return addon.preferences if addon is not None else None
 
 

@@ -17,16 +17,19 @@ from dataclasses import dataclass
 import bpy
 import numpy as np
 
-from . import display, features, units
-from .assembly.combine import AnchorError, Anchors, Part, combine
-from .assembly.symmetry import GROUPS, group
-from .blender_mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
-from .check_wording import ObjectWording
-from .core import budget, labels, memo
-from .core.checks import MIN_WALL, finish
-from .core.errors import MeshError
-from .core.mesh import PolyMesh
-from .core.pipeline import build as core_build
+from .. import names
+from ..services import display
+from . import features
+from ..bl import units
+from ..assembly.combine import AnchorError, Anchors, Part, combine
+from ..assembly.symmetry import GROUPS, group
+from ..bl.mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
+from ..services.check_wording import ObjectWording
+from ..core import budget, labels, memo
+from ..core.checks import MIN_WALL, finish
+from ..core.errors import MeshError
+from ..core.mesh import PolyMesh
+from ..core.pipeline import build as core_build
 from .print_settings import PrintSettings
 
 CONNECTOR_PROPERTY = "bma_connector"
@@ -199,7 +202,7 @@ def ensure_connector(collection):
 
 def preferences():
     """The add-on's preferences, or None where it is not enabled (a bare import)."""
-    addon = bpy.context.preferences.addons.get(__package__)
+    addon = bpy.context.preferences.addons.get(names.PACKAGE)
     return addon.preferences if addon is not None else None
 
 

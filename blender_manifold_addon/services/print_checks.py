@@ -14,11 +14,11 @@ import json
 
 import numpy as np
 
-from . import sculpture
-from .blender_mesh import to_polymesh
-from .core.findings import ERROR
-from .core.printing import check_print
-from .print_settings import fit, printer_of
+from ..model import sculpture
+from ..bl.mesh import to_polymesh
+from ..core.findings import ERROR
+from ..core.printing import check_print
+from ..model.print_settings import fit, printer_of
 
 #: per face of the result: 1 where it overhangs (as of the last print check)
 OVERHANG_ATTRIBUTE = "manifold_overhang"

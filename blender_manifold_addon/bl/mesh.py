@@ -3,8 +3,8 @@
 import bpy
 import numpy as np
 
-from .core.mesh import PolyMesh
-from .generators.feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, FeatureMesh
+from ..core.mesh import PolyMesh
+from ..generators.feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, FeatureMesh
 
 
 def _attribute(mesh, name, dtype, width=1):

@@ -14,12 +14,14 @@ from pathlib import Path
 
 import bpy
 
-from . import display, examples, features, jitter, sculpture
-from .core import io, outputs, printing
-from .core.budget import BudgetError
-from .core.cli import memory_limit, wants_print_checks
-from .core.findings import ERROR
-from .core.threemf import write_3mf
+from ..services import display, jitter
+from .. import examples
+from ..model import features, sculpture
+from ..core import io, outputs, printing
+from ..core.budget import BudgetError
+from ..core.cli import memory_limit, wants_print_checks
+from ..core.findings import ERROR
+from ..core.threemf import write_3mf
 
 #: the camera angles (render.frame_camera keywords) an example asks for
 VIEW_PROPERTY = "bma_view"
@@ -149,7 +151,7 @@ def write_outputs(out, collection, args, many, posed=None):
         out.add(output_path(args.obj, collection, many),
                 outputs.file_writer(io.obj_writer(mesh)))
     if args.png:
-        from .render import render
+        from ..bl.render import render
         result = sculpture.settings(collection).result
         out.add(output_path(args.png, collection, many),
                 lambda tmp: render([result], tmp, **view_of(collection)))
@@ -161,7 +163,7 @@ def write_outputs(out, collection, args, many, posed=None):
 def render_skeleton(collection, path):
     """The sculpture's control mesh coloured by kind (``display.skeleton``),
     seen as its result picture is, to the PNG file ``path``."""
-    from .render import render
+    from ..bl.render import render
     objects = display.skeleton(
         sculpture.gather(collection, bpy.context.evaluated_depsgraph_get()),
         f"{collection.name} Skeleton")

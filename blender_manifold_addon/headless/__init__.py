@@ -1,0 +1,1 @@
+"""Building sculptures without Blender's window: the batch's work behind ``batch.py``."""

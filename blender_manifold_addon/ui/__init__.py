@@ -1,0 +1,1 @@
+"""The interface: the Manifold tab's panels and the add-on's preferences."""
