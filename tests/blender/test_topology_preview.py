@@ -52,7 +52,7 @@ class Button:
 
 @pytest.fixture
 def two_funnels(empty_scene):
-    sculpture, features, kinds = load("sculpture"), load("features"), load("generators").KINDS
+    sculpture, features, kinds = load("model.sculpture"), load("model.features"), load("generators").KINDS
     coll = sculpture.new("Pair")
     s = sculpture.settings(coll)
     s.levels, s.thickness_mm, s.mm_per_unit, s.live = 1, 2.0, 20.0, False
