@@ -4,10 +4,10 @@ Imported only from register(), so modules here may import bpy. Each operator mod
 defines its own ``classes`` tuple; add it to ``classes`` below to have it registered.
 """
 
-from . import add_feature, display, examples, export, jitter, printable, sculpt
+from . import add_feature, display, examples, export, jitter, printable, sculpt, surgery
 
 classes = (*add_feature.classes, *sculpt.classes, *export.classes, *examples.classes,
-           *jitter.classes, *display.classes, *printable.classes)
+           *jitter.classes, *display.classes, *printable.classes, *surgery.classes)
 
 
 def register_menus():

@@ -275,3 +275,50 @@ def write_anchors(collection, vertices, anchors):
         sculpture.write_anchors(connector.data, vertices, anchors.feature, anchors.port,
                                 anchors.fraction)
 
+
+
+def apply_cut(bm, cut, to_local):
+    """Make ``cut`` (``assembly.surgery.Cut``, world space) in the connector's
+    bmesh ``bm`` (its Edit Mode mesh, or one loaded from it): its faces
+    taken out with the vertices only they used, free vertices and faces
+    added. Returns the new faces."""
+    m = np.array(to_local, dtype=np.float64)
+    bm.verts.ensure_lookup_table()
+    bm.faces.ensure_lookup_table()
+    old = list(bm.verts)
+    bmesh.ops.delete(bm, geom=[bm.faces[int(f)] for f in cut.remove], context="FACES")
+    local = cut.points.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
+    verts = old + [bm.verts.new(p) for p in local.tolist()]
+    faces = [bm.faces.new([verts[v] for v in f]) for f in cut.faces]
+    bm.verts.index_update()
+    bm.faces.index_update()
+    return faces
+
+
+def cut_connector(collection, cut):
+    """Make ``cut`` in the sculpture's connector (in Object Mode)."""
+    connector = sculpture.settings(collection).connector
+    bm = bmesh.new()
+    bm.from_mesh(connector.data)
+    apply_cut(bm, cut, connector.matrix_world.inverted())
+    bm.to_mesh(connector.data)
+    bm.free()
+    connector.data.update()
+
+
+def bmesh_sheet(bm, matrix):
+    """The connector's sheet (world-space PolyMesh, Anchors) from its bmesh
+    (its Edit Mode mesh, whose mesh data lags behind); ``matrix`` its
+    placement."""
+    bm.verts.index_update()
+    m = np.array(matrix, dtype=np.float64)
+    co = np.array([v.co for v in bm.verts], dtype=np.float64).reshape(-1, 3)
+    faces = [[v.index for v in f.verts] for f in bm.faces]
+    columns = []
+    for name, layers, dtype in ((sculpture.ANCHOR_FEATURE, bm.verts.layers.int, np.int64),
+                                (sculpture.ANCHOR_PORT, bm.verts.layers.int, np.int64),
+                                (sculpture.ANCHOR_FRACTION, bm.verts.layers.float, np.float64)):
+        layer = layers.get(name)
+        columns.append(np.zeros(len(co), dtype) if layer is None else
+                       np.array([v[layer] for v in bm.verts], dtype))
+    return PolyMesh.from_faces(co @ m[:3, :3].T + m[:3, 3], faces), Anchors(*columns)

@@ -20,6 +20,7 @@ from ..operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
 from ..operators import printable
 from ..operators.export import OPERATORS as EXPORT_OPERATORS
 from ..operators.sculpt import active_sculpture
+from ..operators.surgery import draw_entries as surgery_entries
 
 SIDES = {1: "One-sided", 2: "Two-sided"}
 #: symmetry groups whose size is set by the order n
@@ -268,6 +269,7 @@ class VIEW3D_PT_manifold_connect(SculpturePanel, bpy.types.Panel):
         if edit is not None and edit.get(sculpture.CONNECTOR_PROPERTY):
             col.operator("object.manifold_anchor_selected", icon="PINNED")
             col.operator("object.manifold_make_facet", icon="FACESEL")
+            surgery_entries(layout)
             return
         col.operator("object.manifold_bridge", icon="MOD_SIMPLEDEFORM")
         col.operator("object.manifold_count_coinciding", icon="AUTOMERGE_ON")

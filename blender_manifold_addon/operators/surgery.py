@@ -1,0 +1,163 @@
+"""Surgery on the connecting sheet in Edit Mode: Add Handle, Punch Hole, Grow
+Funnel, Grow Bulb on the selected connector faces. The geometry is
+``assembly.surgery``'s; these operators read the selection, say what the cut
+does to the topology (``Previewing``) and make it in the edit mesh, so
+Blender's Edit Mode undo takes it back. The new vertices are free: the
+rubber sheet carries them, the rims they grow from keep their anchors."""
+
+import bmesh
+import bpy
+
+from ..services import connect
+from ..assembly import surgery
+from .sculpt import (Previewing, SculptureOperator, _connector_edit, active_sculpture,
+                     draw_with_preview, preview_property)
+
+SIDES = [("FRONT", "Front", "Along the patch's normal (the side the sheet's faces face)"),
+         ("BACK", "Back", "Against the patch's normal")]
+SIGN = {"FRONT": 1, "BACK": -1}
+
+
+class SurgeryOperator(SculptureOperator, Previewing):
+    """Reads the connector's selected faces, cuts, says the topology, applies."""
+    topology: preview_property()
+
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and _connector_edit(cls, context)
+
+    def cut(self, mesh, selected):
+        raise NotImplementedError
+
+    def execute(self, context):
+        obj = context.edit_object
+        coll = active_sculpture(context)
+        bm = bmesh.from_edit_mesh(obj.data)
+        bm.faces.index_update()
+        sheet = connect.bmesh_sheet(bm, obj.matrix_world)  # the mesh data lags behind
+        selected = [f.index for f in bm.faces if f.select]
+        try:
+            cut = self.cut(sheet[0], selected)
+        except surgery.SurgeryError as err:
+            self.report({"ERROR"}, str(err))
+            return {"CANCELLED"}
+        said = self.foresee(connect.preview, coll, surgery.cut_sheet(sheet, cut), sheet)
+        self.also(coll, sheet, selected)
+        new = connect.apply_cut(bm, cut, obj.matrix_world.inverted())
+        for face in bm.faces:
+            face.select_set(False)
+        for face in new:
+            face.select_set(True)
+        bmesh.update_edit_mesh(obj.data)
+        self.report({"INFO"}, f"{self.bl_label}: {len(new)} new faces in {obj.name}" + said)
+        return {"FINISHED"}
+
+    def also(self, coll, sheet, selected):
+        """More for the redo panel (the handle's other choice)."""
+
+    def draw(self, context):
+        draw_with_preview(self, self.shown)
+
+
+class OBJECT_OT_manifold_add_handle(SurgeryOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_add_handle"
+    bl_label = "Add Handle"
+    bl_description = ("Join two selected patches of connector faces with a tube leaving each "
+                      "along its normal: from the same side it adds a handle, from opposite "
+                      "sides it is Dyck's loop and makes the surface single-sided")
+
+    side_a: bpy.props.EnumProperty(name="First End", items=SIDES, default="FRONT",
+                                   description="Side of the sheet the tube leaves the first "
+                                               "patch (the one with the lowest face) from")
+    side_b: bpy.props.EnumProperty(name="Second End", items=SIDES, default="FRONT",
+                                   description="Side of the sheet the tube enters the second "
+                                               "patch from")
+    rows: bpy.props.IntProperty(name="Rows", default=0, min=0, max=64,
+                                description="Quad rows along the tube (0: about as long as "
+                                            "the rims' edges)")
+
+    shown = ("side_a", "side_b", "rows")
+
+    def cut(self, mesh, selected):
+        return surgery.handle(mesh, selected, SIGN[self.side_a], SIGN[self.side_b],
+                              rows=self.rows or None)
+
+    def also(self, coll, sheet, selected):
+        other = "BACK" if self.side_b == "FRONT" else "FRONT"
+        cut = surgery.handle(sheet[0], selected, SIGN[self.side_a], SIGN[other],
+                             rows=self.rows or None)
+        try:
+            change = connect.preview(coll, surgery.cut_sheet(sheet, cut), sheet)
+        except ValueError:
+            return
+        self.topology += f"\nSecond end from the {other.lower()}: {', '.join(change.words())}"
+
+
+class OBJECT_OT_manifold_punch_hole(SurgeryOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_punch_hole"
+    bl_label = "Punch Hole"
+    bl_description = ("Open the selected patch of connector faces into a new rim, bordered "
+                      "by a strip of quads (one border more)")
+
+    width: bpy.props.FloatProperty(name="Rim Strip", default=0.3, min=0.05, max=0.9,
+                                   subtype="FACTOR",
+                                   description="How far the strip reaches from the patch's "
+                                               "rim towards its middle")
+
+    shown = ("width",)
+
+    def cut(self, mesh, selected):
+        return surgery.hole(mesh, selected, self.width)
+
+
+class OBJECT_OT_manifold_grow_funnel(SurgeryOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_grow_funnel"
+    bl_label = "Grow Funnel"
+    bl_description = ("Grow the selected patch of connector faces out into a funnel that "
+                      "ends in a rim (one border more)")
+
+    side: bpy.props.EnumProperty(name="Side", items=SIDES, default="FRONT",
+                                 description="Side of the sheet the funnel grows from")
+    length: bpy.props.FloatProperty(name="Length", default=1.0, min=1e-3, subtype="DISTANCE",
+                                    description="How far the funnel reaches out")
+    flare: bpy.props.FloatProperty(name="Flare", default=0.5, min=-0.9, max=5.0,
+                                   description="How much wider the open end is than the "
+                                               "patch (0: a straight tube)")
+
+    shown = ("side", "length", "flare")
+
+    def cut(self, mesh, selected):
+        return surgery.funnel(mesh, selected, SIGN[self.side], self.length, self.flare)
+
+
+class OBJECT_OT_manifold_grow_bulb(SurgeryOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_grow_bulb"
+    bl_label = "Grow Bulb"
+    bl_description = ("Grow the selected patch of connector faces out into a closed bulb "
+                      "(the topology stays as it is)")
+
+    side: bpy.props.EnumProperty(name="Side", items=SIDES, default="FRONT",
+                                 description="Side of the sheet the bulb grows from")
+    length: bpy.props.FloatProperty(name="Length", default=1.0, min=1e-3, subtype="DISTANCE",
+                                    description="How far the bulb reaches out")
+    radius: bpy.props.FloatProperty(name="Radius", default=1.5, min=0.2, max=5.0,
+                                    description="The bulb's widest radius, times the patch's")
+
+    shown = ("side", "length", "radius")
+
+    def cut(self, mesh, selected):
+        return surgery.bulb(mesh, selected, SIGN[self.side], self.length, self.radius)
+
+
+def draw_entries(layout):
+    """The surgery operators, for the Connect panel in the connector's Edit Mode."""
+    col = layout.column(align=True)
+    col.label(text="Grow the surface (faces selected):")
+    col.operator(OBJECT_OT_manifold_add_handle.bl_idname, icon="MOD_CURVE")
+    col.operator(OBJECT_OT_manifold_punch_hole.bl_idname, icon="MESH_CIRCLE")
+    col.operator(OBJECT_OT_manifold_grow_funnel.bl_idname, icon="MESH_CONE")
+    col.operator(OBJECT_OT_manifold_grow_bulb.bl_idname, icon="MESH_UVSPHERE")
+
+
+classes = (OBJECT_OT_manifold_add_handle, OBJECT_OT_manifold_punch_hole,
+           OBJECT_OT_manifold_grow_funnel, OBJECT_OT_manifold_grow_bulb)

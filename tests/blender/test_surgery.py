@@ -1,0 +1,151 @@
+"""Surgery on the connecting sheet through the real operators, in the
+connector's Edit Mode: what each says before it cuts is what the build then
+reports; it stays in Edit Mode, refuses with a reason and changes nothing
+where it cannot apply, and undo takes it back."""
+
+import importlib
+
+import bmesh
+import bpy
+import numpy as np
+import pytest
+
+from addon_state import MODULE
+from test_topology_preview import after, said
+from test_units import reports
+
+NX, NY = 6, 3
+
+
+def load(name):
+    return importlib.import_module(f"{MODULE}.{name}")
+
+
+@pytest.fixture
+def sheet(empty_scene):
+    """A sculpture of one wavy connector sheet of NX × NY quads (face j*NX+i
+    at column i, row j), the connector active."""
+    sculpture = load("sculpture")
+    coll = sculpture.new("Sheet")
+    s = sculpture.settings(coll)
+    s.levels, s.thickness_mm, s.mm_per_unit, s.live = 1, 2.0, 20.0, False
+    conn, _ = sculpture.ensure_connector(coll)
+    m = NX + 1
+    verts = [(i, j, 0.2 * np.sin(i + 2 * j)) for j in range(NY + 1) for i in range(m)]
+    faces = [(j * m + i, j * m + i + 1, (j + 1) * m + i + 1, (j + 1) * m + i)
+             for j in range(NY) for i in range(NX)]
+    conn.data.from_pydata(verts, [], faces)
+    conn.data.update()
+    for obj in bpy.context.selected_objects:
+        obj.select_set(False)
+    conn.select_set(True)
+    bpy.context.view_layer.objects.active = conn
+    return sculpture, coll, conn
+
+
+def edit_with(conn, faces):
+    """Edit Mode on the connector with ``faces`` selected (only), in face select mode."""
+    if bpy.context.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+    bpy.context.tool_settings.mesh_select_mode = (False, False, True)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bm = bmesh.from_edit_mesh(conn.data)
+    for elements in (bm.verts, bm.edges, bm.faces):
+        for e in elements:
+            e.select_set(False)
+    bm.faces.ensure_lookup_table()
+    for f in faces:
+        bm.faces[f].select_set(True)
+    bmesh.update_edit_mesh(conn.data)
+
+
+def built(sculpture, coll):
+    bpy.ops.object.mode_set(mode="OBJECT")
+    r = sculpture.build(coll).report
+    assert r["solid"]["genus"] == r["solid"]["expected_genus"]
+    return r["borders"], r["sides"], r["euler"], r["genus"]
+
+
+@pytest.mark.parametrize("run, words", [
+    (lambda: bpy.ops.object.manifold_add_handle(side_a="FRONT", side_b="FRONT"),
+     "adds a handle"),
+    (lambda: bpy.ops.object.manifold_add_handle(side_a="FRONT", side_b="BACK"),
+     "makes the surface single-sided"),
+    (lambda: bpy.ops.object.manifold_punch_hole(), "opens a new rim"),
+    (lambda: bpy.ops.object.manifold_grow_funnel(length=1.5, side="BACK"), "opens a new rim"),
+    (lambda: bpy.ops.object.manifold_grow_bulb(), "keeps the topology"),
+])
+def test_surgery_says_what_the_build_then_reports(sheet, run, words, no_errors_printed):
+    sculpture, coll, conn = sheet
+    faces = [7, 10] if "handle" in words or "single" in words else [8]
+    edit_with(conn, faces)
+    reports(no_errors_printed)
+    assert run() == {"FINISHED"}
+    assert bpy.context.mode == "EDIT_MESH"  # Edit Mode as it was found
+    line = said(no_errors_printed)
+    assert line.endswith(words), line
+    assert after(line) == built(sculpture, coll)
+
+
+def test_sculpt_methods_cut_as_the_operators_do(sheet):
+    sculpture, coll, conn = sheet
+    Sculpt = load("modeling").Sculpt
+    sculpt = Sculpt.__new__(Sculpt)  # over the fixture's sculpture
+    sculpt.collection = coll
+    change = sculpt.add_handle([10], [7], side_a=-1, side_b=1)
+    assert change.words() == ["makes the surface single-sided"]
+    assert tuple(change.after[1:5]) == built(sculpture, coll)
+
+
+@pytest.mark.parametrize("faces, why", [
+    ([], "Select faces"),
+    ([0], "reach the connector's border"),
+    ([7, 8], "touch"),
+    ([7], "joins two patches"),
+])
+def test_surgery_refuses_with_a_reason_and_changes_nothing(sheet, faces, why,
+                                                           no_errors_printed):
+    sculpture, coll, conn = sheet
+    if why == "touch":
+        faces = [7, 14]  # corner to corner
+    edit_with(conn, faces)
+    reports(no_errors_printed)
+    run = bpy.ops.object.manifold_add_handle if why in ("touch", "joins two patches") \
+        else bpy.ops.object.manifold_punch_hole
+    with pytest.raises(RuntimeError, match=why):
+        run()
+    assert bpy.context.mode == "EDIT_MESH"
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert len(conn.data.polygons) == NX * NY
+    assert sorted(p.index for p in conn.data.polygons if p.select) == sorted(faces)
+
+
+def test_surgery_outside_the_connector_says_how_to_get_there(sheet):
+    op = load("operators.surgery").OBJECT_OT_manifold_punch_hole
+    assert not op.poll(bpy.context)
+    with pytest.raises(RuntimeError, match="Edit the sculpture's connector"):
+        bpy.ops.object.manifold_punch_hole()
+
+
+def test_undo_takes_back_a_handle(sheet):
+    """As test_units.test_undo_takes_back_an_added_feature_and_a_build: undo steps
+    pushed as the interface pushes them, undone with a window in the context."""
+    sculpture, coll, conn = sheet
+    window = bpy.context.window_manager.windows[0]
+    edit_with(conn, [7, 10])
+    bpy.ops.ed.undo_push(message="Select")
+    assert bpy.ops.object.manifold_add_handle() == {"FINISHED"}
+    bpy.ops.ed.undo_push(message="Add Handle")
+    bpy.ops.object.mode_set(mode="OBJECT")
+    grown = len(bpy.data.objects[conn.name].data.polygons)
+    assert grown > NX * NY
+    bpy.ops.object.mode_set(mode="EDIT")
+    with bpy.context.temp_override(window=window, screen=window.screen):
+        assert bpy.ops.ed.undo() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert len(bpy.data.objects[conn.name].data.polygons) == NX * NY
+    bpy.ops.object.mode_set(mode="EDIT")
+    with bpy.context.temp_override(window=window, screen=window.screen):
+        assert bpy.ops.ed.redo() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert len(bpy.data.objects[conn.name].data.polygons) == grown
