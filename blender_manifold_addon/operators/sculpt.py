@@ -355,8 +355,9 @@ def anchor_and_edit(op, context, picked, distance, new_faces=0):
     coll = active_sculpture(context)
     chosen, anchors = connect.nearest_anchors(coll, picked, distance)
     sheet = sculpture.connector_sheet(coll)
-    said = op.foresee(connect.preview, coll, connect.anchored(sheet, chosen, anchors),
-                      connect.without_last_faces(sheet, new_faces))
+    said = "" if sheet is None else op.foresee(  # None: no vertices to anchor
+        connect.preview, coll, connect.anchored(sheet, chosen, anchors),
+        connect.without_last_faces(sheet, new_faces))
     connect.write_anchors(coll, chosen, anchors)
     bpy.ops.object.mode_set(mode="EDIT")
     return len(chosen), said

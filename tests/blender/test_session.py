@@ -1,6 +1,6 @@
 """A random artist's session through the real operators (issue 11): hypothesis
 walks add features, new sculpture, bridges (good and bad), Edit Mode on the
-connector and on features with vertex moves, anchor, facet, build, parameter
+connector and on features with vertex moves, anchor, facet, surgery, build, parameter
 changes, symmetry, deletions, export, save and reload, and checks after every
 step that
 
@@ -33,6 +33,10 @@ from test_ui_live_export import draw, texts
 SYMMETRIES = ["NONE", "CYCLIC", "MIRROR", "DIHEDRAL"]
 PARAMS = {"top_radius": (-1.0, 3.0), "bottom_radius": (0.0, 2.0), "height": (0.5, 3.0),
           "segments": (2, 200), "rings": (0, 3)}
+
+#: the connector's surgery in Edit Mode, on the faces a step selects
+SURGERY = {"handle": "manifold_add_handle", "hole": "manifold_punch_hole",
+           "funnel": "manifold_grow_funnel", "bulb": "manifold_grow_bulb"}
 
 
 def run(operator, **options):
@@ -137,7 +141,7 @@ class Session(RuleBasedStateMachine):
 
     @rule(which=st.integers(0, 50), moves=st.lists(st.tuples(st.integers(0, 200),
                                                                 st.floats(-0.2, 0.2)), max_size=3),
-          then=st.sampled_from(["stay", "leave", "anchor", "facet"]))
+          then=st.sampled_from(["stay", "leave", "anchor", "facet", *SURGERY]))
     def edit_connector(self, which, moves, then):
         coll = self.pick(self.sculptures(), which)
         conn = coll and self.sculpture.settings(coll).connector
@@ -155,6 +159,10 @@ class Session(RuleBasedStateMachine):
             for vert in list(bm.verts)[-3:]:
                 vert.select = True
                 bm.select_history.add(vert)
+        if then in SURGERY and len(bm.faces):
+            bm.faces.ensure_lookup_table()
+            for index, _ in moves[:2]:
+                bm.faces[index % len(bm.faces)].select_set(True)
         bmesh.update_edit_mesh(conn.data)
         bpy.context.view_layer.update()
         if then == "anchor":
@@ -163,6 +171,8 @@ class Session(RuleBasedStateMachine):
                 {"FINISHED"}
         elif then == "facet":
             run(bpy.ops.object.manifold_make_facet)
+        elif then in SURGERY:
+            run(getattr(bpy.ops.object, SURGERY[then]))
         elif then == "leave":
             bpy.ops.object.mode_set(mode="OBJECT")
 
