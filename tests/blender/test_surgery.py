@@ -25,7 +25,7 @@ def load(name):
 def sheet(empty_scene):
     """A sculpture of one wavy connector sheet of NX × NY quads (face j*NX+i
     at column i, row j), the connector active."""
-    sculpture = load("sculpture")
+    sculpture = load("model.sculpture")
     coll = sculpture.new("Sheet")
     s = sculpture.settings(coll)
     s.levels, s.thickness_mm, s.mm_per_unit, s.live = 1, 2.0, 20.0, False
