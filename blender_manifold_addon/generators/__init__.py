@@ -15,6 +15,7 @@ from . import gabo
 from . import moebius_rim
 from . import rim
 from . import saddle
+from . import sweep
 from . import toroid
 from . import tunnel
 from . import tunnel_chain
@@ -33,6 +34,7 @@ KINDS = {k.name: k for k in (
     free_rim.KIND,
     gabo.KIND,
     moebius_rim.KIND,
+    sweep.KIND,
     saddle.KIND,
     cross_tunnel.KIND,
     tunnel_chain.KIND,

@@ -48,3 +48,17 @@ class NumpyMath(MathBase):
     def less(a, b):
         """1.0 where a < b, else 0.0."""
         return (np.asarray(a) < b).astype(np.float64)
+
+    # fields along a path (arrays of its samples): a sample's value at another
+    # index, and running sums (Geometry Nodes' Evaluate at Index, Accumulate Field)
+    @staticmethod
+    def at(field, index):
+        return np.asarray(field)[np.asarray(index).astype(np.int64)] if np.ndim(field) else field
+
+    @staticmethod
+    def accumulate(field):
+        return np.cumsum(field)
+
+    @staticmethod
+    def total(field):
+        return np.sum(field)

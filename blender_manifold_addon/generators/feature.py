@@ -113,6 +113,14 @@ class Kind:
     #: check(values) -> why a feature with these values cannot be built, in
     #: words (empty when it can), for kinds whose ranges alone do not keep it valid
     check: object = None
+    #: evaluate(values) -> FeatureMesh, for a kind made otherwise than of
+    #: patches (the sweep, from its path); then topology_of(values) is what
+    #: the classifier must say of it, in place of ``topology``
+    evaluate: object = None
+    topology_of: object = None
+
+    def expected_topology(self, values):
+        return self.topology_of(values) if self.topology_of is not None else self.topology
 
     def errors(self, values):
         return list(self.check(values)) if self.check is not None else []
@@ -242,6 +250,8 @@ def reference_mesh(kind, overrides=None):
     """Evaluate a kind with numpy, welding like Blender's Merge by Distance
     (selected vertices within the tolerance merge into the lowest index)."""
     p = kind.values(overrides)
+    if kind.evaluate is not None:
+        return kind.evaluate(p)
     m = NumpyMath()
     counts = [tuple(int(c) for c in patch.counts(p)) for patch in kind.patches]
     points, faces, weld, ports, port_pos = [], [], [], [], []
@@ -259,16 +269,24 @@ def reference_mesh(kind, overrides=None):
         ports.append(np.broadcast_to(ids, n).astype(np.int64))
         port_pos.append(np.broadcast_to(pos, n).astype(np.int64))
         offset += n
-    pts = np.concatenate(points)
-    target = merge_targets(pts, np.concatenate(weld), WELD_TOLERANCE * float(kind.size(m, p)))
+    return weld_grid(np.concatenate(points), np.concatenate(faces), np.concatenate(weld),
+                     np.concatenate(ports), np.concatenate(port_pos),
+                     WELD_TOLERANCE * float(kind.size(m, p)))
+
+
+def weld_grid(pts, faces, weld, ports, port_pos, tolerance):
+    """Quads ``faces`` over ``pts`` with the ``weld`` vertices merged within
+    ``tolerance``, like Blender's Merge by Distance (selected vertices merge
+    into the lowest index), and the port numbers and indices of the survivors."""
+    target = merge_targets(pts, weld, tolerance)
     keep = target == np.arange(len(pts))
     new_index = np.cumsum(keep) - 1
-    corners = new_index[target[np.concatenate(faces).ravel()]]
+    corners = new_index[target[faces.ravel()]]
     mesh = PolyMesh(pts[keep], corners, np.arange(0, len(corners) + 1, 4))
     # twins on a port agree and outrank those off it (0 and -1)
     survivor = new_index[target]
     port = np.zeros(mesh.n_vertices, np.int64)
-    np.maximum.at(port, survivor, np.concatenate(ports))
+    np.maximum.at(port, survivor, ports)
     port_index = np.full(mesh.n_vertices, -1, np.int64)
-    np.maximum.at(port_index, survivor, np.concatenate(port_pos))
+    np.maximum.at(port_index, survivor, port_pos)
     return FeatureMesh(mesh, port, port_index)

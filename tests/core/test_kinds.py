@@ -27,7 +27,7 @@ def test_default_topology_is_as_declared(name):
     kind = KINDS[name]
     s = topology(reference_mesh(kind).mesh)
     assert s["components"] == 1
-    for key, want in kind.topology.items():
+    for key, want in kind.expected_topology(kind.values()).items():
         assert s[key] == want, key
 
 
@@ -38,7 +38,7 @@ def test_valid_manifold_over_the_whole_range(name, data):
     kind = KINDS[name]
     values = data.draw(param_values(kind))
     s = topology(reference_mesh(kind, values).mesh)
-    for key, want in kind.topology.items():
+    for key, want in kind.expected_topology(kind.values(values)).items():
         assert s[key] == want, (key, values)
 
 
@@ -60,12 +60,16 @@ def test_shape_parameters_move_vertices_only(name, data):
 @given(data=st.data())
 def test_ports_are_border_loops_in_order(name, data):
     """Each port numbers one whole border loop 0..n-1, consecutive numbers
-    on consecutive border vertices, whatever the resolution."""
+    on consecutive border vertices, whatever the resolution. A sweep carries
+    the ports its path and profile give it (see ``test_sweep``)."""
     kind = KINDS[name]
     fm = reference_mesh(kind, data.draw(param_values(kind)))
     he, _ = validate(fm.mesh)
     loops = classify(he).components[0].border_loops
-    for number in range(1, len(kind.ports) + 1):
+    numbers = range(1, len(kind.ports) + 1)
+    if kind.evaluate is not None:
+        numbers = sorted(set(fm.port.tolist()) - {0})
+    for number in numbers:
         verts = np.flatnonzero(fm.port == number)
         order = verts[np.argsort(fm.port_index[verts])]
         assert fm.port_index[order].tolist() == list(range(len(order)))
