@@ -149,6 +149,32 @@ class NodeMath(MathBase):
     def less(self, a, b):
         return self.op("LESS_THAN", a, b)
 
+    def at(self, field, index):
+        """``field``'s value at point ``index`` of the geometry evaluating it."""
+        if not isinstance(field, Expr):
+            return field
+        node = self.node("GeometryNodeFieldAtIndex")
+        node.data_type, node.domain = "FLOAT", "POINT"
+        self.feed(node.inputs["Index"], self.floor(index + 0.5))
+        self.feed(node.inputs["Value"], field)
+        return Expr(self, node.outputs["Value"])
+
+    def _accumulated(self, field):
+        key = ("ACCUMULATE", field.socket.as_pointer())
+        if key not in self.known:
+            node = self.node("GeometryNodeAccumulateField")
+            node.data_type, node.domain = "FLOAT", "POINT"
+            self.feed(node.inputs["Value"], field)
+            self.known[key] = node
+        return self.known[key]
+
+    def accumulate(self, field):
+        """Running sum over the points, this one included."""
+        return Expr(self, self._accumulated(field).outputs["Leading"])
+
+    def total(self, field):
+        return Expr(self, self._accumulated(field).outputs["Total"])
+
 
 def _interface(tree, kind):
     tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
@@ -230,17 +256,17 @@ def _patch_group(kind, k):
     tree.links.new(xyz.outputs[0], place.inputs["Position"])
     geometry = place.outputs["Geometry"]
     number, along = port_fields(m, kind, k, i, j, counts)
-    geometry = _store(m, geometry, ON_PORT_ATTRIBUTE, "FLOAT", m.min(number, 1.0))
-    geometry = _store(m, geometry, PORT_ATTRIBUTE, "FLOAT", number)
-    geometry = _store(m, geometry, PORT_INDEX_ATTRIBUTE, "FLOAT", along + 1.0)
-    weld = reduce(m.max, [side_mask(m, s, i, j, nu, nv) for s in patch.weld], 0.0)
-    geometry = _store(m, geometry, WELD_ATTRIBUTE, "BOOLEAN", weld)
+    welded = reduce(m.max, [side_mask(m, s, i, j, nu, nv) for s in patch.weld], 0.0)
+    geometry = store_ports_and_weld(m, geometry, number, along, welded)
     tree.links.new(geometry, m.node("NodeGroupOutput").inputs[0])
     return tree
 
 
 def build_group(kind):
     """A new node group that generates ``kind`` from its modifier inputs."""
+    if kind.evaluate is not None:  # not made of patches: the sweep, from its curve
+        from .sweep_nodes import build_sweep_group
+        return build_sweep_group(kind)
     tree, m, group_in, p = _new_tree(kind, kind.label)
     tree[TAG] = kind.name
     join = m.node("GeometryNodeJoinGeometry")
@@ -252,22 +278,38 @@ def build_group(kind):
         for prm in kind.params:
             tree.links.new(group_in.outputs[prm.label], part.inputs[prm.label])
         tree.links.new(part.outputs[0], join.inputs[0])
-    merge = m.node("GeometryNodeMergeByDistance")
-    tree.links.new(join.outputs[0], merge.inputs["Geometry"])
-    selected = m.node("GeometryNodeInputNamedAttribute")
-    selected.data_type = "BOOLEAN"
-    selected.inputs["Name"].default_value = WELD_ATTRIBUTE
-    tree.links.new(selected.outputs["Attribute"], merge.inputs["Selection"])
-    m.feed(merge.inputs["Distance"], kind.size(m, p) * WELD_TOLERANCE)
-    geometry = _ports_from_twins(m, merge.outputs[0])
-    for name in (WELD_ATTRIBUTE, ON_PORT_ATTRIBUTE):
-        drop = m.node("GeometryNodeRemoveAttribute")
-        tree.links.new(geometry, drop.inputs["Geometry"])
-        drop.inputs["Name"].default_value = name
-        geometry = drop.outputs[0]
+    geometry = weld(m, join.outputs[0], kind.size(m, p) * WELD_TOLERANCE)
     group_out = m.node("NodeGroupOutput")
     tree.links.new(geometry, group_out.inputs[0])
     return tree
+
+
+def store_ports_and_weld(m, geometry, number, along, weld_flag):
+    """The per-vertex attributes ``weld`` reads: port number and index (0
+    and -1 off the ports) and whether the vertex welds."""
+    geometry = _store(m, geometry, ON_PORT_ATTRIBUTE, "FLOAT", m.min(number, 1.0))
+    geometry = _store(m, geometry, PORT_ATTRIBUTE, "FLOAT", number)
+    geometry = _store(m, geometry, PORT_INDEX_ATTRIBUTE, "FLOAT", along + 1.0)
+    return _store(m, geometry, WELD_ATTRIBUTE, "BOOLEAN", weld_flag)
+
+
+def weld(m, geometry, distance):
+    """Merge the weld vertices within ``distance`` and give the survivors
+    their twins' ports, as ``feature.weld_grid`` does."""
+    merge = m.node("GeometryNodeMergeByDistance")
+    m.tree.links.new(geometry, merge.inputs["Geometry"])
+    selected = m.node("GeometryNodeInputNamedAttribute")
+    selected.data_type = "BOOLEAN"
+    selected.inputs["Name"].default_value = WELD_ATTRIBUTE
+    m.tree.links.new(selected.outputs["Attribute"], merge.inputs["Selection"])
+    m.feed(merge.inputs["Distance"], distance)
+    geometry = _ports_from_twins(m, merge.outputs[0])
+    for name in (WELD_ATTRIBUTE, ON_PORT_ATTRIBUTE):
+        drop = m.node("GeometryNodeRemoveAttribute")
+        m.tree.links.new(geometry, drop.inputs["Geometry"])
+        drop.inputs["Name"].default_value = name
+        geometry = drop.outputs[0]
+    return geometry
 
 
 def group_for(kind):

@@ -67,7 +67,7 @@ import numpy as np
 
 from .expr import NumpyMath
 from .feature import Kind, Param, Port
-from .feature import weld_grid, grid_faces
+from .feature import WELD_TOLERANCE, grid_faces, weld_grid
 from .ribbon import add, cross, dot, scale
 
 RIBBON, TUBE = 0, 1
@@ -296,7 +296,7 @@ def reference_mesh(values, path=None):
     points = np.stack(np.broadcast_arrays(*grid_point(m, take, i, j, p, cyclic)), axis=1)
     number, index, weld = (np.broadcast_to(a, len(i)) for a in port_and_weld(m, i, j, p, cyclic))
     return weld_grid(points, grid_faces(nu, nv), weld > 0, number.astype(np.int64),
-                     index.astype(np.int64), 1e-5 * float(size(m, p)))
+                     index.astype(np.int64), WELD_TOLERANCE * float(size(m, p)))
 
 
 def topology(values, cyclic):

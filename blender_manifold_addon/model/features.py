@@ -1,11 +1,12 @@
 """Feature objects in a Blender scene: create one, set and read its
 parameters (the inputs of its Geometry Nodes modifier). A rim or twisted rim
-comes with a curve object that drives its control points (``rim_curve``)."""
+comes with a curve object that drives its control points (``rim_curve``), a
+sweep with the curve it follows (``sweep_curve``)."""
 
 import bpy
 
 from ..bl import node_inputs
-from . import rim_curve
+from . import rim_curve, sweep_curve
 from ..generators import KINDS
 from ..generators.nodes import group_for
 
@@ -61,13 +62,20 @@ def create(kind, values, *, location=(0.0, 0.0, 0.0), collection=None):
     set_params(obj, kind.values(values))
     if rim_curve.has_curve(kind):
         rim_curve.link(obj, get_params(obj), input_paths(obj), collection)
+    if sweep_curve.has_curve(kind):
+        sweep_curve.link(obj, mod, node_inputs.identifiers(mod.node_group)[
+            sweep_curve.CURVE_INPUT], collection)
     return obj
 
 
 def errors(obj):
     """Why a feature cannot be built as its inputs say, in words naming the
     feature (a free rim whose curve doubles back, ...)."""
-    return [f"{obj.name}: {e}" for e in kind_of(obj).errors(get_params(obj))]
+    kind, values = kind_of(obj), get_params(obj)
+    found = kind.errors(values)
+    if sweep_curve.has_curve(kind):  # a sweep too wide for its curve's bend, ...
+        found += sweep_curve.errors(obj, values)
+    return [f"{obj.name}: {e}" for e in found]
 
 
 def problems(obj):

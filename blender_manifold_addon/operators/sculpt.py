@@ -7,7 +7,7 @@ import bmesh
 import bpy
 
 from ..services import connect
-from ..model import features, rim_curve, sculpture
+from ..model import features, rim_curve, sculpture, sweep_curve
 from ..bl import units
 from ..assembly.preview import compare
 from .modes import in_object_mode, to_object_mode
@@ -80,8 +80,8 @@ def with_preview(description, change):
 
 
 def move_into(obj, collection):
-    """Move a feature (and a rim's curve with it) into ``collection`` only."""
-    for item in (obj, rim_curve.curve_object(obj)):
+    """Move a feature (and a rim's or sweep's curve with it) into ``collection`` only."""
+    for item in (obj, rim_curve.curve_object(obj), sweep_curve.curve_object(obj)):
         if item is None:
             continue
         for old in list(item.users_collection):

@@ -45,6 +45,7 @@ MODES = [("PLAIN", "Plain", "The result in its material colours"),
 RIM, FUNNEL, TUNNEL, CONNECTING = 1, 2, 3, 4
 #: what each feature kind is drawn as; a saddle is connecting surface between tunnels
 KIND_CODES = {"rim": RIM, "twisted_rim": RIM, "free_rim": RIM, "gabo": RIM, "moebius_rim": RIM,
+              "sweep": RIM,
               "funnel": FUNNEL, "bulb": FUNNEL,
               "tunnel": TUNNEL, "branching_tunnel": TUNNEL, "cross_tunnel": TUNNEL, "tunnel_chain": TUNNEL,
               "toroid_segment": TUNNEL, "toroid_end": TUNNEL, "dyck_disk": TUNNEL,

@@ -119,8 +119,11 @@ def test_listed_ports_are_the_ports_each_feature_carries(modules):
     features, kinds, _, blender_mesh = modules
     listing = {k["name"]: k["ports"] for k in json.loads(batch("--list-features").stdout)}
     for name, kind in kinds.items():
-        marked = blender_mesh.evaluated_feature(features.create(kind, {})).port
-        assert len(listing[name]) == len(set(marked[marked > 0].tolist())), name
+        marked = set(blender_mesh.evaluated_feature(features.create(kind, {})).port.tolist())
+        if kind.evaluate is not None:  # a sweep carries those its path and profile give it
+            assert marked - {0} <= set(range(1, len(listing[name]) + 1)), name
+        else:
+            assert len(listing[name]) == len(marked - {0}), name
         assert len(set(listing[name])) == len(listing[name]), name
 
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from blender_manifold_addon.generators import KINDS, feature  # the plain kinds, no bpy
+from blender_manifold_addon.generators import KINDS, feature, sweep  # the plain kinds, no bpy
 from test_sculpture import load
 from test_ui_live_export import draw, texts
 
@@ -99,6 +99,9 @@ def test_length_inputs_are_the_lengths_of_the_shape(name):
                   **{p.name: base[p.name] / factor for p in kind.params if p.unit == "CURVATURE"})
     a = feature.reference_mesh(kind, base).mesh
     b = feature.reference_mesh(kind, scaled).mesh
+    if name == "sweep":  # its curve is a length too: scaled with the inputs
+        path = sweep.default_path()
+        b = sweep.reference_mesh(scaled, sweep.Path(path.points * factor)).mesh
     assert np.array_equal(a.corner_verts, b.corner_verts)
     size = np.abs(a.vertices).max()
     assert np.abs(b.vertices - factor * a.vertices).max() < 1e-9 * factor * size
