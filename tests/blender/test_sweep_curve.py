@@ -1,0 +1,152 @@
+"""A sweep's curve in Blender: whatever the spline (poly, Bézier, NURBS, open
+or cyclic, tilted, of varying radius), the Geometry Nodes sweep is the numpy
+sweep of the path Blender evaluates; editing the curve moves the sweep live;
+a curve it cannot follow is an error naming the sweep and where."""
+
+import importlib
+import math
+
+import bpy
+import numpy as np
+import pytest
+
+from addon_state import MODULE
+
+
+def load(name):
+    return importlib.import_module(f"{MODULE}.{name}")
+
+
+@pytest.fixture
+def m(empty_scene):
+    class Modules:
+        features = load("features")
+        sweep_curve = load("sweep_curve")
+        sweep = load("generators.sweep")
+        kind = load("generators").KINDS["sweep"]
+        blender_mesh = load("blender_mesh")
+        classify = staticmethod(load("core.topology").classify)
+        validate = staticmethod(load("core.validate").validate)
+    return Modules
+
+
+def make(m, **values):
+    obj = m.features.create(m.kind, dict({"segments": 24}, **values), location=(1.0, -2.0, 0.5))
+    obj.rotation_euler = (0.3, 0.0, 0.7)
+    return obj
+
+
+def assert_is_the_numpy_sweep(m, obj):
+    values = m.features.get_params(obj)
+    path = m.sweep_curve.path(obj)
+    got = m.blender_mesh.evaluated_feature(obj)
+    want = m.sweep.reference_mesh(values, path)
+    world = np.array(obj.matrix_world)
+    expected = want.mesh.vertices @ world[:3, :3].T + world[:3, 3]
+    assert np.array_equal(got.mesh.corner_verts, want.mesh.corner_verts), values
+    assert np.abs(got.mesh.vertices - expected).max() < 2e-5 * 4, values
+    assert np.array_equal(got.port, want.port)
+    assert np.array_equal(got.port_index, want.port_index)
+    s = m.classify(m.validate(got.mesh)[0]).summary()
+    assert {k: s[k] for k in ("borders", "sides", "euler")} == \
+        m.sweep.topology(values, path.cyclic)
+    return got, s
+
+
+def loop_points(n=12, r=1.6):
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    return np.c_[r * np.cos(t), r * np.sin(t), 0.3 * np.sin(2 * t)]
+
+
+def respline(obj, kind, points, cyclic):
+    """Make the sweep's curve one spline of ``kind`` through ``points``."""
+    data = load("sweep_curve").curve_data(obj)
+    data.splines.clear()
+    if kind == "BEZIER":
+        spline = data.splines.new("BEZIER")
+        spline.bezier_points.add(len(points) - 1)
+        for bp, co in zip(spline.bezier_points, points):
+            bp.co = co
+            bp.handle_left_type = bp.handle_right_type = "AUTO"
+        spline.resolution_u = 6
+    else:
+        spline = data.splines.new(kind)
+        spline.points.add(len(points) - 1)
+        for pt, co in zip(spline.points, points):
+            pt.co = (*co, 1.0)
+        spline.order_u = 4 if kind == "NURBS" else spline.order_u
+        spline.use_endpoint_u = kind == "NURBS" and not cyclic
+        spline.resolution_u = 6
+    spline.use_cyclic_u = cyclic
+    data.update_tag()
+
+
+def test_a_new_sweep_follows_its_child_curve(m):
+    obj = make(m)
+    curve = m.sweep_curve.curve_object(obj)
+    assert curve.parent is obj and tuple(curve.users_collection) == tuple(obj.users_collection)
+    assert all(all(getattr(curve, lock)) for lock in m.sweep_curve.LOCKS)
+    assert m.features.errors(obj) == []
+    _, s = assert_is_the_numpy_sweep(m, obj)
+    assert (s["borders"], s["sides"], s["euler"]) == (1, 2, 1)
+
+
+@pytest.mark.parametrize("cyclic", [False, True])
+def test_a_poly_curve_with_tilt_and_radius_is_swept_as_numpy_does(m, cyclic):
+    obj = make(m, profile=0, twist=math.pi if cyclic else 1.3, width=0.2, width_end=0.3)
+    points = loop_points(24) if cyclic else loop_points(24)[:13]
+    rng = np.random.default_rng(1)
+    m.sweep_curve.write(m.sweep_curve.curve_data(obj), points, cyclic,
+                        rng.uniform(-0.5, 0.5, len(points)), rng.uniform(0.7, 1.2, len(points)))
+    _, s = assert_is_the_numpy_sweep(m, obj)
+    if cyclic:  # an odd number of half-turns on a closed path: a Möbius band
+        assert (s["borders"], s["sides"]) == (1, 1)
+    for values in ({"profile": 1, "segments_across": 6, "squareness": 0.5, "aspect": 0.6},
+                   {"frame": 1, "arch": 0.4, "twist": 2 * math.pi, "roll": 0.4},
+                   {"frame": 2}):
+        m.features.set_params(obj, m.kind.values(dict(m.features.get_params(obj), **values)))
+        assert m.features.errors(obj) == []
+        assert_is_the_numpy_sweep(m, obj)
+
+
+@pytest.mark.parametrize("spline", ["BEZIER", "NURBS"])
+@pytest.mark.parametrize("cyclic", [False, True])
+def test_bezier_and_nurbs_curves_are_swept_along_blenders_evaluation(m, spline, cyclic):
+    obj = make(m, profile=1, segments_across=4)
+    respline(obj, spline, loop_points(8) if cyclic else loop_points(8)[:5], cyclic)
+    assert m.features.errors(obj) == []
+    assert_is_the_numpy_sweep(m, obj)
+
+
+def test_moving_a_curve_point_in_edit_mode_moves_the_sweep(m):
+    obj = make(m)
+    curve = m.sweep_curve.curve_object(obj)
+    before = m.blender_mesh.evaluated_feature(obj).mesh.vertices.copy()
+    for other in bpy.context.view_layer.objects:
+        other.select_set(False)
+    curve.select_set(True)
+    bpy.context.view_layer.objects.active = curve
+    assert bpy.ops.object.mode_set(mode="EDIT") == {"FINISHED"}
+    bpy.ops.curve.select_all(action="DESELECT")
+    curve.data.splines[0].points[3].select = True
+    assert bpy.ops.transform.translate(value=(0.0, 0.0, 0.4)) == {"FINISHED"}
+    # live, still in Edit Mode
+    after = m.blender_mesh.evaluated_feature(obj).mesh.vertices
+    assert np.abs(after - before).max() > 0.1
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert_is_the_numpy_sweep(m, obj)
+
+
+def test_a_curve_it_cannot_follow_is_an_error_naming_the_sweep(m):
+    obj = make(m)
+    data = m.sweep_curve.curve_data(obj)
+    data.splines.new("POLY").points.add(2)
+    (error,) = m.features.errors(obj)
+    assert error.startswith(f"{obj.name}: ") and "2 splines" in error
+    m.sweep_curve.write(data, loop_points(), True)
+    m.features.set_params(obj, {"twist": math.pi / 2})
+    (error,) = m.features.errors(obj)
+    assert "does not close up" in error
+    bpy.data.objects.remove(m.sweep_curve.curve_object(obj))
+    (error,) = m.features.errors(obj)
+    assert "no curve" in error
