@@ -20,11 +20,11 @@ def load(name):
 @pytest.fixture
 def m(empty_scene):
     class Modules:
-        features = load("features")
-        sweep_curve = load("sweep_curve")
+        features = load("model.features")
+        sweep_curve = load("model.sweep_curve")
         sweep = load("generators.sweep")
         kind = load("generators").KINDS["sweep"]
-        blender_mesh = load("blender_mesh")
+        blender_mesh = load("bl.mesh")
         classify = staticmethod(load("core.topology").classify)
         validate = staticmethod(load("core.validate").validate)
     return Modules
@@ -60,7 +60,7 @@ def loop_points(n=12, r=1.6):
 
 def respline(obj, kind, points, cyclic):
     """Make the sweep's curve one spline of ``kind`` through ``points``."""
-    data = load("sweep_curve").curve_data(obj)
+    data = load("model.sweep_curve").curve_data(obj)
     data.splines.clear()
     if kind == "BEZIER":
         spline = data.splines.new("BEZIER")
