@@ -37,10 +37,11 @@ BLENDERS = {
 }
 MAIN = BLENDERS["5.0"]
 # On 5.0, between the full runs on 4.2, 4.5, 5.2 and 5.3: installing the zip, the
-# compatibility layer, every feature kind built, a random artist's session, and one example.
+# compatibility layer, every feature kind built, a random artist's session, one example, and
+# the sweep (Dask is in .venv only).
 SMOKE = ["tests/blender/test_install.py", "tests/blender/test_registration.py",
          "tests/blender/test_node_inputs.py", "tests/blender/test_features.py",
-         "tests/blender/test_session.py",
+         "tests/blender/test_session.py", "tests/blender/test_sweep.py",
          "tests/blender/test_examples.py::test_example_builds_a_valid_solid_with_the_topology_of_its_construction"
          "[dyck_ring_5]"]
 DIST = ROOT / "dist"

@@ -61,9 +61,15 @@ def pins(requirements):
     return dict(line.split("==") for line in lines if line)
 
 
+#: what sweeps need, in the development venv only (tests/blender/test_sweep.py runs there)
+SWEEP_ONLY = ("dask", "distributed", "pillow")
+
+
 def test_every_blender_venv_pins_the_same_packages_but_bpy_and_numpy():
     """One venv per tested Blender; they differ only in bpy, and in numpy where bpy needs 2."""
     dev = pins("requirements-dev.txt")
+    for sweep_only in SWEEP_ONLY:
+        dev.pop(sweep_only)
     assert dev.pop("bpy") == "5.0.1"
     numpy1 = dev.pop("numpy")
     assert numpy1.startswith("1.")
