@@ -144,13 +144,14 @@ class Sculpt:
         return self.patch(points, [list(range(len(points)))])
 
     def _surgery(self, make):
-        """Make the cut ``make(connector mesh)`` gives in the connector; returns
+        """Make the cut ``make(connector mesh, its anchored vertices)`` gives in
+        the connector; returns
         what it did to the topology (``preview.Change``), foreseen before."""
         self.update()
         sheet = sculpture.connector_sheet(self.collection)
         if sheet is None:
             raise surgery.SurgeryError(f"{self.collection.name} has no connector faces")
-        cut = make(sheet[0])
+        cut = make(sheet[0], sheet[1].feature != 0)
         change = connect.preview(self.collection, surgery.cut_sheet(sheet, cut))
         connect.cut_connector(self.collection, cut)
         return change
@@ -161,17 +162,19 @@ class Sculpt:
         handle, from opposite sides Dyck's loop (``assembly.surgery.handle``)."""
         if min(faces_a) > min(faces_b):  # the surgery takes the patches lowest face first
             side_a, side_b = side_b, side_a
-        return self._surgery(lambda mesh: surgery.handle(mesh, [*faces_a, *faces_b], side_a,
-                                                         side_b, rows))
+        return self._surgery(lambda mesh, anchored: surgery.handle(
+            mesh, [*faces_a, *faces_b], side_a, side_b, rows, anchored))
 
     def punch_hole(self, faces, width=0.3):
         """Open the patch of connector ``faces`` into a new rim with a strip of quads."""
-        return self._surgery(lambda mesh: surgery.hole(mesh, faces, width))
+        return self._surgery(lambda mesh, anchored: surgery.hole(mesh, faces, width, anchored))
 
     def grow_funnel(self, faces, side=1, length=1.0, flare=0.5):
         """Grow the patch of connector ``faces`` into a funnel ending in a rim."""
-        return self._surgery(lambda mesh: surgery.funnel(mesh, faces, side, length, flare))
+        return self._surgery(lambda mesh, anchored: surgery.funnel(mesh, faces, side, length,
+                                                                   flare, anchored))
 
     def grow_bulb(self, faces, side=1, length=1.0, radius=1.5):
         """Grow the patch of connector ``faces`` into a closed bulb."""
-        return self._surgery(lambda mesh: surgery.bulb(mesh, faces, side, length, radius))
+        return self._surgery(lambda mesh, anchored: surgery.bulb(mesh, faces, side, length,
+                                                                 radius, anchored))

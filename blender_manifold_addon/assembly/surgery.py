@@ -68,11 +68,12 @@ def _edge_keys(mesh, n):
     return np.minimum(a, b) * np.int64(n) + np.maximum(a, b), a, b
 
 
-def regions(mesh: PolyMesh, selected) -> list[Region]:
+def regions(mesh: PolyMesh, selected, anchored=None) -> list[Region]:
     """The selected faces of ``mesh`` as regions (joined across edges), in the
     order of their lowest face. Raises ``SurgeryError`` for none selected, a
     region that is not a disk, or one whose rim runs along the sheet's border
-    or touches another region."""
+    or touches another region. A border edge between two ``anchored``
+    vertices (a mask) is no border: a feature's face is on its other side."""
     selected = np.unique(np.asarray(selected, dtype=np.int64))
     if not len(selected):
         raise SurgeryError("Select faces of the connector first (a patch of them per end)")
@@ -99,7 +100,9 @@ def regions(mesh: PolyMesh, selected) -> list[Region]:
                                f"χ {comp.euler}): select a patch without holes")
         rim = np.asarray(comp.border_loops[0], dtype=np.int64)
         ends = np.minimum(rim, np.roll(rim, -1)) * np.int64(n) + np.maximum(rim, np.roll(rim, -1))
-        if any(edge_uses[int(e)] < 2 for e in ends):
+        joined = np.zeros(len(rim), bool) if anchored is None else \
+            anchored[rim] & anchored[np.roll(rim, -1)]
+        if any(edge_uses[int(e)] < 2 and not j for e, j in zip(ends, joined)):
             raise SurgeryError(f"Faces {listing(faces)} reach the connector's border: select "
                                "faces with connector faces all round them")
         out.append(_region(mesh, sheet, own.face_flip, faces, rim))
@@ -166,10 +169,10 @@ def _grow(mesh, region, shapes):
     return Cut(region.faces, np.vstack(points), faces), lo
 
 
-def hole(mesh: PolyMesh, selected, width: float = 0.3) -> Cut:
+def hole(mesh: PolyMesh, selected, width: float = 0.3, anchored=None) -> Cut:
     """Open the region into a new rim inside a strip of quads, its width
     ``width`` of the way from the region's rim to its middle (b + 1)."""
-    (region,) = _one(mesh, selected, "Punch Hole")
+    (region,) = _one(mesh, selected, "Punch Hole", anchored)
     pts = mesh.vertices[region.rim]
     middle = pts.mean(axis=0)
     cut, _ = _grow(mesh, region, [pts + width * (middle - pts)])
@@ -177,10 +180,10 @@ def hole(mesh: PolyMesh, selected, width: float = 0.3) -> Cut:
 
 
 def funnel(mesh: PolyMesh, selected, side: int = 1, length: float = 1.0,
-           flare: float = 0.5) -> Cut:
+           flare: float = 0.5, anchored=None) -> Cut:
     """Grow the region's rim along its normal (``side`` +1 or -1) by ``length``
     into a funnel whose open end is ``1 + flare`` times as wide (b + 1)."""
-    (region,) = _one(mesh, selected, "Grow Funnel")
+    (region,) = _one(mesh, selected, "Grow Funnel", anchored)
     pts = mesh.vertices[region.rim]
     middle = pts.mean(axis=0)
     rows = _rows(length, region.edge)
@@ -192,11 +195,11 @@ def funnel(mesh: PolyMesh, selected, side: int = 1, length: float = 1.0,
 
 
 def bulb(mesh: PolyMesh, selected, side: int = 1, length: float = 1.0,
-         radius: float = 1.5) -> Cut:
+         radius: float = 1.5, anchored=None) -> Cut:
     """Grow the region's rim along its normal into a closed bulb ``length``
     high, widest at ``radius`` times the rim's width, capped by one face
     (the topology stays as it was)."""
-    (region,) = _one(mesh, selected, "Grow Bulb")
+    (region,) = _one(mesh, selected, "Grow Bulb", anchored)
     pts = mesh.vertices[region.rim]
     middle = pts.mean(axis=0)
     rows = max(2, _rows(length, region.edge))
@@ -211,11 +214,12 @@ def bulb(mesh: PolyMesh, selected, side: int = 1, length: float = 1.0,
 
 
 def handle(mesh: PolyMesh, selected, side_a: int = 1, side_b: int = 1,
-           rows: int | None = None) -> Cut:
+           rows: int | None = None, anchored=None) -> Cut:
     """A tube from the first region's rim to the second's, leaving the first
     along its normal on ``side_a`` (+1 or -1) and entering the second from
-    ``side_b``. The rims need as many vertices each."""
-    found = regions(mesh, selected)
+    ``side_b``. The rims need as many vertices each. ``anchored``: see
+    ``regions`` (so for every operation)."""
+    found = regions(mesh, selected, anchored)
     if len(found) != 2:
         raise SurgeryError(f"Add Handle joins two patches of faces; {len(found)} are "
                            "selected: select two that do not touch")
@@ -231,8 +235,8 @@ def handle(mesh: PolyMesh, selected, side_a: int = 1, side_b: int = 1,
     return Cut(np.r_[a.faces, b.faces], t.inner.reshape(-1, 3), faces)
 
 
-def _one(mesh, selected, what):
-    found = regions(mesh, selected)
+def _one(mesh, selected, what, anchored):
+    found = regions(mesh, selected, anchored)
     if len(found) != 1:
         raise SurgeryError(f"{what} works on one patch of faces; {len(found)} are selected "
                            "apart: select one")

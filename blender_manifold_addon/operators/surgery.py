@@ -26,7 +26,7 @@ class SurgeryOperator(SculptureOperator, Previewing):
     def poll(cls, context):
         return super().poll(context) and _connector_edit(cls, context)
 
-    def cut(self, mesh, selected):
+    def cut(self, mesh, selected, anchored):
         raise NotImplementedError
 
     def execute(self, context):
@@ -37,7 +37,7 @@ class SurgeryOperator(SculptureOperator, Previewing):
         sheet = connect.bmesh_sheet(bm, obj.matrix_world)  # the mesh data lags behind
         selected = [f.index for f in bm.faces if f.select]
         try:
-            cut = self.cut(sheet[0], selected)
+            cut = self.cut(sheet[0], selected, sheet[1].feature != 0)
         except surgery.SurgeryError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
@@ -78,14 +78,14 @@ class OBJECT_OT_manifold_add_handle(SurgeryOperator, bpy.types.Operator):
 
     shown = ("side_a", "side_b", "rows")
 
-    def cut(self, mesh, selected):
+    def cut(self, mesh, selected, anchored):
         return surgery.handle(mesh, selected, SIGN[self.side_a], SIGN[self.side_b],
-                              rows=self.rows or None)
+                              rows=self.rows or None, anchored=anchored)
 
     def also(self, coll, sheet, selected):
         other = "BACK" if self.side_b == "FRONT" else "FRONT"
         cut = surgery.handle(sheet[0], selected, SIGN[self.side_a], SIGN[other],
-                             rows=self.rows or None)
+                             rows=self.rows or None, anchored=sheet[1].feature != 0)
         try:
             change = connect.preview(coll, surgery.cut_sheet(sheet, cut), sheet)
         except ValueError:
@@ -106,8 +106,8 @@ class OBJECT_OT_manifold_punch_hole(SurgeryOperator, bpy.types.Operator):
 
     shown = ("width",)
 
-    def cut(self, mesh, selected):
-        return surgery.hole(mesh, selected, self.width)
+    def cut(self, mesh, selected, anchored):
+        return surgery.hole(mesh, selected, self.width, anchored)
 
 
 class OBJECT_OT_manifold_grow_funnel(SurgeryOperator, bpy.types.Operator):
@@ -126,8 +126,8 @@ class OBJECT_OT_manifold_grow_funnel(SurgeryOperator, bpy.types.Operator):
 
     shown = ("side", "length", "flare")
 
-    def cut(self, mesh, selected):
-        return surgery.funnel(mesh, selected, SIGN[self.side], self.length, self.flare)
+    def cut(self, mesh, selected, anchored):
+        return surgery.funnel(mesh, selected, SIGN[self.side], self.length, self.flare, anchored)
 
 
 class OBJECT_OT_manifold_grow_bulb(SurgeryOperator, bpy.types.Operator):
@@ -145,8 +145,8 @@ class OBJECT_OT_manifold_grow_bulb(SurgeryOperator, bpy.types.Operator):
 
     shown = ("side", "length", "radius")
 
-    def cut(self, mesh, selected):
-        return surgery.bulb(mesh, selected, SIGN[self.side], self.length, self.radius)
+    def cut(self, mesh, selected, anchored):
+        return surgery.bulb(mesh, selected, SIGN[self.side], self.length, self.radius, anchored)
 
 
 def draw_entries(layout):

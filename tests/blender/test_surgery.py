@@ -149,3 +149,33 @@ def test_undo_takes_back_a_handle(sheet):
         assert bpy.ops.ed.redo() == {"FINISHED"}
     bpy.ops.object.mode_set(mode="OBJECT")
     assert len(bpy.data.objects[conn.name].data.polygons) == grown
+
+
+def test_a_handle_on_a_bridged_band_follows_its_features(empty_scene, no_errors_printed):
+    """Faces of a band between two features reach the ports (their rims run
+    along port edges, which the features' faces join): the handle grows from
+    them, and when a feature moves the rubber sheet carries the new faces."""
+    sculpture, features = load("model.sculpture"), load("model.features")
+    kinds, connect = load("generators").KINDS, load("services.connect")
+    coll = sculpture.new("Band")
+    s = sculpture.settings(coll)
+    s.levels, s.thickness_mm, s.mm_per_unit, s.live = 1, 2.0, 20.0, False
+    low = features.create(kinds["funnel"], {"segments": 8, "rings": 2}, collection=coll)
+    high = features.create(kinds["funnel"], {"segments": 8, "rings": 2}, location=(0, 0, 3.0),
+                           collection=coll)
+    bpy.context.view_layer.update()
+    connect.add_band(coll, low, "top", high, "bottom", rows=2)
+    conn = s.connector
+    for obj in bpy.context.selected_objects:
+        obj.select_set(False)
+    conn.select_set(True)
+    bpy.context.view_layer.objects.active = conn
+    edit_with(conn, [0, 4])  # opposite faces of the first row, on the low port
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_add_handle(side_a="FRONT", side_b="FRONT") == {"FINISHED"}
+    line = said(no_errors_printed)
+    assert line.endswith("adds a handle"), line
+    assert after(line) == built(sculpture, coll)
+    high.location.z = 4.0
+    bpy.context.view_layer.update()
+    assert after(line) == built(sculpture, coll)

@@ -120,3 +120,15 @@ def test_predicted_topology_is_the_built_solids(case):
     s, cut = case
     change = predicted_and_built(s, cut)
     assert change.after.solid == (1, 1 - change.after.euler)
+
+
+def test_a_rim_along_anchored_vertices_is_joined_to_a_feature():
+    """A connector border edge between two anchored vertices is a port edge,
+    a feature's face on its other side: a patch may reach it."""
+    s = sheet(3, 3)
+    anchored = np.zeros(s[0].n_vertices, bool)
+    anchored[:4] = True  # the bottom row, on a port
+    with pytest.raises(surgery.SurgeryError, match="border"):
+        surgery.hole(s[0], [1])
+    cut = surgery.hole(s[0], [1], anchored=anchored)
+    assert len(cut.faces) == 4 and list(cut.remove) == [1]
