@@ -1,6 +1,6 @@
 """Surgery on the connecting sheet (no bpy): cut selected face regions out
-and grow new faces from their rims, as Hild grows a surface (the paper's
-conclusion; TopMod's handles, Fig. 18b's loop).
+and grow new faces from their rims, as Hild grows a surface. The moves are
+the paper's conclusion's, with TopMod's handles and the loop of its Fig. 18b.
 
 A *region* is a set of connector faces forming a disk whose rim runs
 between connector faces only. Every operation removes its regions' faces
