@@ -13,15 +13,20 @@ cells of the wall they start from (nothing there looks back at them):
   ball; another part of the wall that comes within it is closer than
   2·``min_gap``. Each sample in that ball counts when its triangle shares no
   vertex with ``p``'s (not neighbours on the surface), the two faces face each other
-  (normals more than 90° apart) and the exact closest point of that triangle
-  lies on the air side of both: the gap is the exact distance from ``p`` to
-  that triangle. Walls closer than ``min_gap`` would fuse (an error).
+  (normals more than 90° apart), the exact closest point of that triangle
+  lies on the air side of both, and the two are walls, not the sides of a
+  concave crease (``apart``: head-on, or far apart along the surface): the
+  gap is the exact distance from ``p`` to that triangle. Walls closer than
+  ``min_gap`` would fuse (an error).
 - **bores**: from each sample a ray runs along the outward normal across the
   air until it comes within one spacing of a sample on a face that looks
   back at it. It skips ahead through cells known to be empty (for every grid
   cell, how many cells away the nearest sample is, by dilation); near the
   surface it steps a spacing at a time, looking for such samples; the
-  distance to that face's plane along the ray is the passage's width there.
+  distance to that face's plane along the ray is the passage's width there,
+  where the two are walls (``apart``, as for gaps, with a detour of 1.2) and
+  the crossing lies beyond one spacing (nearer, the ray had crossed a wall
+  before its first look).
   Through a tunnel, a stub or a funnel throat this is the bore; between two
   walls it is the gap between them (a passage as hard to clear of support).
   This is an approximation: the width is measured along normals only (exact
@@ -29,7 +34,8 @@ cells of the wall they start from (nothing there looks back at them):
   at an angle), passages narrower than two spacings are left to the gap check,
   and the spacing (``min_bore``/10) bounds the accuracy of curved walls.
 
-The work is bounded: beyond ``MAX_SAMPLES`` the spacing grows until they
+Both reach no farther than they judge: gaps up to 2·``min_gap``, bores up
+to ``min_bore``. The work is bounded: beyond ``MAX_SAMPLES`` the spacing grows until they
 fit (or, for a mesh of more than half as many triangles, until there are
 two samples per triangle), and a warning says how coarse it got; the bores' grid grows its cells
 beyond ``MAX_CELLS``. What that needs is estimated before anything is
@@ -41,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import budget
+from .detour import EdgeGraph, close_along
 from .findings import ERROR, WARNING, Finding, worst_per_region
 from .neighbours import CellGrid
 from .printer import PrinterSettings
@@ -55,6 +62,24 @@ BORE_CELL = 1.0
 #: and at most by the grids' cells (the dense look-up table, the bores' layers)
 BYTES_PER_SAMPLE = 250
 BYTES_GRIDS = 4 * (1 << 24) + 3 * MAX_CELLS
+#: walls count when they face each other across air (the segment between the
+#: two points leaves one surface outward and reaches the other from outside)
+#: and either face each other head-on (normals more than about 154° apart:
+#: their cosine below ``HEAD_ON``) or are far apart along the surface, the
+#: surface between the two points longer than ``*_DETOUR`` times their straight
+#: distance. The two sides of a concave crease are close along the surface too:
+#: a V-groove of opening θ has a detour of 1/sin(θ/2), a fillet less, and faces
+#: at 180° − θ. Both are measured from corner to corner (``detour``, no
+#: legs), so that a crease never looks longer than it is. For gaps the detour
+#: is 4: creases opening wider than 29° (35° on a coarse mesh, whose edges
+#: zigzag) are never a gap; those narrower than 26° (head-on) are slits that
+#: fuse, and so is a torus's hole narrower than the gap (head-on across it).
+#: For bores 1.2: under the π/2 of a round bore (half way round it, against
+#: straight across) and the (k/2 − 1)·tan(π/k) of a bore of k ≥ 8 flat sides,
+#: corner to corner. The search is slow for wide passages; walls head-on need none.
+HEAD_ON = -0.9
+GAP_DETOUR = 4.0
+BORE_DETOUR = 1.2
 #: steps per ray, at most
 MAX_STEPS = 64
 #: samples queried at once
@@ -217,10 +242,32 @@ def coarse_finding(check: str, samples: Samples, wanted: float) -> list[Finding]
                     f"narrow places may be missed", element="none")]
 
 
+def apart(graph: EdgeGraph, p: np.ndarray, fa: np.ndarray, q: np.ndarray, fb: np.ndarray,
+          normals: np.ndarray, width: np.ndarray, detour: float, legs: bool = True
+          ) -> np.ndarray:
+    """Which pairs of points ``p`` (on faces ``fa``) and ``q`` (on ``fb``),
+    ``width`` apart and facing each other across air, are walls: head-on, or
+    no path along the surface between them ``detour`` times as long as
+    ``width`` or shorter (``detour.close_along``). Pairs of the same two faces
+    are judged once, by the narrowest: the one a finding would name."""
+    out = np.einsum("ij,ij->i", normals[fa], normals[fb]) < HEAD_ON
+    ask = np.flatnonzero(~out)
+    key = fa[ask] * len(normals) + fb[ask]
+    order = np.lexsort((width[ask], key))
+    first = np.r_[True, key[order][1:] != key[order][:-1]] if len(ask) else np.zeros(0, bool)
+    one = ask[order[first]]
+    verdict = ~close_along(graph, p[one], fa[one], q[one], fb[one], detour * width[one], legs)
+    out[ask[order]] = verdict[np.cumsum(first) - 1]
+    return out
+
+
 def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
          settings: PrinterSettings, max_samples: int = MAX_SAMPLES,
-         memory: int | None = None) -> Clearance:
-    """Gaps narrower than 2·``min_gap`` between walls that are not neighbours."""
+         memory: int | None = None, graph: EdgeGraph | None = None) -> Clearance:
+    """Gaps narrower than 2·``min_gap`` between walls facing each other
+    across air, far apart along the surface (``GAP_DETOUR``); ``graph``, the
+    mesh's edges, if already built."""
+    graph = graph or EdgeGraph(vertices, triangles)
     r = settings.min_gap
     s = surface_samples(vertices, triangles, r / 2, max_samples, memory)
     grid = CellGrid(s.points, GAP_CELL * r, normals[s.face])
@@ -239,7 +286,9 @@ def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
         step = q - s.points[i]
         air = (np.einsum("ij,ij->i", step, normals[fa]) > 0) & \
               (np.einsum("ij,ij->i", step, normals[fb]) < 0)
-        i, fb, q, dist = i[air], fb[air], q[air], np.linalg.norm(step[air], axis=1)
+        i, fa, fb, q, dist = i[air], fa[air], fb[air], q[air], np.linalg.norm(step[air], axis=1)
+        far = apart(graph, s.points[i], fa, q, fb, normals, dist, GAP_DETOUR, legs=False)
+        i, fb, q, dist = i[far], fb[far], q[far], dist[far]
         order = np.lexsort((dist, i))
         first = order[np.r_[True, i[order][1:] != i[order][:-1]]] if len(i) else order
         width[i[first]], other[i[first]], other_face[i[first]] = dist[first], q[first], fb[first]
@@ -290,9 +339,11 @@ def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: np.ndarray, 
 
 def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
           settings: PrinterSettings, max_samples: int = MAX_SAMPLES,
-          memory: int | None = None) -> Clearance:
-    """Widths of passages, along normals, up to 2·``min_bore``."""
-    reach = 2 * settings.min_bore
+          memory: int | None = None, graph: EdgeGraph | None = None) -> Clearance:
+    """Widths of passages, along normals, up to ``min_bore``, between
+    walls far apart along the surface (``BORE_DETOUR``)."""
+    graph = graph or EdgeGraph(vertices, triangles)
+    reach = settings.min_bore
     s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples, memory)
     h, n = s.spacing, len(s.points)
     lo, hi = s.points.min(axis=0), s.points.max(axis=0)
@@ -321,8 +372,13 @@ def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
         hit, j_hit, facing = hit[good], j_hit[good], facing[good]
         along = np.einsum("ij,ij->i", s.points[j_hit] - s.points[hit], normals[s.face[j_hit]])
         plane = along / facing
+        across = s.points[hit] + plane[:, None] * nrm[hit]
+        walls = (plane >= h) & (plane < reach)
+        walls[walls] = apart(graph, s.points[hit[walls]], s.face[hit[walls]], across[walls],
+                             s.face[j_hit[walls]], normals, plane[walls], BORE_DETOUR, legs=False)
+        hit, j_hit, plane, across = hit[walls], j_hit[walls], plane[walls], across[walls]
         width[hit] = plane
-        other[hit] = s.points[hit] + plane[:, None] * nrm[hit]
+        other[hit] = across
         other_face[hit] = s.face[j_hit]
         # away from the surface by the cells known empty; near it, by the ball known empty
         step = np.where(k <= 1, h, (k.astype(float) - 1) * cell)

@@ -12,6 +12,7 @@ import numpy as np
 
 from . import clearance
 from .clearance import Clearance
+from .detour import EdgeGraph
 from .findings import ERROR, WARNING, Finding
 from .overhang import Overhang, face_frames, overhang
 from .pose import Pose, choose, placement
@@ -89,8 +90,9 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     frames = face_frames(posed, triangles)
     over = overhang(posed, triangles, settings, frames)
     stand = stability(posed, triangles, settings, mass_properties(posed, triangles)[1])
-    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory)
-    bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory)
+    graph = EdgeGraph(posed, triangles)  # paths along the surface, for both
+    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory, graph)
+    bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory, graph)
     size = np.ptp(posed, axis=0)
     wall = None if thinnest_wall is None else thinnest_wall * mm_per_unit
     findings = (bed_findings(size, settings) + wall_findings(wall, settings)

@@ -126,7 +126,8 @@ def test_tube_bore_is_twice_the_inner_apothem(n):
     bore = 2 * 4 * np.cos(np.pi / n)
     for limit, found in ((bore + 0.1, True), (bore - 0.1, False)):
         _, report = check_print(v, t, PrinterSettings(min_bore=limit))
-        assert report.bores.narrowest == pytest.approx(bore, abs=1e-9)
+        # measured up to the minimum bore
+        assert report.bores.narrowest == (pytest.approx(bore, abs=1e-9) if found else None)
         bores = [f for f in report.findings if f.check == "bore"]
         assert bool(bores) == found
         if found:

@@ -1,0 +1,153 @@
+"""Whether two points of a surface are close along it: the test that tells
+walls facing each other across air from the two sides of a concave crease.
+
+Two points ``p`` (on triangle ``fa``) and ``q`` (on ``fb``) are *close
+along the surface* when a path on the mesh from ``p`` to ``q`` no longer than
+a limit exists. Paths run from ``p`` straight to a corner of ``fa``, along
+the links of ``EdgeGraph`` (edges, and straight lines across two triangles
+unfolded), and from a corner of ``fb`` straight to ``q``: never shorter than
+the true shortest path on the surface, longer by the links' zigzag (a few
+per cent) and the legs through corners (up to a triangle's size). Without
+the legs (corner to corner) a path is at most two triangles' sizes shorter
+than the true one: the measure that never makes a crease look longer.
+
+The search is vectorized over many pairs at once: per pair an A* front on
+the links, expanded a band of lengths at a time, pruned where the length so
+far plus the straight distance still to go exceeds the limit (so each pair
+explores only an ellipse around its two points), and dropped as soon as it
+reaches ``fb``. Blender has no scipy, so no ``csgraph``."""
+
+import numpy as np
+
+from .findings import edge_neighbours
+
+#: pairs searched at once (each holds the front of its ellipse)
+CHUNK = 1 << 10
+
+
+class EdgeGraph:
+    """The mesh's edges as adjacency lists (CSR) with their lengths, and
+    across every edge a link between the two corners opposite it, as long as
+    the straight line between them with the two triangles unfolded flat, where
+    that line crosses the edge: paths then run in twice as many directions,
+    and zigzag far less than along edges alone (on a mesh of long, thin
+    triangles, edges alone give half as much again as the true distance)."""
+
+    def __init__(self, vertices: np.ndarray, triangles: np.ndarray):
+        self.vertices = v = np.asarray(vertices, float)
+        self.triangles = np.asarray(triangles, np.int64)
+        a = self.triangles.ravel()
+        b = self.triangles[:, [1, 2, 0]].ravel()
+        c, d, across = unfolded(v, self.triangles)
+        length = np.linalg.norm(v[a] - v[b], axis=1)
+        a, b = np.r_[a, b, c, d], np.r_[b, a, d, c]
+        length = np.r_[length, length, across, across]
+        n = len(v)
+        key = a * n + b
+        order = np.lexsort((length, key))
+        first = order[np.r_[True, key[order][1:] != key[order][:-1]]] if len(key) else order
+        key, self.length = key[first], length[first]
+        a, self.next = key // n, key % n
+        self.start = np.searchsorted(a, np.arange(n + 1))
+
+
+def unfolded(v: np.ndarray, triangles: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The corners (c, d) opposite each edge shared by two triangles whose
+    straight line, the two unfolded flat, crosses it, and its length."""
+    fa, fb = edge_neighbours(triangles)
+    ta, tb = triangles[fa], triangles[fb]
+    # the shared edge's ends, and each triangle's third corner
+    shared = (ta[:, :, None] == tb[:, None, :]).any(axis=2)
+    c = np.take_along_axis(ta, np.argmin(shared, axis=1)[:, None], 1)[:, 0]
+    d = np.take_along_axis(tb, np.argmin((tb[:, :, None] == ta[:, None, :]).any(axis=2),
+                                         axis=1)[:, None], 1)[:, 0]
+    ends = np.sort(np.where(shared, ta, -1), axis=1)[:, 1:]
+    e0, e1 = v[ends[:, 0]], v[ends[:, 1]]
+    axis = e1 - e0
+    span = np.linalg.norm(axis, axis=1)
+    axis = axis / np.maximum(span, 1e-300)[:, None]
+    # each third corner in the plane: along the edge, and its distance off it
+    along_c, along_d = [np.einsum("ij,ij->i", v[x] - e0, axis) for x in (c, d)]
+    off_c = np.linalg.norm(v[c] - e0 - along_c[:, None] * axis, axis=1)
+    off_d = np.linalg.norm(v[d] - e0 - along_d[:, None] * axis, axis=1)
+    # the unfolded line crosses the edge's line where it meets x = along at y = 0
+    cross = along_c + (along_d - along_c) * off_c / np.maximum(off_c + off_d, 1e-300)
+    ok = (cross > 0) & (cross < span) & (off_c + off_d > 0)
+    return c[ok], d[ok], np.hypot(along_d - along_c, off_c + off_d)[ok]
+
+
+def close_along(graph: EdgeGraph, p: np.ndarray, fa: np.ndarray, q: np.ndarray,
+                fb: np.ndarray, limit: np.ndarray, legs: bool = True) -> np.ndarray:
+    """Per pair ``k``: whether a path on the surface from ``p[k]`` (on triangle
+    ``fa[k]``) to ``q[k]`` (on ``fb[k]``) is at most ``limit[k]`` long.
+    Without ``legs`` the straight legs between the points and the corners of
+    their triangles count nothing: the path runs from a corner of ``fa`` to
+    one of ``fb``, at most two triangles' sizes shorter than the true one."""
+    out = np.zeros(len(p), bool)
+    for lo in range(0, len(p), CHUNK):
+        s = slice(lo, lo + CHUNK)
+        out[s] = _close_along(graph, p[s], fa[s], q[s], fb[s], limit[s], legs)
+    return out
+
+
+def _close_along(graph, p, fa, q, fb, limit, legs):
+    v, tri = graph.vertices, graph.triangles
+    n_v, m = len(v), len(p)
+    # the corners of fb, the leg from each to q, and the least still to go
+    # from x: |x - q| less the longest leg not counted
+    ends = tri[fb]
+    end_leg = np.linalg.norm(v[ends] - q[:, None], axis=2)
+    slack = np.zeros(m) if legs else end_leg.max(axis=1)
+    end_leg = end_leg if legs else np.zeros_like(end_leg)
+    found = np.zeros(m, bool)
+    # the open entries: (pair, vertex, length so far, that plus the least to go)
+    pair = np.repeat(np.arange(m), 3)
+    at = tri[fa].ravel()
+    g = np.linalg.norm(v[at] - p[pair], axis=1) if legs else np.zeros(3 * m)
+    # the best length known per (pair, vertex), sorted by key
+    seen_key, seen_g = np.zeros(0, np.int64), np.zeros(0)
+    # entries expanded per round: those within a band of the least estimate of their
+    # pair (A* by bands), so that few are reached first by a longer path
+    band = float(np.median(graph.length)) if len(graph.length) else 1.0
+    while len(pair):
+        f = g + np.linalg.norm(v[at] - q[pair], axis=1) - slack[pair]
+        live = (f <= limit[pair]) & ~found[pair]
+        pair, at, g, f = pair[live], at[live], g[live], f[live]
+        # arrived: at a corner of fb, within the limit with its leg
+        corner = ends[pair] == at[:, None]
+        arrived = corner.any(axis=1)
+        arrived[arrived] = g[arrived] + (end_leg[pair[arrived]] * corner[arrived]).sum(1) \
+            <= limit[pair[arrived]]
+        found[pair[arrived]] = True
+        keep = ~found[pair]
+        pair, at, g, f = pair[keep], at[keep], g[keep], f[keep]
+        # one entry per (pair, vertex), the shortest, and only where it beats what is known
+        key = pair * n_v + at
+        order = np.lexsort((g, key))
+        first = order[np.r_[True, key[order][1:] != key[order][:-1]]] if len(key) else order
+        key, pair, at, g, f = key[first], pair[first], at[first], g[first], f[first]
+        where = np.minimum(np.searchsorted(seen_key, key), max(len(seen_key) - 1, 0))
+        known = seen_key[where] == key if len(seen_key) else np.zeros(len(key), bool)
+        better = ~known
+        better[known] = g[known] <= seen_g[where[known]]
+        seen_g[where[known & better]] = g[known & better]
+        at_new = np.searchsorted(seen_key, key[~known])
+        seen_key = np.insert(seen_key, at_new, key[~known])
+        seen_g = np.insert(seen_g, at_new, g[~known])
+        key, pair, at, g, f = key[better], pair[better], at[better], g[better], f[better]
+        if not len(pair):
+            break
+        # expand the band; the rest waits
+        least = np.full(m, np.inf)
+        np.minimum.at(least, pair, f)
+        now = f <= least[pair] + band
+        wait = ~now
+        pair_w, at_w, g_w = pair[wait], at[wait], g[wait]
+        pair, at, g = pair[now], at[now], g[now]
+        count = graph.start[at + 1] - graph.start[at]
+        edge = np.repeat(graph.start[at] - np.cumsum(count) + count, count) + np.arange(count.sum())
+        pair = np.r_[pair_w, np.repeat(pair, count)]
+        g = np.r_[g_w, np.repeat(g, count) + graph.length[edge]]
+        at = np.r_[at_w, graph.next[edge]]
+    return found
