@@ -110,16 +110,20 @@ class OBJECT_OT_manifold_punch_hole(SurgeryOperator, bpy.types.Operator):
         return surgery.hole(mesh, selected, self.width, anchored)
 
 
-class OBJECT_OT_manifold_grow_funnel(SurgeryOperator, bpy.types.Operator):
+class Growing(SurgeryOperator):
+    """Grows a patch out from one side of the sheet."""
+    side: bpy.props.EnumProperty(name="Side", items=SIDES, default="FRONT",
+                                 description="Side of the sheet it grows from")
+    length: bpy.props.FloatProperty(name="Length", default=1.0, min=1e-3, subtype="DISTANCE",
+                                    description="How far it reaches out")
+
+
+class OBJECT_OT_manifold_grow_funnel(Growing, bpy.types.Operator):
     bl_idname = "object.manifold_grow_funnel"
     bl_label = "Grow Funnel"
     bl_description = ("Grow the selected patch of connector faces out into a funnel that "
                       "ends in a rim (one border more)")
 
-    side: bpy.props.EnumProperty(name="Side", items=SIDES, default="FRONT",
-                                 description="Side of the sheet the funnel grows from")
-    length: bpy.props.FloatProperty(name="Length", default=1.0, min=1e-3, subtype="DISTANCE",
-                                    description="How far the funnel reaches out")
     flare: bpy.props.FloatProperty(name="Flare", default=0.5, min=-0.9, max=5.0,
                                    description="How much wider the open end is than the "
                                                "patch (0: a straight tube)")
@@ -130,16 +134,12 @@ class OBJECT_OT_manifold_grow_funnel(SurgeryOperator, bpy.types.Operator):
         return surgery.funnel(mesh, selected, SIGN[self.side], self.length, self.flare, anchored)
 
 
-class OBJECT_OT_manifold_grow_bulb(SurgeryOperator, bpy.types.Operator):
+class OBJECT_OT_manifold_grow_bulb(Growing, bpy.types.Operator):
     bl_idname = "object.manifold_grow_bulb"
     bl_label = "Grow Bulb"
     bl_description = ("Grow the selected patch of connector faces out into a closed bulb "
                       "(the topology stays as it is)")
 
-    side: bpy.props.EnumProperty(name="Side", items=SIDES, default="FRONT",
-                                 description="Side of the sheet the bulb grows from")
-    length: bpy.props.FloatProperty(name="Length", default=1.0, min=1e-3, subtype="DISTANCE",
-                                    description="How far the bulb reaches out")
     radius: bpy.props.FloatProperty(name="Radius", default=1.5, min=0.2, max=5.0,
                                     description="The bulb's widest radius, times the patch's")
 
