@@ -127,10 +127,14 @@ def _check_collapsed_faces(connector, target):
                           "collapse onto one feature vertex (did a feature lose segments?)")
 
 
-def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_features=False):
+def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_features=False,
+            gaps=False):
     """One PolyMesh from features, an anchored connector and symmetry copies.
     ``weld_features`` merges feature border vertices that coincide, so
-    modules placed edge to edge become one surface (the paper's section 10)."""
+    modules placed edge to edge become one surface (the paper's section 10).
+    ``gaps`` lets free connector vertices lie on other border vertices
+    unjoined (an error otherwise): the state a preview starts from before
+    they are anchored."""
     parts = list(features) + ([connector] if connector is not None else [])
     n_feat = sum(f.mesh.n_vertices for f in features)
     points = [f.mesh.vertices for f in features]
@@ -174,7 +178,7 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_
                      if offsets else np.zeros(1, np.int64))
     vorigin = np.concatenate(vorigin) if vorigin else np.zeros((0, 3), np.int64)
     forigin = np.concatenate(forigin) if forigin else np.zeros((0, 3), np.int64)
-    if connector is not None:
+    if connector is not None and not gaps:
         _check_gaps(piece, vorigin, len(features), connector.name)
     if weld_features:
         piece, vorigin = weld(piece, vorigin, border_vertices(piece) & (vorigin[:, 0] < len(features)))

@@ -93,9 +93,14 @@ def _rims(before, tb, after, ta):
 NUMBERS = "zero one two three four five six seven eight nine ten".split()
 
 
+def _number(n):
+    """``n`` in words up to ten."""
+    return NUMBERS[n] if 0 <= n < len(NUMBERS) else str(n)
+
+
 def _count(n, one, many):
     """``one`` for 1, else ``many`` with # replaced by ``n`` (in words up to ten)."""
-    return one if n == 1 else many.replace("#", NUMBERS[n] if n < len(NUMBERS) else str(n))
+    return one if n == 1 else many.replace("#", _number(n))
 
 
 def _rim_words(gone, new, b0, b1):
@@ -149,7 +154,8 @@ class Change:
                                 "adds # separate pieces"))
         elif b.components < a.components:
             words.append(_count(a.components - b.components, "joins two pieces into one",
-                                f"joins {a.components} pieces into {b.components}"))
+                                f"joins {_number(a.components)} pieces into "
+                                f"{_number(b.components)}"))
         if a.sides == 2 and b.sides == 1:
             words.append("makes the surface single-sided")
         elif a.sides == 1 and b.sides == 2:

@@ -282,11 +282,11 @@ def connector_sheet(collection):
     return to_polymesh(connector.data, connector.matrix_world), read_anchors(connector.data)
 
 
-def gather(collection, depsgraph, weld=None, sheet=False):
+def gather(collection, depsgraph, weld=None, sheet=False, gaps=False):
     """The sculpture's parts as one control mesh (``assembly.Assembly``);
     ``weld`` overrides the sculpture's Merge Coinciding Borders, ``sheet``
     (world-space PolyMesh, Anchors) stands in for the connector's (None: no
-    connector), to preview a change of it."""
+    connector), to preview a change of it; ``gaps``: see ``combine``."""
     s = settings(collection)
     feats = feature_objects(collection)
     ensure_uids(feats)
@@ -301,7 +301,7 @@ def gather(collection, depsgraph, weld=None, sheet=False):
         conn, anchors = Part(name, sheet[0]), sheet[1]
     sym = group(s.symmetry, s.symmetry_order)
     return combine(parts, conn, anchors, sym,
-                   weld_features=s.weld_features if weld is None else weld)
+                   weld_features=s.weld_features if weld is None else weld, gaps=gaps)
 
 
 def _digest(h, poly):

@@ -164,7 +164,8 @@ def preview(collection, sheet, before=False, depsgraph=None):
     before cannot be gathered or is no 2-manifold."""
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
-    before = sculpture.gather(collection, depsgraph, sheet=before).mesh
+    # before anchoring, free vertices may lie unjoined on a feature's border
+    before = sculpture.gather(collection, depsgraph, sheet=before, gaps=True).mesh
     try:
         after = sculpture.gather(collection, depsgraph, sheet=sheet).mesh
     except AnchorError as err:

@@ -5,6 +5,7 @@ import importlib
 import re
 
 import bpy
+import numpy as np
 import pytest
 
 from addon_state import MODULE
@@ -89,3 +90,78 @@ def test_bridge_ports_says_what_the_build_then_reports(two_funnels, options,
     words = line.split(": ")[-1]
     assert words == ("joins two pieces into one, joins two rims into one" if options.get(
         "use_arcs") else "joins two pieces into one, closes two rims"), line
+
+
+def connector_in_edit_mode(sculpture, coll):
+    conn = sculpture.settings(coll).connector
+    for obj in bpy.context.selected_objects:
+        obj.select_set(False)
+    bpy.context.view_layer.objects.active = conn
+    conn.select_set(True)
+    bpy.ops.object.mode_set(mode="EDIT")
+    return conn
+
+
+def test_make_facet_says_what_the_build_then_reports(two_funnels, no_errors_printed):
+    import bmesh
+    sculpture, coll, low, high = two_funnels
+    connect = load("services.connect")
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    top = connect.port_loop(low, connect.port_number(low, "top"), depsgraph)
+    bottom = connect.port_loop(high, connect.port_number(high, "bottom"), depsgraph)
+    conn = connector_in_edit_mode(sculpture, coll)
+    bm = bmesh.from_edit_mesh(conn.data)
+    for p in (top[0], top[1], bottom[1], bottom[0]):
+        bm.select_history.add(bm.verts.new(p))
+    bmesh.update_edit_mesh(conn.data)
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_make_facet() == {"FINISHED"}
+    line = said(no_errors_printed)
+    assert line.endswith("joins two pieces into one, joins two rims into one"), line
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert after(line) == built(sculpture, coll)
+
+
+def test_anchor_says_what_the_build_then_reports(two_funnels, no_errors_printed):
+    """A strip of two quads from the low funnel's top to the high one's bottom,
+    drawn by hand: anchoring its ends joins the funnels."""
+    sculpture, coll, low, high = two_funnels
+    connect = load("services.connect")
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    top = connect.port_loop(low, connect.port_number(low, "top"), depsgraph)
+    bottom = connect.port_loop(high, connect.port_number(high, "bottom"), depsgraph)
+    middle = (top[:2] + bottom[:2]) / 2
+    conn = sculpture.settings(coll).connector
+    conn.data.from_pydata(np.vstack([top[:2], middle, bottom[:2]]).tolist(), [],
+                          [[0, 1, 3, 2], [2, 3, 5, 4]])
+    connector_in_edit_mode(sculpture, coll)
+    bpy.ops.mesh.select_all(action="SELECT")
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_anchor_selected(max_distance=0.01) == {"FINISHED"}
+    line = said(no_errors_printed)
+    assert "Anchored 4 of 6 vertices" in line
+    assert line.endswith("joins three pieces into one, turns three rims into one"), line
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert after(line) == built(sculpture, coll)
+
+
+def test_count_coinciding_says_what_merging_then_builds(empty_scene, no_errors_printed):
+    sculpture, features, kinds = load("model.sculpture"), load("model.features"), \
+        load("generators").KINDS
+    coll = sculpture.new("Stack")
+    s = sculpture.settings(coll)
+    s.levels, s.live = 1, False
+    low = features.create(kinds["funnel"], {"segments": 10, "rings": 2}, collection=coll)
+    features.create(kinds["funnel"], {"segments": 10, "rings": 2, "bottom_radius": 1.5,
+                                      "top_radius": 0.7}, location=(0, 0, 1.5), collection=coll)
+    bpy.context.view_layer.objects.active = low
+    bpy.context.view_layer.update()
+    op = load("operators.sculpt").OBJECT_OT_manifold_count_coinciding
+    tooltip = op.description(bpy.context, None)
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_count_coinciding() == {"FINISHED"}
+    line = said(no_errors_printed)
+    assert "10 border vertices of Stack coincide" in line
+    assert "joins two pieces into one, closes two rims)" in line
+    s.weld_features = True
+    assert after(line) == after(tooltip) == built(sculpture, coll)
