@@ -23,9 +23,9 @@ import numpy as np
 from mathutils import Euler, Matrix
 
 from .services import connect
-from .model import features, sculpture
+from .model import features, sculpture, sweep_curve
 from .assembly import surgery
-from .generators import KINDS
+from .generators import KINDS, sweep
 
 
 @dataclass(frozen=True)
@@ -71,6 +71,26 @@ class Sculpt:
             obj.matrix_world = m
         else:
             obj.rotation_euler = Euler([math.radians(a) for a in rotation], "XYZ")
+        return obj
+
+    def sweep(self, curve_points, *, cyclic=False, tilt=None, radius=None, profile="ribbon",
+              **options):
+        """A sweep along a poly curve through ``curve_points`` ((n, 3), in the
+        sweep's own space), closed if ``cyclic``, with the curve's ``tilt``
+        (radians) and ``radius`` at each point; ``profile`` "ribbon" or
+        "tube"; the other sweep parameters (``twist``, ``width``, ... as
+        kind values, radians for angles) and ``feature``'s placement options
+        as keywords. Refuses, naming where, a path the sweep cannot follow."""
+        profiles = {"ribbon": sweep.RIBBON, "tube": sweep.TUBE}
+        if profile not in profiles:
+            raise ValueError(f"unknown profile {profile!r}; known: {', '.join(profiles)}")
+        obj = self.feature("sweep", profile=profiles[profile], **options)
+        path = sweep.Path(curve_points, cyclic, tilt, radius)
+        sweep_curve.write(sweep_curve.curve_data(obj), path.points, cyclic, path.tilt,
+                          path.radius)
+        found = features.errors(obj)
+        if found:
+            raise ValueError("; ".join(found))
         return obj
 
     def update(self):

@@ -25,6 +25,8 @@ from pathlib import Path
 
 #: gallery order: the paper's order
 NAMES = (
+    "viae_globi",
+    "music_of_the_spheres",
     "interruption",
     "whole",
     "whole_one",
