@@ -10,9 +10,8 @@ falling three times:
 
 The sweep's "away from the origin" frame makes the ribbon's normal the
 sphere's, so the ribbon lies on the sphere, arched across to its curvature
-(a sagitta of w²/8R), like a road on a globe; it narrows where the road is
-high and widens where it is low. The path is a graph over the longitude, so
-it never comes near itself.
+(a sagitta of w²/8R), like a road on a globe. The path is a graph over the
+longitude, so it never comes near itself.
 
 Topology: a ribbon swept along a closed path without twist is an annulus
 (``sweep``'s table): b = 2, s = 2, χ = 0, genus (2 − 0 − 2)/2 = 0.
@@ -21,7 +20,7 @@ Symmetry: the path has the turns by 120° about z, the half-turns about the
 three horizontal axes through its crossings of the equator (t → −t, latitude
 → −latitude), and the mirrors through its peaks (t → π/3 − t): D3d, with the
 inversion (t → t + π). The ribbon (its profile symmetric across the path, its
-frame the sphere's normal) and the path's samples (a multiple of 6, from the
+frame the sphere's normal, one width all along) and the path's samples (a multiple of 6, from the
 crossing at t = 0, evenly by length) keep all of it.
 """
 
@@ -54,6 +53,6 @@ def path():
 
 def build():
     s = Sculpt("Viae Globi", levels=LEVELS, thickness_mm=2.0, mm_per_unit=25.0)
-    s.sweep(path(), cyclic=True, name="Road", frame=2, width=WIDTH, width_end=0.6 * WIDTH,
+    s.sweep(path(), cyclic=True, name="Road", frame=2, width=WIDTH, width_end=WIDTH,
             arch=WIDTH / (8 * RADIUS), segments=SEGMENTS, segments_across=3)
     return s.collection
