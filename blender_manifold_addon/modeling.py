@@ -22,10 +22,11 @@ import bpy
 import numpy as np
 from mathutils import Euler, Matrix
 
-from .services import connect
-from .model import features, sculpture, sweep_curve
+from .assembly import moves as plans
 from .assembly import surgery
 from .generators import KINDS, sweep
+from .model import features, sculpture, sweep_curve
+from .services import connect, moves
 
 
 @dataclass(frozen=True)
@@ -46,6 +47,13 @@ class Sculpt:
         s.levels, s.thickness_mm, s.mm_per_unit = levels, thickness_mm, mm_per_unit
         s.symmetry, s.symmetry_order, s.weld_features = symmetry, order, weld_features
         s.live = False
+
+    @classmethod
+    def of(cls, collection):
+        """Go on modelling a sculpture that exists (an example's, say)."""
+        self = cls.__new__(cls)
+        self.collection = collection
+        return self
 
     def feature(self, kind, *, name=None, location=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0),
                 matrix=None, **params):
@@ -198,3 +206,52 @@ class Sculpt:
         """Grow the patch of connector ``faces`` into a closed bulb."""
         return self._surgery(lambda mesh, anchored: surgery.bulb(mesh, faces, side, length,
                                                                  radius, anchored))
+
+    # ------------------------------------------------ two-sided → single-sided moves
+    # Each makes its change and returns what it did to the topology
+    # (``assembly.preview.Change``), known before it was made.
+
+    def connections(self):
+        """The recorded bands and tubes (``assembly.connection.Connection``)."""
+        return moves.scene_of(self.collection).connections
+
+    def _move(self, make):
+        self.update()
+        edit, change = moves.predict(self.collection, make)
+        moves.apply(self.collection, edit)
+        return change
+
+    def flip_end(self, obj, port, target=None):
+        """Re-route the band or tube end at ``obj``'s ``port`` to the port
+        ``target`` on the other side of its sheet (the nearest by default)."""
+        cid, which = moves.connection_at(self.collection, obj, port)
+        return self._move(lambda scene: plans.flip_end(scene, cid, which, target))
+
+    def swap_rim_for_moebius(self, rim, **shape):
+        """A Möbius rim instead of ``rim``, the wall hung from it; ``shape``
+        is ``assembly.moves.RimShape``'s (size, stretch, undulation, lift,
+        bridge, rows, notch_depth)."""
+        uid = rim[sculpture.UID_PROPERTY]
+        return self._move(lambda scene: plans.swap_rim(scene, uid, plans.RimShape(**shape)))
+
+    def insert_dyck_disk(self, obj, port, scale=1.0, name="Dyck Disk"):
+        """A Dyck disk (named ``name``) into the middle of the tube that ends at
+        ``obj``'s ``port``."""
+        cid, _ = moves.connection_at(self.collection, obj, port)
+        return self._move(lambda scene: plans.insert_dyck_disk(scene, cid, scale, name))
+
+    def single_sided_moves(self, view=None):
+        """The moves that would make the sculpture single-sided
+        (``assembly.moves.Candidate``), furthest back along ``view`` first."""
+        self.update()
+        return plans.single_sided_moves(moves.scene_of(self.collection), view)
+
+    def explore(self):
+        """(variants, groups) of the connections' choices (``assembly.explore``)."""
+        self.update()
+        _, found, groups = moves.explore(self.collection)
+        return found, groups
+
+    def apply_variant(self, number):
+        self.update()
+        return moves.apply_variant(self.collection, number)

@@ -9,16 +9,13 @@ ends on the wall a square block of cells is left out, and the block's border
 (4k vertices) is joined to the tunnel's end loop (4k vertices) by one row of
 quads: Séquin's "first quad faces" (Fig. 8c) around each passage.
 
-A Möbius rim has one edge loop that runs round the ribbon twice (see
-``moebius_top``): the wall hangs from half of it, and where the two halves
-meet the ribbon crosses over a notch in the wall's top row as a bridge, free
-on both edges. The wall's columns there are Hermite curves that leave the
-ribbon along its own surface, so the ribbon flows into the wall without a
-crease (a crease would fold when thickened).
+A Möbius rim is hung on as ``assembly.moebius_hang`` says: the wall rises
+to half of the ribbon's one edge loop, and the ribbon bridges a notch.
 """
 
 import numpy as np
 
+from ..assembly.moebius_hang import hang, matching_slots
 from ..modeling import Sculpt
 
 
@@ -33,20 +30,6 @@ def superellipse(half_x, half_y, power, count, z):
     at = np.linspace(0.0, length[-1], count, endpoint=False)
     x, y = np.interp(at, length, dense[:, 0]), np.interp(at, length, dense[:, 1])
     return np.stack([x, y, np.full(count, float(z))], axis=1)
-
-
-def matching_slots(points, loop):
-    """The slot of ``loop`` to join to each of ``points`` (two loops of the
-    same length): the cyclic shift and direction that keep them closest."""
-    n = len(loop)
-    best = None
-    for order in (np.arange(n), -np.arange(n)):
-        for shift in range(n):
-            slots = (order + shift) % n
-            cost = np.linalg.norm(points - loop[slots], axis=1).sum()
-            if best is None or cost < best[0]:
-                best = cost, slots
-    return best[1]
 
 
 class Sheet:
@@ -135,63 +118,14 @@ def join_tunnel_end(sheet, border, tunnel, port):
     sheet.quads(border, sheet.port(tunnel, port, slots))
 
 
-def hermite(start, start_dir, end, end_dir, at):
-    """Points of the cubic Hermite curves from ``start`` (rows of points,
-    leaving along ``start_dir``) to ``end`` (arriving along ``end_dir``) at
-    the parameters ``at``: an array (len(at), n, 3)."""
-    s = np.asarray(at, dtype=np.float64)[:, None, None]
-    return ((2 * s ** 3 - 3 * s ** 2 + 1) * start + (s ** 3 - 2 * s ** 2 + s) * start_dir
-            + (-2 * s ** 3 + 3 * s ** 2) * end + (s ** 3 - s ** 2) * end_dir)
-
-
-def moebius_top(sculpt, rim, bridge):
-    """The half of a Möbius rim's edge that a wall from below hangs from.
-
-    The edge port walks edge v0 (slots 0..n-1, u = slot/n) and then edge v1
-    (slots n..2n-1). With the rim turned 90° about x its ribbon lies flat
-    across at u = 1/2 and stands upright at u = 0, turning half a turn over
-    the loop. A wall from below takes v0 from u = 1/2 + bridge/n round to v1
-    at u = 1/2 − bridge/n: there the ribbon curls inwards from v0, stands up
-    from the wall, and flares outwards from v1, never folding back onto the
-    wall. Between those ends (2·bridge segments) the ribbon is a bridge, free
-    on both edges.
-
-    Returns the slots, their positions and the directions in which a wall
-    arriving from below continues into the ribbon (across it, from the
-    attached edge to the free one)."""
-    edge = sculpt.port_points(rim, "edge")
-    n = len(edge) // 2
-    slots = (n // 2 + bridge + np.arange(n + 1 - 2 * bridge)) % (2 * n)
-    across = edge[(slots + n) % (2 * n)] - edge[slots]
-    return slots, edge[slots], across / np.linalg.norm(across, axis=1)[:, None]
-
-
 def hang_from_moebius_rim(sheet, lower, rim, bridge, rows, notch_depth):
     """Rows of free vertices from the ring ``lower`` (sheet indices of a
-    wall ring heading upwards) up to a Möbius rim, and their faces. The
-    ring's columns beyond the rim's attached half (``moebius_top``) run up to
-    the bridge's midline and stop ``notch_depth`` below it: the notch."""
+    wall ring heading upwards) up to a Möbius rim, and their faces
+    (``moebius_hang.hang``)."""
     below = np.array([sheet.points[i] for i in lower])
-    slots, arc, across = moebius_top(sheet.sculpt, rim, bridge)
-    notch = (np.arange(len(below) - len(arc)) + 1.0) / (len(below) - len(arc) + 1)
-    top = np.vstack([arc, np.outer(1 - notch, arc[-1]) + np.outer(notch, arc[0])])
-    up = np.tile((0.0, 0.0, 1.0), (len(notch), 1))
-    order = matching_slots(below, top)
-    top, arrive = top[order], np.vstack([across, up])[order]
-    reach = np.linalg.norm(top - below, axis=1)[:, None]
-    ring = hermite(below, reach * (0.0, 0.0, 1.0), top, reach * arrive,
-                   np.arange(1, rows) / rows)
-    in_notch = order >= len(arc)
-    ring[-1, in_notch, 2] -= notch_depth * np.sin(np.pi * notch[order[in_notch] - len(arc)])
-    rings = [lower] + [sheet.free(r) for r in ring]
-    for a, b in zip(rings, rings[1:]):
-        sheet.quads(a, b)
-    last, n = rings[-1], len(order)
-    attached = sheet.port(rim, "edge", slots)
-    for j in range(n):
-        k = (j + 1) % n
-        if not (in_notch[j] or in_notch[k]) and abs(order[j] - order[k]) == 1:
-            sheet.faces.append([last[j], last[k], attached[order[k]], attached[order[j]]])
+    hung = hang(below, sheet.sculpt.port_points(rim, "edge"), bridge, rows, notch_depth)
+    index = np.r_[lower, *[sheet.free(r) for r in hung.rings], sheet.port(rim, "edge", hung.slots)]
+    sheet.faces += [[index[v] for v in face] for face in hung.faces]
 
 
 #: the vessel of *Interruption*: quads around its wall (the neck has half)

@@ -6,7 +6,7 @@ half-twist) and stands it on a bottom funnel. Here the rim is turned 90°
 about x, so seen from above its figure-8 opens into an oval with a saddle
 (it is a figure-8 seen from the front), and a vessel wall rises from the
 funnel's top loop to it. The wall hangs from half of the ribbon's one edge
-loop (``interruption_parts.moebius_top``): the ribbon stands up from the
+loop (``moebius_hang.attached_half``): the ribbon stands up from the
 wall at the oval's ends, curls inwards on one side and flares outwards on the
 other, and where it has turned by half a turn it crosses over a notch in the
 wall as a free bridge.
@@ -23,8 +23,9 @@ a hole), with a second hole for the foot.
 
 import numpy as np
 
+from ..assembly.moebius_hang import attached_half, matching_slots
 from ..modeling import Sculpt
-from .interruption_parts import Sheet, hang_from_moebius_rim, matching_slots, moebius_top
+from .interruption_parts import Sheet, hang_from_moebius_rim
 
 TITLE = "Möbius rim sculpture"
 SECTION = 7
@@ -51,7 +52,7 @@ def build():
                     width=0.5, segments=SEGMENTS)
     # the wall's first ring, just above the funnel, at the angles of the rim
     # half it rises to (spread by length along it, so the columns lean little)
-    _, arc, _ = moebius_top(s, rim, BRIDGE)
+    _, arc, _ = attached_half(s.port_points(rim, "edge"), BRIDGE)
     gap = np.linalg.norm(np.diff(arc, axis=0), axis=1)
     along = np.r_[0.0, np.cumsum(gap)]
     closing = np.linalg.norm(arc[-1] - arc[0])

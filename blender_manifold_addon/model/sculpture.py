@@ -41,6 +41,10 @@ UID_PROPERTY = "bma_uid"
 ANCHOR_FEATURE = "bma_anchor_feature"
 ANCHOR_PORT = "bma_anchor_port"
 ANCHOR_FRACTION = "bma_anchor_fraction"
+#: connector face attribute: the id of the recorded band or tube that made the face (0: none)
+CONNECTION_ATTRIBUTE = "bma_connection"
+#: connector mesh property: the records of its bands and tubes (``connect.records``)
+CONNECTIONS_PROPERTY = "bma_connections"
 
 
 #: each sculpture's build plan (what its faces decide, kept for its next
@@ -282,25 +286,32 @@ def connector_sheet(collection):
     return to_polymesh(connector.data, connector.matrix_world), read_anchors(connector.data)
 
 
+def parts_of(collection, depsgraph, sheet=False):
+    """(features, connector, anchors): the sculpture's parts in world space,
+    each feature a ``Part`` paired with its object; the connector and its
+    anchors are None when it has no vertices. ``sheet`` as ``gather``'s."""
+    feats = feature_objects(collection)
+    ensure_uids(feats)
+    parts = []
+    for obj in feats:
+        fm = evaluated_feature(obj, depsgraph)
+        parts.append((obj, Part(obj.name, fm.mesh, obj[UID_PROPERTY], fm.port, fm.port_index)))
+    conn, anchors = None, None
+    sheet = connector_sheet(collection) if sheet is False else sheet
+    if sheet is not None and sheet[0].n_vertices:
+        name = getattr(connector_of(collection), "name", f"{collection.name} Connector")
+        conn, anchors = Part(name, sheet[0]), sheet[1]
+    return parts, conn, anchors
+
+
 def gather(collection, depsgraph, weld=None, sheet=False, gaps=False):
     """The sculpture's parts as one control mesh (``assembly.Assembly``);
     ``weld`` overrides the sculpture's Merge Coinciding Borders, ``sheet``
     (world-space PolyMesh, Anchors) stands in for the connector's (None: no
     connector), to preview a change of it; ``gaps``: see ``combine``."""
     s = settings(collection)
-    feats = feature_objects(collection)
-    ensure_uids(feats)
-    parts = []
-    for obj in feats:
-        fm = evaluated_feature(obj, depsgraph)
-        parts.append(Part(obj.name, fm.mesh, obj[UID_PROPERTY], fm.port, fm.port_index))
-    conn, anchors = None, None
-    sheet = connector_sheet(collection) if sheet is False else sheet
-    if sheet is not None and sheet[0].n_vertices:
-        name = getattr(connector_of(collection), "name", f"{collection.name} Connector")
-        conn, anchors = Part(name, sheet[0]), sheet[1]
-    sym = group(s.symmetry, s.symmetry_order)
-    return combine(parts, conn, anchors, sym,
+    parts, conn, anchors = parts_of(collection, depsgraph, sheet)
+    return combine([p for _, p in parts], conn, anchors, group(s.symmetry, s.symmetry_order),
                    weld_features=s.weld_features if weld is None else weld, gaps=gaps)
 
 

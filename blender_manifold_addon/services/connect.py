@@ -1,15 +1,24 @@
 """Editing a sculpture's connecting mesh: bands between ports, anchors,
-facets. The operators in ``operators/connect.py`` are thin wrappers."""
+facets. The operators in ``operators/connect.py`` are thin wrappers.
 
-from dataclasses import dataclass
+Bands and tubes are recorded on the connector's mesh: each face carries the
+id of the connection that made it (``CONNECTION_ATTRIBUTE``) and the mesh
+the connections' records (``CONNECTIONS_PROPERTY``, JSON of
+``assembly.connection.Connection``), so moves and the topology explorer can
+re-make them (``moves``)."""
+
+import json
+from dataclasses import dataclass, replace
 
 import bmesh
 import numpy as np
 
 from ..model import features, sculpture
 from ..assembly import tube as tubes
-from ..assembly.bridge import arc, bridge, inner_points
+from ..assembly.bridge import arc
 from ..assembly.combine import Anchors, AnchorError, port_vertices, with_faces
+from ..assembly.connection import (BAND, TUBE, Connection, End, Piece, PortEnd, band_options,
+                                   band_piece, tube_options, tube_piece)
 from ..assembly.preview import Change, compare, shape
 from ..core.mesh import PolyMesh
 from ..bl.mesh import evaluated_feature
@@ -85,31 +94,77 @@ def append_faces(connector, points_world, faces, anchors):
     """Add vertices (world space) and faces to the connector; ``anchors`` is
     (uid, port, fraction) per new vertex, uid 0 for free ones. Returns the
     new vertices' indices."""
+    uid, port, fraction = anchors
+    return edit_connector(connector, None, [(Piece(np.asarray(points_world, float), uid, port,
+                                                   fraction, faces), 0)])
+
+
+def edit_connector(connector, remove_faces, pieces):
+    """Delete the connector faces in the mask ``remove_faces`` (and the
+    vertices only they used), then add each (``Piece``, connection id) of
+    ``pieces``: new vertices anchored as the piece says, faces tagged with
+    the id. Returns the new vertices' indices."""
     mesh = connector.data
     to_local = np.array(connector.matrix_world.inverted(), dtype=np.float64)
-    local = points_world @ to_local[:3, :3].T + to_local[:3, 3]
     bm = bmesh.new()
     bm.from_mesh(mesh)
     bm.verts.ensure_lookup_table()
-    first = len(bm.verts)
-    new = [bm.verts.new(p) for p in local.tolist()]
-    for face in faces:
-        bm.faces.new([new[i] for i in face])
+    bm.faces.ensure_lookup_table()
+    layers = bm.verts.layers
+    feature = layers.int.get(sculpture.ANCHOR_FEATURE) or layers.int.new(sculpture.ANCHOR_FEATURE)
+    number = layers.int.get(sculpture.ANCHOR_PORT) or layers.int.new(sculpture.ANCHOR_PORT)
+    fraction = layers.float.get(sculpture.ANCHOR_FRACTION) \
+        or layers.float.new(sculpture.ANCHOR_FRACTION)
+    tag = bm.faces.layers.int.get(sculpture.CONNECTION_ATTRIBUTE) \
+        or bm.faces.layers.int.new(sculpture.CONNECTION_ATTRIBUTE)
+    old = list(bm.verts)
+    if remove_faces is not None and np.any(remove_faces):
+        bmesh.ops.delete(bm, geom=[bm.faces[int(i)] for i in np.flatnonzero(remove_faces)],
+                         context="FACES")
+    added = []
+    for piece, cid in pieces:
+        local = piece.points @ to_local[:3, :3].T + to_local[:3, 3]
+        verts = []
+        for k, (p, e) in enumerate(zip(local.tolist(), piece.existing.tolist())):
+            if e >= 0:
+                verts.append(old[e])
+                continue
+            v = bm.verts.new(p)
+            v[feature], v[number] = int(piece.uid[k]), int(piece.port[k])
+            v[fraction] = float(piece.fraction[k])
+            verts.append(v)
+            added.append(v)
+        for face in piece.faces:
+            bm.faces.new([verts[i] for i in face])[tag] = int(cid)
+    bm.verts.index_update()
+    indices = np.array([v.index for v in added], dtype=np.int64)
     bm.to_mesh(mesh)
     bm.free()
-    indices = np.arange(first, first + len(new))
-    uid, port, fraction = anchors
-    sculpture.write_anchors(mesh, indices, uid, port, fraction)
+    mesh.update()
     return indices
 
 
 @dataclass
 class Addition:
     """New connector vertices (world space) anchored as ``anchors`` (uid 0:
-    free), and faces over them (indices into ``points``)."""
+    free), and faces over them (indices into ``points``); ``connection``: the
+    band or tube they make, recorded when added (its id given then)."""
     points: np.ndarray
     faces: list
     anchors: Anchors
+    connection: Connection = None
+
+
+def _port_end(obj, port, depsgraph):
+    number = port_number(obj, port)
+    loop, way = port_end(obj, number, depsgraph)
+    return PortEnd(loop, way, obj[sculpture.UID_PROPERTY], number)
+
+
+def _addition(kind, obj_a, port_a, obj_b, port_b, options, piece):
+    return Addition(piece.points, piece.faces, Anchors(piece.uid, piece.port, piece.fraction),
+                    Connection(0, kind, End(obj_a[sculpture.UID_PROPERTY], port_a),
+                               End(obj_b[sculpture.UID_PROPERTY], port_b), options))
 
 
 def band_addition(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=False,
@@ -118,42 +173,55 @@ def band_addition(collection, obj_a, port_a, obj_b, port_b, *, twist=0, reverse=
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     sculpture.ensure_uids(sculpture.feature_objects(collection))
-    na_num, nb_num = port_number(obj_a, port_a), port_number(obj_b, port_b)
-    loop_a, loop_b = port_loop(obj_a, na_num, depsgraph), port_loop(obj_b, nb_num, depsgraph)
-    closed = arc_a is None and arc_b is None
-    slots_a = arc(len(loop_a), *(arc_a or ()))
-    slots_b = arc(len(loop_b), *(arc_b or ()))
-    band = bridge(slots_a, slots_b, closed=closed, twist=twist, reverse=reverse, rows=rows)
-    on_a = band.side == 0
-    points = np.where(on_a[:, None], loop_a[band.slot % len(loop_a)],
-                      loop_b[band.slot % len(loop_b)])
-    uid = np.where(on_a, obj_a[sculpture.UID_PROPERTY], obj_b[sculpture.UID_PROPERTY])
-    port = np.where(on_a, na_num, nb_num)
-    fraction = np.where(on_a, band.slot / len(loop_a), band.slot / len(loop_b))
-    if band.inner_t is not None:
-        n = int(on_a.sum())
-        inner = inner_points(points[:n], points[n:], band.inner_t, band.inner_pair)
-        points = np.vstack([points, inner])
-        uid, port = np.r_[uid, np.zeros(len(inner), np.int64)], np.r_[port, np.zeros(len(inner))]
-        fraction = np.r_[fraction, np.zeros(len(inner))]
-    return Addition(points, band.faces, Anchors(uid.astype(np.int64), port.astype(np.int64),
-                                                fraction))
+    options = band_options(twist, reverse, arc_a, arc_b, rows)
+    piece = band_piece(_port_end(obj_a, port_a, depsgraph), _port_end(obj_b, port_b, depsgraph),
+                       **options)
+    return _addition(BAND, obj_a, port_a, obj_b, port_b, options, piece)
 
 
 def add(collection, addition):
-    """Add ``addition`` to the sculpture's connector; returns the new vertices' indices."""
+    """Add ``addition`` to the sculpture's connector, recording its band or
+    tube (``records``); returns the new vertices' indices."""
     connector, _ = sculpture.ensure_connector(collection)
     a = addition.anchors
-    return append_faces(connector, addition.points, addition.faces,
-                        (a.feature, a.port, a.fraction))
+    piece = Piece(np.asarray(addition.points, float), a.feature, a.port, a.fraction,
+                  addition.faces)
+    if addition.connection is None:
+        return edit_connector(connector, None, [(piece, 0)])
+    known = records(connector.data)
+    cid = max([c.id for c in known] + [0]) + 1
+    new = edit_connector(connector, None, [(piece, cid)])
+    write_records(connector.data, known + [replace(addition.connection, id=cid)])
+    return new
 
 
 def add_band(collection, obj_a, port_a, obj_b, port_b, **options):
     """Bridge port ``port_a`` of feature ``obj_a`` to ``port_b`` of ``obj_b``
     (names) with a band of faces anchored at both ends. ``arc_a``/``arc_b``
     = (start, count) bridge only part of a loop (then the band is open);
-    ``twist``, ``reverse``, ``rows``: see ``assembly.bridge``."""
+    ``twist``, ``reverse``, ``rows``: see ``assembly.bridge``. The band is
+    recorded (``records``)."""
     return add(collection, band_addition(collection, obj_a, port_a, obj_b, port_b, **options))
+
+
+def face_tags(mesh):
+    """Per connector face, the id of the recorded connection that made it (0: none)."""
+    out = np.zeros(len(mesh.polygons), np.int32)
+    attr = mesh.attributes.get(sculpture.CONNECTION_ATTRIBUTE)
+    if attr is not None and attr.domain == "FACE" and len(attr.data) == len(out):
+        attr.data.foreach_get("value", out)
+    return out.astype(np.int64)
+
+
+def records(mesh):
+    """The connections recorded on a connector mesh (none on a mesh made
+    before connections were recorded)."""
+    text = mesh.get(sculpture.CONNECTIONS_PROPERTY) if mesh is not None else None
+    return [Connection.from_dict(d) for d in json.loads(text)] if text else []
+
+
+def write_records(mesh, connections):
+    mesh[sculpture.CONNECTIONS_PROPERTY] = json.dumps([c.as_dict() for c in connections])
 
 
 def preview(collection, sheet, before=False, depsgraph=None):
@@ -204,20 +272,10 @@ def tube_addition(collection, obj_a, port_a, obj_b, port_b, *, out_a=None, out_b
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     sculpture.ensure_uids(sculpture.feature_objects(collection))
-    na, nb = port_number(obj_a, port_a), port_number(obj_b, port_b)
-    (loop_a, way_a), (loop_b, way_b) = port_end(obj_a, na, depsgraph), port_end(obj_b, nb,
-                                                                              depsgraph)
-    out_a = way_a if out_a is None else np.asarray(out_a, float)
-    out_b = way_b if out_b is None else np.asarray(out_b, float)
-    t = tubes.tube(loop_a, out_a, loop_b, out_b, rows=rows, row_length=row_length)
-    n, k = len(loop_a), len(t.inner)
-    points = np.vstack([loop_a, loop_b[t.order], t.inner])
-    uid = np.r_[np.full(n, obj_a[sculpture.UID_PROPERTY]), np.full(n, obj_b[sculpture.UID_PROPERTY]),
-                np.zeros(k, np.int64)]
-    port = np.r_[np.full(n, na), np.full(n, nb), np.zeros(k, np.int64)]
-    fraction = np.r_[np.arange(n) / n, t.order / n, np.zeros(k)]
-    return Addition(points, t.faces, Anchors(uid.astype(np.int64), port.astype(np.int64),
-                                             fraction))
+    options = tube_options(out_a, out_b, rows, row_length)
+    piece = tube_piece(_port_end(obj_a, port_a, depsgraph), _port_end(obj_b, port_b, depsgraph),
+                       **options)
+    return _addition(TUBE, obj_a, port_a, obj_b, port_b, options, piece)
 
 
 def add_tube(collection, obj_a, port_a, obj_b, port_b, **options):
