@@ -4,10 +4,11 @@ Imported only from register(), so modules here may import bpy. Each operator mod
 defines its own ``classes`` tuple; add it to ``classes`` below to have it registered.
 """
 
-from . import add_feature, display, examples, export, jitter, printable, sculpt, surgery
+from . import add_feature, display, examples, export, jitter, moves, printable, sculpt, surgery
 
 classes = (*add_feature.classes, *sculpt.classes, *export.classes, *examples.classes,
-           *jitter.classes, *display.classes, *printable.classes, *surgery.classes)
+           *jitter.classes, *display.classes, *printable.classes, *surgery.classes,
+           *moves.classes)
 
 
 def register_menus():

@@ -153,3 +153,12 @@ def connection_at(collection, obj, port):
 def rim_features(collection):
     return [o for o in sculpture.feature_objects(collection)
             if features.kind_of(o).name in plans.RIM_KINDS]
+
+
+def other_side_ports(collection, cid, which):
+    """The ports end ``which`` of connection ``cid`` can flip to (``assembly.moves.other_side``)."""
+    try:
+        scene = scene_of(collection)
+        return plans.other_side(scene, getattr(scene.connection(cid), which))
+    except (MoveError, KeyError):
+        return []

@@ -278,6 +278,21 @@ class VIEW3D_PT_manifold_connect(SculpturePanel, bpy.types.Panel):
         layout.label(text="Edit the connector to anchor or add facets", icon="INFO")
 
 
+class VIEW3D_PT_manifold_moves(SculpturePanel, bpy.types.Panel):
+    """The paper's two-sided → single-sided moves and the topology explorer
+    (``operators/moves.py``); each says what it does before it does it."""
+    bl_label = "Single-Sided Moves"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        col = self.layout.column(align=True)
+        col.operator("object.manifold_make_single_sided", icon="MOD_CAST")
+        col.operator("object.manifold_flip_end", icon="ARROW_LEFTRIGHT")
+        col.operator("object.manifold_swap_rim", icon="FORCE_MAGNETIC")
+        col.operator("object.manifold_insert_dyck_disk", icon="MESH_CIRCLE")
+        col.operator("object.manifold_explore", icon="VIEWZOOM")
+
+
 def build_state(collection):
     """(line, icon) saying how the last build's figures relate to the sculpture
     now, or None when they are of it."""
@@ -428,5 +443,5 @@ class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
 
 
 classes = (VIEW3D_PT_manifold_features, VIEW3D_PT_manifold_sculpture,
-           VIEW3D_PT_manifold_connect, VIEW3D_PT_manifold_topology, VIEW3D_PT_manifold_checks,
+           VIEW3D_PT_manifold_connect, VIEW3D_PT_manifold_moves, VIEW3D_PT_manifold_topology, VIEW3D_PT_manifold_checks,
            VIEW3D_PT_manifold_export)
