@@ -119,15 +119,16 @@ def explore(scene: Scene, limit=LIMIT):
     """Every variant with its topology: (variants, groups), a group being the
     variants of one (b, s, χ, genus), in the order first found."""
     found = variants(scene, limit)
-    groups = {}
+    groups, made = {}, {}
     for v in found:
-        v.shape = preview.shape(scene.edited(edit_of(scene, v)).combined().mesh)
+        v.shape = preview.shape(scene.edited(edit_of(scene, v, made)).combined().mesh)
         groups.setdefault(v.key(), []).append(v.number)
     return found, groups
 
 
-def edit_of(scene: Scene, v: Variant):
-    return rewired(scene, f"variant {v.number}", v.changed)
+def edit_of(scene: Scene, v: Variant, made=None):
+    """The edit that makes variant ``v`` (``made``: see ``rewire.rewired``)."""
+    return rewired(scene, f"variant {v.number}", v.changed, made=made)
 
 
 def table(scene: Scene, found, groups):

@@ -10,6 +10,7 @@ subdivides. New features are evaluated with ``reference_mesh``, the numpy
 twin of their Geometry Nodes.
 """
 
+import json
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -197,13 +198,36 @@ class Scene:
                        else list(edit.connections))
 
 
-def rewired(scene: Scene, label, changed: list, where=None) -> Edit:
+def rewired(scene: Scene, label, changed: list, where=None, made=None) -> Edit:
     """The edit that re-makes the connections ``changed`` (new records with
-    the ids of the ones they replace) from their records."""
+    the ids of the ones they replace) from their records. ``made`` (a dict)
+    keeps the faces of each connection made, for the next call on the same
+    scene (the explorer makes the same connection for many variants)."""
+    made = {} if made is None else made
     ids = {c.id for c in changed}
     by_id = {c.id: c for c in changed}
-    pieces = [(piece(c, scene.port_end(c.a), scene.port_end(c.b)), c.id) for c in changed]
+    pieces = []
+    for c in changed:
+        key = json.dumps({**c.as_dict(), "id": 0}, sort_keys=True)
+        if key not in made:
+            made[key] = piece(c, scene.port_end(c.a), scene.port_end(c.b))
+        pieces.append((made[key], c.id))
     if where is None and pieces:
         where = np.concatenate([p.points for p, _ in pieces]).mean(axis=0)
     return Edit(label, remove_faces=np.isin(scene.tags, list(ids)), pieces=pieces,
                 connections=[by_id.get(c.id, c) for c in scene.connections], where=where)
+
+
+def bare(features, symmetry=(np.eye(3),), weld=False) -> Scene:
+    """A scene of features and an empty connector."""
+    return Scene(list(features), Part("Connector", PolyMesh(np.zeros((0, 3)), np.zeros(0, np.int64),
+                                                            np.zeros(1, np.int64))),
+                 Anchors(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)),
+                 np.zeros(0, np.int64), [], symmetry, weld)
+
+
+def connected(scene: Scene, connections) -> Scene:
+    """The scene with the faces and records of more ``connections`` (ids new)."""
+    pieces = [(piece(c, scene.port_end(c.a), scene.port_end(c.b)), c.id) for c in connections]
+    return scene.edited(Edit("connect", pieces=pieces,
+                             connections=scene.connections + list(connections)))
