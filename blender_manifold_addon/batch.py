@@ -2,7 +2,8 @@
 
     python -m blender_manifold_addon.batch SCULPTURE [--set FEATURE.PARAM=VALUE ...]
         [--levels N] [--thickness MM] [--stl OUT] [--obj OUT] [--blend OUT]
-        [--png OUT] [--skeleton-png OUT] [--json] [--allow-invalid]
+        [--png OUT] [--skeleton-png OUT] [--json] [--allow-invalid] [--variant K]
+    python -m blender_manifold_addon.batch SCULPTURE --explore [--json]
     python -m blender_manifold_addon.batch --feature KIND [--set NAME=VALUE ...]
         [--levels N] [--thickness T] [--stl OUT] [--obj OUT] [--json]
     python -m blender_manifold_addon.batch --list-examples | --list-features
@@ -64,6 +65,11 @@ def parser():
     p.add_argument("--skeleton-png", metavar="PNG",
                    help="render the sculpture's skeleton (its control mesh, features and "
                         "connecting mesh coloured by kind) to a PNG picture")
+    p.add_argument("--explore", action="store_true",
+                   help="list the variants the orientation choices of the sculpture's bands "
+                        "and tubes allow, by borders, sides, χ and genus (builds nothing)")
+    p.add_argument("--variant", type=int, metavar="K",
+                   help="build variant K of --explore's list instead of the sculpture")
     cli.add_build_options(p)
     p.set_defaults(levels=None)
     return p
@@ -131,11 +137,13 @@ def run(args, report):
     if args.feature and args.sculpture:
         return cli.fail("give a sculpture or --feature KIND, not both")
     if not args.feature:
+        if args.explore:
+            return explore_sculptures(args, report)
         return build_sculptures(args, report)
     if args.blend or args.png or args.skeleton_png or args.jitter is not None \
-            or args.jitter_amount is not None:
-        return cli.fail("--blend, --png, --skeleton-png and --jitter are for sculptures, not "
-                        "--feature test pieces")
+            or args.jitter_amount is not None or args.explore or args.variant is not None:
+        return cli.fail("--blend, --png, --skeleton-png, --jitter, --explore and --variant are "
+                        "for sculptures, not --feature test pieces")
     if args.levels is None:
         args.levels = 3
     kind = KINDS.get(args.feature)
@@ -175,6 +183,29 @@ def build_sculptures(args, report):
     if args.json:
         write_json(reports[0] if len(reports) == 1 else reports, report)
     return status
+
+
+def explore_sculptures(args, report):
+    """List the variants of every sculpture (``moves.explore_table``); the exit status."""
+    from . import moves, sculpture_batch as sb
+
+    if args.variant is not None or args.jitter is not None or any(
+            getattr(args, name) for name in ("stl", "obj", "blend", "png", "skeleton_png")):
+        return cli.fail("--explore lists variants and builds nothing: drop the outputs (and "
+                        "--variant, --jitter), or build one with --variant K")
+    try:
+        collections, _ = sb.load(args.sculpture)
+        sb.apply_settings(collections, args.set)
+        tables = [moves.explore_table(c) for c in collections]
+    except sb.BadInput as err:
+        return cli.fail(str(err))
+    except moves.MoveError as err:
+        return cli.fail(f"--explore: {err}")
+    if args.json:
+        write_json(tables[0] if len(tables) == 1 else tables, report)
+    else:
+        report.write("".join(moves.explore_text(t) for t in tables))
+    return 0
 
 
 @contextlib.contextmanager

@@ -180,13 +180,26 @@ def build_all(args, progress=None):
         progress(f"modelling {args.sculpture or bpy.data.filepath}", 0.0)
     collections, modelling = load(args.sculpture)
     apply_settings(collections, args.set)
+    variants = [apply_variant(c, args.variant) for c in collections] \
+        if args.variant is not None else None
     with outputs.Outputs() as out:
         status, reports = build_each(collections, args, modelling, out, progress)
+        for report, change in zip(reports, variants or ()):
+            report["variant"] = {"number": args.variant, "change": change.line()}
         if status:
             out.discard()
         elif args.blend:
             save_blend(out, args.blend)
     return status, reports
+
+
+def apply_variant(collection, number):
+    """Make variant ``number`` of the explorer's list (``moves``); its change."""
+    from . import moves
+    try:
+        return moves.apply_variant(collection, number)
+    except moves.MoveError as err:
+        raise BadInput(f"--variant {number}: {collection.name}: {err}") from None
 
 
 def add_millimetres(report, mm_per_unit):

@@ -22,15 +22,24 @@ def _kept(key, items):
     return _ITEMS.setdefault(key, items or NONE_ITEM)
 
 
-def _connection_items(self, context, kinds=("band", "tube")):
-    coll = active_sculpture(context)
+def _sculpture(context):
+    """The active sculpture, or None (Blender may ask for items without a context)."""
+    return active_sculpture(context) if context is not None else None
+
+
+def _items_of(context, kinds):
+    coll = _sculpture(context)
     items = [(str(cid), text, text) for cid, text in moves.connection_labels(coll, kinds)] \
         if coll is not None else []
     return _kept(tuple(items), items)
 
 
+def _connection_items(self, context):
+    return _items_of(context, ("band", "tube"))
+
+
 def _tube_items(self, context):
-    return _connection_items(self, context, ("tube",))
+    return _items_of(context, ("tube",))
 
 
 def _said(layout, text):
@@ -83,7 +92,7 @@ class MoveOperator(SculptureOperator):
 
 
 def _other_side_items(self, context):
-    coll = active_sculpture(context)
+    coll = _sculpture(context)
     items = [("NEAREST", "Nearest", "The nearest port on the other side")]
     if coll is not None and self.connection not in ("", "NONE"):
         items += [(p, p.replace("_", " ").title(), f"Port {p}")
@@ -116,7 +125,7 @@ class OBJECT_OT_manifold_flip_end(MoveOperator, bpy.types.Operator):
 
 
 def _rim_items(self, context):
-    coll = active_sculpture(context)
+    coll = _sculpture(context)
     items = [(o.name, o.name, f"Replace {o.name}") for o in moves.rim_features(coll)] \
         if coll is not None else []
     return _kept(tuple(items), items)
@@ -197,6 +206,8 @@ def _candidates(context):
 
 
 def _candidate_items(self, context):
+    if _sculpture(context) is None:
+        return NONE_ITEM
     try:
         found = _candidates(context)
     except (plans.MoveError, ValueError, KeyError) as err:

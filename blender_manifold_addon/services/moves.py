@@ -162,3 +162,20 @@ def other_side_ports(collection, cid, which):
         return plans.other_side(scene, getattr(scene.connection(cid), which))
     except (MoveError, KeyError):
         return []
+
+
+def explore_table(collection):
+    """The explorer's listing of a sculpture, JSON-ready (``assembly.explore.table``)."""
+    scene, found, groups = explore(collection)
+    return {"sculpture": collection.name, **explorer.table(scene, found, groups)}
+
+
+def explore_text(table):
+    """The listing in lines: the groups, then every variant's changes."""
+    lines = [f"{table['sculpture']}: {len(table['variants'])} variants"]
+    for g in table["groups"]:
+        lines.append(f"  b {g['borders']}, s {g['sides']}, χ {g['euler']}, genus {g['genus']}: "
+                     f"{g['count']} — variants {', '.join(map(str, g['variants']))}")
+    for v in table["variants"]:
+        lines.append(f"  {v['variant']}: " + ("; ".join(v["changes"]) or "as it is"))
+    return "\n".join(lines) + "\n"
