@@ -187,7 +187,8 @@ def build_sculptures(args, report):
 
 def explore_sculptures(args, report):
     """List the variants of every sculpture (``moves.explore_table``); the exit status."""
-    from . import moves, sculpture_batch as sb
+    from .headless import sculpture_batch as sb
+    from .services import moves
 
     if args.variant is not None or args.jitter is not None or any(
             getattr(args, name) for name in ("stl", "obj", "blend", "png", "skeleton_png")):

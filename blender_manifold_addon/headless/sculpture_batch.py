@@ -195,7 +195,7 @@ def build_all(args, progress=None):
 
 def apply_variant(collection, number):
     """Make variant ``number`` of the explorer's list (``moves``); its change."""
-    from . import moves
+    from ..services import moves
     try:
         return moves.apply_variant(collection, number)
     except moves.MoveError as err:

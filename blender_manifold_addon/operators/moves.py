@@ -7,7 +7,8 @@ where it cannot apply, and comes back to the mode it was started in.
 
 import bpy
 
-from .. import moves, sculpture
+from ..model import sculpture
+from ..services import moves
 from ..assembly import explore as explorer
 from ..assembly import moves as plans
 from .modes import in_object_mode

@@ -443,5 +443,5 @@ class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
 
 
 classes = (VIEW3D_PT_manifold_features, VIEW3D_PT_manifold_sculpture,
-           VIEW3D_PT_manifold_connect, VIEW3D_PT_manifold_moves, VIEW3D_PT_manifold_topology, VIEW3D_PT_manifold_checks,
-           VIEW3D_PT_manifold_export)
+           VIEW3D_PT_manifold_connect, VIEW3D_PT_manifold_moves, VIEW3D_PT_manifold_topology,
+           VIEW3D_PT_manifold_checks, VIEW3D_PT_manifold_export)

@@ -21,8 +21,8 @@ FIGURES = ("borders", "sides", "euler", "genus")
 
 @pytest.fixture
 def mods(empty_scene):
-    return SimpleNamespace(sculpture=load("sculpture"), moves=load("moves"),
-                           connect=load("connect"), ops=load("operators.moves"),
+    return SimpleNamespace(sculpture=load("model.sculpture"), moves=load("services.moves"),
+                           connect=load("services.connect"), ops=load("operators.moves"),
                            plans=load("assembly.moves"))
 
 
