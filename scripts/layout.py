@@ -23,7 +23,8 @@ BY_NAME = ("examples", "generators")
 AROUND = [
     ("scripts/build_extension.py", "fetches the wheels, builds dist/*.zip with Blender's own builder"),
     ("scripts/gallery.py", "builds the examples, renders docs/gallery/, writes the README gallery"),
-    ("scripts/render_docs.py", "renders docs/features/ and the walkthrough pictures"),
+    ("scripts/render_docs.py", "renders docs/features/, the walkthrough and the moves' pictures"),
+    ("scripts/moves/", "build scripts that make a two-sided sculpture single-sided by a move"),
     ("scripts/layout.py", "writes this section from the tree"),
     ("tests/", "pytest: core/ needs no bpy, blender/ runs the bpy module"),
     ("examples/", "sample control meshes (OBJ) for the core CLI"),

@@ -1,8 +1,10 @@
 """Render the feature palette into docs/features/ and write docs/features.md, and
-the README's first-sculpture walkthrough into docs/walkthrough/.
+the README's first-sculpture walkthrough into docs/walkthrough/, and its
+"From two-sided to single-sided" pictures into docs/moves/.
 
     .venv/bin/python scripts/render_docs.py        (or: python3.11 dev.py docs)
     .venv/bin/python scripts/render_docs.py walkthrough      (only the walkthrough)
+    .venv/bin/python scripts/render_docs.py moves      (only "From two-sided to single-sided")
     .venv/bin/python scripts/render_docs.py KIND...  (the page, and only these kinds' pictures)
 
 Each kind is built at its defaults into a printable test piece (3 levels, the kind's
@@ -143,15 +145,58 @@ def walkthrough():
         blender_manifold_addon.unregister()
 
 
+def _sheets(coll, name):
+    """Build the sculpture (level 2), its wall's two sheets in two colours and
+    the seam dark (Display: Sheets and seam), into docs/moves/``name``."""
+    s = sculpture.settings(coll)
+    s.levels = 2
+    bpy.context.view_layer.objects.active = sculpture.feature_objects(coll)[0]
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    assert bpy.ops.object.manifold_display(mode="SHEETS") == {"FINISHED"}
+    solid = s.result
+    for poly in solid.data.polygons:
+        poly.use_smooth = True
+    render.render([solid], OUT / "moves" / name, size=(480, 360), color_type="VERTEX")
+    print(f"rendered moves/{name}", flush=True)
+
+
+def moves():
+    """The README's "From two-sided to single-sided": Interruption from the Add
+    menu, Make Single-Sided; the demo ring of four Dyck disks, Insert Dyck Disk;
+    each built before and after, as the sidebar's buttons run them."""
+    from blender_manifold_addon.examples import load_script
+    (OUT / "moves").mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    blender_manifold_addon.register()
+    try:
+        assert bpy.ops.object.manifold_add_example(example="interruption") == {"FINISHED"}
+        coll = bpy.data.collections["Interruption"]
+        _sheets(coll, "1-interruption.png")
+        assert bpy.ops.object.manifold_make_single_sided("EXEC_DEFAULT", move="0") \
+            == {"FINISHED"}
+        _sheets(coll, "2-single-sided.png")
+        bpy.ops.wm.read_homefile(use_empty=True)
+        ring = load_script(ROOT / "scripts" / "moves" / "dyck_ring_4_plus_one.py")
+        coll = ring.ring_of_four().collection
+        _sheets(coll, "3-ring-of-four.png")
+        assert bpy.ops.object.manifold_insert_dyck_disk(connection="4") == {"FINISHED"}
+        _sheets(coll, "4-ring-of-five.png")
+    finally:
+        blender_manifold_addon.unregister()
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
-    unknown = [a for a in args if a != "walkthrough" and a not in KINDS]
+    unknown = [a for a in args if a not in ("walkthrough", "moves") and a not in KINDS]
     if unknown:
         sys.exit(f"error: no feature kind {', '.join(unknown)} (kinds: {', '.join(KINDS)})")
     if args == ["walkthrough"]:
         walkthrough()
+    elif args == ["moves"]:
+        moves()
     elif args:
         main(set(args))
     else:
         main()
         walkthrough()
+        moves()

@@ -234,3 +234,13 @@ def test_the_batch_lists_the_variants_and_builds_one(tmp_path):
     refused = batch("dyck_disk4_same_side", "--explore", "--stl", out)
     assert refused.returncode == 2 and refused.stderr.strip().splitlines()[-1].startswith(
         "error: --explore lists variants and builds nothing")
+
+
+@pytest.mark.parametrize("name", ["interruption_made_single_sided", "dyck_ring_4_plus_one"])
+def test_the_demo_scripts_build_to_the_topology_they_assert(mods, name):
+    """scripts/moves: each build() makes its move (asserting the foreseen change) and
+    the build then reports what the script expects."""
+    mod = demo(name)
+    coll = mod.build()
+    activate(mods.sculpture.feature_objects(coll)[0])
+    assert built(mods, coll) == mod.EXPECT
