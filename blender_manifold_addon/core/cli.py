@@ -23,6 +23,7 @@ from .findings import ERROR
 from .io import MeshFileError, obj_writer, read_obj, stl_writer
 from .pipeline import build, thickness_problem
 from .pose import MODES
+from .printer import scale_problem
 from .threemf import write_3mf
 
 DEFAULT_THICKNESS = 2.0
@@ -117,6 +118,9 @@ def check_options(args):
         value = getattr(args, name, None)
         if value is not None and not 0 < value < float("inf"):
             return f"--{name.replace('_', '-')} must be a positive number, got {value}"
+    problem = scale_problem(getattr(args, "mm_per_unit", None), args.fit_mm)
+    if problem:
+        return problem
     try:
         checked = [outputs.target(path) for path in output_paths(args)]
     except OSError as err:
@@ -247,4 +251,5 @@ def print_checks(result, args):
     return printing.check_print(solid.vertices, solid.triangles(),
                                 mm_per_unit=getattr(args, "mm_per_unit", 1.0),
                                 pose=args.pose or "model", fit_mm=args.fit_mm,
-                                memory=memory_limit(args))
+                                memory=memory_limit(args),
+                                thinnest_wall=result.report and result.report.min_wall["value"])

@@ -20,6 +20,25 @@ The defaults are those of a hobby FDM printer with a 0.4 mm nozzle:
 
 from dataclasses import asdict, dataclass
 
+#: the longest side of a print the checks take, in millimetres: from a speck
+#: to a building; beyond, the sampling and the tolerances mean nothing (and
+#: the arithmetic overflows), so such a scale is refused before any work
+PRINT_SIZE_MM = (0.01, 1e6)
+#: millimetres per model unit the command lines take (from nanometres to kilometres)
+MM_PER_UNIT = (1e-6, 1e9)
+
+
+def scale_problem(mm_per_unit: float | None = None, fit_mm: float | None = None) -> str | None:
+    """What is wrong with a scale for the print checks, or None."""
+    lo, hi = MM_PER_UNIT
+    if mm_per_unit is not None and not lo <= mm_per_unit <= hi:
+        return (f"--mm-per-unit must be from {lo:g} to {hi:g} millimetres per unit, "
+                f"got {mm_per_unit:g}")
+    lo, hi = PRINT_SIZE_MM
+    if fit_mm is not None and not lo <= fit_mm <= hi:
+        return f"--fit-mm must be from {lo:g} to {hi:g} mm, got {fit_mm:g}"
+    return None
+
 
 @dataclass(frozen=True)
 class PrinterSettings:

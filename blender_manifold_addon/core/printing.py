@@ -1,9 +1,9 @@
 """Print checks on a closed, outward-oriented triangle mesh: the pose on the
 bed, overhangs, stability, gaps between walls, bores, the fit on the bed.
 
-``check_print`` scales the mesh to millimetres, poses it (``pose.MODES``),
-optionally fits its longest side to ``fit_mm``, and runs every check on the
-posed piece; it returns the posed vertices (what a 3MF should hold) and a
+``check_print`` scales the mesh to millimetres (optionally fitting its
+longest side to ``fit_mm``), poses it at that scale (``pose.MODES``), refits
+the posed piece, and runs every check on it; it returns the posed vertices (what a 3MF should hold) and a
 ``PrintReport`` whose ``as_dict`` is the JSON ``print`` block."""
 
 from dataclasses import dataclass
@@ -11,13 +11,40 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import clearance
+from .errors import MeshError
 from .clearance import Clearance
 from .detour import EdgeGraph
 from .findings import ERROR, WARNING, Finding
 from .overhang import Overhang, face_frames, overhang
 from .pose import Pose, choose, placement
-from .printer import PrinterSettings
+from .printer import PRINT_SIZE_MM, PrinterSettings
 from .stability import Stability, mass_properties, stability
+
+
+class ScaleError(MeshError):
+    """A scale at which the print checks mean nothing (``printer.PRINT_SIZE_MM``)."""
+
+    element = "none"
+
+
+def scaled(vertices: np.ndarray, mm_per_unit: float, fit_mm: float | None
+           ) -> tuple[np.ndarray, float]:
+    """``vertices`` in millimetres, their longest side ``fit_mm`` if given, and
+    the millimetres per unit that makes; a ``ScaleError`` if the print would
+    be smaller or larger than the checks take."""
+    v = np.asarray(vertices, float)
+    extent = float(np.ptp(v, axis=0).max()) if len(v) else 0.0
+    if not (np.isfinite(extent) and extent > 0):
+        raise ScaleError(f"the solid's extent is {extent:g}: nothing to print")
+    if fit_mm is not None:
+        mm_per_unit = fit_mm / extent  # the factor from the extent, not through the scale
+    size = extent * mm_per_unit
+    lo, hi = PRINT_SIZE_MM
+    if not lo <= size <= hi:
+        raise ScaleError(f"the print would be {size:.3g} mm long ({extent:.3g} units at "
+                         f"{mm_per_unit:.3g} mm per unit): the print checks take "
+                         f"{lo:g} to {hi:g} mm")
+    return v * mm_per_unit, float(mm_per_unit)
 
 
 @dataclass
@@ -77,12 +104,12 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     the printer's minimum wall at the printed scale."""
     settings = settings or PrinterSettings()
     if not mm_per_unit > 0 or (fit_mm is not None and not fit_mm > 0):
-        raise ValueError(f"scale must be positive: mm_per_unit={mm_per_unit}, fit_mm={fit_mm}")
-    mm = np.asarray(vertices, float) * mm_per_unit
+        raise ScaleError(f"scale must be positive: mm_per_unit={mm_per_unit}, fit_mm={fit_mm}")
+    mm, mm_per_unit = scaled(vertices, mm_per_unit, fit_mm)
     triangles = np.asarray(triangles, np.int64)
-    chosen = choose(pose, mm, triangles, settings)
+    chosen = choose(pose, mm, triangles, settings)  # at (about) the printed size
     rotated = mm @ chosen.rotation.T
-    if fit_mm is not None:
+    if fit_mm is not None:  # the posed piece's longest side, exactly
         factor = fit_mm / float(np.ptp(rotated, axis=0).max())
         rotated, mm_per_unit = rotated * factor, mm_per_unit * factor
     chosen.translation = placement(rotated, settings)

@@ -229,15 +229,15 @@ def jitter_problem(args):
     return f"--jitter-amount: {problem}" if problem else None
 
 
-def print_checks(collection, args):
+def print_checks(collection, args, thinnest_wall_mm=None):
     """(posed vertices, ``printing.PrintReport``) of the sculpture's built solid,
-    in millimetres."""
+    in millimetres, its thinnest wall held to the printer's minimum."""
     mesh = sculpture.printable_mesh(collection)
     try:
         return printing.check_print(mesh.vertices, mesh.triangles(), pose=args.pose or "model",
-                                    fit_mm=args.fit_mm,
-                                    memory=memory_limit(args))
-    except BudgetError as err:
+                                    fit_mm=args.fit_mm, memory=memory_limit(args),
+                                    thinnest_wall=thinnest_wall_mm)
+    except (BudgetError, printing.ScaleError) as err:
         raise BadInput(f"{collection.name}: {err}") from None
 
 
@@ -290,7 +290,7 @@ def build_each(collections, args, modelling, out, progress):
         if solid.get("valid") and wants_print_checks(args):
             if progress:
                 progress(f"print checks of {coll.name}", 1.0)
-            posed, printed = print_checks(coll, args)
+            posed, printed = print_checks(coll, args, solid.get("mm", {}).get("min_wall"))
             report["print"] = printed.as_dict()
             for finding in printed.findings:
                 if finding.severity == ERROR:

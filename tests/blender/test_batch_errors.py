@@ -121,6 +121,21 @@ def test_a_sculpture_failing_a_print_check_exits_1_and_writes_nothing(tmp_path):
     assert not out.exists()
 
 
+def test_a_wall_shrunk_below_the_printers_minimum_fails_as_in_the_core(tmp_path):
+    """The pair's 2 mm wall at 5 mm long: the core's wording, and nothing written;
+    a scale beyond what the checks take is refused in one line."""
+    script, out = tmp_path / "pair.py", tmp_path / "pair.3mf"
+    script.write_text(SMALL)
+    run = batch(script, "--fit-mm", 5, "--3mf", out, "--quiet")
+    assert run.returncode == 1, run.stderr
+    (line,) = [x for x in run.stderr.splitlines() if "thinnest wall" in x]
+    assert line.startswith("check failed: Pair: the thinnest wall is") and "less than 0.8 mm" in line
+    assert not out.exists()
+    run = batch(script, "--fit-mm", "1e300", "--3mf", out, "--quiet")
+    assert run.returncode == 2 and run.stderr.startswith("error: --fit-mm must be from")
+    assert len(run.stderr.splitlines()) == 1 and not out.exists()
+
+
 def test_a_feature_test_piece_is_written_as_3mf_when_it_passes(tmp_path):
     out = tmp_path / "funnel.3mf"
     run = batch("--feature", "funnel", "--levels", 1, "--pose", "stand", "--fit-mm", 50,

@@ -68,3 +68,29 @@ def test_print_checks_beyond_the_memory_budget_exit_2_and_write_nothing(torus_ob
     (line,) = [x for x in run.stderr.splitlines() if x.startswith("error:")]
     assert "would sample" in line and "more than the limit given (0.1 GB)" in line
     assert not out.exists()
+
+
+def test_a_wall_thinner_than_the_printers_minimum_fails_the_print_checks(torus_obj, tmp_path):
+    """The build's thinnest wall, at the printed scale, against the printer's
+    0.8 mm: a thin build, or a good one shrunk by --fit-mm."""
+    out = tmp_path / "torus.3mf"
+    for args in (["--thickness", 0.05, "--print-checks"],
+                 ["--thickness", 0.2, "--fit-mm", 5, "--3mf", out]):
+        run = cli(torus_obj, "--levels", 1, *args, "--quiet", "--json")
+        assert run.returncode == 1, run.stderr
+        (line,) = [x for x in run.stderr.splitlines() if "thinnest wall is" in x]
+        assert line.startswith("check failed: the thinnest wall is") and "less than 0.8 mm" in line
+        (wall,) = [f for f in json.loads(run.stdout)["print"]["findings"] if f["check"] == "wall"]
+        assert wall["severity"] == "error" and wall["value"] < 0.8
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("option", ["--fit-mm", "--mm-per-unit"])
+@pytest.mark.parametrize("scale", ["1e-30", "1e30", "1e300"])
+def test_an_extreme_scale_is_refused_in_one_line_before_any_work(torus_obj, option, scale):
+    run = cli(torus_obj, "--levels", 1, "--thickness", 0.2, option, scale, "--print-checks")
+    assert run.returncode == 2, run.stderr
+    assert run.stderr.splitlines() == [line for line in run.stderr.splitlines()
+                                       if line.startswith("error:")] and len(
+        run.stderr.splitlines()) == 1
+    assert option in run.stderr and "Traceback" not in run.stderr

@@ -307,3 +307,26 @@ def test_bad_printer_settings_are_refused(bad):
 def test_unknown_pose_is_refused():
     with pytest.raises(ValueError, match="unknown pose"):
         check_print(*cube(), pose="sideways")
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(-300, 300), st.booleans())
+@example(-30.0, False)
+@example(300.0, True)
+def test_every_positive_scale_is_checked_or_refused_as_a_scale(exponent, fit):
+    """mm per unit, or a fit, of 10^exponent: the print checks run (a piece too
+    large for the bed fails its bed check) or refuse the scale, nothing else."""
+    from blender_manifold_addon.core.printer import PRINT_SIZE_MM
+    from blender_manifold_addon.core.printing import ScaleError
+
+    scale = 10.0 ** exponent
+    v, t = box((0, 0, 0), (2, 3, 1))
+    try:
+        _, report = check_print(v, t, mm_per_unit=1.0 if fit else scale,
+                                fit_mm=scale if fit else None)
+    except ScaleError as err:
+        assert "the print checks take" in str(err)
+        assert not PRINT_SIZE_MM[0] <= (scale if fit else 3 * scale) <= PRINT_SIZE_MM[1]
+        return
+    assert max(report.size_mm) == pytest.approx(scale if fit else 3 * scale)
+    assert ("bed" in checks(report)) == (max(report.size_mm) > 250)
