@@ -2,7 +2,10 @@
 the offending indices, so callers (CLI, Blender operators) can both print a
 clear message and select the culprits."""
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 class MeshError(ValueError):
@@ -14,12 +17,12 @@ class MeshError(ValueError):
     #: the objects the mesh was gathered from); None where the message has none
     what = None
 
-    def __init__(self, message, indices=()):
+    def __init__(self, message: str, indices: ArrayLike = ()):
         self.indices = np.asarray(indices, dtype=np.int64)
         super().__init__(message)
 
 
-def listing(indices, limit=8):
+def listing(indices: Sequence | np.ndarray, limit: int = 8) -> str:
     items = [str(tuple(int(v) for v in np.atleast_1d(i))) if np.ndim(i) else str(int(i))
              for i in list(indices)[:limit]]
     more = len(indices) - limit
@@ -30,7 +33,7 @@ class NonFiniteVertexError(MeshError):
     element = "vertex"
     what = "vertex coordinates are not finite (NaN or inf)"
 
-    def __init__(self, vertices):
+    def __init__(self, vertices: ArrayLike):
         super().__init__(f"vertex coordinates are not finite (NaN or inf) at vertices "
                          f"{listing(vertices)}", vertices)
 
@@ -39,7 +42,7 @@ class EmptyMeshError(MeshError):
     """A mesh without faces: nothing to build."""
     element = "face"
 
-    def __init__(self, n_vertices):
+    def __init__(self, n_vertices: int):
         super().__init__(f"no faces ({n_vertices} vertices, 0 faces): nothing to build")
 
 
@@ -52,7 +55,7 @@ class CoordinateRangeError(MeshError):
     element = "vertex"
     what = f"vertex coordinates beyond ±{MAX_COORDINATE:g}"
 
-    def __init__(self, vertices):
+    def __init__(self, vertices: ArrayLike):
         super().__init__(f"vertex coordinates beyond ±{MAX_COORDINATE:g} at vertices "
                          f"{listing(vertices)}", vertices)
 
@@ -61,7 +64,7 @@ class BadFaceIndexError(MeshError):
     element = "face"
     what = "faces refer to vertices that do not exist"
 
-    def __init__(self, faces, vertex_count):
+    def __init__(self, faces: ArrayLike, vertex_count: int):
         super().__init__(f"faces {listing(faces)} refer to vertices outside 0..{vertex_count - 1}",
                          faces)
 
@@ -71,7 +74,7 @@ class DegenerateFaceError(MeshError):
     element = "face"
     what = "faces have fewer than 3 vertices"
 
-    def __init__(self, faces):
+    def __init__(self, faces: ArrayLike):
         super().__init__(f"faces {listing(faces)} have fewer than 3 vertices", faces)
 
 
@@ -79,7 +82,7 @@ class RepeatedVertexError(MeshError):
     element = "face"
     what = "faces use the same vertex more than once"
 
-    def __init__(self, faces):
+    def __init__(self, faces: ArrayLike):
         super().__init__(f"faces {listing(faces)} use the same vertex more than once", faces)
 
 
@@ -87,7 +90,7 @@ class ZeroAreaFaceError(MeshError):
     element = "face"
     what = "faces have zero area"
 
-    def __init__(self, faces):
+    def __init__(self, faces: ArrayLike):
         super().__init__(f"faces {listing(faces)} have zero area", faces)
 
 
@@ -95,7 +98,7 @@ class DuplicateFaceError(MeshError):
     element = "face"
     what = "faces repeat another face on the same vertices"
 
-    def __init__(self, face_pairs):
+    def __init__(self, face_pairs: ArrayLike):
         super().__init__(f"faces repeat another face on the same vertices: "
                          f"(face, duplicate of) {listing(face_pairs)}", face_pairs)
 
@@ -105,7 +108,7 @@ class NonManifoldEdgeError(MeshError):
     element = "edge"
     what = "edges are shared by 3 or more faces"
 
-    def __init__(self, edges, counts):
+    def __init__(self, edges: ArrayLike, counts: ArrayLike):
         self.counts = np.asarray(counts)
         pairs = ", ".join(f"{tuple(int(v) for v in e)} by {int(c)} faces"
                           for e, c in list(zip(edges, counts))[:8])
@@ -119,7 +122,7 @@ class NonManifoldVertexError(MeshError):
     element = "vertex"
     what = "non-manifold (bow-tie) vertices, where separate fans of faces touch"
 
-    def __init__(self, vertices):
+    def __init__(self, vertices: ArrayLike):
         super().__init__(f"non-manifold (bow-tie) vertices, where separate fans of faces "
                          f"touch: {listing(vertices)}", vertices)
 
@@ -127,7 +130,7 @@ class NonManifoldVertexError(MeshError):
 class UnreferencedVertexWarning(UserWarning):
     """Vertices used by no face; they are ignored, which is harmless."""
 
-    def __init__(self, vertices):
+    def __init__(self, vertices: ArrayLike):
         self.indices = np.asarray(vertices, dtype=np.int64)
         super().__init__(f"{len(vertices)} vertices are used by no face and are ignored: "
                          f"{listing(vertices)}")

@@ -18,9 +18,10 @@ import numpy as np
 
 from .errors import NonManifoldVertexError
 from .graph import components
+from .mesh import HalfEdges
 
 
-def corner_links(he):
+def corner_links(he: HalfEdges) -> tuple[np.ndarray, np.ndarray]:
     """Pairs of cover nodes joined across every interior edge, at both of its
     ends."""
     h = np.flatnonzero(he.twin >= 0)
@@ -39,7 +40,7 @@ def corner_links(he):
     return a, b
 
 
-def corner_sides(he):
+def corner_sides(he: HalfEdges) -> np.ndarray:
     """Return ``side`` (+1/-1 per corner). Raises ``NonManifoldVertexError``
     for vertices with more than one fan."""
     n = he.n_halfedges

@@ -42,7 +42,8 @@ def edge_neighbours(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return face[same], face[same + 1]
 
 
-def regions(triangles: np.ndarray, faces: np.ndarray, linked=None) -> tuple[np.ndarray, int]:
+def regions(triangles: np.ndarray, faces: np.ndarray,
+            linked: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, int]:
     """Label ``faces`` (indices into ``triangles``) by the region of them they
     lie in, connected through shared edges and the face pairs ``linked``
     (two arrays): (label per face, number of regions)."""
@@ -58,7 +59,8 @@ def regions(triangles: np.ndarray, faces: np.ndarray, linked=None) -> tuple[np.n
 
 
 def worst_per_region(triangles: np.ndarray, faces: np.ndarray, values: np.ndarray,
-                     linked=None):
+                     linked: tuple[np.ndarray, np.ndarray] | None = None
+                     ) -> list[tuple[np.ndarray, int]]:
     """Per region of ``faces`` (see ``regions``): its faces and the index
     (into ``faces``) of the smallest of ``values``; regions in order of their
     smallest value."""

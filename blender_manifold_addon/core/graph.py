@@ -6,9 +6,10 @@ pointer jumping. Each round is a handful of whole-array operations and the
 number of rounds stays small (logarithmic in practice)."""
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
-def components(n, a, b):
+def components(n: int, a: ArrayLike, b: ArrayLike) -> np.ndarray:
     """Label ``n`` nodes joined by edges ``a[i] -- b[i]``.
 
     Returns an int64 array where each node carries the smallest node index of
@@ -34,7 +35,7 @@ def components(n, a, b):
     return parent
 
 
-def relabel(labels):
+def relabel(labels: ArrayLike) -> tuple[np.ndarray, int]:
     """Map arbitrary labels to 0..k-1 in increasing label order; returns
     (dense labels, k)."""
     uniq, dense = np.unique(labels, return_inverse=True)

@@ -11,6 +11,8 @@ import functools
 import itertools
 import os
 import re
+from collections.abc import Callable
+from typing import BinaryIO
 
 import numpy as np
 
@@ -25,7 +27,7 @@ class MeshFileError(ValueError):
     """A mesh file that cannot be read. ``path`` names the file; ``line`` is the
     1-based physical line for text formats (``None`` when it does not apply)."""
 
-    def __init__(self, path, problem, line=None):
+    def __init__(self, path: str, problem: str, line: int | None = None):
         self.path, self.problem, self.line = path, problem, line
         where = path if line is None else f"{path}, line {line}"
         super().__init__(f"{where}: {problem}")
@@ -59,12 +61,12 @@ def _face_format(size):
     return "f" + " %d" * size + "\n"
 
 
-def write_obj(path, mesh):
+def write_obj(path: str | os.PathLike, mesh: PolyMesh) -> None:
     """Write ``mesh`` as OBJ (see ``obj_writer``)."""
     atomic_write(path, obj_writer(mesh))
 
 
-def obj_writer(mesh):
+def obj_writer(mesh: PolyMesh) -> Callable[[BinaryIO], None]:
     """``write(binary file)`` of ``mesh`` as OBJ: ``v`` lines in ``repr``
     precision, so float64 coordinates read back bit for bit, and 1-based
     ``f`` lines, n-gons kept."""
@@ -96,12 +98,12 @@ def _stl_facets(mesh):
     return corners, normals
 
 
-def write_stl(path, mesh, ascii=False):
+def write_stl(path: str | os.PathLike, mesh: PolyMesh, ascii: bool = False) -> None:
     """Write ``mesh`` as STL (see ``stl_writer``)."""
     atomic_write(path, stl_writer(mesh, ascii))
 
 
-def stl_writer(mesh, ascii=False):
+def stl_writer(mesh: PolyMesh, ascii: bool = False) -> Callable[[BinaryIO], None]:
     """``write(binary file)`` of ``mesh`` as STL, binary unless ``ascii``;
     n-gons are fan-triangulated."""
     corners, normals = _stl_facets(mesh)
@@ -133,7 +135,7 @@ def stl_writer(mesh, ascii=False):
 _ASCII_VERTEX = re.compile(rb"\bvertex\s+(\S+)\s+(\S+)\s+(\S+)")
 
 
-def read_stl(path):
+def read_stl(path: str | os.PathLike) -> PolyMesh:
     """Read binary or ASCII STL into a ``PolyMesh`` of triangles.
 
     Corners with exactly equal coordinates become one vertex, so neighbouring
@@ -194,7 +196,7 @@ _NOT_DIGIT_OR_SPACE = np.ones(256, dtype=bool)
 _NOT_DIGIT_OR_SPACE[[_SPACE, *range(_ZERO, _NINE + 1)]] = False
 
 
-def read_obj(path):
+def read_obj(path: str | os.PathLike) -> PolyMesh:
     """Read the vertices and faces of an OBJ file into one ``PolyMesh``.
 
     Understands ``v x y z [w | r g b]`` and ``f`` with ``v``, ``v/vt``,

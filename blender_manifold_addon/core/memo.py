@@ -18,7 +18,12 @@ A ``Recent`` is a build plan's store and belongs to whoever rebuilds: each
 sculpture in Blender has its own, a one-off build none, so several live
 sculptures never evict each other and nothing outlives its owner."""
 
+from collections.abc import Callable, Sequence
+from typing import Any, TypeVar
+
 import numpy as np
+
+T = TypeVar("T")
 
 
 class Recent:
@@ -31,19 +36,19 @@ class Recent:
         self.max_bytes = max_bytes
         self.entries = []
 
-    def get(self, key):
+    def get(self, key: tuple) -> Any:
         for i, (k, value) in enumerate(self.entries):
             if _same_key(k, key):
                 self.entries.insert(0, self.entries.pop(i))
                 return value
         return None
 
-    def put(self, key, value):
+    def put(self, key: tuple, value: Any) -> None:
         key = tuple(frozen(np.array(k)) if isinstance(k, np.ndarray) else k for k in key)
         self.entries = [(key, value)] + [e for e in self.entries if not _same_key(e[0], key)]
         del self.entries[self.size:]
 
-    def trim(self):
+    def trim(self) -> None:
         """Keep within ``max_bytes``; called after a build, when the derived
         arrays hang on the entries (an entry larger than the bound is dropped
         too: the next build is then a cold one)."""
@@ -54,7 +59,7 @@ class Recent:
         seen = set()
         return sum(nbytes(k, seen) + nbytes(v, seen) for k, v in self.entries)
 
-    def clear(self):
+    def clear(self) -> None:
         self.entries = []
 
 
@@ -65,7 +70,7 @@ def _same_key(a, b):
         for x, y in zip(a, b))
 
 
-def cached(owner, name, inputs, compute):
+def cached(owner: object, name: str, inputs: Sequence[object], compute: Callable[[], T]) -> T:
     """``compute()`` once per ``owner`` (an object with a ``_memo`` slot) and
     ``name`` while the same ``inputs`` objects are passed; the result's
     arrays are frozen."""
@@ -82,7 +87,7 @@ def cached(owner, name, inputs, compute):
     return result
 
 
-def nbytes(value, seen: set) -> int:
+def nbytes(value: object, seen: set) -> int:
     """Bytes of the arrays in ``value`` (as ``frozen`` walks it, plus what
     ``cached`` hung on it), each array counted once across ``seen``."""
     if id(value) in seen:
@@ -100,7 +105,7 @@ def nbytes(value, seen: set) -> int:
     return sum(nbytes(getattr(value, n), seen) for n in names if hasattr(value, n))
 
 
-def frozen(value):
+def frozen(value: T) -> T:
     """``value`` with every array in it (also inside tuples, lists and
     objects' attributes) made read-only."""
     if isinstance(value, np.ndarray):

@@ -10,7 +10,10 @@ half-edge may run the *same* way (``same_dir``), which marks an orientation
 seam as on a Möbius band. That is the normal case here, not an error.
 """
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
 from .errors import NonManifoldEdgeError
 
@@ -30,13 +33,14 @@ class PolyMesh:
 
     __slots__ = ("vertices", "corner_verts", "face_offsets")
 
-    def __init__(self, vertices, corner_verts, face_offsets):
+    def __init__(self, vertices: ArrayLike, corner_verts: ArrayLike, face_offsets: ArrayLike):
         self.vertices = np.ascontiguousarray(vertices, dtype=np.float64).reshape(-1, 3)
         self.corner_verts = _flat(corner_verts)
         self.face_offsets = _flat(face_offsets)
 
     @classmethod
-    def from_faces(cls, vertices, faces):
+    def from_faces(cls, vertices: ArrayLike,
+                   faces: Sequence[Sequence[int]] | np.ndarray) -> "PolyMesh":
         """Build from a list of vertex-index sequences, or an ``(F, k)`` array."""
         if isinstance(faces, np.ndarray) and faces.ndim == 2:
             f, k = faces.shape
@@ -49,43 +53,43 @@ class PolyMesh:
         return cls(vertices, corners, offsets)
 
     @property
-    def n_vertices(self):
+    def n_vertices(self) -> int:
         return len(self.vertices)
 
     @property
-    def n_faces(self):
+    def n_faces(self) -> int:
         return len(self.face_offsets) - 1
 
     @property
-    def n_corners(self):
+    def n_corners(self) -> int:
         return len(self.corner_verts)
 
     @property
-    def face_sizes(self):
+    def face_sizes(self) -> np.ndarray:
         return np.diff(self.face_offsets)
 
     @property
-    def corner_faces(self):
+    def corner_faces(self) -> np.ndarray:
         """Face index of every corner."""
         return np.repeat(np.arange(self.n_faces, dtype=np.int64), self.face_sizes)
 
-    def is_uniform(self, k):
+    def is_uniform(self, k: int) -> bool:
         """True if every face has exactly ``k`` corners."""
         return self.n_corners == k * self.n_faces and bool(np.all(self.face_sizes == k))
 
-    def faces(self):
+    def faces(self) -> list[list[int]]:
         """Faces as a list of lists (for I/O and tests; slow on huge meshes)."""
         if not self.n_faces:
             return []
         return [c.tolist() for c in np.split(self.corner_verts, self.face_offsets[1:-1])]
 
-    def next_corner(self):
+    def next_corner(self) -> np.ndarray:
         """Index of the next corner within its face, for every corner."""
         nxt = np.arange(1, self.n_corners + 1, dtype=np.int64)
         nxt[self.face_offsets[1:] - 1] = self.face_offsets[:-1]
         return nxt
 
-    def triangles(self, dtype=np.int64):
+    def triangles(self, dtype: DTypeLike = np.int64) -> np.ndarray:
         """Fan triangulation ``(T, 3)`` keeping each face's winding, as
         ``dtype`` (which must hold the vertex indices)."""
         if self.is_uniform(3):
@@ -107,13 +111,13 @@ class PolyMesh:
         return np.stack([cv[first], cv[first + step + 1], cv[first + step + 2]],
                         axis=1).astype(dtype, copy=False)
 
-    def quad_columns(self):
+    def quad_columns(self) -> list[np.ndarray]:
         """The four corners of every face of an all-quad mesh, as contiguous
         columns (what ``vector_areas`` gathers along)."""
         q = self.corner_verts.reshape(-1, 4)
         return [np.ascontiguousarray(q[:, j]) for j in range(4)]
 
-    def vector_areas(self, columns=None):
+    def vector_areas(self, columns: list[np.ndarray] | None = None) -> np.ndarray:
         """Vector area of every face: half the sum of corner cross products,
         well defined for non-planar n-gons; a quad fast path since subdivided
         meshes are all quads (``columns``: their ``quad_columns``, where the
@@ -135,7 +139,7 @@ class PolyMesh:
         return 0.5 * np.stack([np.bincount(faces, weights=cross[:, k], minlength=self.n_faces)
                                for k in range(3)], axis=1)
 
-    def reversed_corners(self):
+    def reversed_corners(self) -> np.ndarray:
         """Corner permutation that reverses every face, keeping its first corner."""
         if self.is_uniform(4):
             return (4 * np.arange(self.n_faces, dtype=np.int64)[:, None] + [0, 3, 2, 1]).ravel()
@@ -144,21 +148,21 @@ class PolyMesh:
         size = np.repeat(sizes, sizes)
         return start + (size - (np.arange(self.n_corners, dtype=np.int64) - start)) % size
 
-    def flipped(self, face_mask):
+    def flipped(self, face_mask: ArrayLike) -> "PolyMesh":
         """A copy with the faces in ``face_mask`` wound the other way."""
         face_mask = np.asarray(face_mask, dtype=bool)
         pick = np.where(np.repeat(face_mask, self.face_sizes), self.reversed_corners(),
                         np.arange(self.n_corners, dtype=np.int64))
         return PolyMesh(self.vertices.copy(), self.corner_verts[pick], self.face_offsets.copy())
 
-    def without_unused(self):
+    def without_unused(self) -> "PolyMesh":
         """A copy without vertices that no face uses."""
         used = np.zeros(self.n_vertices, dtype=bool)
         used[self.corner_verts] = True
         new_index = np.cumsum(used) - 1
         return PolyMesh(self.vertices[used], new_index[self.corner_verts], self.face_offsets.copy())
 
-    def copy(self):
+    def copy(self) -> "PolyMesh":
         return PolyMesh(self.vertices.copy(), self.corner_verts.copy(), self.face_offsets.copy())
 
     def __repr__(self):
@@ -176,7 +180,7 @@ class HalfEdges:
                  "same_dir", "edge_verts", "edge_canon", "edge_border", "quads", "_memo")
 
     @classmethod
-    def build(cls, mesh):
+    def build(cls, mesh: PolyMesh) -> "HalfEdges":
         """Derive connectivity from face lists by sorting edge keys once.
 
         Raises ``NonManifoldEdgeError`` for edges with three or more faces."""
@@ -226,21 +230,21 @@ class HalfEdges:
         self.edge_border = self.twin[c] < 0
 
     @property
-    def n_halfedges(self):
+    def n_halfedges(self) -> int:
         return len(self.vert)
 
     @property
-    def n_edges(self):
+    def n_edges(self) -> int:
         return len(self.edge_canon)
 
-    def face_offsets(self):
+    def face_offsets(self) -> np.ndarray:
         """Per-face corner offsets (corners of a face are contiguous)."""
         if self.quads:
             return np.arange(self.n_faces + 1, dtype=np.int64) * 4
         return np.searchsorted(self.face, np.arange(self.n_faces + 1)).astype(np.int64)
 
     @property
-    def dest(self):
+    def dest(self) -> np.ndarray:
         return self.vert[self.next]
 
     def check(self) -> None:

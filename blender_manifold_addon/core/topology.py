@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .graph import components, relabel
+from .mesh import HalfEdges
 
 
 @dataclass
@@ -17,17 +18,17 @@ class Component:
     borders: int
     sides: int
     #: vertex cycle of each border loop
-    border_loops: list = field(default_factory=list)
+    border_loops: list[list[int]] = field(default_factory=list)
 
     @property
-    def euler(self):
+    def euler(self) -> int:
         return self.vertices - self.edges + self.faces
 
     @property
-    def genus(self):
+    def genus(self) -> int:
         return (2 - self.euler - self.borders) // self.sides
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, int]:
         return {"vertices": self.vertices, "edges": self.edges, "faces": self.faces,
                 "euler": self.euler, "borders": self.borders, "sides": self.sides,
                 "genus": self.genus}
@@ -35,13 +36,13 @@ class Component:
 
 @dataclass
 class Topology:
-    components: list
+    components: list[Component]
     #: component index of every face
     face_component: np.ndarray
     #: faces wound against their two-sided component's orientation (see orientation_flips)
     face_flip: np.ndarray
 
-    def summary(self):
+    def summary(self) -> dict:
         """Whole-mesh figures for reports: sums over components, and sides = 1
         as soon as one component is single-sided."""
         cs = self.components
@@ -58,13 +59,13 @@ class Topology:
         }
 
 
-def face_components(he):
+def face_components(he: HalfEdges) -> tuple[np.ndarray, int]:
     """Label faces by connected component (joined across shared edges)."""
     h = np.flatnonzero(he.twin > np.arange(he.n_halfedges))
     return relabel(components(he.n_faces, he.face[h], he.face[he.twin[h]]))
 
 
-def orientation_cover(he):
+def orientation_cover(he: HalfEdges) -> np.ndarray:
     """Components of the orientation double cover of the faces: node ``2f + k``
     is face ``f`` wound as stored (k=0) or reversed (k=1). A component is
     single-sided exactly when both copies of its faces are connected."""
@@ -76,7 +77,7 @@ def orientation_cover(he):
     return components(2 * he.n_faces, a, b)
 
 
-def orientation_flips(he):
+def orientation_flips(he: HalfEdges) -> np.ndarray:
     """Faces to flip so that every two-sided component is consistently wound
     (each keeps the winding of its lowest-numbered face). Single-sided
     components have no such winding and are left alone."""
@@ -91,7 +92,7 @@ def _flips(face_comp, cover):
     return two_sided & (sheet0 != sheet0[ref[face_comp]])
 
 
-def border_loops(he):
+def border_loops(he: HalfEdges) -> list[list[int]]:
     """Vertex cycles of the border loops. Each border vertex of a manifold has
     exactly two border edges, so walking from neighbour to neighbour closes
     every loop."""
@@ -123,7 +124,7 @@ def border_loops(he):
     return loops
 
 
-def classify(he):
+def classify(he: HalfEdges) -> "Topology":
     """Classify every connected component of a validated mesh."""
     face_comp, n_comp = face_components(he)
     cover = orientation_cover(he)

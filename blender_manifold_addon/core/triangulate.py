@@ -25,7 +25,7 @@ class TriangulationError(MeshError):
     what = ("faces cannot be cut into triangles without an edge of three or more: build "
             "with at least one subdivision level")
 
-    def __init__(self, faces):
+    def __init__(self, faces: list[int]):
         super().__init__(f"faces {faces} cannot be cut into triangles without an edge of "
                          f"three or more: build with at least one subdivision level", faces)
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from . import errors
 from .fans import corner_sides
-from .mesh import HalfEdges
+from .mesh import HalfEdges, PolyMesh
 
 
 def _zero_area_faces(mesh):
@@ -56,14 +56,14 @@ def _check_areas(mesh):
         raise errors.ZeroAreaFaceError(bad)
 
 
-def validate_positions(mesh):
+def validate_positions(mesh: PolyMesh) -> None:
     """The checks of ``validate`` that depend on the vertex positions, for a
     mesh whose faces have passed ``validate`` before (same errors, same order)."""
     _check_coordinates(mesh)
     _check_areas(mesh)
 
 
-def validate(mesh):
+def validate(mesh: PolyMesh) -> tuple[HalfEdges, np.ndarray]:
     """Raise the matching ``MeshError`` subclass for the first kind of defect
     found; warn about unreferenced vertices. Returns ``(halfedges, sides)`` so
     callers do not rebuild the connectivity."""
