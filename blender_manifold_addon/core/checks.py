@@ -13,7 +13,7 @@ that fall together as float32, and the self-intersection test), which touch
 only arrays and so may run on another thread; ``finish`` merges their
 ``Verdict`` into the report."""
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -22,8 +22,11 @@ from . import memo
 from .errors import listing
 from .graph import relabel
 from .intersect import corner_coordinates, self_intersections, triangle_normals
+from .mesh import HalfEdges, PolyMesh
 from .referee import UNCHECKED, in_process
-from .thicken import patches
+from .subdivide import Level
+from .thicken import Solid, patches
+from .topology import Topology
 
 
 @dataclass
@@ -35,7 +38,7 @@ class Report:
     area: float
     bbox: list
     genus: int
-    expected_genus: object
+    expected_genus: int | None
     shells: list
     folds: dict
     self_intersections: dict
@@ -45,7 +48,7 @@ class Report:
     #: the slow checks have not reported yet (``valid`` is then False)
     pending: bool = False
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         return {"valid": self.valid, "pending": self.pending, "problems": self.problems,
                 "manifold": self.manifold,
                 "volume": self.volume, "area": self.area, "bbox": self.bbox,
@@ -71,14 +74,14 @@ class Wording:
     def volume(self, value: float) -> str:
         return f"{value:.6g}"
 
-    def vertex(self, surface, vertex: int) -> str:
+    def vertex(self, surface: Level, vertex: int) -> str:
         return f"subdivided-surface vertex {vertex}"
 
-    def faces(self, surface, faces: np.ndarray) -> str:
+    def faces(self, surface: Level, faces: np.ndarray) -> str:
         return f"subdivided-surface faces {listing(np.unique(faces))}"
 
 
-def manifold_status(vertices, triangles, plan=None,
+def manifold_status(vertices: np.ndarray, triangles: np.ndarray, plan: object | None = None,
                     shell: Callable[[], np.ndarray] | None = None,
                     ask: Callable[[np.ndarray, np.ndarray], str] = in_process) -> str:
     """manifold3d's verdict on the triangles as a closed solid. On finite
@@ -107,7 +110,8 @@ def manifold_status(vertices, triangles, plan=None,
                                                          verdict)[0]
 
 
-def shell_pieces(n_vertices: int, triangles: np.ndarray, shell: np.ndarray | None = None):
+def shell_pieces(n_vertices: int, triangles: np.ndarray, shell: np.ndarray | None = None
+                 ) -> Iterable[tuple[np.ndarray | slice, np.ndarray]]:
     """(vertices, triangles renumbered into them) of each shell in turn, or
     (all vertices as a slice, the triangles) when a vertex lies on triangles
     of two shells (or ``shell`` is None). Shells that share no vertex share
@@ -139,7 +143,7 @@ def _renumbered(tri, used):
     return vertices, number[tri]
 
 
-def watertight_problem(mesh) -> str | None:
+def watertight_problem(mesh: PolyMesh) -> str | None:
     """Why the faces of ``mesh`` do not close up into consistently oriented
     shells, or None: the proof is that every directed edge (a, b) occurs
     once and its opposite (b, a) occurs too, so each edge has exactly two
@@ -167,7 +171,8 @@ def watertight_problem(mesh) -> str | None:
 FACE_BLOCK = 16384
 
 
-def face_products(mesh, triangles, block: int | None = None):
+def face_products(mesh: PolyMesh, triangles: np.ndarray, block: int | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """Per face of ``mesh``, summed over its fan ``triangles`` (in face
     order): twice its vector area (3, F), six times the signed volume it
     spans with the origin, and twice its area; and how many triangles have
@@ -196,7 +201,7 @@ def face_products(mesh, triangles, block: int | None = None):
     return vector, six, area, flat
 
 
-def folded_faces(solid, surface_area, face_area2):
+def folded_faces(solid: Solid, surface_area: np.ndarray, face_area2: np.ndarray) -> np.ndarray:
     """Surface faces whose offset copy turned over: its normal (from the
     solid faces' doubled vector areas ``face_area2``, (3, F)) no longer
     points the way of the surface face it was offset from."""
@@ -207,7 +212,7 @@ def folded_faces(solid, surface_area, face_area2):
     return np.unique(solid.source_face[sheet_faces[dot <= 0]])
 
 
-def curvature_radius(positions, he, normals):
+def curvature_radius(positions: np.ndarray, he: HalfEdges, normals: np.ndarray) -> np.ndarray:
     """Per vertex, the smallest radius of curvature along its edges, estimated
     from the turn of the (sign-free) vertex normal over the edge length."""
     a, b = he.edge_verts[:, 0], he.edge_verts[:, 1]
@@ -222,7 +227,8 @@ def curvature_radius(positions, he, normals):
         return 1.0 / k_v
 
 
-def fold_report(solid, positions, he, surface_area, face_area2):
+def fold_report(solid: Solid, positions: np.ndarray, he: HalfEdges, surface_area: np.ndarray,
+                face_area2: np.ndarray) -> tuple[dict, np.ndarray]:
     """The JSON of the fold check, and every folded surface face."""
     faces = folded_faces(solid, surface_area, face_area2)
     out = {"count": int(len(faces)), "faces": faces[:100].tolist()}
@@ -239,7 +245,7 @@ def fold_report(solid, positions, he, surface_area, face_area2):
     return out, faces
 
 
-def wall_report(solid, he, surface_area, sides):
+def wall_report(solid: Solid, he: HalfEdges, surface_area: np.ndarray, sides: np.ndarray) -> dict:
     """Thinnest wall: the distance between a vertex's two offset points,
     measured along each of its faces' normals."""
     a = surface_area
@@ -258,7 +264,7 @@ def wall_report(solid, he, surface_area, sides):
     return {"value": float(wall[i]), "vertex": int(he.vert[i]), "target": float(solid.thickness)}
 
 
-def expected_shells(topology):
+def expected_shells(topology: Topology) -> list[tuple[int, int]]:
     """Per surface component: (number of shells, genus of each shell). A
     component with a border or a single side thickens to one shell of genus
     1 - χ; a closed two-sided one to an outer and an inner shell of its genus."""
@@ -266,7 +272,7 @@ def expected_shells(topology):
             for c in topology.components]
 
 
-def nesting_problem(volumes, say=Wording()):
+def nesting_problem(volumes: np.ndarray, say: Wording = Wording()) -> str | None:
     """Why the shells of one surface component, of these signed volumes, are
     not one wall, or None: the larger shell must enclose positive volume and
     the inner one of a closed two-sided surface, the cavity, negative. A wall
@@ -286,7 +292,7 @@ def nesting_problem(volumes, say=Wording()):
 FLOAT32_STEP = 1e-3
 
 
-def float32_problem(points, thickness, say=Wording()):
+def float32_problem(points: np.ndarray, thickness: float, say: Wording = Wording()) -> str | None:
     """Why float32 cannot hold a wall of ``thickness`` among ``points``, or
     None: its step at the largest coordinate must be under ``FLOAT32_STEP``
     of the wall, or the written file is not the solid checked."""
@@ -299,7 +305,8 @@ def float32_problem(points, thickness, say=Wording()):
             f"{say.length(thickness)}: move the model nearer the origin")
 
 
-def wall_size_problem(positions, thickness, say=Wording()):
+def wall_size_problem(positions: np.ndarray, thickness: float,
+                      say: Wording = Wording()) -> str | None:
     """Why a wall of ``thickness`` cannot be built around the surface at
     ``positions``, or None: one at least as thick as the model is wide has
     offsets that swallow the model's own shape (its points collapse and
@@ -316,7 +323,7 @@ def wall_size_problem(positions, thickness, say=Wording()):
 _MIX = np.array([0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB], dtype=np.uint64)
 
 
-def coinciding_points_problem(points):
+def coinciding_points_problem(points: np.ndarray) -> str | None:
     """Why the solid's points, as float32 writes them, are not the solid
     checked, or None: two distinct points that round to the same float32
     point are one point in an STL, which has no indices, so the faces the
@@ -344,7 +351,8 @@ def coinciding_points_problem(points):
             f"model too small for it")
 
 
-def shell_labels(solid, surface, topology, expected):
+def shell_labels(solid: Solid, surface: Level, topology: Topology,
+                 expected: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
     """Shell of every solid face, as the construction made them: one per
     surface component, two (outer and inner) for a closed two-sided one.
     Returns (label per face, surface component per shell). The genus and
@@ -361,7 +369,7 @@ def shell_labels(solid, surface, topology, expected):
     return label, comp_of_shell
 
 
-def shell_genera(mesh, label, n):
+def shell_genera(mesh: PolyMesh, label: np.ndarray, n: int) -> np.ndarray:
     """Genus of each closed shell from its Euler characteristic; in a closed
     surface every edge has two corners, so E = corners / 2."""
     corner_label = np.repeat(label, mesh.face_sizes)
@@ -373,7 +381,9 @@ def shell_genera(mesh, label, n):
     return (2 - (v - e2 / 2 + f)) / 2
 
 
-def shell_structure(solid, surface, topology, expected):
+def shell_structure(solid: Solid, surface: Level, topology: Topology,
+                    expected: list[tuple[int, int]]
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``shell_labels`` and the genus of each shell."""
     label, comp_of_shell = shell_labels(solid, surface, topology, expected)
     return label, comp_of_shell, shell_genera(solid.mesh, label, len(comp_of_shell))
@@ -384,7 +394,7 @@ def shell_structure(solid, surface, topology, expected):
 PATCH_STEPS = 3
 
 
-def patch_block(surface, levels):
+def patch_block(surface: Level, levels: int) -> int:
     """Surface faces per patch: 4^j for the faces of the level j steps back,
     which must be quads (so not the control mesh's unless all of them are)."""
     quads = np.all(np.bincount(surface.control_face) == 4 ** levels)
@@ -414,9 +424,9 @@ class SlowChecks:
     thread while the next build goes on. numpy lets other threads run
     between and within its steps; manifold3d holds the GIL while it works,
     so a worker passes ``referee.ask`` to have a helper process run it."""
-    solid: object
-    surface: object
-    he: object
+    solid: Solid
+    surface: Level
+    he: HalfEdges
     sides: np.ndarray
     triangles: np.ndarray
     #: the shell of each face of the solid (``shell_labels``)
@@ -473,8 +483,9 @@ def finish(report: Report, verdict: Verdict) -> Report:
                        [report.bad_surface_faces, verdict.bad_surface_faces])))
 
 
-def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
-                 min_wall=MIN_WALL, progress=None,
+def quick_checks(solid: Solid, surface: Level, topology: Topology, *,
+                 levels: int | None = None, intersections: bool = True,
+                 min_wall: float = MIN_WALL, progress: Callable[[str, float], None] | None = None,
                  say: Wording = Wording()) -> tuple[Report, SlowChecks]:
     """The checks that take milliseconds on a warm build plan, as a ``Report``
     marked pending, and the ``SlowChecks`` still to run (arguments as
@@ -553,8 +564,10 @@ def quick_checks(solid, surface, topology, *, levels=None, intersections=True,
                               say)
 
 
-def check_solid(solid, surface, topology, *, levels=None, intersections=True,
-                min_wall=MIN_WALL, progress=None, say: Wording = Wording()) -> Report:
+def check_solid(solid: Solid, surface: Level, topology: Topology, *,
+                levels: int | None = None, intersections: bool = True,
+                min_wall: float = MIN_WALL, progress: Callable[[str, float], None] | None = None,
+                say: Wording = Wording()) -> Report:
     """Run every print check on ``solid``, built from the ``surface`` (a
     ``subdivide.Level``) of the control mesh whose classification is
     ``topology``, subdivided ``levels`` times. Knowing ``levels`` lets the

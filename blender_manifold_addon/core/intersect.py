@@ -37,6 +37,7 @@ plane and are skipped; validation rejects them on input (``ZeroAreaFaceError``).
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import BadFaceIndexError, NonFiniteVertexError
 
@@ -56,8 +57,10 @@ _NOISE = 64 * np.finfo(float).eps
 _AXIS_CELLS = 1 << 20
 
 
-def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, patches=None,
-                       corners=None, normals=None):
+def self_intersections(vertices: ArrayLike, triangles: ArrayLike, *, max_pairs: int | None = None,
+                       rel_tol: float = REL_TOL, patches: "Patches | None" = None,
+                       corners: list[list[np.ndarray]] | None = None,
+                       normals: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Pairs of triangles that intersect.
 
     ``vertices`` (V, 3) float, ``triangles`` (T, 3) int. Returns a sorted
@@ -108,13 +111,15 @@ def self_intersections(vertices, triangles, *, max_pairs=None, rel_tol=REL_TOL, 
     return pairs if max_pairs is None else pairs[:max_pairs]
 
 
-def has_self_intersections(vertices, triangles, *, rel_tol=REL_TOL):
+def has_self_intersections(vertices: ArrayLike, triangles: ArrayLike, *,
+                           rel_tol: float = REL_TOL) -> bool:
     """True if any pair of triangles intersects (see ``self_intersections``);
     stops at the first chunk of candidates with a hit."""
     return len(self_intersections(vertices, triangles, max_pairs=1, rel_tol=rel_tol)) > 0
 
 
-def corner_coordinates(vertices, triangles, columns=None):
+def corner_coordinates(vertices: np.ndarray, triangles: np.ndarray,
+                       columns: list[np.ndarray] | None = None) -> list[list[np.ndarray]]:
     """The triangles' corners as contiguous arrays ``p[corner][axis]`` (T,):
     per-coordinate work on them is several times faster than on (T, 3, 3).
     ``columns``: the vertices' coordinates as three arrays, where the caller
@@ -191,7 +196,7 @@ class _Grid:
         return (cells[0] * n + cells[1]) * n + cells[2]
 
 
-def box_pairs(lo, hi, size):
+def box_pairs(lo: np.ndarray, hi: np.ndarray, size: float) -> np.ndarray:
     """Pairs ``(i, j)``, ``i < j``, of boxes (3, M) whose closed boxes overlap
     (or miss by no more than the float32 rounding of their corners)."""
     if lo.shape[1] < 2:
@@ -253,7 +258,7 @@ class _Geometry(_Grid):
         self.plane[3] = _dot(self.plane, self.corners[:3])
 
 
-def triangle_normals(p):
+def triangle_normals(p: list[list[np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
     """Normals (3, T), twice the area long, and twice the areas (T,) of
     triangles with corners ``p[corner][axis]``."""
     n = _cross([p[1][k] - p[0][k] for k in range(3)], [p[2][k] - p[0][k] for k in range(3)])
@@ -660,7 +665,7 @@ class Patches:
     edge_twin: np.ndarray
     edge_verts: np.ndarray
     #: ``region_boundaries`` of the above, where already at hand
-    boundary: tuple = None
+    boundary: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
 
 def _ranks(count):
@@ -689,7 +694,8 @@ def _region_table(region, member, n_patches, keep=None):
     return table
 
 
-def region_boundaries(patches, n_patches):
+def region_boundaries(patches: Patches, n_patches: int
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The edges of each region's boundary — member edges whose twin is no
     member of the region — in the order of their regions: the number of
     edges of each region, and the start and end vertex of each edge."""

@@ -37,7 +37,8 @@ def _overhanging(down_dot: np.ndarray, heights: np.ndarray, triangles: np.ndarra
 
 
 def support_areas(vertices: np.ndarray, triangles: np.ndarray, downs: np.ndarray,
-                  settings: PrinterSettings, frames=None) -> np.ndarray:
+                  settings: PrinterSettings,
+                  frames: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Projected overhang area for each unit direction in ``downs`` (k, 3)
     taken as the direction to the bed."""
     normals, areas = face_frames(vertices, triangles) if frames is None else frames
@@ -70,7 +71,7 @@ class Overhang:
 
 
 def overhang(posed: np.ndarray, triangles: np.ndarray, settings: PrinterSettings,
-             frames=None) -> Overhang:
+             frames: tuple[np.ndarray, np.ndarray] | None = None) -> Overhang:
     """The overhang map of ``posed`` (millimetres, bed at the lowest z)."""
     normals, areas = face_frames(posed, triangles) if frames is None else frames
     dot = -normals[:, 2]

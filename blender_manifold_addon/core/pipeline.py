@@ -5,36 +5,38 @@ fraction in [0, 1]; the CLI prints it, Blender shows it in the status bar."""
 
 import time
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import budget, memo
-from .checks import MIN_WALL, SlowChecks, Wording, finish, quick_checks
+from .checks import MIN_WALL, Report, SlowChecks, Wording, finish, quick_checks
 from .errors import MAX_COORDINATE, UnreferencedVertexWarning
-from .mesh import PolyMesh
-from .subdivide import subdivide
-from .thicken import thicken
-from .topology import classify
+from .mesh import HalfEdges, PolyMesh
+from .subdivide import Level, subdivide
+from .thicken import Solid, thicken
+from .topology import Topology, classify
 from .triangulate import fans_turned
 from .validate import validate, validate_positions
 
 
 @dataclass
 class Build:
-    topology: object
+    topology: Topology
     #: the last subdivision level (positions, connectivity, corner sides)
-    surface: object
-    solid: object = None
-    report: object = None
+    surface: Level
+    solid: Solid | None = None
+    report: Report | None = None
     timings: dict = field(default_factory=dict)
     #: the checks still to run when the build deferred them (``checks.finish``
     #: merges their verdict into ``report``)
     pending: SlowChecks | None = None
     #: the control mesh's half-edges (what ``seam.winding`` works on)
-    control: object = None
+    control: HalfEdges | None = None
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         """The JSON the CLI prints: control-mesh topology at the top level, then
         the subdivided surface, then the solid and its checks."""
         out = dict(self.topology.summary())
@@ -55,16 +57,16 @@ class Build:
 @dataclass
 class Connectivity:
     """What a control mesh's faces alone decide (see ``memo``)."""
-    he: object
+    he: HalfEdges
     sides: np.ndarray
-    topology: object
+    topology: Topology
     #: vertices no face uses (warned about, and dropped), and the corners
     #: renumbered without them
     unused: np.ndarray
     corner_verts: np.ndarray
 
 
-def connectivity(mesh, plan: memo.Recent):
+def connectivity(mesh: PolyMesh, plan: memo.Recent) -> tuple[PolyMesh, Connectivity]:
     """Validate ``mesh`` and return it without unused vertices, with its
     ``Connectivity``. Faces that ``plan`` holds from a recent build are not
     analysed again: only the checks that depend on the positions run."""
@@ -91,7 +93,7 @@ def connectivity(mesh, plan: memo.Recent):
     return mesh, known
 
 
-def crease_sharpness(he, edges, sharpness):
+def crease_sharpness(he: HalfEdges, edges: ArrayLike, sharpness: ArrayLike) -> np.ndarray:
     """Per-edge sharpness array from vertex pairs ``edges`` (k, 2)."""
     edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
     n = np.int64(he.n_vertices)
@@ -117,10 +119,13 @@ def thickness_problem(thickness: float) -> str | None:
     return None
 
 
-def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *, even=True,
-          keep_corners=False, creases=None, check=True, intersections=True,
+def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *,
+          even: bool = True, keep_corners: bool = False,
+          creases: tuple[ArrayLike, ArrayLike] | None = None, check: bool = True,
+          intersections: bool = True,
           min_wall: float = MIN_WALL, memory: int | None = None, plan: memo.Recent | None = None,
-          defer_checks: bool = False, progress=None, say: Wording = Wording()) -> Build:
+          defer_checks: bool = False, progress: Callable[[str, float], None] | None = None,
+          say: Wording = Wording()) -> Build:
     """Run the pipeline on a ``PolyMesh``. ``thickness=None`` stops after
     subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``; a wall
     under ``min_wall`` times ``thickness`` fails the checks. A build that

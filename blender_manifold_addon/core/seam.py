@@ -20,7 +20,7 @@ import heapq
 
 import numpy as np
 
-from .mesh import HalfEdges
+from .mesh import HalfEdges, PolyMesh
 from .topology import face_components
 
 #: edge keys of ``winding``: edges between two preferred faces are taken
@@ -146,7 +146,7 @@ def chains(edges: np.ndarray) -> list[np.ndarray]:
     return paths
 
 
-def solid_seam_edges(mesh, sheet: np.ndarray) -> np.ndarray:
+def solid_seam_edges(mesh: PolyMesh, sheet: np.ndarray) -> np.ndarray:
     """Vertex pairs (k, 2) of a solid's edges where faces of the two sheets
     meet (``sheet`` per face as ``labels.sheet_labels``: 1 or 2, 0 on rims)."""
     corners = mesh.corner_verts

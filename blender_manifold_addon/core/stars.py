@@ -8,24 +8,27 @@ width four; the others go in tables by width, each padded to at most twice
 its rows' corners (one vertex of a thousand corners among ones of six would
 otherwise pad every row to a thousand)."""
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
+
+from .mesh import HalfEdges
 
 
 @dataclass
 class Star:
     """The corners around some vertices, one row each: ``vertices`` (their
     indices, or a slice for all) and ``corner`` (n, width), padded with -1."""
-    vertices: object
+    vertices: np.ndarray | slice
     corner: np.ndarray
 
-    def of(self, values: np.ndarray, fill) -> np.ndarray:
+    def of(self, values: np.ndarray, fill: float) -> np.ndarray:
         """``values`` (one per corner) along the rows; ``fill`` in the padding."""
         return np.where(self.corner >= 0, np.take(values, self.corner), fill)
 
 
-def stars(he) -> list[Star]:
+def stars(he: HalfEdges) -> list[Star]:
     """The ``Star`` tables of every vertex of ``he``. Not cached: callers
     keep what they derive from them (faces, neighbours) in the build plan."""
     order = np.argsort(he.vert, kind="stable")
@@ -52,7 +55,8 @@ def stars(he) -> list[Star]:
 BLOCK = 16384
 
 
-def row_blocks(vertices, *tables: np.ndarray, size: int | None = None):
+def row_blocks(vertices: np.ndarray | slice, *tables: np.ndarray, size: int | None = None
+               ) -> Iterator[tuple[np.ndarray | slice, ...]]:
     """(their vertices, their rows of each table) for blocks of ``size`` rows
     (default ``BLOCK``) of a star's ``tables`` (``Star.vertices`` says whose
     rows they are)."""

@@ -16,9 +16,11 @@ Vertex numbering matches Blender's: vertex points, then edge points, then
 face points.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import memo
 from .mesh import HalfEdges, PolyMesh
@@ -36,7 +38,7 @@ class Level:
     sides: np.ndarray
     control_face: np.ndarray
 
-    def mesh(self):
+    def mesh(self) -> PolyMesh:
         return PolyMesh(self.positions, self.he.vert, self.he.face_offsets())
 
 
@@ -66,7 +68,7 @@ class _Stencil:
     indices of those not on a border) and the faces either side of them,
     and each vertex's valence."""
     ends: tuple
-    inner: object
+    inner: np.ndarray | slice
     faces: tuple
     valence: np.ndarray
 
@@ -235,7 +237,7 @@ def _refine_sides(he, sides):
     return out.ravel()
 
 
-def refine(level, keep_corners=False):
+def refine(level: Level, keep_corners: bool = False) -> Level:
     """One Catmull-Clark step."""
     p, he, sharp = level.positions, level.he, level.sharpness
     # written in place into the child's positions: vertex points, edge points, face points
@@ -255,7 +257,9 @@ def refine(level, keep_corners=False):
     return Level(points, child, child_sharp, sides, control_face)
 
 
-def subdivide(mesh, he, sides, levels, *, creases=None, keep_corners=False, progress=None):
+def subdivide(mesh: PolyMesh, he: HalfEdges, sides: ArrayLike, levels: int, *,
+              creases: ArrayLike | None = None, keep_corners: bool = False,
+              progress: Callable[[str, float], None] | None = None) -> Level:
     """Subdivide ``levels`` times. ``creases`` maps edge index -> sharpness
     (array of length ``he.n_edges``; >= 1 fully sharp for one level, larger
     values stay sharp for more levels). Returns the last ``Level``."""

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import memo
 from .intersect import Patches, region_boundaries
-from .mesh import PolyMesh
+from .mesh import HalfEdges, PolyMesh
 from .stars import row_blocks, row_sums, stars
 
 
@@ -34,7 +34,8 @@ class Solid:
     thickness: float
 
 
-def thicken(positions, he, sides, thickness, *, even=True, max_stretch=3.0):
+def thicken(positions: np.ndarray, he: HalfEdges, sides: np.ndarray, thickness: float, *,
+            even: bool = True, max_stretch: float = 3.0) -> Solid:
     """Build the closed solid of wall thickness ``thickness`` around the
     surface given by ``positions``, connectivity ``he`` and corner ``sides``.
 
@@ -124,7 +125,7 @@ class SolidFaces:
     surface_offsets: np.ndarray
 
 
-def solid_faces(he, sides):
+def solid_faces(he: HalfEdges, sides: np.ndarray) -> "SolidFaces":
     """``SolidFaces`` of the surface ``he`` with corner ``sides``, once per
     connectivity (see ``memo``)."""
     return memo.cached(he, "solid faces", (sides,), lambda: _solid_faces(he, sides))
@@ -149,7 +150,7 @@ def _solid_faces(he, sides):
     return SolidFaces(corners, face_offsets, source, sheet, offsets)
 
 
-def patches(solid, he, sides, block):
+def patches(solid: Solid, he: HalfEdges, sides: np.ndarray, block: int) -> Patches:
     """The solid's triangles grouped for the self-intersection check
     (``intersect.Patches``). On each sheet a run of ``block`` surface faces
     is a patch, as are the rim quads along it; a region is a corner's star
