@@ -16,14 +16,19 @@ anchored there, so the sheet follows when the script's caller (or ``batch
 """
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import bpy
 import numpy as np
+from numpy.typing import ArrayLike
 from mathutils import Euler, Matrix
 
 from .assembly import moves as plans
 from .assembly import surgery
+from .assembly.connection import Connection
+from .assembly.explore import Variant
+from .assembly.preview import Change
 from .generators import KINDS, sweep
 from .model import features, sculpture, sweep_curve
 from .services import connect, moves
@@ -32,7 +37,7 @@ from .services import connect, moves
 @dataclass(frozen=True)
 class PortVertex:
     """Vertex ``slot`` (0-based, wrapping) of a feature's port."""
-    obj: object
+    obj: bpy.types.Object
     port: str
     slot: int
 
@@ -40,8 +45,9 @@ class PortVertex:
 class Sculpt:
     """One sculpture collection being modelled."""
 
-    def __init__(self, name, *, levels=3, thickness_mm=2.0, mm_per_unit=25.0,
-                 symmetry="NONE", order=1, weld_features=False):
+    def __init__(self, name: str, *, levels: int = 3, thickness_mm: float = 2.0,
+                 mm_per_unit: float = 25.0, symmetry: str = "NONE", order: int = 1,
+                 weld_features: bool = False):
         self.collection = sculpture.new(name)
         s = sculpture.settings(self.collection)
         s.levels, s.thickness_mm, s.mm_per_unit = levels, thickness_mm, mm_per_unit
@@ -49,14 +55,16 @@ class Sculpt:
         s.live = False
 
     @classmethod
-    def of(cls, collection):
+    def of(cls, collection: bpy.types.Collection) -> "Sculpt":
         """Go on modelling a sculpture that exists (an example's, say)."""
         self = cls.__new__(cls)
         self.collection = collection
         return self
 
-    def feature(self, kind, *, name=None, location=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0),
-                matrix=None, **params):
+    def feature(self, kind: str, *, name: str | None = None,
+                location: Sequence[float] = (0.0, 0.0, 0.0),
+                rotation: Sequence[float] = (0.0, 0.0, 0.0), matrix: ArrayLike | None = None,
+                **params: float) -> bpy.types.Object:
         """A feature of ``kind`` (its name in ``generators.KINDS``); parameters
         not given keep their defaults, values outside a range are clamped.
         ``matrix`` (4×4, or 3×3 for a pure rotation about ``location``) wins
@@ -81,8 +89,9 @@ class Sculpt:
             obj.rotation_euler = Euler([math.radians(a) for a in rotation], "XYZ")
         return obj
 
-    def sweep(self, curve_points, *, cyclic=False, tilt=None, radius=None, profile="ribbon",
-              **options):
+    def sweep(self, curve_points: ArrayLike, *, cyclic: bool = False,
+              tilt: ArrayLike | None = None, radius: ArrayLike | None = None,
+              profile: str = "ribbon", **options: object) -> bpy.types.Object:
         """A sweep along a poly curve through ``curve_points`` ((n, 3), in the
         sweep's own space), closed if ``cyclic``, with the curve's ``tilt``
         (radians) and ``radius`` at each point; ``profile`` "ribbon" or
@@ -101,35 +110,37 @@ class Sculpt:
             raise ValueError("; ".join(found))
         return obj
 
-    def update(self):
+    def update(self) -> None:
         """Let Blender evaluate moved or changed features before reading ports."""
         bpy.context.view_layer.update()
 
-    def port_length(self, obj, port):
+    def port_length(self, obj: bpy.types.Object, port: str) -> int:
         """How many vertices the port has now."""
         self.update()
         return len(connect.port_loop(obj, connect.port_number(obj, port),
                                      bpy.context.evaluated_depsgraph_get()))
 
-    def port_points(self, obj, port):
+    def port_points(self, obj: bpy.types.Object, port: str) -> np.ndarray:
         """World positions of a port's vertices, in port order."""
         self.update()
         return connect.port_loop(obj, connect.port_number(obj, port),
                                  bpy.context.evaluated_depsgraph_get())
 
-    def port_direction(self, obj, port):
+    def port_direction(self, obj: bpy.types.Object, port: str) -> np.ndarray:
         """The unit way out of the feature through a port (its loop's normal)."""
         self.update()
         return connect.port_end(obj, connect.port_number(obj, port),
                                 bpy.context.evaluated_depsgraph_get())[1]
 
-    def band(self, obj_a, port_a, obj_b, port_b, **options):
+    def band(self, obj_a: bpy.types.Object, port_a: str, obj_b: bpy.types.Object, port_b: str,
+             **options: object) -> np.ndarray:
         """A band of faces from one port to another (see ``connect.add_band``:
         ``twist``, ``reverse``, ``arc_a``/``arc_b``, ``rows``)."""
         self.update()
         return connect.add_band(self.collection, obj_a, port_a, obj_b, port_b, **options)
 
-    def tube(self, obj_a, port_a, obj_b, port_b, **options):
+    def tube(self, obj_a: bpy.types.Object, port_a: str, obj_b: bpy.types.Object, port_b: str,
+             **options: object) -> np.ndarray:
         """A curved tube between two ports of equal length, leaving and entering
         each along its way out of its feature (see ``connect.add_tube``:
         ``out_a``/``out_b``, ``rows``, ``row_length``)."""
@@ -137,10 +148,11 @@ class Sculpt:
         return connect.add_tube(self.collection, obj_a, port_a, obj_b, port_b, **options)
 
     @staticmethod
-    def on_port(obj, port, slot):
+    def on_port(obj: bpy.types.Object, port: str, slot: int) -> PortVertex:
         return PortVertex(obj, port, slot)
 
-    def patch(self, points, faces):
+    def patch(self, points: Sequence[Sequence[float] | PortVertex],
+              faces: Sequence[Sequence[int]]) -> np.ndarray:
         """Connecting faces over ``points``: each a world position (a free
         vertex) or a ``PortVertex`` (anchored). ``faces`` index ``points``.
         Returns the connector indices of the points."""
@@ -167,7 +179,7 @@ class Sculpt:
                                     (anchors[:, 0].astype(np.int64), anchors[:, 1].astype(np.int64),
                                      anchors[:, 2]))
 
-    def facet(self, points):
+    def facet(self, points: Sequence[Sequence[float] | PortVertex]) -> np.ndarray:
         """One n-sided connecting face."""
         return self.patch(points, [list(range(len(points)))])
 
@@ -184,7 +196,8 @@ class Sculpt:
         connect.cut_connector(self.collection, cut)
         return change
 
-    def add_handle(self, faces_a, faces_b, side_a=1, side_b=1, rows=None):
+    def add_handle(self, faces_a: Sequence[int], faces_b: Sequence[int], side_a: int = 1,
+                   side_b: int = 1, rows: int | None = None) -> Change:
         """A tube from the patch of connector faces ``faces_a`` to ``faces_b``,
         leaving each along its normal on side +1 or -1: from the same side a
         handle, from opposite sides Dyck's loop (``assembly.surgery.handle``)."""
@@ -193,16 +206,18 @@ class Sculpt:
         return self._surgery(lambda mesh, anchored: surgery.handle(
             mesh, [*faces_a, *faces_b], side_a, side_b, rows, anchored))
 
-    def punch_hole(self, faces, width=0.3):
+    def punch_hole(self, faces: Sequence[int], width: float = 0.3) -> Change:
         """Open the patch of connector ``faces`` into a new rim with a strip of quads."""
         return self._surgery(lambda mesh, anchored: surgery.hole(mesh, faces, width, anchored))
 
-    def grow_funnel(self, faces, side=1, length=1.0, flare=0.5):
+    def grow_funnel(self, faces: Sequence[int], side: int = 1, length: float = 1.0,
+                    flare: float = 0.5) -> Change:
         """Grow the patch of connector ``faces`` into a funnel ending in a rim."""
         return self._surgery(lambda mesh, anchored: surgery.funnel(mesh, faces, side, length,
                                                                    flare, anchored))
 
-    def grow_bulb(self, faces, side=1, length=1.0, radius=1.5):
+    def grow_bulb(self, faces: Sequence[int], side: int = 1, length: float = 1.0,
+                  radius: float = 1.5) -> Change:
         """Grow the patch of connector ``faces`` into a closed bulb."""
         return self._surgery(lambda mesh, anchored: surgery.bulb(mesh, faces, side, length,
                                                                  radius, anchored))
@@ -211,7 +226,7 @@ class Sculpt:
     # Each makes its change and returns what it did to the topology
     # (``assembly.preview.Change``), known before it was made.
 
-    def connections(self):
+    def connections(self) -> list[Connection]:
         """The recorded bands and tubes (``assembly.connection.Connection``)."""
         return moves.scene_of(self.collection).connections
 
@@ -221,37 +236,38 @@ class Sculpt:
         moves.apply(self.collection, edit)
         return change
 
-    def flip_end(self, obj, port, target=None):
+    def flip_end(self, obj: bpy.types.Object, port: str, target: str | None = None) -> Change:
         """Re-route the band or tube end at ``obj``'s ``port`` to the port
         ``target`` on the other side of its sheet (the nearest by default)."""
         cid, which = moves.connection_at(self.collection, obj, port)
         return self._move(lambda scene: plans.flip_end(scene, cid, which, target))
 
-    def swap_rim_for_moebius(self, rim, **shape):
+    def swap_rim_for_moebius(self, rim: bpy.types.Object, **shape: float) -> Change:
         """A Möbius rim instead of ``rim``, the wall hung from it; ``shape``
         is ``assembly.moves.RimShape``'s (size, stretch, undulation, lift,
         bridge, rows, notch_depth)."""
         uid = rim[sculpture.UID_PROPERTY]
         return self._move(lambda scene: plans.swap_rim(scene, uid, plans.RimShape(**shape)))
 
-    def insert_dyck_disk(self, obj, port, scale=1.0, name="Dyck Disk"):
+    def insert_dyck_disk(self, obj: bpy.types.Object, port: str, scale: float = 1.0,
+                         name: str = "Dyck Disk") -> Change:
         """A Dyck disk (named ``name``) into the middle of the tube that ends at
         ``obj``'s ``port``."""
         cid, _ = moves.connection_at(self.collection, obj, port)
         return self._move(lambda scene: plans.insert_dyck_disk(scene, cid, scale, name))
 
-    def single_sided_moves(self, view=None):
+    def single_sided_moves(self, view: ArrayLike | None = None) -> list[plans.Candidate]:
         """The moves that would make the sculpture single-sided
         (``assembly.moves.Candidate``), furthest back along ``view`` first."""
         self.update()
         return plans.single_sided_moves(moves.scene_of(self.collection), view)
 
-    def explore(self):
+    def explore(self) -> tuple[list[Variant], dict[tuple, list[int]]]:
         """(variants, groups) of the connections' choices (``assembly.explore``)."""
         self.update()
         _, found, groups = moves.explore(self.collection)
         return found, groups
 
-    def apply_variant(self, number):
+    def apply_variant(self, number: int) -> Change:
         self.update()
         return moves.apply_variant(self.collection, number)

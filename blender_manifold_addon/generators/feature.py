@@ -15,14 +15,16 @@ evaluation (``nodes.py``) run the same formulas and the same welding rule
 vertex. This module must not import bpy.
 """
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import reduce
+from typing import Any
 
 import numpy as np
 
 from ..core.mesh import PolyMesh
 from ..core.weld import merge_targets
-from .expr import NumpyMath
+from .expr import MathBase, NumpyMath
 
 #: relative distance (to the feature's size) under which weld borders merge
 WELD_TOLERANCE = 1e-5
@@ -89,9 +91,9 @@ class Port:
 @dataclass
 class Patch:
     #: (nu, nv) from the parameters (numbers, or node values in Blender)
-    counts: object
+    counts: Callable[[dict], tuple[Any, Any]]
     #: position(m, u, v, p) -> (x, y, z)
-    position: object
+    position: Callable[[MathBase, Any, Any, dict], tuple[Any, Any, Any]]
     weld: tuple = ()
 
 
@@ -104,7 +106,7 @@ class Kind:
     patches: list
     ports: tuple = ()
     #: size(m, p): a length of the order of the whole feature; weld tolerance is relative to it
-    size: object = None
+    size: Callable[[MathBase, dict], Any] | None = None
     #: wall of the feature's printable test piece, as a fraction of its size
     test_wall: float = 1 / 20
     #: what the classifier must say about the evaluated mesh: borders, sides, euler
@@ -112,12 +114,12 @@ class Kind:
     icon: str = "MESH_CYLINDER"
     #: check(values) -> why a feature with these values cannot be built, in
     #: words (empty when it can), for kinds whose ranges alone do not keep it valid
-    check: object = None
+    check: Callable[[dict], Iterable[str]] | None = None
     #: evaluate(values) -> FeatureMesh, for a kind made otherwise than of
     #: patches (the sweep, from its path); then topology_of(values) is what
     #: the classifier must say of it, in place of ``topology``
-    evaluate: object = None
-    topology_of: object = None
+    evaluate: "Callable[[dict], FeatureMesh] | None" = None
+    topology_of: Callable[[dict], dict] | None = None
 
     def expected_topology(self, values):
         return self.topology_of(values) if self.topology_of is not None else self.topology

@@ -22,8 +22,11 @@ With ``periodic`` the a direction wraps around (a tube of blocks): block
 edge ``columns`` is edge 0 one period on, and runs may cross the seam.
 """
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
+from .expr import MathBase
 from .feature import Patch, Side
 
 ALL_SIDES = ("u0", "u1", "v0", "v1")
@@ -38,11 +41,11 @@ class HoledSheet:
     #: (column, row) blocks left open
     holes: frozenset
     #: column_edges(m, p) -> columns + 1 increasing values of a
-    column_edges: object
+    column_edges: Callable[[MathBase, dict], Sequence]
     #: row_edges(m, p) -> rows + 1 increasing values of b
-    row_edges: object
+    row_edges: Callable[[MathBase, dict], Sequence]
     #: point(m, a, b, p) -> (x, y, z)
-    point: object
+    point: Callable[[MathBase, Any, Any, dict], tuple[Any, Any, Any]]
     #: the parameter giving the quads along a block side
     count: str = "segments"
     periodic: bool = False

@@ -29,7 +29,7 @@ from ..core import budget, labels, memo
 from ..core.checks import MIN_WALL, finish
 from ..core.errors import MeshError
 from ..core.mesh import PolyMesh
-from ..core.pipeline import build as core_build
+from ..core.pipeline import Build, build as core_build
 from .print_settings import PrintSettings
 
 CONNECTOR_PROPERTY = "bma_connector"
@@ -353,9 +353,9 @@ class Outcome:
     seconds: float
     #: of a build that deferred its slow checks: the core's build, with the
     #: checks still to run (``pending``), for ``finish_checks``
-    deferred: object = None
+    deferred: Build | None = None
     #: where its checks' messages point (``check_wording``), for ``finish_checks``
-    wording: object = None
+    wording: ObjectWording | None = None
 
 
 def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MIN_WALL,
