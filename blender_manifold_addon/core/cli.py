@@ -13,15 +13,19 @@ import sys
 import threading
 import time
 import warnings
+from collections.abc import Iterator, Sequence
 
 from pathlib import Path
+
+import numpy as np
 
 from . import outputs, printing
 from .checks import MIN_WALL
 from .errors import MeshError
 from .findings import ERROR
 from .io import MeshFileError, obj_writer, read_obj, stl_writer
-from .pipeline import build, thickness_problem
+from .mesh import PolyMesh
+from .pipeline import Build, build, thickness_problem
 from .pose import MODES
 from .printer import scale_problem
 from .threemf import write_3mf
@@ -29,7 +33,7 @@ from .threemf import write_3mf
 DEFAULT_THICKNESS = 2.0
 
 
-def add_build_options(p):
+def add_build_options(p: argparse.ArgumentParser) -> None:
     """Options shared with the Blender batch entry."""
     p.add_argument("--levels", type=int, default=3, help="Catmull-Clark levels (default 3)")
     p.add_argument("--thickness", type=float,
@@ -68,17 +72,17 @@ def add_build_options(p):
                    help="write the solid, posed on the bed, as 3MF in millimetres")
 
 
-def memory_limit(args) -> float | None:
+def memory_limit(args: argparse.Namespace) -> float | None:
     """The bytes ``--max-memory`` allows (infinite for ``inf`` or more GB than
     a float holds as bytes), or None for the memory available."""
     return None if args.max_memory is None else args.max_memory * 1e9
 
 
-def wants_print_checks(args):
+def wants_print_checks(args: argparse.Namespace) -> bool:
     return bool(args.print_checks or args.pose or args.fit_mm or args.three_mf)
 
 
-def parser():
+def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m blender_manifold_addon.core",
         description="Classify a 2-manifold control mesh (OBJ), subdivide it with Catmull-Clark "
@@ -96,17 +100,17 @@ class StderrProgress:
     def __init__(self):
         self.start = time.perf_counter()
 
-    def __call__(self, stage, fraction):
+    def __call__(self, stage: str, fraction: float) -> None:
         print(f"[{100 * fraction:3.0f}%] {stage} ({time.perf_counter() - self.start:.2f} s)",
               file=sys.stderr, flush=True)
 
 
-def fail(message):
+def fail(message: str) -> int:
     print(f"error: {message}", file=sys.stderr)
     return 2
 
 
-def check_options(args):
+def check_options(args: argparse.Namespace) -> str | None:
     """An error message for bad build options or output paths, or None."""
     if args.levels is not None and args.levels < 0:
         return f"--levels must be 0 or more, got {args.levels}"
@@ -133,7 +137,7 @@ def check_options(args):
     return None
 
 
-def output_paths(args):
+def output_paths(args: argparse.Namespace) -> list[str]:
     """The files the options ask for (``--blend``, ``--png`` and
     ``--skeleton-png`` in the batch)."""
     return [p for p in (args.stl, args.obj, args.three_mf, getattr(args, "blend", None),
@@ -149,7 +153,7 @@ def _terminate(signum, frame):
 
 
 @contextlib.contextmanager
-def interrupts_as_errors():
+def interrupts_as_errors() -> Iterator[None]:
     """SIGTERM raises ``Terminated`` while this runs (where a handler can be
     set: in the main thread)."""
     main_thread = threading.current_thread() is threading.main_thread()
@@ -161,14 +165,14 @@ def interrupts_as_errors():
             signal.signal(signal.SIGTERM, previous)
 
 
-def interrupted(err):
+def interrupted(err: KeyboardInterrupt) -> int:
     """Report an interrupt in one line; the exit status of the signal."""
     sig = signal.SIGTERM if isinstance(err, Terminated) else signal.SIGINT
     print(f"error: interrupted by {sig.name}", file=sys.stderr)
     return 128 + sig
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         with interrupts_as_errors():
@@ -193,7 +197,8 @@ def _main(args):
     return run_build(mesh, args, thickness, source=args.input)
 
 
-def run_build(mesh, args, thickness, source):
+def run_build(mesh: PolyMesh, args: argparse.Namespace, thickness: float | None,
+              source: str) -> int:
     """Build ``mesh`` as the options say, write the outputs, print the report;
     returns the exit status. ``source`` names the input in error messages."""
     progress = None if args.quiet else StderrProgress()
@@ -245,7 +250,8 @@ def run_build(mesh, args, thickness, source):
     return 0 if ok or args.allow_invalid else 1
 
 
-def print_checks(result, args):
+def print_checks(result: Build, args: argparse.Namespace
+                 ) -> tuple[np.ndarray, printing.PrintReport]:
     """(posed vertices in mm, ``printing.PrintReport``) of the built solid."""
     solid = result.solid.mesh
     return printing.check_print(solid.vertices, solid.triangles(),

@@ -34,7 +34,8 @@ def cones(normals: np.ndarray, group: np.ndarray, k: int) -> tuple[np.ndarray, n
     return mean, spread
 
 
-def may_face(mean_a, spread_a, mean_b, spread_b) -> np.ndarray:
+def may_face(mean_a: np.ndarray, spread_a: np.ndarray, mean_b: np.ndarray,
+             spread_b: np.ndarray) -> np.ndarray:
     """Whether some direction within ``spread_a`` of ``mean_a`` and some within
     ``spread_b`` of ``mean_b`` point against each other (dot product < 0)."""
     return np.einsum("ij,ij->i", mean_a, mean_b) < np.sin(np.minimum(spread_a + spread_b,

@@ -30,8 +30,10 @@ import subprocess
 import sys
 import threading
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: the status when manifold3d is not installed
 UNCHECKED = "unchecked"
@@ -53,7 +55,7 @@ def _triangles(triangles, writable=False):
     return tri.view(np.uint32) if same else tri.astype(np.uint32)
 
 
-def in_process(vertices, triangles) -> str:
+def in_process(vertices: ArrayLike, triangles: ArrayLike) -> str:
     """manifold3d's status of the triangles (T, 3) on the vertices (V, 3) as
     one solid (``NoError`` when it takes them), asked in this process."""
     try:
@@ -111,7 +113,7 @@ def _read_frame(stream, frame):
     return fields[1:]
 
 
-def serve(inp=None, out=None):
+def serve(inp: BinaryIO | None = None, out: BinaryIO | None = None) -> None:
     """The helper's loop: one solid in, its status out, until the asking
     process closes the pipe. Answers go to what stdout is at the start;
     anything printed later goes to stderr."""
@@ -144,7 +146,7 @@ class Helper:
     question unanswered after ``timeout(triangles)`` seconds ends the helper
     (a stopped process, a stuck library): the answer then comes from here."""
 
-    def __init__(self, seconds=10.0, seconds_per_triangle=20e-6):
+    def __init__(self, seconds: float = 10.0, seconds_per_triangle: float = 20e-6):
         self.lock = threading.Lock()
         self.process = None
         #: why the helper cannot be used (then ``ask`` answers here), or None
@@ -158,7 +160,7 @@ class Helper:
         takes about 2 µs a triangle here; ten times that, and a start)."""
         return self.seconds + self.seconds_per_triangle * n_triangles
 
-    def start(self):
+    def start(self) -> None:
         package = Path(__file__).resolve().parents[1]
         paths = [str(package.parent)] + [p for p in sys.path if p]
         flags = getattr(subprocess, "CREATE_NO_WINDOW", 0)  # no console on Windows
@@ -166,7 +168,7 @@ class Helper:
             [sys.executable, "-c", _CHILD, json.dumps(paths), f"{package.name}.core.referee"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, creationflags=flags)
 
-    def ask(self, vertices, triangles) -> str:
+    def ask(self, vertices: ArrayLike, triangles: ArrayLike) -> str:
         with self.lock:
             # a helper that breaks is started again once; one that breaks as
             # soon as started will not work here
@@ -228,7 +230,7 @@ class Helper:
             running = self.process is not None and self.process.poll() is None
             return self.process.pid if running else None
 
-    def close(self):
+    def close(self) -> None:
         """End the helper process, if one runs; the next ``ask`` starts one."""
         with self.lock:
             self._stop()
@@ -253,13 +255,13 @@ _helper = Helper()
 atexit.register(_helper.close)
 
 
-def ask(vertices, triangles) -> str:
+def ask(vertices: ArrayLike, triangles: ArrayLike) -> str:
     """manifold3d's status of the triangles as ``in_process`` gives it,
     asked of the helper process (see the module's docstring)."""
     return _helper.ask(vertices, triangles)
 
 
-def close():
+def close() -> None:
     """End the helper process, if one runs (the next ``ask`` starts one)."""
     _helper.close()
 

@@ -13,7 +13,8 @@ from .hull import hull_2d
 from .printer import PrinterSettings
 
 
-def mass_properties(vertices: np.ndarray, triangles: np.ndarray):
+def mass_properties(vertices: np.ndarray, triangles: np.ndarray
+                    ) -> tuple[float, np.ndarray, np.ndarray]:
     """Volume, centre of mass (3,) and covariance (3, 3) of the solid bounded
     by outward-oriented ``triangles``."""
     origin = vertices.mean(axis=0)
