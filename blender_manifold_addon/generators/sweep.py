@@ -99,7 +99,7 @@ class Path:
 
 #: the path of a new sweep: a rising arc a little over half round the z axis
 DEFAULT_POINTS = tuple((1.5 * math.cos(a), 1.5 * math.sin(a), 0.25 * a)
-                       for a in np.linspace(-0.55 * math.pi, 0.55 * math.pi, 7))
+                       for a in np.linspace(-0.55 * math.pi, 0.55 * math.pi, 25))
 
 
 def default_path():
@@ -435,7 +435,7 @@ KIND = Kind(
               description="Tube: height over width (1 a circle)"),
         Param("squareness", 0.0, 0.0, 0.95, "FACTOR",
               description="Tube: 0 an ellipse, towards 1 a rounded rectangle"),
-        Param("twist", 0.0, -8.0 * math.pi, 8.0 * math.pi, "ANGLE",
+        Param("twist", math.pi, -8.0 * math.pi, 8.0 * math.pi, "ANGLE",
               description="Turn of the cross-section about the path from start to end; on a "
                           "closed path an odd number of half-turns makes a ribbon a Möbius band"),
         Param("roll", 0.0, -math.pi, math.pi, "ANGLE",

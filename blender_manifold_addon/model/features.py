@@ -63,9 +63,15 @@ def create(kind, values, *, location=(0.0, 0.0, 0.0), collection=None):
     if rim_curve.has_curve(kind):
         rim_curve.link(obj, get_params(obj), input_paths(obj), collection)
     if sweep_curve.has_curve(kind):
-        sweep_curve.link(obj, mod, node_inputs.identifiers(mod.node_group)[
-            sweep_curve.CURVE_INPUT], collection)
+        link_sweep_curve(obj, collection)
     return obj
+
+
+def link_sweep_curve(obj, collection=None):
+    """The sweep's curve object (made again if it was deleted), its Curve input set to it."""
+    mod = modifier(obj)
+    identifier = node_inputs.identifiers(mod.node_group)[sweep_curve.CURVE_INPUT]
+    return sweep_curve.link(obj, mod, identifier, collection)
 
 
 def errors(obj):

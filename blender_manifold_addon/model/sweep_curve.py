@@ -5,7 +5,8 @@ sweep follows live, as the group reads the object itself. Only its first
 spline counts.
 
 The sweep holds the curve's data in a custom property, so the curve object
-can be found (and the data kept) as the rim's is. The curve is locked to the
+can be found (and the data kept) as the rim's is: after the curve object is
+deleted, Edit Curve gives the data a new one. The curve is locked to the
 sweep (its points are in the sweep's own space); one moved anyway is still
 read where it is, relative to the sweep.
 """
@@ -52,22 +53,29 @@ def write(data, points, cyclic=False, tilt=None, radius=None):
     data.update_tag()
 
 
-def link(obj, mod, identifier, collection=None, path=None):
-    """Give the sweep a curve object through ``path`` (a ``sweep.Path``; the
-    default arc if None) as its child, and point the group's Curve input
-    (``identifier`` on modifier ``mod``) at it."""
-    data = bpy.data.curves.new(f"{obj.name} Path", "CURVE")
-    data.dimensions = "3D"
-    path = path or sweep.default_path()
-    write(data, path.points, path.cyclic, path.tilt, path.radius)
-    obj[CURVE_PROPERTY] = data
-    curve = bpy.data.objects.new(data.name, data)
-    (collection or obj.users_collection[0]).objects.link(curve)
-    curve.parent = obj
-    for lock in LOCKS:
-        setattr(curve, lock, (True, True, True))
-    curve.show_in_front = True
+def link(obj, mod, identifier, collection=None):
+    """Give the sweep a curve object as its child, through the default arc
+    (or the data of a deleted one, which the sweep keeps), and point the
+    group's Curve input (``identifier`` on modifier ``mod``) at it."""
+    data = curve_data(obj)
+    if data is None:
+        data = bpy.data.curves.new(f"{obj.name} Path", "CURVE")
+        data.dimensions = "3D"
+        path = sweep.default_path()
+        write(data, path.points, path.cyclic, path.tilt, path.radius)
+        obj[CURVE_PROPERTY] = data
+    curve = curve_object(obj)
+    if curve is None:
+        curve = bpy.data.objects.new(data.name, data)
+        (collection or obj.users_collection[0]).objects.link(curve)
+        curve.parent = obj
+        for lock in LOCKS:
+            setattr(curve, lock, (True, True, True))
+        curve.show_in_front = True
     node_inputs.write(mod, identifier, curve)
+    # the modifier's new object input needs the depsgraph's relations rebuilt,
+    # which setting the group again asks for
+    mod.node_group = mod.node_group
     return curve
 
 

@@ -1,11 +1,11 @@
 """Add → Manifold Feature → <kind>: one operator per feature kind, so each
 kind's parameters show in the redo panel, as Blender's own primitives do; and
 the operators on a rim's curve (``rim_curve``): edit it, snap it onto the rim,
-free the control points from it."""
+free the control points from it; and Edit Sweep Curve (``sweep_curve``)."""
 
 import bpy
 
-from ..model import features, rim_curve
+from ..model import features, rim_curve, sweep_curve
 from ..generators import KINDS
 from .modes import to_object_mode
 
@@ -149,5 +149,40 @@ class OBJECT_OT_manifold_free_rim_curve(RimCurveOperator, bpy.types.Operator):
         return {"FINISHED"}
 
 
-classes = (*OPERATORS, VIEW3D_MT_manifold_add, OBJECT_OT_manifold_edit_rim_curve,
+def curve_sweep(context):
+    """The sweep the active object is, or whose curve it is (None otherwise)."""
+    obj = context.active_object
+    if sweep_curve.has_curve(features.kind_of(obj)):
+        return obj
+    if obj is not None and obj.type == "CURVE" and sweep_curve.has_curve(
+            features.kind_of(obj.parent)) and sweep_curve.curve_data(obj.parent) == obj.data:
+        return obj.parent
+    return None
+
+
+class OBJECT_OT_manifold_edit_sweep_curve(bpy.types.Operator):
+    bl_idname = "object.manifold_edit_sweep_curve"
+    bl_label = "Edit Sweep Curve"
+    bl_description = ("Edit the sweep's curve in Edit Mode with Blender's curve tools; the "
+                      "sweep follows it (a sweep whose curve object was deleted gets it back)")
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        if curve_sweep(context) is None:
+            cls.poll_message_set("Select a sweep, or its curve")
+            return False
+        return True
+
+    def execute(self, context):
+        obj = curve_sweep(context)
+        to_object_mode(context)
+        curve = features.link_sweep_curve(obj, context.collection)
+        select_only(context, curve)
+        bpy.ops.object.mode_set(mode="EDIT")
+        return {"FINISHED"}
+
+
+classes = (*OPERATORS, VIEW3D_MT_manifold_add, OBJECT_OT_manifold_edit_sweep_curve,
+           OBJECT_OT_manifold_edit_rim_curve,
            OBJECT_OT_manifold_snap_rim_curve, OBJECT_OT_manifold_free_rim_curve)

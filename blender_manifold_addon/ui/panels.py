@@ -13,10 +13,10 @@ import textwrap
 import bpy
 
 from ..services import display, live, print_checks
-from ..model import features, print_settings, rim_curve, sculpture
+from ..model import features, print_settings, rim_curve, sculpture, sweep_curve
 from ..bl import node_inputs, units
 from ..generators import KINDS
-from ..operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim
+from ..operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim, curve_sweep
 from ..operators import printable
 from ..operators.export import OPERATORS as EXPORT_OPERATORS
 from ..operators.sculpt import active_sculpture
@@ -165,6 +165,13 @@ def _draw_rim_curve(layout, obj):
         layout.operator("object.manifold_snap_rim_curve", icon="SNAP_ON")
 
 
+def _draw_sweep_curve(layout, obj):
+    """The sweep's curve: edit it, and what keeps the sweep from following it."""
+    layout.operator("object.manifold_edit_sweep_curve", text="Edit Curve", icon="EDITMODE_HLT")
+    for text in features.problems(obj):
+        _message(layout, text.removeprefix(f"{obj.name}: "), "ERROR")
+
+
 class SidebarPanel:
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
@@ -187,8 +194,8 @@ class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
         grid = layout.grid_flow(columns=2, even_columns=True, align=True)
         for kind, op in zip(KINDS.values(), ADD_OPERATORS):
             grid.operator(op.bl_idname, text=kind.label, icon=kind.icon)
-        # a rim's curve, active or in Edit Mode, shows its rim
-        obj = curve_rim(context) or context.active_object
+        # a rim's or sweep's curve, active or in Edit Mode, shows its feature
+        obj = curve_rim(context) or curve_sweep(context) or context.active_object
         kind = features.kind_of(obj)
         if kind is None:
             layout.label(text="Select a feature to edit it", icon="INFO")
@@ -197,6 +204,8 @@ class VIEW3D_PT_manifold_features(SidebarPanel, bpy.types.Panel):
         box.label(text=obj.name, icon=kind.icon)
         if rim_curve.has_curve(kind):
             _draw_rim_curve(box, obj)
+        if sweep_curve.has_curve(kind):
+            _draw_sweep_curve(box, obj)
         col = box.column()
         col.use_property_split = True
         col.use_property_decorate = False

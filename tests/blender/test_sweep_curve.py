@@ -150,3 +150,71 @@ def test_a_curve_it_cannot_follow_is_an_error_naming_the_sweep(m):
     bpy.data.objects.remove(m.sweep_curve.curve_object(obj))
     (error,) = m.features.errors(obj)
     assert "no curve" in error
+
+
+def test_edit_curve_brings_a_deleted_curve_back_and_the_panel_shows_the_sweep(m):
+    from test_ui_live_export import draw, operators, texts
+    panel = load("ui.panels").VIEW3D_PT_manifold_features
+    obj = make(m)
+    before = m.blender_mesh.evaluated_feature(obj).mesh.vertices.copy()
+    bpy.data.objects.remove(m.sweep_curve.curve_object(obj))
+    bpy.context.view_layer.update()
+    for other in bpy.context.view_layer.objects:
+        other.select_set(False)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    log = draw(panel)
+    assert "object.manifold_edit_sweep_curve" in operators(log)
+    assert any("no curve" in t for t in texts(log))
+    assert bpy.ops.object.manifold_edit_sweep_curve() == {"FINISHED"}
+    curve = bpy.context.active_object
+    assert curve.mode == "EDIT" and curve is m.sweep_curve.curve_object(obj)
+    assert curve.parent is obj
+    # the curve, active in Edit Mode, shows its sweep
+    log = draw(panel)
+    assert obj.name in texts(log) and not any("no curve" in t for t in texts(log))
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert np.allclose(m.blender_mesh.evaluated_feature(obj).mesh.vertices, before, atol=1e-6)
+
+
+def test_undo_takes_back_an_added_sweep_and_its_curve(m):
+    window = bpy.context.window_manager.windows[0]
+    bpy.ops.ed.undo_push(message="Start")
+    assert bpy.ops.object.manifold_add_sweep(segments=12) == {"FINISHED"}
+    bpy.ops.ed.undo_push(message="Add Sweep")
+    obj = bpy.context.active_object
+    curve_name = m.sweep_curve.curve_object(obj).name
+    with bpy.context.temp_override(window=window, screen=window.screen):
+        assert bpy.ops.ed.undo() == {"FINISHED"}
+    assert "Sweep" not in bpy.data.objects and curve_name not in bpy.data.objects
+    with bpy.context.temp_override(window=window, screen=window.screen):
+        assert bpy.ops.ed.redo() == {"FINISHED"}
+    obj = bpy.data.objects["Sweep"]
+    assert m.sweep_curve.curve_object(obj).name == curve_name
+    assert m.features.errors(obj) == []
+
+
+def test_a_sweep_in_a_sculpture_builds_and_says_single_sided(m):
+    """New Sculpture takes the sweep's curve along; a Möbius sweep builds into a
+    valid solid whose control mesh is single-sided; a sweep too wide for its
+    curve stops the build with the error."""
+    sculpture = load("model.sculpture")
+    obj = make(m, segments=24, segments_across=3, twist=math.pi)
+    m.sweep_curve.write(m.sweep_curve.curve_data(obj), loop_points(24), True)
+    for other in bpy.context.view_layer.objects:
+        other.select_set(False)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.object.manifold_sculpture_new(name="Loop") == {"FINISHED"}
+    coll = bpy.data.collections["Loop"]
+    assert m.sweep_curve.curve_object(obj).users_collection == (coll,)
+    s = sculpture.settings(coll)
+    s.levels = 1
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}
+    import json
+    report = json.loads(s.last_report)
+    assert (report["borders"], report["sides"], report["euler"]) == (1, 1, 0)
+    assert report["solid"]["valid"]
+    m.features.set_params(obj, {"width": 3.0, "width_end": 3.0})
+    with pytest.raises(RuntimeError, match="too wide for the bend"):
+        bpy.ops.object.manifold_build()

@@ -348,6 +348,7 @@ def test_each_example_menu_entry_tells_its_own_example(mods):
     ("object.manifold_select_problem", "Select an object of a sculpture"),
     ("export_mesh.manifold_stl", "Select an object of a sculpture"),
     ("object.manifold_edit_rim_curve", "Select a rim or twisted rim"),
+    ("object.manifold_edit_sweep_curve", "Select a sweep, or its curve"),
 ])
 def test_a_disabled_operator_says_why(mods, operator, reason):
     category, name = operator.split(".")
