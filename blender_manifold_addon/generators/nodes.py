@@ -11,6 +11,7 @@ from functools import reduce
 
 import bpy
 
+from . import group_library
 from .expr import MathBase
 from .feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, port_fields, side_mask
 
@@ -313,8 +314,10 @@ def weld(m, geometry, distance):
 
 
 def group_for(kind):
-    """The kind's node group in this file, built (or rebuilt if stale) on demand."""
+    """The kind's node group in this file; else appended from the groups built
+    before (``group_library``), or built (or rebuilt if stale) and kept there."""
     for tree in bpy.data.node_groups:
         if tree.get(TAG) == kind.name and tree.get("bma_version") == GROUP_VERSION:
             return tree
-    return build_group(kind)
+    return group_library.appended(kind, TAG, GROUP_VERSION) or \
+        group_library.keep(build_group(kind), kind)

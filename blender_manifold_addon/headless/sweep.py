@@ -3,7 +3,8 @@ cluster, then compared in a table and a contact sheet.
 
     python -m blender_manifold_addon.sweep SCULPTURE [--jitter SEEDS]
         [--set FEATURE.PARAM=START:STOP:COUNT | FEATURE.PARAM=VALUE ...]
-        [--levels N] [--thickness MM] [--jitter-amount A] [--print-checks] [--png]
+        [--levels N] [--thickness MM] [--jitter-amount A] [--print-checks] [--pose MODE]
+        [--png]
         [--out DIR] [--rank METRIC[:desc]] [--scheduler tcp://HOST:PORT] [--workers N]
 
 A variant is one seed of ``--jitter`` (``1-200``, ``3,5,9-12``) and one value
@@ -52,6 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.outputs import atomic_write
+from ..core.pose import MODES
 
 #: the package's name as Python imports it (``blender_manifold_addon``, or
 #: ``bl_ext.….blender_manifold_addon`` in Blender)
@@ -89,6 +91,9 @@ def parser():
     p.add_argument("--thickness", type=float, metavar="MM", help="the printed wall")
     p.add_argument("--print-checks", action="store_true",
                    help="run the print checks on every variant (support, gaps, bores)")
+    p.add_argument("--pose", choices=MODES,
+                   help="how each variant lies on the bed for its print checks, as the batch's "
+                        "(implies --print-checks)")
     p.add_argument("--png", action="store_true",
                    help="render every variant and make a contact sheet of them")
     p.add_argument("--out", metavar="DIR", help="the results folder (default sweep-SCULPTURE)")
@@ -158,6 +163,8 @@ def options(args):
         out += ["--jitter-amount", number(args.jitter_amount)]
     if args.print_checks:
         out.append("--print-checks")
+    if args.pose:
+        out += ["--pose", args.pose]
     return out
 
 
