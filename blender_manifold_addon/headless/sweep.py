@@ -1,13 +1,13 @@
 """Sweeps: many variants of one sculpture, each built by the batch, on a Dask
 cluster, then compared in a table and a contact sheet.
 
-    python -m blender_manifold_addon.sweep SCULPTURE [--jitter SEEDS]
+    python -m blender_manifold_addon.sweep SCULPTURE [--jitter SEEDS] [--variants KS]
         [--set FEATURE.PARAM=START:STOP:COUNT | FEATURE.PARAM=VALUE ...]
         [--levels N] [--thickness MM] [--jitter-amount A] [--print-checks] [--pose MODE]
-        [--png]
-        [--out DIR] [--rank METRIC[:desc]] [--scheduler tcp://HOST:PORT] [--workers N]
+        [--png] [--out DIR] [--rank METRIC[:desc]] [--scheduler tcp://HOST:PORT] [--workers N]
 
-A variant is one seed of ``--jitter`` (``1-200``, ``3,5,9-12``) and one value
+A variant is one seed of ``--jitter`` (``1-200``, ``3,5,9-12``), one entry of
+``--variants`` (the batch's ``--explore`` list: ``--variant K``) and one value
 of every grid (``--set`` with START:STOP:COUNT: COUNT values evenly from START
 to STOP; several grids multiply). Each variant is built by the batch itself,
 ``python -m blender_manifold_addon.batch SCULPTURE --set … --jitter … --json
@@ -36,6 +36,7 @@ installed in its Python, and ``--out`` on a file system all of them share).
 """
 
 import argparse
+import contextlib
 import csv
 import hashlib
 import io
@@ -83,6 +84,9 @@ def parser():
     p.add_argument("--jitter", metavar="SEEDS",
                    help="one variant per seed: whole numbers and ranges, e.g. 1-200 or 3,5,9-12")
     p.add_argument("--jitter-amount", type=float, metavar="A", help="as the batch's")
+    p.add_argument("--variants", metavar="KS",
+                   help="one variant per entry of the batch's --explore list (its --variant K): "
+                        "whole numbers and ranges, e.g. 0-7")
     p.add_argument("--set", action="append", default=[],
                    metavar="FEATURE.PARAM=START:STOP:COUNT",
                    help="a grid of COUNT values from START to STOP (grids multiply), or one "
@@ -109,19 +113,21 @@ def parser():
 
 # ------------------------------------------------------------------ the plan
 
-def seeds(text):
-    """``1-200`` or ``3,5,9-12`` as a list of seeds."""
+def seeds(text, option="--jitter"):
+    """``1-200`` or ``3,5,9-12`` as a list of whole numbers from 0 up."""
     out = []
     for part in text.split(","):
         lo, dash, hi = part.strip().partition("-")
         try:
             lo, hi = int(lo), int(hi if dash else lo)
         except ValueError:
-            raise BadInput(f"--jitter {text}: expected seeds such as 1-200 or 3,5,9-12") from None
+            raise BadInput(f"{option} {text}: expected whole numbers and ranges such as 1-200 "
+                           f"or 3,5,9-12") from None
         if lo < 0 or hi < lo:
-            raise BadInput(f"--jitter {text}: {part.strip()} is not a range of seeds from 0 up")
+            raise BadInput(f"{option} {text}: {part.strip()} is not a range of whole numbers "
+                           f"from 0 up")
         if hi - lo >= MAX_VARIANTS:
-            raise BadInput(f"--jitter {text}: more than {MAX_VARIANTS:,} seeds")
+            raise BadInput(f"{option} {text}: more than {MAX_VARIANTS:,}")
         out += range(lo, hi + 1)
     return list(dict.fromkeys(out))
 
@@ -173,25 +179,29 @@ def plan(args):
     the batch's arguments (without its outputs)."""
     grids = [grid_values(item) for item in args.set]
     seed_list = seeds(args.jitter) if args.jitter is not None else [None]
-    total = len(seed_list) * int(np.prod([len(v) for _, v in grids]))
+    topologies = seeds(args.variants, "--variants") if args.variants is not None else [None]
+    total = len(seed_list) * len(topologies) * int(np.prod([len(v) for _, v in grids]))
     if total > MAX_VARIANTS:
         raise BadInput(f"{total:,} variants: more than {MAX_VARIANTS:,}")
     shared = options(args)
     out = []
-    for values in itertools.product(*(v for _, v in grids)):
-        for seed in seed_list:
-            params = {t: v for (t, _), v in zip(grids, values)}
-            argv = [args.sculpture, *(a for t, v in params.items() for a in ("--set", f"{t}={v}"))]
-            if seed is not None:
-                argv += ["--jitter", str(seed)]
-                params["jitter"] = seed
-            argv += shared
-            digest = hashlib.sha1(json.dumps(argv).encode()).hexdigest()[:12]
-            varying = {k: v for k, v in params.items()
-                       if k == "jitter" or len(dict(grids)[k]) > 1}
-            out.append({"name": f"v-{digest}", "parameters": params, "argv": argv,
-                        "label": ", ".join(f"{k} {v}" if k == "jitter" else f"{k}={v}"
-                                           for k, v in varying.items()) or args.sculpture})
+    for topology, values, seed in itertools.product(topologies,
+                                                    itertools.product(*(v for _, v in grids)),
+                                                    seed_list):
+        params = {t: v for (t, _), v in zip(grids, values)}
+        argv = [args.sculpture, *(a for t, v in params.items() for a in ("--set", f"{t}={v}"))]
+        # what varies from variant to variant names it
+        label = [f"{t}={v}" for t, v in params.items() if len(dict(grids)[t]) > 1]
+        for option, value, name in (("--variant", topology, "variant"),
+                                    ("--jitter", seed, "jitter")):
+            if value is not None:
+                argv += [option, str(value)]
+                params[name] = value
+                label.append(f"{name} {value}")
+        argv += shared
+        digest = hashlib.sha1(json.dumps(argv).encode()).hexdigest()[:12]
+        out.append({"name": f"v-{digest}", "parameters": params, "argv": argv,
+                    "label": ", ".join(label) or args.sculpture})
     return out
 
 
@@ -338,18 +348,25 @@ class Progress:
 
 # ------------------------------------------------------------------ the sweep
 
+@contextlib.contextmanager
 def client_for(args):
+    """A Dask client of the scheduler ``--scheduler`` names, or of a local
+    cluster started here and closed, workers and all, when the sweep ends."""
     try:
         from distributed import Client, LocalCluster
     except ImportError:
         raise BadInput("a sweep needs Dask: pip install dask distributed (pinned in "
                        "requirements-dev.txt)") from None
     if args.scheduler:
-        return Client(args.scheduler)
-    cluster = LocalCluster(n_workers=args.workers or os.cpu_count() or 1,
-                           threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=40)  # logging.ERROR: a killed worker is not news
-    return Client(cluster)
+        with Client(args.scheduler) as client:
+            yield client
+        return
+    # logging.CRITICAL: a worker killed, or one still beating as the cluster
+    # closes, is not news (a variant it took is run again, or a row says why)
+    with LocalCluster(n_workers=args.workers or os.cpu_count() or 1, threads_per_worker=1,
+                      processes=True, dashboard_address=None, silence_logs=50) as cluster, \
+            Client(cluster) as client:
+        yield client
 
 
 def run(args):

@@ -142,3 +142,20 @@ def test_an_interrupted_sweep_resumes(swept, tmp_path):
              rows_of(tmp_path).items()} ==
             {k: {f: v for f, v in row.items() if f not in strip} for k, row in
              rows_of(swept[0]).items()})
+
+
+def test_grids_seeds_and_topology_variants_multiply():
+    from blender_manifold_addon.headless import sweep
+    args = sweep.parser().parse_args([RIM, "--variants", "0-1", "--jitter", "4,7-8", "--set",
+                                      "Rim.radius=1:2:2", "--set", "Rim.width=0.3"])
+    plan = sweep.plan(args)
+    assert len(plan) == len({v["name"] for v in plan}) == 2 * 3 * 2
+    assert {(v["parameters"]["variant"], v["parameters"]["jitter"], v["parameters"]["Rim.radius"])
+            for v in plan} == {(k, s, r) for k in (0, 1) for s in (4, 7, 8) for r in ("1", "2")}
+    for v in plan:
+        assert v["argv"].count("--variant") == v["argv"].count("--jitter") == 1
+        assert "Rim.width=0.3" in v["argv"] and "Rim.width" not in v["label"]
+    for bad, message in ((["--jitter", "9-3"], "--jitter 9-3"), (["--variants", "x"], "--variants x"),
+                         (["--set", "Rim.radius=1:2"], "START:STOP:COUNT")):
+        with pytest.raises(sweep.BadInput, match=message):
+            sweep.plan(sweep.parser().parse_args([RIM, *bad]))
