@@ -49,7 +49,7 @@ import numpy as np
 from . import budget
 from .detour import EdgeGraph, close_along
 from .findings import ERROR, WARNING, Finding, worst_per_region
-from .neighbours import CellGrid
+from .neighbours import MAX_PAIRS, CellGrid
 from .printer import PrinterSettings
 
 MAX_SAMPLES = 2_000_000
@@ -59,9 +59,11 @@ MAX_CELLS = 64_000_000
 GAP_CELL = 1.5
 BORE_CELL = 1.0
 #: bytes held per sample at a check's peak (samples, grid, per-sample results), about,
-#: and at most by the grids' cells (the dense look-up table, the bores' layers)
+#: and at most by the grids' cells (the dense look-up table, the bores' layers) and a
+#: batch of candidate pairs (``neighbours.MAX_PAIRS``, twice, about 320 bytes a pair
+#: with the closest points found for them)
 BYTES_PER_SAMPLE = 250
-BYTES_GRIDS = 4 * (1 << 24) + 3 * MAX_CELLS
+BYTES_GRIDS = 4 * (1 << 24) + 3 * MAX_CELLS + 2 * MAX_PAIRS * 320
 #: walls count when they face each other across air (the segment between the
 #: two points leaves one surface outward and reaches the other from outside)
 #: and either face each other head-on (normals more than about 154° apart:
@@ -82,8 +84,6 @@ GAP_DETOUR = 4.0
 BORE_DETOUR = 1.2
 #: steps per ray, at most
 MAX_STEPS = 64
-#: samples queried at once
-_CHUNK = 1 << 17
 
 
 @dataclass
@@ -121,13 +121,20 @@ def _grid(k1: int, k2: int) -> np.ndarray:
 
 
 def _count(cuts: np.ndarray) -> int:
-    return int((cuts[:, 0] * cuts[:, 1]).sum())
+    """The samples the cuts keep: per grid shape, the cell centres in the triangle."""
+    shapes, many = np.unique(cuts, axis=0, return_counts=True)
+    return int(sum(len(_grid(int(k1), int(k2))) * int(m) for (k1, k2), m in zip(shapes, many)))
+
+
+def memory_need(n_samples: int) -> int:
+    """Bytes a check of ``n_samples`` samples needs at its peak, at most."""
+    return n_samples * BYTES_PER_SAMPLE + BYTES_GRIDS
 
 
 def check_memory(n_samples: int, spacing: float, limit: int | None = None) -> None:
     """Raise ``budget.BudgetError`` if sampling up to ``n_samples`` points
     needs more than ``limit`` bytes (default: the memory available)."""
-    need = n_samples * BYTES_PER_SAMPLE + BYTES_GRIDS
+    need = memory_need(n_samples)
     where = "the limit given"
     if limit is None:
         limit, where = budget.available(), "the memory available"
@@ -152,10 +159,12 @@ def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
     widths = np.sqrt(2) * np.linalg.norm(p[:, 1:] - p[:, :1], axis=2)
     most = max(max_samples, 2 * len(p))
     cuts = _cuts(widths, spacing)
-    while _count(cuts) > most:
-        spacing *= 1.05 * np.sqrt(_count(cuts) / most)
+    count = _count(cuts)
+    while count > most:
+        spacing *= 1.05 * np.sqrt(count / most)
         cuts = _cuts(widths, spacing)
-    check_memory(_count(cuts), spacing, memory)
+        count = _count(cuts)
+    check_memory(count, spacing, memory)
     pairs, which = np.unique(cuts, axis=0, return_inverse=True)
     which = which.ravel()
     points, face = [], []
@@ -238,8 +247,9 @@ def coarse_finding(check: str, samples: Samples, wanted: float) -> list[Finding]
     if samples.spacing <= wanted * (1 + 1e-9):
         return []
     return [Finding(check, WARNING, f"sampled every {samples.spacing:.3g} mm instead of "
-                    f"{wanted:.3g} mm (more than {MAX_SAMPLES:,} samples otherwise): "
-                    f"narrow places may be missed", element="none")]
+                    f"{wanted:.3g} mm ({len(samples.points):,} samples; every {wanted:.3g} mm "
+                    f"would take more than {MAX_SAMPLES:,}): narrow places may be missed",
+                    element="none", value=samples.spacing)]
 
 
 def apart(graph: EdgeGraph, p: np.ndarray, fa: np.ndarray, q: np.ndarray, fb: np.ndarray,
@@ -273,12 +283,9 @@ def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
     grid = CellGrid(s.points, GAP_CELL * r, normals[s.face])
     n = len(s.points)
     width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
-    for lo in range(0, n, _CHUNK):
-        idx = np.arange(lo, min(lo + _CHUNK, n))
-        # every sample inside the ball touching this one from the air side
-        nrm = normals[s.face[idx]]
-        q, j, _ = grid.within(s.points[idx] + r * nrm, r * (1 - 1e-9), nrm)
-        i = idx[q]
+    # every sample inside the ball touching each sample from the air side, a batch at a time
+    nrm = normals[s.face]
+    for i, j, _ in grid.batches(s.points + r * nrm, r * (1 - 1e-9), nrm):
         fa, fb = s.face[i], s.face[j]
         ok = ~_neighbours(triangles, fa, fb) & (np.einsum("ij,ij->i", normals[fa], normals[fb]) < 0)
         i, fa, fb = i[ok], fa[ok], fb[ok]
@@ -291,7 +298,10 @@ def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
         i, fb, q, dist = i[far], fb[far], q[far], dist[far]
         order = np.lexsort((dist, i))
         first = order[np.r_[True, i[order][1:] != i[order][:-1]]] if len(i) else order
-        width[i[first]], other[i[first]], other_face[i[first]] = dist[first], q[first], fb[first]
+        i, fb, q, dist = i[first], fb[first], q[first], dist[first]
+        closer = dist < width[i]
+        i = i[closer]
+        width[i], other[i], other_face[i] = dist[closer], q[closer], fb[closer]
     return Clearance(width, s, other, other_face)
 
 
@@ -329,12 +339,17 @@ def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: np.ndarray, 
               ) -> tuple[np.ndarray, np.ndarray]:
     """The rays (of ``rays``, at ``x``) that came within ``h`` of a sample
     looking back at them, and the nearest such sample of each."""
-    q, j, d = grid.within(x, h, nrm[rays])
-    back = (np.einsum("ij,ij->i", nrm[j], nrm[rays[q]]) < LOOKS_BACK) & (d < h)
-    q, j, d = q[back], j[back], d[back]
-    order = np.lexsort((d, q))
-    first = order[np.r_[True, q[order][1:] != q[order][:-1]]] if len(q) else order
-    return rays[q[first]], j[first]
+    nearest, sample = np.full(len(x), np.inf), np.full(len(x), -1)
+    for q, j, d in grid.batches(x, h, nrm[rays]):
+        back = (np.einsum("ij,ij->i", nrm[j], nrm[rays[q]]) < LOOKS_BACK) & (d < h)
+        q, j, d = q[back], j[back], d[back]
+        order = np.lexsort((d, q))
+        first = order[np.r_[True, q[order][1:] != q[order][:-1]]] if len(q) else order
+        q, j, d = q[first], j[first], d[first]
+        closer = d < nearest[q]
+        nearest[q[closer]], sample[q[closer]] = d[closer], j[closer]
+    hit = np.flatnonzero(sample >= 0)
+    return rays[hit], sample[hit]
 
 
 def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,

@@ -1,7 +1,8 @@
 """Fixed-radius neighbours in numpy, without scipy: points binned into a
 uniform grid of cubic cells, sorted by cell key, so that every point within
 ``radius`` (at most a cell) of a query lies in the query's cell or the 26
-cells around it.
+cells around it. Candidate pairs are gathered a bounded batch at a time,
+however many points crowd one cell (a tiny piece of many triangles).
 
 The queries of one cell look up its neighbours together, and only those the
 box of their queries comes within ``radius`` of. With normals on both sides,
@@ -9,14 +10,16 @@ a cell is skipped when no normal in it can point against a query's (each
 cell knows the mean of its normals and their spread): on a smooth wall,
 the cells of the wall a query starts from. ``CellGrid.within`` gathers the
 candidate pairs a chunk of queries at a time and keeps those within the
-radius, so memory stays bounded by the chunk."""
+radius, so memory stays bounded by the batch."""
 
 from itertools import product
 
 import numpy as np
 
-#: queries whose candidate pairs are gathered at once
+#: queries whose cells are looked up at once
 CHUNK = 1 << 15
+#: candidate pairs gathered at once, at most (about 60 bytes each at the peak)
+MAX_PAIRS = 1 << 18
 #: grids of at most this many cells (empty ones too) look cells up in a dense table
 DENSE_CELLS = 1 << 24
 _OFFSETS = np.array(list(product((-1, 0, 1), repeat=3)), dtype=np.int64)
@@ -96,10 +99,11 @@ class CellGrid:
     def key(self, ijk: np.ndarray) -> np.ndarray:
         return (ijk[:, 0] * self.dims[1] + ijk[:, 1]) * self.dims[2] + ijk[:, 2]
 
-    def _candidates(self, x: np.ndarray, radius: float, normals: np.ndarray | None
-                    ) -> tuple[np.ndarray, np.ndarray]:
-        """(query, point) pairs whose point is in a cell the query's ball
-        reaches (and, with ``normals``, whose cell may face the query's)."""
+    def _links(self, x: np.ndarray, radius: float, normals: np.ndarray | None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The query order, and per link (the queries of one cell with the
+        points of one cell their ball reaches, and, with ``normals``, that may
+        face them): where its queries start in that order, how many, the cell."""
         ijk = self.index(x)
         # the queries of one cell look up its neighbours together
         qkey = self.key(ijk)
@@ -128,33 +132,54 @@ class CellGrid:
             groups.append(g)
             cells.append(at)
         g, c = np.concatenate(groups), np.concatenate(cells)
-        # every query of group g with every point of cell c: the queries first, then the points
-        query = qorder[_runs(gfirst[g], gsize[g])]
-        c = np.repeat(c, gsize[g])
-        count = self.starts[c + 1] - self.starts[c]
-        return np.repeat(query, count), self.order[_runs(self.starts[c], count)]
+        return qorder, gfirst[g], gsize[g], c
 
-    def within(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def batches(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None):
         """Every (query index, point index, distance) with distance <= ``radius``
-        (at most the cell size). With the queries' unit
+        (at most the cell size), yielded in batches. With the queries' unit
         ``normals`` (and the grid's), cells whose points all look the query's
-        way are skipped: the pairs returned include every facing pair."""
+        way are skipped: the pairs returned include every facing pair.
+        Candidate pairs are gathered at most ``MAX_PAIRS`` at a time (or one
+        query's at a time, where a cell holds more points than that), so the
+        memory stays linear in the points however they crowd."""
         if radius > self.cell * (1 + 1e-12):
             raise ValueError(f"radius {radius} is larger than the cells ({self.cell})")
         x = np.asarray(x, dtype=np.float64)
-        out = ([np.zeros(0, np.int64)], [np.zeros(0, np.int64)], [np.zeros(0)])
         if not len(self.cells) or not len(x):
-            return tuple(a[0] for a in out)
+            return
         for lo in range(0, len(x), CHUNK):
             part = None if normals is None else normals[lo:lo + CHUNK]
-            q, p = self._candidates(x[lo:lo + CHUNK], radius, part)
-            step = self.points[p] - x[lo + q]
-            d2 = np.einsum("ij,ij->i", step, step)
-            keep = d2 <= radius * radius  # squared, as a k-d tree compares
-            for acc, a in zip(out, (lo + q[keep], p[keep], np.sqrt(d2[keep]))):
-                acc.append(a)
-        return tuple(np.concatenate(a) for a in out)
+            qorder, first, size, c = self._links(x[lo:lo + CHUNK], radius, part)
+            per_query = self.starts[c + 1] - self.starts[c]
+            # a link with more pairs than the budget, split into runs of fewer queries
+            runs = np.maximum(1, MAX_PAIRS // np.maximum(per_query, 1))
+            pieces = -(-size // runs)
+            link = np.repeat(np.arange(len(c)), pieces)
+            k = np.arange(len(link)) - np.repeat(np.cumsum(pieces) - pieces, pieces)
+            first = first[link] + k * runs[link]
+            size = np.minimum(runs[link], size[link] - k * runs[link])
+            c, per_query = c[link], per_query[link]
+            # links in batches of about MAX_PAIRS pairs (or one link)
+            batch = np.cumsum(size * per_query) // MAX_PAIRS
+            bounds = np.r_[0, np.flatnonzero(np.diff(batch)) + 1, len(c)]
+            for b0, b1 in zip(bounds[:-1], bounds[1:]):
+                s = slice(b0, b1)
+                query = qorder[_runs(first[s], size[s])]
+                cc = np.repeat(c[s], size[s])
+                count = np.repeat(per_query[s], size[s])
+                q, p = np.repeat(query, count), self.order[_runs(self.starts[cc], count)]
+                step = self.points[p] - x[lo + q]
+                d2 = np.einsum("ij,ij->i", step, step)
+                keep = d2 <= radius * radius  # squared, as a k-d tree compares
+                yield lo + q[keep], p[keep], np.sqrt(d2[keep])
+
+    def within(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """All of ``batches`` at once (as many as they are: for points that
+        do not crowd)."""
+        out = [(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0))]
+        out += list(self.batches(x, radius, normals))
+        return tuple(np.concatenate(a) for a in zip(*out))
 
 
 def pairs_within(points: np.ndarray, radius: float) -> np.ndarray:

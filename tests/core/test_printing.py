@@ -242,10 +242,17 @@ def test_a_piece_larger_than_the_bed_is_an_error():
 def test_sampling_beyond_the_budget_gets_coarser_and_says_so():
     v, t = box((0, 0, 0), (40, 40, 40))
     fine = surface_samples(v, t, 0.5)
-    coarse = surface_samples(v, t, 0.5, max_samples=len(fine.points) // 10)
-    assert len(coarse.points) <= len(fine.points) // 10 and coarse.spacing > 0.5
+    budget = len(fine.points) // 10
+    coarse = surface_samples(v, t, 0.5, max_samples=budget)
+    # the budget spent: the samples kept are counted, not the cells of each grid
+    assert 0.8 * budget <= len(coarse.points) <= budget and coarse.spacing > 0.5
     _, report = check_print(v, t, max_samples=5000)
-    assert {f.check for f in report.findings if "sampled every" in f.message} == {"gap", "bore"}
+    coarse = {f.check: f for f in report.findings if "sampled every" in f.message}
+    assert set(coarse) == {"gap", "bore"}
+    for check, samples in (("gap", report.gaps.samples), ("bore", report.bores.samples)):
+        assert f"sampled every {samples.spacing:.3g} mm" in coarse[check].message
+        assert f"({len(samples.points):,} samples;" in coarse[check].message
+        assert 0.8 * 5000 <= len(samples.points) <= 5000
 
 
 def test_a_mesh_of_more_triangles_than_the_budget_gets_two_samples_a_triangle():
@@ -262,14 +269,13 @@ def test_a_mesh_of_more_triangles_than_the_budget_gets_two_samples_a_triangle():
 def test_print_checks_beyond_the_memory_budget_are_refused_with_the_numbers():
     v, t = box((0, 0, 0), (40, 40, 40))
     n = len(surface_samples(v, t, 0.25).points)  # the gap check's, at half the 0.5 mm gap
-    limit = n * clearance.BYTES_PER_SAMPLE + clearance.BYTES_GRIDS
+    limit = n * clearance.BYTES_PER_SAMPLE + clearance.BYTES_GRIDS - 1  # one byte short
     with pytest.raises(BudgetError, match="more than the limit given") as refused:
         check_print(v, t, memory=limit)
     stated = re.search(r"up to ([\d,]+) points every 0.25 mm and need about ([\d.]+) GB",
                        str(refused.value))
     count = int(stated[1].replace(",", ""))
-    # counted before sampling: the cells of each triangle's grid, about twice those inside it
-    assert n < count <= 2.1 * n
+    assert count == n  # counted before sampling, exactly
     assert float(stated[2]) == pytest.approx(
         (count * clearance.BYTES_PER_SAMPLE + clearance.BYTES_GRIDS) / 1e9, rel=1e-2)
     check_print(v, t, memory=limit * 3)
@@ -330,3 +336,41 @@ def test_every_positive_scale_is_checked_or_refused_as_a_scale(exponent, fit):
         return
     assert max(report.size_mm) == pytest.approx(scale if fit else 3 * scale)
     assert ("bed" in checks(report)) == (max(report.size_mm) > 250)
+
+
+CROWDED = """
+import sys
+import manifold3d, numpy as np
+sys.path.insert(0, {root!r})
+from blender_manifold_addon.core import clearance
+from blender_manifold_addon.core.printing import check_print
+# a bead 0.6 mm across of 3,000-odd triangles: one sample each, all in a few cells
+mesh = manifold3d.Manifold.sphere(0.3, 84).to_mesh()
+v, t = np.asarray(mesh.vert_properties, float), np.asarray(mesh.tri_verts, np.int64)
+def status(key):  # this process's, not the parent's as getrusage's peak after a fork
+    line = [x for x in open("/proc/self/status") if x.startswith(key)][0]
+    return int(line.split()[1]) * 1024
+before = status("VmRSS")
+_, report = check_print(v, t)
+peak = status("VmHWM")
+n = max(len(report.gaps.samples.points), len(report.bores.samples.points))
+print(len(t), n, peak - before, clearance.memory_need(n))
+"""
+
+
+def test_a_crowded_tiny_piece_stays_within_its_memory_estimate():
+    """Every triangle keeps a sample, so on a tiny piece of many triangles the
+    samples crowd a few cells of the neighbour grid: its candidate pairs, the
+    square of the samples, are gathered a bounded batch at a time. (All at once
+    they took 900 MB here, over three times the estimate of the time.)"""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = str(Path(__file__).resolve().parents[2])
+    run = subprocess.run([sys.executable, "-c", CROWDED.format(root=root)], capture_output=True,
+                         text=True)
+    assert run.returncode == 0, run.stderr
+    triangles, samples, used, estimate = map(int, run.stdout.split())
+    assert samples >= triangles > 3000
+    assert used <= estimate, run.stdout
