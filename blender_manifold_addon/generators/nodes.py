@@ -220,10 +220,14 @@ def _ports_from_twins(m, geometry):
     return _store(m, geometry, PORT_INDEX_ATTRIBUTE, "INT", index)
 
 
-def _new_tree(kind, name):
+def new_tree(kind, name, objects=()):
+    """A group with the kind's inputs (and Object inputs named ``objects``):
+    (tree, NodeMath, group input node, each parameter's clamped value)."""
     tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
     tree["bma_version"] = GROUP_VERSION
     _interface(tree, kind)
+    for label in objects:
+        tree.interface.new_socket(label, in_out="INPUT", socket_type="NodeSocketObject")
     m = NodeMath(tree)
     group_in = m.node("NodeGroupInput")
     # Blender holds modifier inputs to a socket's range only softly (a typed
@@ -233,29 +237,34 @@ def _new_tree(kind, name):
                                for prm in kind.params}
 
 
-def _patch_group(kind, k):
-    """A node group making patch ``k``: its grid placed by its formula, with
-    its port and weld attributes. Each patch gets a group of its own because
-    Blender's cost per added node grows with the size of the tree."""
-    tree, m, _, p = _new_tree(kind, f"{kind.label} · patch {k + 1}")
-    tree[PART_TAG] = kind.name
-    patch = kind.patches[k]
-    counts = [pt.counts(p) for pt in kind.patches]
-    nu, nv = counts[k]
+def placed_grid(m, nu, nv, position):
+    """A grid of nu × nv quads (Blender's Grid order, as ``feature.grid_faces``)
+    with vertex (i, j) at ``position(i, j)``: (geometry, i, j)."""
     grid = m.node("GeometryNodeMeshGrid")
     m.feed(grid.inputs["Vertices X"], nu + 1)
     m.feed(grid.inputs["Vertices Y"], nv + 1)
     index = Expr(m, m.node("GeometryNodeInputIndex").outputs[0])
     i = m.floor((index + 0.5) / (nv + 1))
     j = index - i * (nv + 1)
-    x, y, z = patch.position(m, i / nu, j / nv, p)
     xyz = m.node("ShaderNodeCombineXYZ")
-    for socket, value in zip(xyz.inputs, (x, y, z)):
+    for socket, value in zip(xyz.inputs, position(i, j)):
         m.feed(socket, value)
     place = m.node("GeometryNodeSetPosition")
-    tree.links.new(grid.outputs["Mesh"], place.inputs["Geometry"])
-    tree.links.new(xyz.outputs[0], place.inputs["Position"])
-    geometry = place.outputs["Geometry"]
+    m.tree.links.new(grid.outputs["Mesh"], place.inputs["Geometry"])
+    m.tree.links.new(xyz.outputs[0], place.inputs["Position"])
+    return place.outputs["Geometry"], i, j
+
+
+def _patch_group(kind, k):
+    """A node group making patch ``k``: its grid placed by its formula, with
+    its port and weld attributes. Each patch gets a group of its own because
+    Blender's cost per added node grows with the size of the tree."""
+    tree, m, _, p = new_tree(kind, f"{kind.label} · patch {k + 1}")
+    tree[PART_TAG] = kind.name
+    patch = kind.patches[k]
+    counts = [pt.counts(p) for pt in kind.patches]
+    nu, nv = counts[k]
+    geometry, i, j = placed_grid(m, nu, nv, lambda i, j: patch.position(m, i / nu, j / nv, p))
     number, along = port_fields(m, kind, k, i, j, counts)
     welded = reduce(m.max, [side_mask(m, s, i, j, nu, nv) for s in patch.weld], 0.0)
     geometry = store_ports_and_weld(m, geometry, number, along, welded)
@@ -268,7 +277,7 @@ def build_group(kind):
     if kind.evaluate is not None:  # not made of patches: the sweep, from its curve
         from .sweep_nodes import build_sweep_group
         return build_sweep_group(kind)
-    tree, m, group_in, p = _new_tree(kind, kind.label)
+    tree, m, group_in, p = new_tree(kind, kind.label)
     tree[TAG] = kind.name
     join = m.node("GeometryNodeJoinGeometry")
     # Join Geometry takes its newest link first: link the last patch first, so

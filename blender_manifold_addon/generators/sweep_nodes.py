@@ -2,11 +2,9 @@
 path; ``sweep``'s formulas, emitted as nodes, make the frame on the path's
 samples and then the mesh on a grid, as numpy does on the same samples."""
 
-from .nodes import TAG, Expr, NodeMath, _interface, store_ports_and_weld, weld
-from .sweep import grid_point, path_frame, port_and_weld, size
 from .feature import WELD_TOLERANCE
-
-import bpy
+from .nodes import TAG, Expr, new_tree, placed_grid, store_ports_and_weld, weld
+from .sweep import grid_point, path_frame, port_and_weld, size
 
 #: the group's object input: the curve the sweep follows
 CURVE_INPUT = "Curve"
@@ -68,36 +66,15 @@ def _path(m, curve, count):
 
 def build_sweep_group(kind):
     """A new node group that sweeps along the object of its Curve input."""
-    tree = bpy.data.node_groups.new(kind.label, "GeometryNodeTree")
-    from .nodes import GROUP_VERSION
-    tree["bma_version"] = GROUP_VERSION
+    tree, m, group_in, p = new_tree(kind, kind.label, objects=(CURVE_INPUT,))
     tree[TAG] = kind.name
-    _interface(tree, kind)
-    tree.interface.new_socket(CURVE_INPUT, in_out="INPUT", socket_type="NodeSocketObject")
-    m = NodeMath(tree)
-    group_in = m.node("NodeGroupInput")
-    p = {prm.name: m.min(m.max(Expr(m, group_in.outputs[prm.label]), prm.min), prm.max)
-         for prm in kind.params}
     fields = _NodePath(m, p)
     path = _path(m, group_in.outputs[CURVE_INPUT], fields.count)
-    frame = path_frame(m, fields, p)
-    take = _NodeTake(m, path, frame, fields.radius)
+    take = _NodeTake(m, path, path_frame(m, fields, p), fields.radius)
     cyclic = take(fields.cyclic, 0.0)
-    nu, nv = p["segments"], p["segments_across"]
-    grid = m.node("GeometryNodeMeshGrid")
-    m.feed(grid.inputs["Vertices X"], nu + 1.0)
-    m.feed(grid.inputs["Vertices Y"], nv + 1.0)
-    index = Expr(m, m.node("GeometryNodeInputIndex").outputs[0])
-    i = m.floor((index + 0.5) / (nv + 1.0))
-    j = index - i * (nv + 1.0)
-    xyz = m.node("ShaderNodeCombineXYZ")
-    for socket, value in zip(xyz.inputs, grid_point(m, take, i, j, p, cyclic)):
-        m.feed(socket, value)
-    place = m.node("GeometryNodeSetPosition")
-    tree.links.new(grid.outputs["Mesh"], place.inputs["Geometry"])
-    tree.links.new(xyz.outputs[0], place.inputs["Position"])
-    geometry = store_ports_and_weld(m, place.outputs["Geometry"],
-                                    *port_and_weld(m, i, j, p, cyclic))
+    geometry, i, j = placed_grid(m, p["segments"], p["segments_across"],
+                                 lambda i, j: grid_point(m, take, i, j, p, cyclic))
+    geometry = store_ports_and_weld(m, geometry, *port_and_weld(m, i, j, p, cyclic))
     geometry = weld(m, geometry, size(m, p) * WELD_TOLERANCE)
     tree.links.new(geometry, m.node("NodeGroupOutput").inputs[0])
     return tree

@@ -9,6 +9,7 @@ from ..bl import node_inputs
 from . import rim_curve, sweep_curve
 from ..generators import KINDS
 from ..generators.nodes import group_for
+from ..generators.sweep_nodes import CURVE_INPUT
 
 KIND_PROPERTY = "bma_feature"
 MODIFIER_NAME = "Manifold Feature"
@@ -70,7 +71,7 @@ def create(kind, values, *, location=(0.0, 0.0, 0.0), collection=None):
 def link_sweep_curve(obj, collection=None):
     """The sweep's curve object (made again if it was deleted), its Curve input set to it."""
     mod = modifier(obj)
-    identifier = node_inputs.identifiers(mod.node_group)[sweep_curve.CURVE_INPUT]
+    identifier = node_inputs.identifiers(mod.node_group)[CURVE_INPUT]
     return sweep_curve.link(obj, mod, identifier, collection)
 
 

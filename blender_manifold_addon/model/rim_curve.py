@@ -60,13 +60,17 @@ def curve_data(obj):
     return obj.get(CURVE_PROPERTY) if obj is not None else None
 
 
-def curve_object(obj):
-    """The object showing the rim's curve, or None if it was deleted."""
-    data = curve_data(obj)
+def object_showing(data):
+    """The object (in a collection) showing curve ``data``, or None."""
     if data is None:
         return None
     return next((o for o in bpy.data.objects
                  if o.type == "CURVE" and o.data == data and o.users_collection), None)
+
+
+def curve_object(obj):
+    """The object showing the rim's curve, or None if it was deleted."""
+    return object_showing(curve_data(obj))
 
 
 def rim_of(obj):

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..bl import node_inputs
 from ..generators import sweep
-from ..generators.sweep_nodes import CURVE_INPUT
+from .rim_curve import object_showing
 
 CURVE_PROPERTY = "bma_sweep_curve"
 LOCKS = ("lock_location", "lock_rotation", "lock_scale")
@@ -32,11 +32,7 @@ def curve_data(obj):
 
 def curve_object(obj):
     """The object showing the sweep's curve, or None."""
-    data = curve_data(obj)
-    if data is None:
-        return None
-    return next((o for o in bpy.data.objects
-                 if o.type == "CURVE" and o.data == data and o.users_collection), None)
+    return object_showing(curve_data(obj))
 
 
 def write(data, points, cyclic=False, tilt=None, radius=None):
