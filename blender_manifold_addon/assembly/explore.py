@@ -30,7 +30,6 @@ class Variant:
     #: the connection records of the variant (those that differ from the sculpture's)
     changed: list
     shape: preview.Shape = None
-    words: str = ""
 
     def key(self):
         s = self.shape

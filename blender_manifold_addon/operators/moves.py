@@ -6,6 +6,7 @@ where it cannot apply, and comes back to the mode it was started in.
 """
 
 import bpy
+import numpy as np
 
 from ..model import sculpture
 from ..services import moves
@@ -201,21 +202,39 @@ class OBJECT_OT_manifold_insert_dyck_disk(MoveOperator, bpy.types.Operator):
         return plans.insert_dyck_disk(scene, int(self.connection), self.scale)
 
 
+#: the last sculpture's candidates, by what they were computed from: the enum's items
+#: are asked for at every redraw of the dialog
+_CANDIDATES = {}
+
+
 def _candidates(context):
     coll = active_sculpture(context)
-    return plans.single_sided_moves(moves.scene_of(coll), moves.view_direction(context))
+    view = moves.view_direction(context)
+    key = (coll.name, sculpture.fingerprint(coll), None if view is None else tuple(
+        np.round(view, 3)))
+    if key not in _CANDIDATES:
+        _CANDIDATES.clear()
+        _CANDIDATES[key] = plans.single_sided_moves(moves.scene_of(coll), view)
+    return _CANDIDATES[key]
+
+
+def _where(c):
+    x, y, z = c.edit.where
+    at = f"at ({x:.2f}, {y:.2f}, {z:.2f})"
+    return at if c.depth is None else f"{at}, {c.depth:+.2f} behind the middle from the view"
 
 
 def _candidate_items(self, context):
     if _sculpture(context) is None:
         return NONE_ITEM
     try:
-        found = _candidates(context)
+        # the dialog's: those invoke found (in Object Mode), else found now
+        mine = [v for (name, *_), v in _CANDIDATES.items() if name == _sculpture(context).name]
+        found = mine[0] if mine else _candidates(context)
     except (plans.MoveError, ValueError, KeyError) as err:
         items = [("NONE", str(err)[:60], str(err))]
     else:
-        items = [(str(k), f"{c.edit.label[:50]}", f"{c.change.line()}"
-                  + ("" if c.depth is None else f"; {c.depth:+.2f} behind the middle"))
+        items = [(str(k), c.edit.label[:60], f"{c.change.line()}; {_where(c)}")
                  for k, c in enumerate(found)]
     return _kept(tuple(items), items)
 
@@ -232,6 +251,13 @@ class OBJECT_OT_manifold_make_single_sided(SculptureOperator, bpy.types.Operator
     said: bpy.props.StringProperty(options={"HIDDEN", "SKIP_SAVE"})
 
     def invoke(self, context, event):
+        _CANDIDATES.clear()
+        try:
+            with in_object_mode(context):
+                _candidates(context)
+        except (plans.MoveError, ValueError, KeyError) as err:
+            self.report({"ERROR"}, str(err))
+            return {"CANCELLED"}
         return context.window_manager.invoke_props_dialog(self, width=420)
 
     def draw(self, context):

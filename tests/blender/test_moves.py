@@ -137,10 +137,15 @@ def test_insert_dyck_disk_and_make_single_sided_close_a_ring_of_four_into_five(m
     assert said_after(said) == {"borders": 5, "sides": 1, "euler": -5, "genus": 2}, said
     bpy.ops.ed.undo_push(message="Start")
     before = state(m, coll)
-    # Make Single-Sided lists the four tubes' disks (no view here: in the order found)
-    found = m.plans.single_sided_moves(m.moves.scene_of(coll))
-    assert [c.args for c in found] == [{"connection": k} for k in (1, 2, 3, 4)]
-    assert bpy.ops.object.manifold_make_single_sided("EXEC_DEFAULT", move="3") == {"FINISHED"}
+    # Make Single-Sided lists the four tubes' disks, the one furthest back from the view first
+    found = m.ops._candidates(bpy.context)
+    assert sorted(c.args["connection"] for c in found) == [1, 2, 3, 4]
+    view = m.moves.view_direction(bpy.context)
+    if view is not None:
+        assert [c.depth for c in found] == sorted((c.depth for c in found), reverse=True)
+    fourth = next(k for k, c in enumerate(found) if c.args == {"connection": 4})
+    assert bpy.ops.object.manifold_make_single_sided("EXEC_DEFAULT", move=str(fourth)) \
+        == {"FINISHED"}
     bpy.ops.ed.undo_push(message="Make Single-Sided")
     after = state(m, coll)
     assert len(after[0]) == 5
