@@ -77,6 +77,11 @@ def tube_options(out_a=None, out_b=None, rows=None, row_length=1.0):
             "rows": None if rows is None else int(rows), "row_length": float(row_length)}
 
 
+def round_the_rim(centre, direction):
+    """A tube's ``via`` option, as recorded."""
+    return [[float(x) for x in centre], [float(x) for x in direction]]
+
+
 @dataclass
 class Piece:
     """New connector faces: per point its world position and anchor (uid 0
@@ -130,19 +135,53 @@ def band_piece(pa: PortEnd, pb: PortEnd, *, twist=0, reverse=False, arc_a=None, 
 
 
 def tube_piece(pa: PortEnd, pb: PortEnd, *, out_a=None, out_b=None, rows=None,
-               row_length=1.0) -> Piece:
+               row_length=1.0, via=None) -> Piece:
     """A curved tube from one port to another (loops of equal length),
     leaving and entering each along its way out unless ``out_a``/``out_b``
-    say otherwise; see ``tube``."""
+    say otherwise; see ``tube``. ``via`` = (point, direction) passes it
+    through a ring of free vertices there, crossing along the direction (a
+    loop round a sheet's rim)."""
     out_a = pa.way if out_a is None else np.asarray(out_a, float)
     out_b = pb.way if out_b is None else np.asarray(out_b, float)
-    t = tubes.tube(pa.loop, out_a, pb.loop, out_b, rows=rows, row_length=row_length)
-    n, k = len(pa.loop), len(t.inner)
-    points = np.vstack([pa.loop, pb.loop[t.order], t.inner])
+    n = len(pa.loop)
+    if via is None:
+        t = tubes.tube(pa.loop, out_a, pb.loop, out_b, rows=rows, row_length=row_length)
+        points = np.vstack([pa.loop, pb.loop[t.order], t.inner])
+        order_b, faces = t.order, t.faces
+    else:
+        mid = _ring(pa.loop, *via)
+        half = tubes.tube(pa.loop, out_a, mid, -np.asarray(via[1], float), rows=rows,
+                          row_length=row_length)
+        mid = mid[half.order]
+        rest = tubes.tube(mid, np.asarray(via[1], float), pb.loop, out_b, rows=rows,
+                          row_length=row_length)
+        k1 = len(half.inner)
+        # points: loop a, loop b (matched), the middle ring, each half's inner rows
+        first = np.r_[np.arange(n), 2 * n + np.arange(n), 3 * n + np.arange(k1)]
+        second = np.r_[2 * n + np.arange(n), n + np.arange(n), 3 * n + k1 + np.arange(
+            len(rest.inner))]
+        points = np.vstack([pa.loop, pb.loop[rest.order], mid, half.inner, rest.inner])
+        order_b = rest.order
+        faces = [[int(first[v]) for v in f] for f in half.faces] + \
+            [[int(second[v]) for v in f] for f in rest.faces]
+    k = len(points) - 2 * n
     uid = np.r_[np.full(n, pa.uid), np.full(n, pb.uid), np.zeros(k, np.int64)].astype(np.int64)
     port = np.r_[np.full(n, pa.number), np.full(n, pb.number), np.zeros(k, np.int64)]
-    fraction = np.r_[np.arange(n) / n, t.order / n, np.zeros(k)]
-    return Piece(points, uid, port.astype(np.int64), fraction, t.faces)
+    fraction = np.r_[np.arange(n) / n, order_b / n, np.zeros(k)]
+    return Piece(points, uid, port.astype(np.int64), fraction, faces)
+
+
+def _ring(loop, centre, direction):
+    """A circle of as many points as ``loop``, of its mean radius, about
+    ``centre`` across the unit ``direction``."""
+    d = np.asarray(direction, float)
+    d = d / np.linalg.norm(d)
+    u = np.cross(d, [1.0, 0.0, 0.0] if abs(d[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(d, u)
+    radius = np.linalg.norm(loop - loop.mean(axis=0), axis=1).mean()
+    a = 2 * np.pi * np.arange(len(loop)) / len(loop)
+    return np.asarray(centre, float) + radius * (np.outer(np.cos(a), u) + np.outer(np.sin(a), v))
 
 
 def piece(connection: Connection, pa: PortEnd, pb: PortEnd) -> Piece:
@@ -152,7 +191,7 @@ def piece(connection: Connection, pa: PortEnd, pb: PortEnd) -> Piece:
         return band_piece(pa, pb, twist=o.get("twist", 0), reverse=o.get("reverse", False),
                           arc_a=o.get("arc_a"), arc_b=o.get("arc_b"), rows=o.get("rows", 1))
     return tube_piece(pa, pb, out_a=o.get("out_a"), out_b=o.get("out_b"), rows=o.get("rows"),
-                      row_length=o.get("row_length", 1.0))
+                      row_length=o.get("row_length", 1.0), via=o.get("via"))
 
 
 def edges_used(connection: Connection, which, length):

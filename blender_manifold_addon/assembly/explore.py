@@ -7,7 +7,8 @@ up and down stubs), and for a band, reversed or not (a half twist). A tube
 has no reverse: it walks the second loop the way that does not wring it
 (reversed, it would pass through itself). A variant in which two
 connections share a port edge, or a connection joins a port to itself, is
-no variant. Variant 0 is the sculpture as it is; the others are numbered in
+no variant. A tube between a Dyck disk's two sides goes round its rim
+(``moves.routed``). Variant 0 is the sculpture as it is; the others are numbered in
 the order they are found, the same every time for the same sculpture.
 """
 
@@ -17,7 +18,7 @@ from itertools import product
 from . import preview
 from .connection import BAND, Connection, End, edges_used
 from .combine import port_vertices
-from .moves import MoveError, other_side
+from .moves import MoveError, other_side, routed
 from .rewire import Scene, rewired
 
 #: the most variants the explorer lists (each is one assembly of the control mesh)
@@ -95,8 +96,8 @@ def variants(scene: Scene, limit=LIMIT):
             return
         c = conns[k]
         for a, b, r in choices[k]:
-            new = Connection(c.id, c.kind, a, b, {**c.options, "reverse": r}
-                             if c.kind == BAND else c.options)
+            new = c if (a, b, r) == (c.a, c.b, c.reverse) else routed(scene, Connection(
+                c.id, c.kind, a, b, {**c.options, "reverse": r} if c.kind == BAND else c.options))
             edges = [(e, edges_used(new, w, _length(scene, e))) for w, e in (("a", a), ("b", b))]
             if any(used.get(e, set()) & s or taken(e) & s for e, s in edges):
                 continue

@@ -21,7 +21,7 @@ import numpy as np
 from ..generators import KINDS
 from . import preview
 from .combine import port_vertices
-from .connection import TUBE, Connection, End, Piece, tube_piece
+from .connection import TUBE, Connection, End, Piece, round_the_rim, tube_piece
 from .moebius_hang import hang
 from .rewire import Edit, NewFeature, Scene, feature_from_kind, rewired
 from .tube import centre_line
@@ -77,6 +77,30 @@ def other_side(scene: Scene, end: End):
                                                     - here.loop.mean(axis=0)))
 
 
+def routed(scene: Scene, c: Connection) -> Connection:
+    """The tube ``c`` with its way: round the rim of its Dyck disk when it joins
+    two stubs on opposite sides of it (the straight way would run through the
+    disk, section 8's loop), else the straight one."""
+    if c.kind != TUBE:
+        return c
+    f = scene.feature(c.a.uid)
+    via = None
+    if c.a.uid == c.b.uid and f.kind in DYCK_KINDS and side(c.a.port) * side(c.b.port) < 0:
+        normal = f.matrix[:3, 2] / np.linalg.norm(f.matrix[:3, 2])
+        centre = f.matrix[:3, 3]
+        pa, pb = f.port_end(c.a.port), f.port_end(c.b.port)
+        middle = 0.5 * (pa.loop.mean(axis=0) + pb.loop.mean(axis=0)) - centre
+        middle -= (middle @ normal) * normal
+        if np.linalg.norm(middle) < 1e-6 * f.params["disk_radius"]:
+            across = pa.loop.mean(axis=0) - pb.loop.mean(axis=0)
+            middle = np.cross(normal, across)
+        radius = np.linalg.norm(pa.loop - pa.loop.mean(axis=0), axis=1).mean()
+        reach = f.params["disk_radius"] + 2.5 * radius
+        via = round_the_rim(centre + reach * middle / np.linalg.norm(middle),
+                            side(c.b.port) * normal)
+    return c if c.options.get("via") == via else c.with_options(via=via)
+
+
 def holder(scene: Scene, end: End, skip=None):
     """The connection (not ``skip``) with an end at ``end``'s port, and which end."""
     for c in scene.connections:
@@ -117,6 +141,7 @@ def flip_end(scene: Scene, cid: int, which: str, target: str = None) -> Edit:
     elif scene.used_edges(new_end, skip={x.id for x in scene.connections}):
         raise MoveError(f"Connector faces made by hand run along {feature.name} {target}: "
                         f"delete them first")
+    changed = [routed(scene, x) for x in changed]
     said = f"{describe(scene, c)}: end {which} to {target}"
     if d is not None:
         said += f", {describe(scene, d)} to {end.port}"

@@ -105,6 +105,9 @@ def test_flip_connection_end_turns_fig_20a_into_20b_as_it_said(mods):
     # the nearest down stub of stub 4 was held by tube 2: the two swapped
     assert ends == {(1, "stub_1_up", "stub_2_down"), (2, "stub_4_up", "stub_3_down")}
     assert built(m, coll) == said_after(said)
+    # the re-routed tubes go round the disk's rim, not through the disk: it prints
+    assert json.loads(m.sculpture.settings(coll).last_report)["solid"]["valid"]
+    assert all(c.options["via"] for c in m.connect.records(m.sculpture.connector_of(coll).data))
 
 
 def test_swap_rim_for_moebius_rim_makes_interruption_single_sided(mods):
