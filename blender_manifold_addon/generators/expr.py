@@ -11,27 +11,39 @@ Backends provide the primitives; ``MathBase`` derives the rest from them, so
 both evaluators share every derived formula. This module must not import bpy.
 """
 
+from typing import TYPE_CHECKING, Union
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from .nodes import Expr
+
+#: what a formula computes on: a number, a numpy array (``NumpyMath``) or a
+#: Geometry Nodes value (``nodes.Expr``)
+Value = Union[float, np.ndarray, "Expr"]
+#: a formula's (x, y, z)
+Point = tuple[Value, Value, Value]
 
 
 class MathBase:
     pi = np.pi
 
-    def mix(self, a, b, t):
+    def mix(self, a: Value, b: Value, t: Value) -> Value:
         return a + (b - a) * t
 
-    def clamp(self, x, lo, hi):
+    def clamp(self, x: Value, lo: Value, hi: Value) -> Value:
         return self.min(self.max(x, lo), hi)
 
-    def smoothstep(self, t):
+    def smoothstep(self, t: Value) -> Value:
         t = self.clamp(t, 0.0, 1.0)
         return t * t * (3.0 - 2.0 * t)
 
-    def mod(self, a, b):
+    def mod(self, a: Value, b: Value) -> Value:
         """Floored modulo: the result has the sign of b."""
         return a - self.floor(a / b) * b
 
-    def select(self, cond, a, b):
+    def select(self, cond: Value, a: Value, b: Value) -> Value:
         """``a`` where ``cond`` (a 0/1 value) is 1, else ``b``."""
         return b + (a - b) * cond
 
@@ -45,20 +57,20 @@ class NumpyMath(MathBase):
     min, max = staticmethod(np.minimum), staticmethod(np.maximum)
 
     @staticmethod
-    def less(a, b):
+    def less(a: ArrayLike, b: ArrayLike) -> np.ndarray:
         """1.0 where a < b, else 0.0."""
         return (np.asarray(a) < b).astype(np.float64)
 
     # fields along a path (arrays of its samples): a sample's value at another
     # index, and running sums (Geometry Nodes' Evaluate at Index, Accumulate Field)
     @staticmethod
-    def at(field, index):
+    def at(field: ArrayLike, index: ArrayLike) -> ArrayLike:
         return np.asarray(field)[np.asarray(index).astype(np.int64)] if np.ndim(field) else field
 
     @staticmethod
-    def accumulate(field):
+    def accumulate(field: ArrayLike) -> np.ndarray:
         return np.cumsum(field)
 
     @staticmethod
-    def total(field):
+    def total(field: ArrayLike) -> np.floating:
         return np.sum(field)

@@ -18,13 +18,12 @@ vertex. This module must not import bpy.
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import reduce
-from typing import Any
 
 import numpy as np
 
 from ..core.mesh import PolyMesh
 from ..core.weld import merge_targets
-from .expr import MathBase, NumpyMath
+from .expr import MathBase, NumpyMath, Point, Value
 
 #: relative distance (to the feature's size) under which weld borders merge
 WELD_TOLERANCE = 1e-5
@@ -51,23 +50,23 @@ class Param:
     description: str = ""
 
     @property
-    def integer(self):
+    def integer(self) -> bool:
         return self.unit == "COUNT"
 
     @property
-    def subtype(self):
+    def subtype(self) -> str | None:
         """Blender's subtype for the input (None for a count, an integer)."""
         return SUBTYPES.get(self.unit)
 
     @property
-    def label(self):
+    def label(self) -> str:
         return self.name.replace("_", " ").title()
 
-    def clamp(self, value):
+    def clamp(self, value: float) -> float:
         value = min(max(value, self.min), self.max)
         return int(round(value)) if self.integer else float(value)
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         return {"name": self.name, "default": self.default, "min": self.min, "max": self.max,
                 "unit": self.unit, "description": self.description}
 
@@ -91,9 +90,9 @@ class Port:
 @dataclass
 class Patch:
     #: (nu, nv) from the parameters (numbers, or node values in Blender)
-    counts: Callable[[dict], tuple[Any, Any]]
+    counts: Callable[[dict], tuple[Value, Value]]
     #: position(m, u, v, p) -> (x, y, z)
-    position: Callable[[MathBase, Any, Any, dict], tuple[Any, Any, Any]]
+    position: Callable[[MathBase, Value, Value, dict], Point]
     weld: tuple = ()
 
 
@@ -106,7 +105,7 @@ class Kind:
     patches: list
     ports: tuple = ()
     #: size(m, p): a length of the order of the whole feature; weld tolerance is relative to it
-    size: Callable[[MathBase, dict], Any] | None = None
+    size: Callable[[MathBase, dict], Value] | None = None
     #: wall of the feature's printable test piece, as a fraction of its size
     test_wall: float = 1 / 20
     #: what the classifier must say about the evaluated mesh: borders, sides, euler
@@ -121,23 +120,23 @@ class Kind:
     evaluate: "Callable[[dict], FeatureMesh] | None" = None
     topology_of: Callable[[dict], dict] | None = None
 
-    def expected_topology(self, values):
+    def expected_topology(self, values: dict) -> dict:
         return self.topology_of(values) if self.topology_of is not None else self.topology
 
-    def errors(self, values):
+    def errors(self, values: dict) -> list[str]:
         return list(self.check(values)) if self.check is not None else []
 
-    def test_thickness(self, values):
+    def test_thickness(self, values: dict) -> float:
         """Wall thickness of the feature printed alone (batch builds, docs)."""
         return float(self.size(NumpyMath(), values)) * self.test_wall
 
-    def param(self, name):
+    def param(self, name: str) -> Param:
         for p in self.params:
             if p.name == name:
                 return p
         raise KeyError(name)
 
-    def parse(self, name, text):
+    def parse(self, name: str, text: str) -> tuple[float, str | None]:
         """The clamped value of parameter ``name`` written as ``text`` (a
         command-line setting), and a warning if it was clamped; ValueError
         says what is wrong."""
@@ -158,7 +157,7 @@ class Kind:
             f"{name}={text} is outside {param.min}..{param.max}; using {clamped}"
         return clamped, warning
 
-    def values(self, overrides=None):
+    def values(self, overrides: dict | None = None) -> dict:
         """Every parameter's value: defaults, then clamped overrides.
         Raises KeyError for an unknown name."""
         values = {p.name: p.default for p in self.params}
@@ -167,7 +166,8 @@ class Kind:
         return values
 
 
-def tube_kind(position, ends=("end_a", "end_b"), **fields):
+def tube_kind(position: Callable[[MathBase, Value, Value, dict], Point],
+              ends: tuple[str, str] = ("end_a", "end_b"), **fields: object) -> Kind:
     """A Kind of one tube: a grid of "segments" quads around (welded into a
     loop) by "rings" along, ``position(m, u, v, p)``, with a port at each
     end loop (named ``ends``) — an annulus. ``fields`` are the Kind's own."""
@@ -182,7 +182,7 @@ def tube_kind(position, ends=("end_a", "end_b"), **fields):
 SIDE_ENDS = {"u0": ("00", "01"), "u1": ("10", "11"), "v0": ("00", "10"), "v1": ("01", "11")}
 
 
-def side_mask(m, side, i, j, nu, nv):
+def side_mask(m: MathBase, side: str, i: Value, j: Value, nu: Value, nv: Value) -> Value:
     """1 on the grid row or column ``side``, else 0 (i, j exact integers)."""
     if side == "u0":
         return m.less(i, 0.5)
@@ -198,7 +198,8 @@ def _ends(piece):
     return (end, start) if piece.reverse else (start, end)
 
 
-def port_fields(m, kind, patch, i, j, counts):
+def port_fields(m: MathBase, kind: Kind, patch: int, i: Value, j: Value,
+                counts: list[tuple[Value, Value]]) -> tuple[Value, Value]:
     """(port number, index along the port) of the vertices (i, j) of one
     patch; 0 and -1 off the ports. Written on the math namespace so numpy
     and Geometry Nodes number ports identically.
@@ -234,7 +235,7 @@ def port_fields(m, kind, patch, i, j, counts):
     return number, index
 
 
-def grid_faces(nu, nv):
+def grid_faces(nu: int, nv: int) -> np.ndarray:
     """Quads of a grid in Blender's Grid node order (x-major vertices)."""
     i, j = np.meshgrid(np.arange(nu), np.arange(nv), indexing="ij")
     a = (i * (nv + 1) + j).ravel()
@@ -248,7 +249,7 @@ class FeatureMesh:
     port_index: np.ndarray  # per vertex, place along its port or -1
 
 
-def reference_mesh(kind, overrides=None):
+def reference_mesh(kind: Kind, overrides: dict | None = None) -> FeatureMesh:
     """Evaluate a kind with numpy, welding like Blender's Merge by Distance
     (selected vertices within the tolerance merge into the lowest index)."""
     p = kind.values(overrides)
@@ -276,7 +277,8 @@ def reference_mesh(kind, overrides=None):
                      WELD_TOLERANCE * float(kind.size(m, p)))
 
 
-def weld_grid(pts, faces, weld, ports, port_pos, tolerance):
+def weld_grid(pts: np.ndarray, faces: np.ndarray, weld: np.ndarray, ports: np.ndarray,
+              port_pos: np.ndarray, tolerance: float) -> FeatureMesh:
     """Quads ``faces`` over ``pts`` with the ``weld`` vertices merged within
     ``tolerance``, like Blender's Merge by Distance (selected vertices merge
     into the lowest index), and the port numbers and indices of the survivors."""

@@ -24,9 +24,8 @@ edge ``columns`` is edge 0 one period on, and runs may cross the seam.
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
 
-from .expr import MathBase
+from .expr import MathBase, Point, Value
 from .feature import Patch, Side
 
 ALL_SIDES = ("u0", "u1", "v0", "v1")
@@ -45,12 +44,12 @@ class HoledSheet:
     #: row_edges(m, p) -> rows + 1 increasing values of b
     row_edges: Callable[[MathBase, dict], Sequence]
     #: point(m, a, b, p) -> (x, y, z)
-    point: Callable[[MathBase, Any, Any, dict], tuple[Any, Any, Any]]
+    point: Callable[[MathBase, Value, Value, dict], Point]
     #: the parameter giving the quads along a block side
     count: str = "segments"
     periodic: bool = False
 
-    def runs(self):
+    def runs(self) -> list[tuple[int, int, int]]:
         """(row, first column, number of blocks) of every patch, row by row;
         the runs of a periodic row start right after a hole."""
         out = []
@@ -66,7 +65,7 @@ class HoledSheet:
             out += [(r, lo + 1, hi - lo - 1) for lo, hi in bounds if hi - lo > 1]
         return out
 
-    def patches(self):
+    def patches(self) -> list[Patch]:
         return [Patch(counts=self._counts(n), position=self._position(r, c, n), weld=ALL_SIDES)
                 for r, c, n in self.runs()]
 
@@ -148,7 +147,7 @@ class HoledSheet:
         return (sum(((x1 - x0) / (2.0 * step_a)) ** 2 for x1, x0 in ja),
                 sum(((y1 - y0) / (2.0 * step_b)) ** 2 for y1, y0 in jb))
 
-    def hole_point(self, m, hole, t, p):
+    def hole_point(self, m: MathBase, hole: tuple[int, int], t: Value, p: dict) -> Point:
         """The point at ``t`` (0..4, one unit a side) along a hole's ring:
         from its (low a, low b) corner, first along a, counterclockwise in
         (a, b). ``t = 4u`` on a tube of ``4k`` quads around."""
@@ -161,21 +160,21 @@ class HoledSheet:
         return self.point(m, a, b, p)
 
     @staticmethod
-    def ring_angle(m, t):
+    def ring_angle(m: MathBase, t: Value) -> Value:
         """The angle about a hole's centre matching ``t`` on its ring, in
         (a, b): the first corner at -135°, a quarter turn a side."""
         return 0.5 * m.pi * t - 0.75 * m.pi
 
-    def hole_center(self, m, hole, p):
+    def hole_center(self, m: MathBase, hole: tuple[int, int], p: dict) -> Point:
         c, r = hole
         ce, re = self.column_edges(m, p), self.row_edges(m, p)
         return self.point(m, 0.5 * (ce[c] + ce[c + 1]), 0.5 * (re[r] + re[r + 1]), p)
 
-    def tube_counts(self, rings):
+    def tube_counts(self, rings: str) -> Callable[[dict], tuple[Value, Value]]:
         """(around, along) of a tube on a hole ring, ``rings`` a parameter."""
         return lambda p: (4 * p[self.count], p[rings])
 
-    def rim(self):
+    def rim(self) -> tuple[Side, ...]:
         """The outer border loop of a sheet that does not wrap, as patch
         sides: along the bottom row, up the right ends, back along the top
         row, down the left ends. Needs hole-free first and last rows."""
@@ -189,7 +188,7 @@ class HoledSheet:
                 + (Side(last[-1], "v1", True),)
                 + tuple(Side(k, "u0", True) for k in reversed(first)))
 
-    def rim_point(self, m, t, p):
+    def rim_point(self, m: MathBase, t: Value, p: dict) -> Point:
         """The point at ``t`` (0 .. 2 (columns + rows), one unit a block)
         along ``rim()`` from its start, with the very formulas of the sheet's
         patches, so a tube of ``2 (columns + rows) k`` quads around whose first
@@ -201,7 +200,7 @@ class HoledSheet:
         b = self._across(m, self.row_edges(m, p), 0, r, up)
         return self.point(m, a, b, p)
 
-    def end_rows(self):
+    def end_rows(self) -> tuple[tuple[Side], tuple[Side]]:
         """The bottom and the top border loops of a periodic sheet."""
         runs = self.runs()
         assert runs[0][2] == runs[-1][2] == self.columns, "holes in the first or last row"

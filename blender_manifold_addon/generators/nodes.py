@@ -12,8 +12,9 @@ from functools import reduce
 import bpy
 
 from . import group_library
-from .expr import MathBase
-from .feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, port_fields, side_mask
+from .expr import MathBase, Value
+from .feature import (PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, Kind, port_fields,
+                      side_mask)
 
 #: bump when the emitted graphs change, so saved files get fresh groups
 GROUP_VERSION = 5
@@ -27,7 +28,7 @@ class Expr:
     """A node output socket that arithmetic can be done on."""
     __slots__ = ("nm", "socket")
 
-    def __init__(self, nm, socket):
+    def __init__(self, nm: "NodeMath", socket: bpy.types.NodeSocket):
         self.nm, self.socket = nm, socket
 
     def __add__(self, o):
@@ -83,27 +84,27 @@ def _identity(operation, args):
 class NodeMath(MathBase):
     """Math primitives as Geometry Nodes Math nodes in ``tree``."""
 
-    def __init__(self, tree):
+    def __init__(self, tree: bpy.types.NodeTree):
         self.tree = tree
         self.count = 0
         # the same operation on the same inputs reuses its node: formulas repeat
         # subexpressions a lot, and Blender's cost per added node grows with the tree
         self.known = {}
 
-    def node(self, kind):
+    def node(self, kind: str) -> bpy.types.Node:
         node = self.tree.nodes.new(kind)
         # a plain grid keeps the group readable if an artist opens it
         node.location = (200 * (self.count // 12), -160 * (self.count % 12))
         self.count += 1
         return node
 
-    def feed(self, socket, value):
+    def feed(self, socket: bpy.types.NodeSocket, value: Value) -> None:
         if isinstance(value, Expr):
             self.tree.links.new(value.socket, socket)
         else:
             socket.default_value = {"BOOLEAN": bool, "INT": int}.get(socket.type, float)(value)
 
-    def op(self, operation, *args):
+    def op(self, operation: str, *args: Value) -> Value:
         simple = _identity(operation, args)
         if simple is not None:
             return simple
@@ -117,40 +118,40 @@ class NodeMath(MathBase):
             self.known[key] = Expr(self, node.outputs[0])
         return self.known[key]
 
-    def sin(self, a):
+    def sin(self, a: Value) -> Value:
         return self.op("SINE", a)
 
-    def cos(self, a):
+    def cos(self, a: Value) -> Value:
         return self.op("COSINE", a)
 
-    def tan(self, a):
+    def tan(self, a: Value) -> Value:
         return self.op("TANGENT", a)
 
-    def sqrt(self, a):
+    def sqrt(self, a: Value) -> Value:
         return self.op("SQRT", a)
 
-    def abs(self, a):
+    def abs(self, a: Value) -> Value:
         return self.op("ABSOLUTE", a)
 
-    def floor(self, a):
+    def floor(self, a: Value) -> Value:
         return self.op("FLOOR", a)
 
-    def exp(self, a):
+    def exp(self, a: Value) -> Value:
         return self.op("EXPONENT", a)
 
-    def atan2(self, a, b):
+    def atan2(self, a: Value, b: Value) -> Value:
         return self.op("ARCTAN2", a, b)
 
-    def min(self, a, b):
+    def min(self, a: Value, b: Value) -> Value:
         return self.op("MINIMUM", a, b)
 
-    def max(self, a, b):
+    def max(self, a: Value, b: Value) -> Value:
         return self.op("MAXIMUM", a, b)
 
-    def less(self, a, b):
+    def less(self, a: Value, b: Value) -> Value:
         return self.op("LESS_THAN", a, b)
 
-    def at(self, field, index):
+    def at(self, field: Value, index: Value) -> Value:
         """``field``'s value at point ``index`` of the geometry evaluating it."""
         if not isinstance(field, Expr):
             return field
@@ -169,11 +170,11 @@ class NodeMath(MathBase):
             self.known[key] = node
         return self.known[key]
 
-    def accumulate(self, field):
+    def accumulate(self, field: Expr) -> Expr:
         """Running sum over the points, this one included."""
         return Expr(self, self._accumulated(field).outputs["Leading"])
 
-    def total(self, field):
+    def total(self, field: Expr) -> Expr:
         return Expr(self, self._accumulated(field).outputs["Total"])
 
 
@@ -272,7 +273,7 @@ def _patch_group(kind, k):
     return tree
 
 
-def build_group(kind):
+def build_group(kind: Kind) -> bpy.types.NodeTree:
     """A new node group that generates ``kind`` from its modifier inputs."""
     if kind.evaluate is not None:  # not made of patches: the sweep, from its curve
         from .sweep_nodes import build_sweep_group
@@ -294,7 +295,8 @@ def build_group(kind):
     return tree
 
 
-def store_ports_and_weld(m, geometry, number, along, weld_flag):
+def store_ports_and_weld(m: "NodeMath", geometry: bpy.types.NodeSocket, number: Value, along: Value,
+                         weld_flag: Value) -> bpy.types.NodeSocket:
     """The per-vertex attributes ``weld`` reads: port number and index (0
     and -1 off the ports) and whether the vertex welds."""
     geometry = _store(m, geometry, ON_PORT_ATTRIBUTE, "FLOAT", m.min(number, 1.0))
@@ -303,7 +305,7 @@ def store_ports_and_weld(m, geometry, number, along, weld_flag):
     return _store(m, geometry, WELD_ATTRIBUTE, "BOOLEAN", weld_flag)
 
 
-def weld(m, geometry, distance):
+def weld(m: "NodeMath", geometry: bpy.types.NodeSocket, distance: Value) -> bpy.types.NodeSocket:
     """Merge the weld vertices within ``distance`` and give the survivors
     their twins' ports, as ``feature.weld_grid`` does."""
     merge = m.node("GeometryNodeMergeByDistance")
@@ -322,7 +324,7 @@ def weld(m, geometry, distance):
     return geometry
 
 
-def group_for(kind):
+def group_for(kind: Kind) -> bpy.types.NodeTree:
     """The kind's node group in this file; else appended from the groups built
     before (``group_library``), or built (or rebuilt if stale) and kept there."""
     for tree in bpy.data.node_groups:
