@@ -9,6 +9,7 @@ borders, two-sided, χ = 0, genus 0."""
 
 import math
 
+from .expr import MathBase, Point, Value
 from .feature import Param, tube_kind
 
 #: the bend is capped so that the arc's radius stays this many times the bulge:
@@ -19,11 +20,11 @@ BEND_MARGIN = 1.5
 SERIES = 1e-3
 
 
-def bulge(m, p):
+def bulge(m: MathBase, p: dict) -> Value:
     return m.max(p["bulge_radius"], m.max(p["end_radius_a"], p["end_radius_b"]))
 
 
-def radius(m, v, p):
+def radius(m: MathBase, v: Value, p: dict) -> Value:
     """end_radius_a at v = 0 rising to the bulge at v = peak, falling to
     end_radius_b at v = 1, each half a smoothstep (level at both of its ends)."""
     top = bulge(m, p)
@@ -33,17 +34,17 @@ def radius(m, v, p):
     return m.select(m.less(v, peak), rise, fall)
 
 
-def curvature(m, p):
+def curvature(m: MathBase, p: dict) -> Value:
     """Bend per unit length, at most 1 / (BEND_MARGIN · bulge)."""
     return m.min(p["bend"] / p["length"], 1.0 / (BEND_MARGIN * bulge(m, p)))
 
 
-def sinc(m, x):
+def sinc(m: MathBase, x: Value) -> Value:
     """sin(x) / x for x >= 0, 1 at 0."""
     return m.select(m.less(x, SERIES), 1.0 - x * x / 6.0, m.sin(x) / m.max(x, SERIES))
 
 
-def position(m, u, v, p):
+def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     """The circle of radius r(v) around the point at arc length s of a centre
     line that starts at the origin along +z and curves towards +x with
     curvature k: the point (2 sin²(k s / 2) / k, 0, sin(k s) / k), written

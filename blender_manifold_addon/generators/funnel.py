@@ -1,10 +1,11 @@
 """Funnel: a surface of revolution flaring from one radius to another, open at
 both ends (two border loops, an annulus: χ = 0, two-sided)."""
 
+from .expr import MathBase, Point, Value
 from .feature import Param, tube_kind
 
 
-def position(m, u, v, p):
+def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     # flare < 1 bulges out early, > 1 stays narrow and opens like a trumpet
     r = m.mix(p["bottom_radius"], p["top_radius"], v ** p["flare"])
     a = 2.0 * m.pi * u

@@ -22,11 +22,12 @@ the sphere). Its width is capped so that it never runs into itself (see
 Topology: an annulus (see ``ribbon``): b = 2, s = 2, χ = 0.
 """
 
+from .expr import MathBase, Point, Value
 from .feature import Param
 from .ribbon import cross, normalized, resolution, ribbon_kind, scale, turned
 
 
-def curve(m, t, p):
+def curve(m: MathBase, t: Value, p: dict) -> tuple[Point, Point]:
     """Point on the unit sphere and tangent (d/dt) of the Gabo curve."""
     n, alpha = p["periods"], p["amplitude"]
     a, b = m.cos(0.5 * alpha) ** 2, m.sin(0.5 * alpha) ** 2
@@ -37,7 +38,7 @@ def curve(m, t, p):
     return point, tangent
 
 
-def half_width(m, p):
+def half_width(m: MathBase, p: dict) -> Value:
     """Half the ribbon's width, capped where the ribbon would run into
     itself: at the curve's tight bends (about 1/(n²·α) for small amplitudes)
     or where neighbouring waves come close (large amplitudes). The cap
@@ -47,7 +48,7 @@ def half_width(m, p):
     return m.min(0.5 * p["width"], 0.5 * (n + 2.0) / (n * n) * p["radius"])
 
 
-def frame(m, u, p):
+def frame(m: MathBase, u: Value, p: dict) -> tuple[Point, Point]:
     point, tangent = curve(m, 2.0 * m.pi * u, p)
     on_sphere = normalized(m, cross(point, tangent))
     across = turned(m, on_sphere, point, p["tilt"])

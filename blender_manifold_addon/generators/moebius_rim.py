@@ -19,11 +19,12 @@ Its width is capped so that it stays clear of itself at the crossing, in the
 lobe tips and across the lobes (see ``half_width``).
 """
 
+from .expr import MathBase, Point, Value
 from .feature import Param
 from .ribbon import TWISTS, half_turns, level_frame, resolution, ribbon_kind, scale, turned
 
 
-def half_width(m, p):
+def half_width(m: MathBase, p: dict) -> Value:
     """Half the width, capped at 0.18·size: measured over the whole range of
     stretch, undulation and twists, the ribbon first runs into itself at
     about 0.2·size (the thin passes at the crossing for the lowest
@@ -31,7 +32,7 @@ def half_width(m, p):
     return m.min(0.5 * p["width"], 0.18 * p["size"])
 
 
-def frame(m, u, p):
+def frame(m: MathBase, u: Value, p: dict) -> tuple[Point, Point]:
     t = 2.0 * m.pi * u
     size, narrow, lift = p["size"], p["size"] / p["stretch"], p["size"] * p["undulation"]
     centre = (size * m.sin(t), narrow * m.sin(2.0 * t), lift * m.cos(t))

@@ -18,35 +18,38 @@ end of edge v0 to the start of edge v1 and back (one loop, b = 1) and reverses
 the orientation (s = 1). Either way genus = (2 − χ − b) / s = 0.
 """
 
+from collections.abc import Callable
+
+from .expr import MathBase, Point, Value
 from .feature import Kind, Param, Patch, Port, Side
 
-def add(a, b):
+def add(a: Point, b: Point) -> Point:
     return tuple(x + y for x, y in zip(a, b))
 
 
-def scale(a, s):
+def scale(a: Point, s: Value) -> Point:
     return tuple(x * s for x in a)
 
 
-def dot(a, b):
+def dot(a: Point, b: Point) -> Value:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def cross(a, b):
+def cross(a: Point, b: Point) -> Point:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def normalized(m, a):
+def normalized(m: MathBase, a: Point) -> Point:
     return scale(a, 1.0 / m.sqrt(dot(a, a)))
 
 
-def turned(m, a, b, angle):
+def turned(m: MathBase, a: Point, b: Point, angle: Value) -> Point:
     """cos(angle)·a + sin(angle)·b: ``a`` turned towards ``b`` (both unit, at
     right angles)."""
     return add(scale(a, m.cos(angle)), scale(b, m.sin(angle)))
 
 
-def level_frame(m, tangent):
+def level_frame(m: MathBase, tangent: Point) -> tuple[Point, Point]:
     """Two unit normals of a curve whose tangent is never vertical: ``side``,
     horizontal and on the right of the direction of travel, and ``lift``, at
     right angles to the tangent and ``side``, pointing upwards."""
@@ -55,7 +58,7 @@ def level_frame(m, tangent):
     return side, lift
 
 
-def resolution(segments, across):
+def resolution(segments: int, across: int) -> tuple[Param, Param]:
     """The resolution parameters every ribbon kind has."""
     return (Param("segments", segments, 8, 256, "COUNT", description="Quads along the ribbon"),
             Param("segments_across", across, 1, 16, "COUNT",
@@ -67,11 +70,12 @@ TWISTS = Param("twists", 0, 0, 3, "COUNT",
                description="Extra full twists: the ribbon makes 2·twists + 1 half-twists")
 
 
-def half_turns(p):
+def half_turns(p: dict) -> Value:
     return 2.0 * p["twists"] + 1.0
 
 
-def ribbon_kind(frame, half_twisted, **fields):
+def ribbon_kind(frame: Callable[[MathBase, Value, dict], tuple[Point, Point]], half_twisted: bool,
+                **fields: object) -> Kind:
     """A Kind of one welded strip; ``fields`` are the Kind's own (name,
     params, size, ...). A half-twisted ribbon has one port, "edge", walking
     edge v0 and then edge v1, which the flipped weld joins end to end; an

@@ -39,11 +39,13 @@ variant is ``twisted_rim``.
 """
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .expr import NumpyMath
+from .expr import MathBase, NumpyMath, Point, Value
 from .feature import Param
 from .ribbon import add, dot, level_frame, resolution, ribbon_kind, scale, turned
 
@@ -73,7 +75,7 @@ class Points:
     #: whether the ranges alone keep the curve from doubling back
     guaranteed: bool = True
 
-    def params(self, k):
+    def params(self, k: int) -> tuple[Param, Param, Param]:
         """Control point k's parameters (0-based k): out, turn and up."""
         return (Param(f"out_{k + 1}", self.default_out[k], *self.out, "NONE",
                       description=f"Control point {k + 1}: distance from the axis, relative "
@@ -85,7 +87,7 @@ class Points:
                       description=f"Control point {k + 1}: height, relative to the radius"))
 
     @property
-    def all_params(self):
+    def all_params(self) -> tuple[Param, ...]:
         return tuple(prm for k in range(self.count) for prm in self.params(k))
 
 
@@ -93,7 +95,7 @@ class Points:
 EIGHT = Points(POINTS, (0.6, 1.4), TURN_LIMIT, (-0.6, 0.6), DEFAULT_OUT, DEFAULT_UP)
 
 
-def basis(m, w):
+def basis(m: MathBase, w: Value) -> tuple[Value, Value]:
     """Cubic B-spline basis N(w) (support |w| < 2) and its derivative."""
     a = m.abs(w)
     far, near = m.max(2.0 - a, 0.0), m.max(1.0 - a, 0.0)
@@ -102,7 +104,7 @@ def basis(m, w):
     return (far2 * far - 4.0 * near2 * near) / 6.0, sign * (4.0 * near2 - far2) / 2.0
 
 
-def control_points(m, p, spec=EIGHT):
+def control_points(m: MathBase, p: dict, spec: Points = EIGHT) -> list[Point]:
     """The control points (x, y, z) from the parameters."""
     points = []
     for k in range(spec.count):
@@ -112,7 +114,7 @@ def control_points(m, p, spec=EIGHT):
     return points
 
 
-def spline(m, u, points):
+def spline(m: MathBase, u: Value, points: list[Point]) -> tuple[Point, Point]:
     """Point and tangent (d/du) at u in [0, 1] of the B-spline of ``points``."""
     n = len(points)
     s = n * u
@@ -126,7 +128,7 @@ def spline(m, u, points):
     return point, tangent
 
 
-def half_width(m, p, points, spec=EIGHT):
+def half_width(m: MathBase, p: dict, points: list[Point], spec: Points = EIGHT) -> Value:
     """Half the width, capped by the control polygon's sharpest corner: with
     D the largest second difference |P_{k-1} − 2P_k + P_{k+1}| (which bounds
     the curve's second derivative) and τ the largest turn as a fraction of
@@ -146,7 +148,8 @@ def half_width(m, p, points, spec=EIGHT):
     return m.min(0.5 * p["width"], cap * p["radius"] * p["radius"] / m.sqrt(corner))
 
 
-def make_frame(twist, spec=EIGHT):
+def make_frame(twist: Callable[[dict], Value], spec: Points = EIGHT
+               ) -> Callable[[MathBase, Value, dict], tuple[Point, Point]]:
     """frame(m, u, p) for a rim whose ribbon turns by ``twist(p)`` half-turns
     along the loop."""
     def frame(m, u, p):
@@ -158,7 +161,7 @@ def make_frame(twist, spec=EIGHT):
     return frame
 
 
-def point_params(k):
+def point_params(k: int) -> tuple[Param, Param, Param]:
     """The 8-point rim's control point k's parameters (0-based k): out, turn and up."""
     return EIGHT.params(k)
 
@@ -167,7 +170,7 @@ def point_params(k):
 POINT_PARAMS = EIGHT.all_params
 
 
-def shape_params(tilt, spec=EIGHT):
+def shape_params(tilt: float, spec: Points = EIGHT) -> tuple[Param, ...]:
     """Everything but the resolution, shared with the twisted and free rims."""
     return (
         Param("radius", 1.2, 0.1, 20.0, description="Overall size: the control points' "
@@ -181,7 +184,7 @@ def shape_params(tilt, spec=EIGHT):
     )
 
 
-def point_values(points, radius):
+def point_values(points: ArrayLike, radius: float) -> dict[str, float]:
     """The control-point parameters, not clamped, that put the control points
     at ``points`` ((n, 3), in the rim's own space): ``control_points`` undone."""
     points = np.asarray(points, dtype=np.float64)
@@ -201,7 +204,7 @@ SPAN = np.array([[1.0, -3.0, 3.0, -1.0], [4.0, 0.0, -6.0, 3.0],
                  [1.0, 3.0, 3.0, -3.0], [0.0, 0.0, 0.0, 1.0]]) / 6.0
 
 
-def turning_back(points):
+def turning_back(points: ArrayLike) -> list[int]:
     """The spans (0-based k: the piece of curve that control points k .. k+3,
     wrapping, pull on) where the curve of ``points`` ((n, 3)), seen from
     above, does not run counterclockwise round the axis at a positive rate.
@@ -244,7 +247,7 @@ def _runs(spans, n):
     return runs
 
 
-def crossings(points):
+def crossings(points: ArrayLike) -> list[str]:
     """Where the curve of ``points`` doubles back (``turning_back``), in words
     naming the control points that pull it there; empty when it runs once
     round the axis."""
@@ -279,7 +282,7 @@ def _doubling_back(points, samples=32):
     return int(round(first / samples)) % n
 
 
-def curve_problems(points, radius, spec=EIGHT):
+def curve_problems(points: ArrayLike, radius: float, spec: Points = EIGHT) -> list[str]:
     """Where control points at ``points`` ((n, 3), the rim's own space) leave
     the rim's range, in words, each naming its point: the rim holds such a
     point at the nearest value in range, so it stays valid but no longer

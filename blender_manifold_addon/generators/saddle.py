@@ -15,10 +15,11 @@ border loop, port "border", numbered from the corner (-x, -y) with
 Topology: one grid patch is a disk: χ = 1, one border, two-sided; genus 0.
 """
 
+from .expr import MathBase, Point, Value
 from .feature import Kind, Param, Patch, Port, Side
 
 
-def position(m, u, v, p):
+def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     x = (u - 0.5) * p["size_x"]
     y = (v - 0.5) * p["size_y"]
     return x, y, 0.5 * (p["curvature_1"] * x * x + p["curvature_2"] * y * y)

@@ -4,10 +4,11 @@ narrows from one end loop to a waist and widens again to the other.
 Topology: one grid closed around (u0 welded to u1) is an annulus, a sphere
 with two holes: two borders, two-sided, χ = 2 − 2 = 0, genus 0."""
 
+from .expr import MathBase, Point, Value
 from .feature import Param, tube_kind
 
 
-def radius(m, v, p):
+def radius(m: MathBase, v: Value, p: dict) -> Value:
     """Profile: the waist at mid-length, each end radius at its end; the
     waist never exceeds either end, so the passage always narrows inwards."""
     t = 2.0 * v - 1.0
@@ -18,7 +19,7 @@ def radius(m, v, p):
     return m.mix(waist, end, m.abs(t) ** p["profile"])
 
 
-def position(m, u, v, p):
+def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     r = radius(m, v, p)
     a = 2.0 * m.pi * u
     return r * m.cos(a), r * m.sin(a), p["length"] * (v - 0.5)
