@@ -30,7 +30,8 @@ trunk's end and the two branch ends, b = 3; two-sided (a planar domain with
 tubes attached), genus (2 - χ - b) / 2 = 0.
 """
 
-from .feature import Kind, Param, Patch, Port, Side
+from .expr import MathBase, Point, Value
+from .feature import Kind, Param, Patch, Port, Position, Side
 from .holed_sheet import HoledSheet
 
 #: hole half-size and distance of its centre from the axis, in the domain:
@@ -41,15 +42,15 @@ ROOM = 0.9
 BRANCHES = (("branch_a", (1, 1), -1.0), ("branch_b", (3, 1), 1.0))
 
 
-def column_edges(m, p):
+def column_edges(m: MathBase, p: dict) -> list[Value]:
     return [-1.0, -OFFSET - HOLE, HOLE - OFFSET, OFFSET - HOLE, OFFSET + HOLE, 1.0]
 
 
-def row_edges(m, p):
+def row_edges(m: MathBase, p: dict) -> list[Value]:
     return [-1.0, -HOLE, HOLE, 1.0]
 
 
-def cap_point(m, a, b, p):
+def cap_point(m: MathBase, a: Value, b: Value, p: dict) -> Point:
     """The elliptic map (the square's sides land on the circle), lifted to the dome."""
     x, y = a * m.sqrt(1.0 - 0.5 * b * b), b * m.sqrt(1.0 - 0.5 * a * a)
     r = p["junction_radius"]
@@ -61,7 +62,7 @@ SHEET = HoledSheet(5, 3, frozenset(hole for _, hole, _ in BRANCHES), column_edge
 RIM_BLOCKS = 2 * (SHEET.columns + SHEET.rows)
 
 
-def trunk_position(m, u, v, p):
+def trunk_position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     """From the cap's rim (v = 0) down to a circle of the trunk radius, the
     radius blended by v² so the trunk leaves the rim straight down."""
     x, y, z = SHEET.rim_point(m, RIM_BLOCKS * u, p)
@@ -69,13 +70,13 @@ def trunk_position(m, u, v, p):
     return x * scale, y * scale, z - p["trunk_length"] * v
 
 
-def branch_length(m, p, name):
+def branch_length(m: MathBase, p: dict, name: str) -> Value:
     """A branch's length, at least the hole's half-size in the domain times
     the junction radius, so an end circle clears the cap."""
     return m.max(p[f"{name}_length"], HOLE * p["junction_radius"])
 
 
-def branch_radius(m, p, name):
+def branch_radius(m: MathBase, p: dict, name: str) -> Value:
     """A branch end's radius, held so that its circle's inner edge stays
     beyond the gap between the holes (so on the branch's side of x = 0) and
     its lowest point above its hole's centre."""
@@ -86,7 +87,7 @@ def branch_radius(m, p, name):
     return m.min(p[f"{name}_radius"], ROOM * m.min(inner, below))
 
 
-def branch_position(name, hole, sign):
+def branch_position(name: str, hole: tuple[int, int], sign: float) -> Position:
     """A branch from ``hole``'s ring (v = 0) to its end circle (v = 1), the
     circle's axis tilted by the branch angle towards ``sign`` x. The ring
     blends into the circle fast at first, so the branch leaves the cap upright."""
@@ -107,7 +108,7 @@ def branch_position(name, hole, sign):
     return position
 
 
-def branch_params(name, label):
+def branch_params(name: str, label: str) -> tuple[Param, Param, Param]:
     return (
         Param(f"{name}_radius", 0.6, 0.05, 20.0,
               description=f"Radius of the end loop of {label}, held so the branches never meet"),

@@ -21,7 +21,8 @@ leads from the outside back to the outside, so one side stays one side:
 s = 2, and genus = (2 - χ - b) / 2 = 2, a handle per tunnel.
 """
 
-from .feature import Kind, Param, Patch, Port
+from .expr import MathBase, Point, Value
+from .feature import Kind, Param, Patch, Port, Position
 from .holed_sheet import HoledSheet
 
 COLUMNS = 8
@@ -31,33 +32,33 @@ UPPER, LOWER = ((0, 3), (4, 3)), ((2, 1), (6, 1))
 MIDDLE = 0.3
 
 
-def separation(m, p):
+def separation(m: MathBase, p: dict) -> Value:
     """Height between the tunnels' axes, bounded by the collar radius."""
     r = p["collar_radius"]
     return m.clamp(p["separation"], 0.6 * r, 2.0 * r)
 
 
-def hole_half_height(m, p):
+def hole_half_height(m: MathBase, p: dict) -> Value:
     """As high as a hole is wide, leaving a middle row between the holes."""
     return m.min(0.5 * (1.0 - MIDDLE) * separation(m, p), p["collar_radius"] * m.pi / COLUMNS)
 
 
-def column_edges(m, p):
+def column_edges(m: MathBase, p: dict) -> list[Value]:
     """Eight 45° columns, the first centred on +x."""
     return [m.pi * (2 * n - 1) / COLUMNS for n in range(COLUMNS + 1)]
 
 
-def collar_top(m, p):
+def collar_top(m: MathBase, p: dict) -> Value:
     """Height of the top rim over the middle (the bottom rim is as low)."""
     return 0.5 * separation(m, p) + hole_half_height(m, p) + p["collar_margin"]
 
 
-def row_edges(m, p):
+def row_edges(m: MathBase, p: dict) -> list[Value]:
     half, beta, top = 0.5 * separation(m, p), hole_half_height(m, p), collar_top(m, p)
     return [-top, -half - beta, beta - half, half - beta, half + beta, top]
 
 
-def collar_point(m, a, b, p):
+def collar_point(m: MathBase, a: Value, b: Value, p: dict) -> Point:
     """On the collar, whose radius grows (or shrinks) towards both rims by
     the flare; symmetric in x and y, so each hole mirrors onto its twin."""
     h = b / collar_top(m, p)
@@ -69,7 +70,8 @@ SHEET = HoledSheet(COLUMNS, 5, frozenset(UPPER + LOWER), column_edges, row_edges
                    periodic=True)
 
 
-def tunnel_position(hole, axis, radius):
+def tunnel_position(hole: tuple[int, int], axis: tuple[float, float], radius: str
+                    ) -> Position:
     """A tunnel from ``hole``'s ring (v = 0) along -``axis`` (a horizontal
     unit vector) to the ring's mirror image (v = 1). Across the tunnel the
     ring blends into a waist circle of ``radius`` by s², s running 1 .. -1
@@ -95,7 +97,7 @@ def tunnel_position(hole, axis, radius):
     return position
 
 
-def waist(m, p, radius):
+def waist(m: MathBase, p: dict, radius: str) -> Value:
     """A tunnel's waist radius, within its hole."""
     beta = hole_half_height(m, p)
     return m.clamp(p[radius], 0.2 * beta, 0.9 * beta)

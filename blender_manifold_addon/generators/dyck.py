@@ -16,7 +16,10 @@ two-sided (s = 2), so genus = (2 - χ - b) / 2 = 0.
 dyck_disk: h = 2, χ = -1, b = 3. dyck_disk4: h = 4, χ = -3, b = 5.
 """
 
-from .feature import Kind, Param, Patch, Port, Side
+from collections.abc import Callable
+
+from .expr import MathBase, Point, Value
+from .feature import Kind, Param, Patch, Port, Position, Side
 from .holed_sheet import HoledSheet
 
 #: the hole half-size and its distance from the centre, as fractions of the
@@ -26,38 +29,38 @@ EDGE = 0.8
 MIN_HOLE, MAX_HOLE = 0.05, 0.3
 
 
-def hole_size(m, p):
+def hole_size(m: MathBase, p: dict) -> Value:
     """Half the side of a hole in the domain: the stub radius over the disk
     radius, bounded so holes and margins always fit."""
     return m.clamp(p["stub_radius"] / p["disk_radius"], MIN_HOLE, MAX_HOLE)
 
 
-def hole_offset(m, p):
+def hole_offset(m: MathBase, p: dict) -> Value:
     """Distance of a hole's centre from the disk axis (domain units)."""
     eta = hole_size(m, p)
     return m.clamp(0.5 * p["separation"] / p["disk_radius"], eta + GAP, EDGE - eta)
 
 
-def two_holes(m, p):
+def two_holes(m: MathBase, p: dict) -> list[Value]:
     """Block edges across a line with two holes: margin, hole, gap, hole, margin."""
     eta, delta = hole_size(m, p), hole_offset(m, p)
     return [-1.0, -delta - eta, eta - delta, delta - eta, delta + eta, 1.0]
 
 
-def one_hole(m, p):
+def one_hole(m: MathBase, p: dict) -> list[Value]:
     """Block edges across a line with one centred hole."""
     eta = hole_size(m, p)
     return [-1.0, -eta, eta, 1.0]
 
 
-def disk_point(m, a, b, p):
+def disk_point(m: MathBase, a: Value, b: Value, p: dict) -> Point:
     """The elliptic map: the square's sides land on the circle, the axes stay
     straight, and the centre is left undistorted."""
     r = p["disk_radius"]
     return r * a * m.sqrt(1.0 - 0.5 * b * b), r * b * m.sqrt(1.0 - 0.5 * a * a), 0.0
 
 
-def stub_position(sheet, hole, up):
+def stub_position(sheet: HoledSheet, hole: tuple[int, int], up: bool) -> Position:
     """A stub on ``hole``: the ring at v = 0, a circle of the stub radius
     around the hole's centre at v = 1, the stub length above (or below) the
     disk. It blends from the ring into that circle fast at first, so it
@@ -75,7 +78,9 @@ def stub_position(sheet, hole, up):
     return position
 
 
-def dyck_kind(name, label, description, lines, stubs):
+def dyck_kind(name: str, label: str, description: str,
+              lines: tuple[tuple[int, Callable[[MathBase, dict], list[Value]]], ...],
+              stubs: dict[tuple[int, int], bool]) -> Kind:
     """A Dyck disk whose blocks are ``lines`` blocks a side across the disk
     (columns, rows: (count, edges formula)); ``stubs`` maps each hole block
     (column, row) to True for a stub going up, False for down."""

@@ -25,6 +25,9 @@ from ..core.mesh import PolyMesh
 from ..core.weld import merge_targets
 from .expr import MathBase, NumpyMath, Point, Value
 
+#: a patch's formula: position(m, u, v, p) -> (x, y, z)
+Position = Callable[[MathBase, Value, Value, dict], Point]
+
 #: relative distance (to the feature's size) under which weld borders merge
 WELD_TOLERANCE = 1e-5
 
@@ -91,8 +94,7 @@ class Port:
 class Patch:
     #: (nu, nv) from the parameters (numbers, or node values in Blender)
     counts: Callable[[dict], tuple[Value, Value]]
-    #: position(m, u, v, p) -> (x, y, z)
-    position: Callable[[MathBase, Value, Value, dict], Point]
+    position: Position
     weld: tuple = ()
 
 
@@ -166,8 +168,7 @@ class Kind:
         return values
 
 
-def tube_kind(position: Callable[[MathBase, Value, Value, dict], Point],
-              ends: tuple[str, str] = ("end_a", "end_b"), **fields: object) -> Kind:
+def tube_kind(position: Position, ends: tuple[str, str] = ("end_a", "end_b"), **fields: object) -> Kind:
     """A Kind of one tube: a grid of "segments" quads around (welded into a
     loop) by "rings" along, ``position(m, u, v, p)``, with a port at each
     end loop (named ``ends``) — an annulus. ``fields`` are the Kind's own."""

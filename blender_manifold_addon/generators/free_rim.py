@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from ..core.intersect import self_intersections
-from .expr import NumpyMath
+from .expr import NumpyMath, Point
 from .feature import reference_mesh
 from .ribbon import resolution, ribbon_kind
 from .rim import Points, control_points, crossings, make_frame, shape_params, spline
@@ -37,7 +37,7 @@ POINTS = Points(
     cap=(0.09, 0.0), guaranteed=False)
 
 
-def check(values):
+def check(values: dict) -> list[str]:
     """Why the free rim with ``values`` cannot be built, in words naming
     control points (empty when it can): its curve doubles back, or its
     ribbon, as wide as asked, runs into itself."""
@@ -56,7 +56,7 @@ def check(values):
             f" {where}: make it narrower, or move the curve apart there"]
 
 
-def nearest_point(points, xyz, samples=32):
+def nearest_point(points: list[Point], xyz: np.ndarray, samples: int = 32) -> int:
     """The 0-based control point nearest along the curve to where it passes
     closest to ``xyz``."""
     u = np.arange(COUNT * samples) / (COUNT * samples)
