@@ -62,12 +62,13 @@ of 1/segments_across of a turn for a circle; ``path_problems`` says so.
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
-from .expr import NumpyMath
+from .expr import MathBase, NumpyMath, Point, Value
 from .feature import Kind, Param, Port
-from .feature import WELD_TOLERANCE, grid_faces, weld_grid
+from .feature import WELD_TOLERANCE, FeatureMesh, grid_faces, weld_grid
 from .ribbon import add, cross, dot, scale
 
 RIBBON, TUBE = 0, 1
@@ -102,16 +103,16 @@ DEFAULT_POINTS = tuple((1.5 * math.cos(a), 1.5 * math.sin(a), 0.25 * a)
                        for a in np.linspace(-0.55 * math.pi, 0.55 * math.pi, 25))
 
 
-def default_path():
+def default_path() -> Path:
     return Path(DEFAULT_POINTS)
 
 
-def sample_count(segments, cyclic):
+def sample_count(segments: int, cyclic: bool) -> int:
     """Samples of the path: one per row, the last row of a cyclic one being the first."""
     return int(segments) + (0 if cyclic else 1)
 
 
-def resample(path, count):
+def resample(path: Path, count: int) -> Path:
     """``count`` samples evenly spaced by length along ``path``'s polyline
     (closed if cyclic), tilt and radius interpolated: Blender's Resample Curve
     by count. Returns a Path of the samples."""
@@ -157,7 +158,29 @@ def _neighbour(m, k, step, n, cyclic):
     return m.select(cyclic, m.mod(k + step, n), m.clamp(k + step, 0.0, n - 1.0))
 
 
-def path_frame(m, path, p):
+class Samples(Protocol):
+    """A resampled path's fields as ``path_frame`` reads them, on ``m``
+    (``_NumpyPath`` here, ``sweep_nodes._NodePath`` in Blender)."""
+    x: Value
+    y: Value
+    z: Value
+    tilt: Value
+    radius: Value
+    cyclic: Value
+    count: Value
+    index: Value
+
+
+class Take(Protocol):
+    """``take(field, sample)``: a per-sample value at a sample index, and the
+    ``path_frame`` and radii it reads from (``_NumpyTake``, ``sweep_nodes._NodeTake``)."""
+    frame: tuple[Point, Point, Point]
+    radius: Value
+
+    def __call__(self, field: Value, sample: Value) -> Value: ...
+
+
+def path_frame(m: MathBase, path: Samples, p: dict) -> tuple[Point, Point, Point]:
     """Per sample of the path: its point, side S0 and normal N0 (roll, tilt
     and frame mode in, twist not yet). ``path`` has fields x, y, z, tilt,
     radius, cyclic (0/1), count and index (the sample's), on ``m``."""
@@ -193,7 +216,7 @@ def path_frame(m, path, p):
     return here, side, normal
 
 
-def profile(m, v, width, p):
+def profile(m: MathBase, v: Value, width: Value, p: dict) -> tuple[Value, Value]:
     """(across, up) of the profile point at v in [0, 1], for the width here."""
     ribbon = ((v - 0.5) * width, p["arch"] * width * 4.0 * v * (1.0 - v))
     t = 2.0 * m.pi * v
@@ -208,7 +231,7 @@ def profile(m, v, width, p):
     return tuple(m.select(closed, a, b) for a, b in zip(tube, ribbon))
 
 
-def grid_point(m, take, i, j, p, cyclic):
+def grid_point(m: MathBase, take: Take, i: Value, j: Value, p: dict, cyclic: Value) -> Point:
     """Position of grid vertex (i, j): row i of segments, column j of
     segments_across. ``take(field, sample)`` reads a per-sample value of
     ``path_frame`` at a sample index."""
@@ -227,11 +250,12 @@ def grid_point(m, take, i, j, p, cyclic):
     return add(centre, add(scale(s, across), scale(n, up)))
 
 
-def half_turns(m, p):
+def half_turns(m: MathBase, p: dict) -> Value:
     return m.floor(p["twist"] / m.pi + 0.5)
 
 
-def port_and_weld(m, i, j, p, cyclic):
+def port_and_weld(m: MathBase, i: Value, j: Value, p: dict,
+                  cyclic: Value) -> tuple[Value, Value, Value]:
     """(port number, index along it, weld flag) of grid vertex (i, j), as in
     the module's table; twins across a weld get equal numbers and indices."""
     nu, nv = p["segments"], p["segments_across"]
@@ -276,11 +300,11 @@ class _NumpyTake:
         return field[sample.astype(np.int64)] if np.ndim(field) else field
 
 
-def size(m, p):
+def size(m: MathBase, p: dict) -> Value:
     return m.max(p["width"], p["width_end"])
 
 
-def reference_mesh(values, path=None):
+def reference_mesh(values: dict, path: Path | None = None) -> FeatureMesh:
     """The sweep of ``path`` (a Path; the default arc if None) with every
     parameter's value in ``values``, evaluated with numpy: a FeatureMesh."""
     path = path or default_path()
@@ -299,7 +323,7 @@ def reference_mesh(values, path=None):
                      index.astype(np.int64), WELD_TOLERANCE * float(size(m, p)))
 
 
-def topology(values, cyclic):
+def topology(values: dict, cyclic: bool) -> dict[str, int]:
     """(borders, sides, euler) the sweep must have, from the module's table."""
     tube = int(values["profile"]) == TUBE
     if not cyclic:
@@ -312,7 +336,7 @@ def topology(values, cyclic):
         {"borders": 2, "sides": 2, "euler": 0}
 
 
-def port_names(values, cyclic):
+def port_names(values: dict, cyclic: bool) -> list[str]:
     """The ports the sweep has, of ``PORT_NAMES``."""
     tube = int(values["profile"]) == TUBE
     if not cyclic:
@@ -330,7 +354,7 @@ def _where(path, k):
     return f"{100 * along:.0f}% along the path, at ({x:.3g}, {y:.3g}, {z:.3g})"
 
 
-def extent(values):
+def extent(values: dict) -> float:
     """How far the profile reaches from the path, at its widest (before the curve's radius)."""
     w = max(values["width"], values["width_end"])
     if int(values["profile"]) == TUBE:
@@ -338,7 +362,7 @@ def extent(values):
     return math.hypot(0.5 * w, values["arch"] * w)
 
 
-def symmetry(values):
+def symmetry(values: dict) -> float:
     """The least turn (radians) that lands the profile on itself, as its vertices."""
     nv = int(values["segments_across"])
     if int(values["profile"]) == RIBBON:
@@ -348,7 +372,7 @@ def symmetry(values):
     return math.pi if nv % 2 == 0 else 2.0 * math.pi
 
 
-def path_problems(values, path):
+def path_problems(values: dict, path: Path) -> list[str]:
     """Why the sweep of ``path`` (a Path, in the feature's space) with
     ``values`` cannot be built, in words naming where; empty when it can."""
     out = []

@@ -2,9 +2,14 @@
 path; ``sweep``'s formulas, emitted as nodes, make the frame on the path's
 samples and then the mesh on a grid, as numpy does on the same samples."""
 
-from .feature import WELD_TOLERANCE
+from typing import TYPE_CHECKING
+
+from .feature import WELD_TOLERANCE, Kind
 from .nodes import TAG, Expr, new_tree, placed_grid, store_ports_and_weld, weld
 from .sweep import grid_point, path_frame, port_and_weld, size
+
+if TYPE_CHECKING:
+    import bpy
 
 #: the group's object input: the curve the sweep follows
 CURVE_INPUT = "Curve"
@@ -64,7 +69,7 @@ def _path(m, curve, count):
     return resample.outputs["Curve"]
 
 
-def build_sweep_group(kind):
+def build_sweep_group(kind: Kind) -> "bpy.types.NodeTree":
     """A new node group that sweeps along the object of its Curve input."""
     tree, m, group_in, p = new_tree(kind, kind.label, objects=(CURVE_INPUT,))
     tree[TAG] = kind.name

@@ -23,6 +23,7 @@ along the ring (from +x) and ``a`` around the tube (0 on the outer equator).
 
 import math
 
+from .expr import MathBase, Point, Value
 from .feature import Kind, Param, Patch, Port, Side, tube_kind
 
 #: the minor radius is held below this fraction of the major one, so the
@@ -32,17 +33,17 @@ MINOR_LIMIT = 0.8
 TURN = 2.0 * math.pi
 
 
-def minor_radius(m, p):
+def minor_radius(m: MathBase, p: dict) -> Value:
     return m.min(p["minor_radius"], MINOR_LIMIT * p["major_radius"])
 
 
-def torus_point(m, p, a, phi):
+def torus_point(m: MathBase, p: dict, a: Value, phi: Value) -> Point:
     r = minor_radius(m, p)
     ring = p["major_radius"] + r * m.cos(a)
     return ring * m.cos(phi), ring * m.sin(phi), r * m.sin(a)
 
 
-def torus_params():
+def torus_params() -> tuple[Param, Param]:
     return (
         Param("major_radius", 1.0, 0.05, 20.0, description="Radius of the tube's centre circle"),
         Param("minor_radius", 0.4, 0.02, 16.0,
@@ -50,11 +51,11 @@ def torus_params():
     )
 
 
-def torus_size(m, p):
+def torus_size(m: MathBase, p: dict) -> Value:
     return p["major_radius"] + minor_radius(m, p)
 
 
-def segment_position(m, u, v, p):
+def segment_position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     # centred on +x, so the gap between the two ends faces −x
     return torus_point(m, p, TURN * u, p["sweep"] * (v - 0.5))
 
@@ -78,33 +79,33 @@ SEGMENT = tube_kind(
 # Spans of the three grids of the end module; w and h are the opening's
 # width (along the ring) and height (around the tube), centred on a = phi = 0.
 
-def in_opening_height(p, u):
+def in_opening_height(p: dict, u: Value) -> Value:
     return p["opening_height"] * (u - 0.5)
 
 
-def around_rest_of_tube(m, p, u):
+def around_rest_of_tube(m: MathBase, p: dict, u: Value) -> Value:
     h = p["opening_height"]
     return m.mix(0.5 * h, TURN - 0.5 * h, u)
 
 
-def along_rest_of_ring(m, p, v):
+def along_rest_of_ring(m: MathBase, p: dict, v: Value) -> Value:
     w = p["opening_width"]
     return m.mix(0.5 * w, TURN - 0.5 * w, v)
 
 
-def across_opening(p, v):
+def across_opening(p: dict, v: Value) -> Value:
     return p["opening_width"] * (v - 0.5)
 
 
-def front(m, u, v, p):
+def front(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     return torus_point(m, p, in_opening_height(p, u), along_rest_of_ring(m, p, v))
 
 
-def back(m, u, v, p):
+def back(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     return torus_point(m, p, around_rest_of_tube(m, p, u), along_rest_of_ring(m, p, v))
 
 
-def bridge(m, u, v, p):
+def bridge(m: MathBase, u: Value, v: Value, p: dict) -> Point:
     return torus_point(m, p, around_rest_of_tube(m, p, u), across_opening(p, v))
 
 

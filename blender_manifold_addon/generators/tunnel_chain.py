@@ -44,7 +44,8 @@ along BT, down section 0's back side, along BB, over the last section's
 bottom side, back along FB and up section 0's front side.
 """
 
-from .feature import Kind, Param, Patch, Port, Side
+from .expr import MathBase, Value
+from .feature import Kind, Param, Patch, Port, Position, Side
 
 TUNNELS = 4
 SECTIONS = TUNNELS + 1
@@ -62,7 +63,7 @@ def _name(k, what):
     return f"section_{k + 1}_{what}"
 
 
-def section(m, p, k):
+def section(m: MathBase, p: dict, k: int) -> tuple[Value, Value, Value, Value, Value, Value]:
     """Section k's plane x and its frame in (y, z): the centre, the turn
     angle and the half-extents across (width) and up (height)."""
     x = p["spacing"] * (k + p[_name(k, "shift_x")])
@@ -72,14 +73,15 @@ def section(m, p, k):
             half * p[_name(k, "width")], half * p[_name(k, "height")])
 
 
-def in_section(m, frame, s1, s2):
+def in_section(m: MathBase, frame: tuple[Value, Value, Value, Value, Value, Value], s1: Value,
+               s2: Value) -> tuple[Value, Value]:
     """(y, z) of the local point (s1, s2) in [-1, 1]² of a section frame."""
     _, cy, cz, a, wy, wz = frame
     c, s = m.cos(a), m.sin(a)
     return cy + s1 * wy * c - s2 * wz * s, cz + s1 * wy * s + s2 * wz * c
 
 
-def center_position(k):
+def center_position(k: int) -> Position:
     def position(m, u, v, p):
         frame = section(m, p, k)
         y, z = in_section(m, frame, 2.0 * u - 1.0, 2.0 * v - 1.0)
@@ -87,7 +89,7 @@ def center_position(k):
     return position
 
 
-def arch_position(j, sign):
+def arch_position(j: int, sign: int) -> Position:
     """An arch of tunnel j (1..TUNNELS) from section j-1 (v = 0) to section
     j (v = 1) on the sections' top (sign 1) or bottom (-1) sides for odd j,
     front or back sides for even j; u runs along the side."""
@@ -108,11 +110,11 @@ def arch_position(j, sign):
     return position
 
 
-def arch_index(j, sign):
+def arch_index(j: int, sign: int) -> int:
     return SECTIONS + 2 * (j - 1) + (0 if sign > 0 else 1)
 
 
-def corner_side(j, c1, c2):
+def corner_side(j: int, c1: int, c2: int) -> Side:
     """The open side of tunnel j's arch that runs from corner (c1, c2) of
     section j-1 to the same corner of section j (walked forwards)."""
     if j % 2:
@@ -120,13 +122,13 @@ def corner_side(j, c1, c2):
     return Side(arch_index(j, c1), "u1" if c2 > 0 else "u0")
 
 
-def chain(c1, c2, forwards):
+def chain(c1: int, c2: int, forwards: bool) -> tuple[Side, ...]:
     tunnels = range(1, TUNNELS + 1) if forwards else range(TUNNELS, 0, -1)
     return tuple(Side(s.patch, s.side, not forwards) for s in
                  (corner_side(j, c1, c2) for j in tunnels))
 
 
-def border():
+def border() -> tuple[Side, ...]:
     """The one border loop (for an even number of tunnels), as derived above."""
     assert TUNNELS % 2 == 0
     last = SECTIONS - 1
@@ -135,7 +137,7 @@ def border():
             + chain(1, -1, False) + (Side(0, "u1"),))
 
 
-def section_params(k):
+def section_params(k: int) -> tuple[Param, ...]:
     n = k + 1
     return (
         Param(_name(k, "width"), 1.0, 0.5, 2.0, "NONE",
