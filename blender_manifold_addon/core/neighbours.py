@@ -12,6 +12,7 @@ the cells of the wall a query starts from. ``CellGrid.within`` gathers the
 candidate pairs a chunk of queries at a time and keeps those within the
 radius, so memory stays bounded by the batch."""
 
+from collections.abc import Iterator
 from itertools import product
 
 import numpy as np
@@ -134,7 +135,8 @@ class CellGrid:
         g, c = np.concatenate(groups), np.concatenate(cells)
         return qorder, gfirst[g], gsize[g], c
 
-    def batches(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None):
+    def batches(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None
+                ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """Every (query index, point index, distance) with distance <= ``radius``
         (at most the cell size), yielded in batches. With the queries' unit
         ``normals`` (and the grid's), cells whose points all look the query's

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import bpy
 
+from .feature import Kind
+
 FOLDER = "blender_manifold_addon/node_groups"
 _key = None
 
@@ -31,12 +33,12 @@ def source_key() -> str:
     return _key
 
 
-def path(kind) -> Path:
+def path(kind: Kind) -> Path:
     return Path(bpy.utils.user_resource("DATAFILES", path=FOLDER)) / \
         f"{kind.name}-{source_key()}.blend"
 
 
-def appended(kind, tag, version):
+def appended(kind: Kind, tag: str, version: int) -> bpy.types.NodeTree | None:
     """The kind's group appended from its library, or None."""
     library = path(kind)
     if not library.is_file():
@@ -55,7 +57,7 @@ def appended(kind, tag, version):
     return found[0]
 
 
-def nested(tree):
+def nested(tree: bpy.types.NodeTree) -> list[bpy.types.NodeTree]:
     """``tree`` and every group its nodes use, at any depth."""
     out, todo = [], [tree]
     while todo:
@@ -67,7 +69,7 @@ def nested(tree):
     return out
 
 
-def keep(tree, kind):
+def keep(tree: bpy.types.NodeTree, kind: Kind) -> bpy.types.NodeTree:
     """Write ``tree`` (the kind's group, as built) and the groups it uses to the
     kind's library, whole or not at all; returns ``tree``."""
     library = path(kind)
