@@ -7,12 +7,13 @@ changes. One group per kind, tagged with the kind's name and a version so
 that a newer add-on rebuilds stale groups instead of reusing them.
 """
 
+from collections.abc import Callable
 from functools import reduce
 
 import bpy
 
 from . import group_library
-from .expr import MathBase, Value
+from .expr import MathBase, Point, Value
 from .feature import (PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, WELD_TOLERANCE, Kind, port_fields,
                       side_mask)
 
@@ -221,7 +222,8 @@ def _ports_from_twins(m, geometry):
     return _store(m, geometry, PORT_INDEX_ATTRIBUTE, "INT", index)
 
 
-def new_tree(kind, name, objects=()):
+def new_tree(kind: Kind, name: str, objects: tuple[str, ...] = ()
+             ) -> tuple[bpy.types.NodeTree, "NodeMath", bpy.types.Node, dict[str, Value]]:
     """A group with the kind's inputs (and Object inputs named ``objects``):
     (tree, NodeMath, group input node, each parameter's clamped value)."""
     tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
@@ -238,7 +240,8 @@ def new_tree(kind, name, objects=()):
                                for prm in kind.params}
 
 
-def placed_grid(m, nu, nv, position):
+def placed_grid(m: "NodeMath", nu: Value, nv: Value, position: Callable[[Value, Value], Point]
+                ) -> tuple[bpy.types.NodeSocket, Value, Value]:
     """A grid of nu × nv quads (Blender's Grid order, as ``feature.grid_faces``)
     with vertex (i, j) at ``position(i, j)``: (geometry, i, j)."""
     grid = m.node("GeometryNodeMeshGrid")
