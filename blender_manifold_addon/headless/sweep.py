@@ -56,11 +56,10 @@ import numpy as np
 from ..core.outputs import atomic_write
 from ..core.pose import MODES
 
-#: the package's name as Python imports it (``blender_manifold_addon``, or
-#: ``bl_ext.….blender_manifold_addon`` in Blender)
-PACKAGE = __name__.rpartition(".")[0].rpartition(".")[0]
-#: the folder the package sits in, for the batch processes' ``sys.path``
+#: the folder the package sits in, for the batch processes' ``sys.path``, and
+#: the package's name there (also where Blender imports it as ``bl_ext.…``)
 PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+PACKAGE = Path(__file__).resolve().parents[1].name
 RESULT = "result.json"
 #: the most variants one sweep makes
 MAX_VARIANTS = 100_000
