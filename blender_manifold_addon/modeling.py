@@ -206,6 +206,13 @@ class Sculpt:
         return self._surgery(lambda mesh, anchored: surgery.handle(
             mesh, [*faces_a, *faces_b], side_a, side_b, rows, anchored))
 
+    def split_tunnel(self, faces_a: Sequence[int], faces_b: Sequence[int],
+                     rows: int | None = None) -> Change:
+        """A tube straight across from the patch ``faces_a`` to ``faces_b``,
+        which face each other across a tunnel: it splits into two branches."""
+        return self._surgery(lambda mesh, anchored: surgery.split(
+            mesh, [*faces_a, *faces_b], rows, anchored))
+
     def punch_hole(self, faces: Sequence[int], width: float = 0.3) -> Change:
         """Open the patch of connector ``faces`` into a new rim with a strip of quads."""
         return self._surgery(lambda mesh, anchored: surgery.hole(mesh, faces, width, anchored))

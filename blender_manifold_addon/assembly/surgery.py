@@ -13,6 +13,8 @@ previewed (``preview.compare``) before Blender applies the same cut:
   for both ends adds a handle; opposite sides make Dyck's loop, and the
   surface single-sided.
 - ``hole``: the region opens into a new rim, bordered by a strip of quads.
+- ``split``: a handle straight across between two regions that face each
+  other (across a tunnel's inside: the tunnel splits into two branches).
 - ``funnel``: the rim grows into a funnel that ends in a rim.
 - ``bulb``: the rim grows into a closed bulb.
 
@@ -233,6 +235,22 @@ def handle(mesh: PolyMesh, selected, side_a: int = 1, side_b: int = 1,
     index = np.r_[a.rim, b.rim[t.order], mesh.n_vertices + np.arange(k)]
     faces = [[int(index[v]) for v in f] for f in t.faces]
     return Cut(np.r_[a.faces, b.faces], t.inner.reshape(-1, 3), faces)
+
+
+def split(mesh: PolyMesh, selected, rows: int | None = None, anchored=None) -> Cut:
+    """Split a tunnel: a tube straight across from one region to the other,
+    each end on the side that faces the other region. Two patches facing each
+    other across a tunnel's inside make it two branches that recombine round
+    the new tube (on a two-sided surface, a handle more)."""
+    found = regions(mesh, selected, anchored)
+    if len(found) != 2:
+        raise SurgeryError(f"Split Tunnel joins two patches of faces facing each other across "
+                           f"the tunnel; {len(found)} are selected apart: select two")
+    a, b = found
+    middle_a, middle_b = mesh.vertices[a.rim].mean(axis=0), mesh.vertices[b.rim].mean(axis=0)
+    side_a = 1 if a.normal @ (middle_b - middle_a) >= 0 else -1
+    side_b = 1 if b.normal @ (middle_a - middle_b) >= 0 else -1
+    return handle(mesh, selected, side_a, side_b, rows, anchored)
 
 
 def _one(mesh, selected, what, anchored):

@@ -1,5 +1,5 @@
-"""Surgery on the connecting sheet in Edit Mode: Add Handle, Punch Hole, Grow
-Funnel, Grow Bulb on the selected connector faces. The geometry is
+"""Surgery on the connecting sheet in Edit Mode: Add Handle, Split Tunnel,
+Punch Hole, Grow Funnel, Grow Bulb on the selected connector faces. The geometry is
 ``assembly.surgery``'s; these operators read the selection, say what the cut
 does to the topology (``Previewing``) and make it in the edit mesh, so
 Blender's Edit Mode undo takes it back. The new vertices are free: the
@@ -93,6 +93,23 @@ class OBJECT_OT_manifold_add_handle(SurgeryOperator, bpy.types.Operator):
         self.topology += f"\nSecond end from the {other.lower()}: {', '.join(change.words())}"
 
 
+class OBJECT_OT_manifold_split_tunnel(SurgeryOperator, bpy.types.Operator):
+    bl_idname = "object.manifold_split_tunnel"
+    bl_label = "Split Tunnel"
+    bl_description = ("Join two selected patches of connector faces that face each other "
+                      "across a tunnel with a tube straight between them: the tunnel splits "
+                      "into two branches that recombine")
+
+    rows: bpy.props.IntProperty(name="Rows", default=0, min=0, max=64,
+                                description="Quad rows along the tube (0: about as long as "
+                                            "the rims' edges)")
+
+    shown = ("rows",)
+
+    def cut(self, mesh, selected, anchored):
+        return surgery.split(mesh, selected, self.rows or None, anchored)
+
+
 class OBJECT_OT_manifold_punch_hole(SurgeryOperator, bpy.types.Operator):
     bl_idname = "object.manifold_punch_hole"
     bl_label = "Punch Hole"
@@ -154,10 +171,12 @@ def draw_entries(layout):
     col = layout.column(align=True)
     col.label(text="Grow the surface (faces selected):")
     col.operator(OBJECT_OT_manifold_add_handle.bl_idname, icon="MOD_CURVE")
+    col.operator(OBJECT_OT_manifold_split_tunnel.bl_idname, icon="MOD_BOOLEAN")
     col.operator(OBJECT_OT_manifold_punch_hole.bl_idname, icon="MESH_CIRCLE")
     col.operator(OBJECT_OT_manifold_grow_funnel.bl_idname, icon="MESH_CONE")
     col.operator(OBJECT_OT_manifold_grow_bulb.bl_idname, icon="MESH_UVSPHERE")
 
 
-classes = (OBJECT_OT_manifold_add_handle, OBJECT_OT_manifold_punch_hole,
+classes = (OBJECT_OT_manifold_add_handle, OBJECT_OT_manifold_split_tunnel,
+           OBJECT_OT_manifold_punch_hole,
            OBJECT_OT_manifold_grow_funnel, OBJECT_OT_manifold_grow_bulb)

@@ -339,16 +339,24 @@ def write_anchors(collection, vertices, anchors):
 def apply_cut(bm, cut, to_local):
     """Make ``cut`` (``assembly.surgery.Cut``, world space) in the connector's
     bmesh ``bm`` (its Edit Mode mesh, or one loaded from it): its faces
-    taken out with the vertices only they used, free vertices and faces
-    added. Returns the new faces."""
+    taken out, free vertices and faces added, then the edges and vertices
+    that only the old faces used taken out too (as ``surgery.cut_sheet``
+    does). Returns the new faces."""
     m = np.array(to_local, dtype=np.float64)
     bm.verts.ensure_lookup_table()
     bm.faces.ensure_lookup_table()
     old = list(bm.verts)
-    bmesh.ops.delete(bm, geom=[bm.faces[int(f)] for f in cut.remove], context="FACES")
+    gone = [bm.faces[int(f)] for f in cut.remove]
+    edges = {e for f in gone for e in f.edges}
+    corners = {v for f in gone for v in f.verts}
+    # faces only: a rim vertex only these faces used is one the new faces take up
+    bmesh.ops.delete(bm, geom=gone, context="FACES_ONLY")
     local = cut.points.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
     verts = old + [bm.verts.new(p) for p in local.tolist()]
     faces = [bm.faces.new([verts[v] for v in f]) for f in cut.faces]
+    bmesh.ops.delete(bm, geom=[e for e in edges if not e.link_faces], context="EDGES")
+    bmesh.ops.delete(bm, geom=[v for v in corners if v.is_valid and not v.link_edges],
+                     context="VERTS")
     bm.verts.index_update()
     bm.faces.index_update()
     return faces

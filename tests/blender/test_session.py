@@ -35,7 +35,8 @@ PARAMS = {"top_radius": (-1.0, 3.0), "bottom_radius": (0.0, 2.0), "height": (0.5
           "segments": (2, 200), "rings": (0, 3)}
 
 #: the connector's surgery in Edit Mode, on the faces a step selects
-SURGERY = {"handle": "manifold_add_handle", "hole": "manifold_punch_hole",
+SURGERY = {"handle": "manifold_add_handle", "split": "manifold_split_tunnel",
+           "hole": "manifold_punch_hole",
            "funnel": "manifold_grow_funnel", "bulb": "manifold_grow_bulb"}
 
 

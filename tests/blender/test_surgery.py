@@ -151,10 +151,9 @@ def test_undo_takes_back_a_handle(sheet):
     assert len(bpy.data.objects[conn.name].data.polygons) == grown
 
 
-def test_a_handle_on_a_bridged_band_follows_its_features(empty_scene, no_errors_printed):
-    """Faces of a band between two features reach the ports (their rims run
-    along port edges, which the features' faces join): the handle grows from
-    them, and when a feature moves the rubber sheet carries the new faces."""
+def band_sculpture(rows):
+    """Two funnels and a band of ``rows`` rows between them, the connector
+    active (its first row's 8 faces are 0-7, on the low funnel's port)."""
     sculpture, features = load("model.sculpture"), load("model.features")
     kinds, connect = load("generators").KINDS, load("services.connect")
     coll = sculpture.new("Band")
@@ -164,18 +163,49 @@ def test_a_handle_on_a_bridged_band_follows_its_features(empty_scene, no_errors_
     high = features.create(kinds["funnel"], {"segments": 8, "rings": 2}, location=(0, 0, 3.0),
                            collection=coll)
     bpy.context.view_layer.update()
-    connect.add_band(coll, low, "top", high, "bottom", rows=2)
+    connect.add_band(coll, low, "top", high, "bottom", rows=rows)
     conn = s.connector
     for obj in bpy.context.selected_objects:
         obj.select_set(False)
     conn.select_set(True)
     bpy.context.view_layer.objects.active = conn
+    return sculpture, coll, conn, high
+
+
+@pytest.mark.parametrize("split", [False, True])
+def test_a_handle_on_a_bridged_band_follows_its_features(empty_scene, no_errors_printed, split):
+    """Faces of a band between two features reach the ports (their rims run
+    along port edges, which the features' faces join): the handle grows from
+    them, and when a feature moves the rubber sheet carries the new faces.
+    Split Tunnel's handle runs across the band's inside instead."""
+    sculpture, coll, conn, high = band_sculpture(rows=2)
     edit_with(conn, [0, 4])  # opposite faces of the first row, on the low port
     reports(no_errors_printed)
-    assert bpy.ops.object.manifold_add_handle(side_a="FRONT", side_b="FRONT") == {"FINISHED"}
+    if split:
+        assert bpy.ops.object.manifold_split_tunnel() == {"FINISHED"}
+    else:
+        assert bpy.ops.object.manifold_add_handle(side_a="FRONT", side_b="FRONT") \
+            == {"FINISHED"}
     line = said(no_errors_printed)
     assert line.endswith("adds a handle"), line
     assert after(line) == built(sculpture, coll)
+    if split:  # the new tube crosses the band's inside, about its axis (after the band's 24)
+        new = sculpture.connector_sheet(coll)[0].vertices[24:]
+        assert np.linalg.norm(new[:, :2].mean(axis=0)) < 0.05
+        assert np.linalg.norm(new[:, :2], axis=1).max() < 1.0
     high.location.z = 4.0
     bpy.context.view_layer.update()
+    assert after(line) == built(sculpture, coll)
+
+
+def test_a_hole_across_a_one_row_band_keeps_the_port_vertex_between(empty_scene,
+                                                                    no_errors_printed):
+    """Two neighbouring faces of a one-row band: the port vertices they share
+    with no other connector face stay, on the new rim."""
+    sculpture, coll, conn, _ = band_sculpture(rows=1)
+    edit_with(conn, [0, 1])
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_punch_hole() == {"FINISHED"}
+    line = said(no_errors_printed)
+    assert line.endswith("opens a new rim"), line
     assert after(line) == built(sculpture, coll)

@@ -176,7 +176,8 @@ def test_connect_panel_offers_the_connector_tools_in_edit_mode(ui, mods):
     try:
         assert operators(draw(ui.VIEW3D_PT_manifold_connect)) == [
             "object.manifold_anchor_selected", "object.manifold_make_facet",
-            "object.manifold_add_handle", "object.manifold_punch_hole",
+            "object.manifold_add_handle", "object.manifold_split_tunnel",
+            "object.manifold_punch_hole",
             "object.manifold_grow_funnel", "object.manifold_grow_bulb"]
     finally:
         bpy.ops.object.mode_set(mode="OBJECT")

@@ -132,3 +132,27 @@ def test_a_rim_along_anchored_vertices_is_joined_to_a_feature():
         surgery.hole(s[0], [1])
     cut = surgery.hole(s[0], [1], anchored=anchored)
     assert len(cut.faces) == 4 and list(cut.remove) == [1]
+
+
+def tunnel(around=8, along=5, radius=1.5):
+    """An open cylinder of quads along z (face j*around+i), anchors free."""
+    xyz = np.array([(radius * np.cos(2 * np.pi * i / around), radius * np.sin(2 * np.pi * i / around),
+                     float(j)) for j in range(along + 1) for i in range(around)])
+    faces = [[j * around + i, j * around + (i + 1) % around, (j + 1) * around + (i + 1) % around,
+              (j + 1) * around + i] for j in range(along) for i in range(around)]
+    n = len(xyz)
+    return PolyMesh.from_faces(xyz, faces), Anchors(np.zeros(n, np.int64), np.zeros(n, np.int64),
+                                                    np.zeros(n))
+
+
+@pytest.mark.parametrize("flip", [False, True])
+def test_split_tunnel_joins_facing_patches_across_the_inside(flip):
+    s = tunnel()
+    if flip:  # wound the other way: the sides follow the patches, not the winding
+        m = s[0]
+        s = (PolyMesh.from_faces(m.vertices, [f[::-1] for f in m.faces()]), s[1])
+    cut = surgery.split(s[0], [2 * 8 + 0, 2 * 8 + 4])
+    change = predicted_and_built(s, cut)
+    assert change.words() == ["adds a handle"]
+    # the new tube stays inside the tunnel
+    assert np.linalg.norm(cut.points[:, :2], axis=1).max() < 1.5
