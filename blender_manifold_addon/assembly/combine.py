@@ -8,7 +8,10 @@ feature moves or changes resolution; free vertices inside the sheet move
 with it (``sheet.follow``), free border vertices keep their place. The
 whole piece is then copied by each element of the symmetry group and the
 copies are welded where their borders meet; a feature the group maps onto
-itself (on the axis) is kept once, and every copy of the sheet joins it.
+itself (on the axis) is kept once, one that some elements map onto itself
+(centred on a mirror, say) once per coset of those, and every copy of the
+sheet joins it. A mirror's copy of the sheet is wound back, so that the
+copies' windings agree along the seams.
 
 Every vertex and face of the result remembers where it came from, so an
 error in the combined mesh can be reported (and selected) on the artist's
@@ -182,8 +185,9 @@ def combine(features, connector=None, anchors=None, symmetry=(np.eye(3),), weld_
         _check_gaps(piece, vorigin, len(features), connector.name)
     if weld_features:
         piece, vorigin = weld(piece, vorigin, border_vertices(piece) & (vorigin[:, 0] < len(features)))
-    shared = [k for k, f in enumerate(features) if is_invariant(f.mesh.vertices, symmetry)]
-    mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry, shared)
+    kept = {k: distinct_copies(f.mesh.vertices, symmetry) for k, f in enumerate(features)}
+    mesh, vorigin, forigin = replicate(piece, vorigin, forigin, symmetry,
+                                       {k: c for k, c in kept.items() if not c.all()})
     return Assembly(mesh, vorigin, forigin, parts,
                     connector_positions if connector is not None else None)
 
@@ -228,43 +232,71 @@ def weld(mesh, vorigin, selected):
                      mesh.face_offsets), vorigin[keep])
 
 
-def is_invariant(points, symmetry):
-    """Whether every element of the group maps these points onto themselves
-    (a funnel or a ribbon on the axis of a C_n, say)."""
-    if len(symmetry) == 1 or not len(points):
-        return False
+def stabilizer(points, symmetry):
+    """Per element of the group, whether it maps these points onto themselves
+    (a funnel on the axis of a C_n, a feature centred on a mirror)."""
+    out = np.zeros(len(symmetry), bool)
+    out[0] = True
+    if not len(points):
+        return out
     size = max(np.ptp(points, axis=0).max(), 1e-12)
     n = len(points)
-    for g in symmetry[1:]:
+    for k, g in enumerate(symmetry[1:], 1):
         both = np.concatenate([points, points @ np.asarray(g).T])
         target = merge_targets(both, np.ones(2 * n, bool), SEAM_TOLERANCE * size)
-        if (target[n:] >= n).any():
-            return False
-    return True
+        out[k] = not (target[n:] >= n).any()
+    return out
 
 
-def replicate(piece, vorigin, forigin, symmetry, shared=()):
+def distinct_copies(points, symmetry):
+    """Per element g of the group, whether g's copy of these points is a new
+    one: not the copy of an earlier element h (g = h·s with s in the
+    points' stabilizer). A feature the whole group maps onto itself has one
+    copy; one on a mirror of D_nh, say, half as many as the group's order."""
+    stays = [np.asarray(s) for s, yes in zip(symmetry, stabilizer(points, symmetry)) if yes]
+    if len(stays) == 1:
+        return np.ones(len(symmetry), bool)
+    mats = np.asarray(symmetry)
+    out = np.zeros(len(symmetry), bool)
+    for c, g in enumerate(mats):
+        # g's coset g·S: the first element of the group in it makes the copy
+        first = min(int(np.flatnonzero(np.abs(mats - g @ s).max(axis=(1, 2)) < 1e-9)[0])
+                    for s in stays)
+        out[c] = first == c
+    return out
+
+
+def replicate(piece, vorigin, forigin, symmetry, repeated=None):
     """The piece under every matrix in ``symmetry``, welded along shared
-    borders. Parts in ``shared`` (features the group maps onto themselves)
-    are kept once: their copies' faces are dropped and their copies'
-    vertices welded onto the original's, where the connector's copies are
+    borders; a copy by a mirror (determinant -1) has its faces wound back,
+    so the copies' windings agree across their seams. ``repeated`` maps a
+    part (a feature some elements map onto itself) to its copies to make
+    (``distinct_copies``): the others' faces are dropped and their vertices
+    welded onto the copy they repeat, where the connector's copies are
     anchored."""
     if len(symmetry) == 1:
         return piece, vorigin, forigin
+    repeated = repeated or {}
     n, copies = piece.n_vertices, len(symmetry)
     points = np.concatenate([piece.vertices @ np.asarray(g).T for g in symmetry])
     keep_face = np.ones((copies, piece.n_faces), bool)
-    keep_face[1:] = ~np.isin(forigin[:, 0], list(shared))
+    for part, made in repeated.items():
+        keep_face[~made] &= forigin[:, 0] != part
     sizes = piece.face_sizes
-    corners = np.concatenate([(piece.corner_verts + c * n)[np.repeat(keep_face[c], sizes)]
-                              for c in range(copies)])
+    reversed_corners = piece.face_offsets[1:].repeat(sizes) - 1 - (
+        np.arange(len(piece.corner_verts)) - piece.face_offsets[:-1].repeat(sizes))
+    corners = []
+    for c, g in enumerate(symmetry):
+        wound = piece.corner_verts[reversed_corners] if np.linalg.det(g) < 0 \
+            else piece.corner_verts
+        corners.append((wound + c * n)[np.repeat(keep_face[c], sizes)])
     kept = np.concatenate([sizes[keep_face[c]] for c in range(copies)])
-    copies_mesh = PolyMesh(points, corners, np.concatenate([[0], np.cumsum(kept)]))
+    copies_mesh = PolyMesh(points, np.concatenate(corners), np.concatenate([[0], np.cumsum(kept)]))
     v = np.tile(vorigin, (copies, 1))
     v[:, 2] = np.repeat(np.arange(copies), n)
     f = np.tile(forigin, (copies, 1))
     f[:, 2] = np.repeat(np.arange(copies), piece.n_faces)
-    selected = border_vertices(piece) | np.isin(vorigin[:, 0], list(shared))
+    selected = border_vertices(piece) | np.isin(vorigin[:, 0], list(repeated))
     mesh, v = weld(copies_mesh, v, np.tile(selected, copies))
     return mesh, v, f[keep_face.ravel()]
 

@@ -82,7 +82,15 @@ class BuildError(Exception):
         self.object_name, self.element, self.indices = object_name, element, list(indices)
 
 
-SYMMETRY_ITEMS = [(k, k.replace("_", " ").title(), v) for k, v in GROUPS.items()]
+#: the enum's stored numbers: a .blend keeps the number, so the first eight
+#: (the modes of old files) keep theirs and new modes only ever go at the end
+SYMMETRY_NUMBERS = ("NONE", "CYCLIC", "MIRROR", "DIHEDRAL", "CYCLIC_MIRROR", "TETRAHEDRAL",
+                    "OCTAHEDRAL", "ICOSAHEDRAL", "INVERSION", "CYCLIC_HORIZONTAL",
+                    "ROTOREFLECTION", "DIHEDRAL_HORIZONTAL", "DIHEDRAL_DIAGONAL",
+                    "TETRAHEDRAL_FULL", "PYRITOHEDRAL", "OCTAHEDRAL_FULL", "ICOSAHEDRAL_FULL")
+#: (identifier, Schönflies name, description, number), in the panel's order
+SYMMETRY_ITEMS = [(k, name, f"{name}: {words}", SYMMETRY_NUMBERS.index(k))
+                  for k, (name, words) in GROUPS.items()]
 
 
 def levels_property(default=3):
@@ -114,7 +122,7 @@ class SculptureSettings(bpy.types.PropertyGroup):
         description="The group whose copies of the features and connector make the whole "
                     "sculpture from the part modelled")
     symmetry_order: bpy.props.IntProperty(name="Order", default=3, min=1, max=24,
-                                          description="n of C_n, D_n and C_nv")
+                                          description="n of Cn, Cnv, Cnh, Dn, Dnh, Dnd, and of S2n (turns by 180°/n)")
     weld_features: bpy.props.BoolProperty(
         name="Merge Coinciding Borders", default=False,
         description="Weld feature border vertices that lie on top of each other")

@@ -15,6 +15,7 @@ import bpy
 from ..services import display, live, print_checks
 from ..model import features, print_settings, rim_curve, sculpture, sweep_curve
 from ..bl import node_inputs, units
+from ..assembly.symmetry import ORDERED
 from ..generators import KINDS
 from ..operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim, curve_sweep
 from ..operators import printable
@@ -23,8 +24,6 @@ from ..operators.sculpt import active_sculpture
 from ..operators.surgery import draw_entries as surgery_entries
 
 SIDES = {1: "One-sided", 2: "Two-sided"}
-#: symmetry groups whose size is set by the order n
-ORDERED = {"CYCLIC", "DIHEDRAL", "CYCLIC_MIRROR"}
 WRAP = 40  # characters per line of long messages; a sidebar label does not wrap
 
 

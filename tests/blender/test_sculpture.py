@@ -173,6 +173,55 @@ def test_one_third_with_c3_symmetry_equals_the_full_model(mods):
     assert len(pa) == len(pb) and dist.max() < 1e-4
 
 
+def test_old_symmetry_modes_keep_their_stored_numbers_and_new_ones_are_schoenflies(mods):
+    """A .blend stores an enum's number: the modes of earlier versions keep
+    theirs (so old files open with their symmetry), every mode is labelled
+    with its group's Schönflies name."""
+    sculpture = mods[0]
+    s = sculpture.settings(sculpture.new("Modes"))
+    old = ("NONE", "CYCLIC", "MIRROR", "DIHEDRAL", "CYCLIC_MIRROR", "TETRAHEDRAL", "OCTAHEDRAL",
+           "ICOSAHEDRAL")
+    for number, mode in enumerate(old):
+        s.symmetry = mode
+        assert s["symmetry"] == number, mode
+    labels = {k: name for k, name, *_ in sculpture.SYMMETRY_ITEMS}
+    assert labels["CYCLIC_MIRROR"] == "Cnv" and labels["ROTOREFLECTION"] == "S2n"
+    assert labels["ICOSAHEDRAL_FULL"] == "Ih" and labels["INVERSION"] == "Ci"
+
+
+def test_the_lower_half_with_a_horizontal_mirror_equals_the_full_model(mods):
+    """C1h: a funnel and a band up to the plane z = 0, mirrored, is the model
+    of both funnels with the band between them; the mirror's copy welds to
+    the piece along the seam."""
+    Sculpt = load("modeling").Sculpt
+    k = 8
+
+    def model(name, symmetry):
+        s = Sculpt(name, levels=1, symmetry=symmetry, order=1)
+        low = s.feature("funnel", name=f"{name} Low", location=(0, 0, -2.0), segments=k, rings=1)
+        top = s.port_points(low, "top")
+        seam = top * (1.0, 1.0, 0.0)
+        ring = [Sculpt.on_port(low, "top", i) for i in range(k)] + list(seam)
+        faces = [[i, (i + 1) % k, k + (i + 1) % k, k + i] for i in range(k)]
+        if symmetry == "NONE":
+            high = s.feature("funnel", name=f"{name} High", location=(0, 0, 2.0),
+                             rotation=(180, 0, 0), segments=k, rings=1)
+            up = s.port_points(high, "top")
+            slot = cKDTree(up).query(top * (1.0, 1.0, -1.0))[1]
+            ring += [Sculpt.on_port(high, "top", int(j)) for j in slot]
+            faces += [[k + i, k + (i + 1) % k, 2 * k + (i + 1) % k, 2 * k + i] for i in range(k)]
+        s.patch(ring, faces)
+        return s.collection
+
+    full, half = model("Full", "NONE"), model("Half", "CYCLIC_HORIZONTAL")
+    a, b = (mods[0].build(coll).report for coll in (full, half))
+    for key in ("components", "vertices", "faces", "euler", "borders", "sides", "genus"):
+        assert a[key] == b[key], key
+    assert (b["borders"], b["euler"], b["sides"]) == (2, 0, 2) and b["solid"]["valid"]
+    pa, pb = result_points(mods[0], full), result_points(mods[0], half)
+    assert len(pa) == len(pb) and cKDTree(pa).query(pb)[0].max() < 1e-4
+
+
 def test_merge_coinciding_borders_joins_modules_into_one_surface(mods):
     sculpture, _, features, kinds = mods
     coll = sculpture.new("Stack")

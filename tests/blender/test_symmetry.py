@@ -13,7 +13,7 @@ from scipy.spatial import cKDTree
 
 from test_examples import batch, examples, read_stl
 
-symmetry = importlib.import_module("blender_manifold_addon.examples.symmetry")
+symmetry = importlib.import_module("blender_manifold_addon.assembly.symmetry")
 groups = importlib.import_module("blender_manifold_addon.assembly.symmetry")
 
 #: an element holds when no vertex lands farther than this from a vertex (of the solid's size)
