@@ -58,10 +58,28 @@ def mm(value):
     return "none within reach" if value is None else f"{value:.2f}"
 
 
+#: the checks that failed (errors) and warned, by name, recorded with the print fields
+VERDICT = ("errors", "warnings")
+
+
+def verdict(findings):
+    """The names of the print checks that found an error and of those that warned."""
+    return {kind: sorted({f["check"] for f in findings if f["severity"] == severity})
+            for kind, severity in zip(VERDICT, ("error", "warning"))}
+
+
+def printable(p):
+    """The print column: *printable*, or the checks that failed; warnings after."""
+    if "errors" not in p:
+        return "not recorded (rebuild)"
+    said = f"**no**: {', '.join(p['errors'])}" if p["errors"] else "printable"
+    return said + (f" (warns: {', '.join(p['warnings'])})" if p["warnings"] else "")
+
+
 def print_cells(entry):
     p = entry["print"]
-    return (f"| {turn(p['pose'])} | {p['support_area_mm2']:.0f} | {mm(p['min_gap_mm'])} "
-            f"| {mm(p['min_bore_mm'])} ")
+    return (f"| {printable(p)} | {turn(p['pose'])} | {p['support_area_mm2']:.0f} "
+            f"| {mm(p['min_gap_mm'])} | {mm(p['min_bore_mm'])} ")
 
 
 def build(name):
@@ -90,7 +108,8 @@ def build(name):
                                                 "components", "vertices", "faces")},
             "solid": {k: report["solid"][k] for k in ("valid", "faces", "volume", "genus")},
             "build_seconds": report["timings"]["build"],
-            "print": {k: report["print"][k] for k in PRINT_FIELDS}}
+            "print": {**{k: report["print"][k] for k in PRINT_FIELDS},
+                      **verdict(report["print"]["findings"])}}
 
 
 def row(entry):
@@ -113,9 +132,9 @@ def section(record):
     """The README's gallery section for the recorded results, in gallery order."""
     lines = [BEGIN, "",
              "| skeleton | result | example | symmetry | b | s | χ | genus | control faces "
-             "| levels | solid faces | checks pass | build time | print pose | support mm² "
+             "| levels | solid faces | checks pass | build time | print | print pose | support mm² "
              "| narrowest gap mm | narrowest bore mm |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     by_name = {e["name"]: e for e in record}
     lines += [row(by_name[n]) for n in examples.NAMES if n in by_name]
     lines += ["", "Skeleton: the control mesh the build subdivides, as the paper draws it "
@@ -126,8 +145,13 @@ def section(record):
               "(2 − χ − b)/s (the paper's formula (1)); counts of the control mesh, the solid "
               "as printed. *paper*: what the reference paper states; for the Dyck clusters it "
               "counts handles, (2 − χ − b)/2, which for a single-sided surface is half the "
-              "genus of formula (1). Build time: gather, subdivide, thicken and check, on the "
-              "machine that last ran the gallery. Print: the print checks on the solid as built, "
+              "genus of formula (1). Checks pass: the solid is valid (closed, "
+              "consistently oriented, no self-intersection). Build time: gather, subdivide, "
+              "thicken and check, on the machine that last ran the gallery. Print: *printable* "
+              "when no print check found an error, else the checks that did (gap: walls that "
+              "would fuse; wall: thinner than the printer's minimum; stability; bed), and the "
+              "checks that warned (bore: a passage narrower than the minimum bore; overhang); "
+              "then the print checks on the solid as built, "
               "in millimetres at the example's own scale, with the default printer settings: "
               "the automatic pose (the turn from the model; the least support among the "
               "stable candidates), the support area under its overhangs, and the narrowest "

@@ -44,7 +44,9 @@ def test_the_recorded_print_checks_give_pose_support_gap_and_bore():
     for entry in recorded():
         assert "print" in entry, f"{entry['name']}: no print checks recorded (rebuild it)"
         p = entry["print"]
-        assert set(gallery.PRINT_FIELDS) == set(p), entry["name"]
+        # the verdict (the checks that failed or warned) since the print column came
+        assert set(gallery.PRINT_FIELDS) <= set(p) <= set(gallery.PRINT_FIELDS + gallery.VERDICT), \
+            entry["name"]
         assert p["pose_mode"] == gallery.PRINT_POSE, entry["name"]
         r = np.array(p["pose"])
         assert np.allclose(r @ r.T, np.eye(3), atol=1e-9) and np.linalg.det(r) > 0, entry["name"]
@@ -62,3 +64,13 @@ def test_a_turn_is_said_in_degrees_about_an_axis_without_minus_zero():
     assert gallery.turn(quarter) == "90° about (0.00, 0.00, 1.00)"
     assert gallery.turn(half) == "180° about (0.00, 0.00, 1.00)"
     assert gallery.turn(np.eye(3)) == "as modelled"
+
+
+def test_the_print_column_says_printable_or_names_the_failing_checks():
+    findings = [{"check": "gap", "severity": "error"}, {"check": "bore", "severity": "warning"},
+                {"check": "gap", "severity": "error"}, {"check": "wall", "severity": "error"}]
+    p = gallery.verdict(findings)
+    assert p == {"errors": ["gap", "wall"], "warnings": ["bore"]}
+    assert gallery.printable(p) == "**no**: gap, wall (warns: bore)"
+    assert gallery.printable(gallery.verdict(findings[1:2])) == "printable (warns: bore)"
+    assert gallery.printable(gallery.verdict([])) == "printable"

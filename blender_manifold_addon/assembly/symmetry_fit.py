@@ -19,8 +19,10 @@ from ..core.clearance import closest_on_triangles
 from .symmetry import elements, generators
 
 #: an element holds when 95 % of the vertices land this close to the
-#: surface (of the solid's size); real asymmetry is over 1e-3
-HOLDS = 1e-4
+#: surface (of the solid's size). At level 1, copies meshed differently (the
+#: Dyck rings' tubes) land within 1.3e-3; in the gallery's examples an
+#: element that moves a part lands at least 1.3e-2 away for 5 % of them
+HOLDS = 3e-3
 #: the groups looked for, as the sculptures are oriented (``symmetry``)
 ORDERS = range(1, 9)
 NAMES = (["C1", "Ci", "Cs", "T", "Td", "Th", "O", "Oh", "I", "Ih"]
@@ -48,7 +50,7 @@ class Misfit:
 class Solid:
     """A triangle mesh to measure elements on."""
 
-    def __init__(self, vertices, triangles, neighbours=6, sample=3000):
+    def __init__(self, vertices, triangles, neighbours=4, sample=3000):
         self.vertices = np.asarray(vertices, dtype=np.float64)
         self.triangles = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
         self.size = max(float(np.ptp(self.vertices, axis=0).max()), 1e-12)

@@ -9,9 +9,11 @@ its up side. Each disk's two up stubs, one low and out, one high and in,
 are joined to the next disk's two down stubs facing back, one high and out,
 one low and in: the outer pair by a tube that rises round the corner, the
 inner pair by one that falls, so the two never meet. The quarter-turn about
-z maps each disk and its tubes onto the next: C4. (The places alone would
-allow D4; the tubes, each built from its up stub, keep only the
-quarter-turns.)
+z maps each disk and its tubes onto the next; the half-turns about the
+horizontal lines through the disks' centres, and between them, swap each
+disk's up and down stubs and map the tubes onto each other: D4. The tubes
+are meshed from their up stubs, so a half-turn's image lies on the surface
+but not on its vertices (within 3e-4 of the size at level 1).
 
 Topology: each disk is χ = -3 with five borders (its rim and four stub
 ends); the eight tubes are annuli (χ = 0) closing all sixteen stub ends: χ
@@ -30,7 +32,7 @@ from ..modeling import Sculpt
 TITLE = "Four 4-stub Dyck disks, two-sided"
 SECTION = 9
 FIGURE = "20c"
-SYMMETRY = "C4"
+SYMMETRY = "D4"
 EXPECT = {"borders": 4, "sides": 2, "euler": -12, "genus": 5}
 #: "an orientable, two-sided surface"
 PAPER = {"sides": 2}

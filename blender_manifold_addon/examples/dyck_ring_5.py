@@ -13,6 +13,14 @@ rim and two stub ends); each tube is an annulus (χ = 0) glued along two
 circles, which closes two stub ends. n disks: χ = -n, b = n (the rims), and
 genus (2 - χ - b)/s = 2 with s = 1 — for any odd n. The paper states only
 that an odd ring is single-sided, which it is.
+
+Symmetry: D5. The turns by 72° about z map each disk onto the next; the
+half-turn about the radial line through a disk's centre maps that disk
+onto itself, its up stub onto its down stub, and each tube onto the one
+on the disk's other side (a tube runs from an up stub round to a down stub
+alike at both ends). The tubes are meshed from their up stubs, so a
+half-turn's image lies on the surface but not on its vertices (within
+3e-4 of the size at level 1).
 """
 
 from .dyck_ring_parts import RING_VIEW, odd_ring_topology, ring
@@ -20,7 +28,7 @@ from .dyck_ring_parts import RING_VIEW, odd_ring_topology, ring
 TITLE = "Ring of five Dyck disks"
 SECTION = 8
 FIGURE = "18c"
-SYMMETRY = "C5"
+SYMMETRY = "D5"
 DISKS = 5
 EXPECT = odd_ring_topology(DISKS)
 #: "any such loop formed by an odd number of disks will result in a single-sided

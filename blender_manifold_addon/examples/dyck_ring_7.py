@@ -7,6 +7,8 @@ odd number of disks closes the loop flipped: single-sided.
 Topology: seven disks (χ = -1, three borders each) and seven tubes
 (annuli, χ = 0) glued along circles: χ = -7, b = 7 (the rims), s = 1, and
 genus (2 - χ - b)/s = (2 + 7 - 7)/1 = 2, as for every odd ring.
+
+Symmetry: D7, as ``dyck_ring_5`` has D5.
 """
 
 from .dyck_ring_parts import RING_VIEW, odd_ring_topology, ring
@@ -14,7 +16,7 @@ from .dyck_ring_parts import RING_VIEW, odd_ring_topology, ring
 TITLE = "Ring of seven Dyck disks"
 SECTION = 8
 FIGURE = "18d"
-SYMMETRY = "C7"
+SYMMETRY = "D7"
 DISKS = 7
 EXPECT = odd_ring_topology(DISKS)
 #: an odd loop of disks is single-sided (section 8)

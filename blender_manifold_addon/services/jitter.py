@@ -104,14 +104,14 @@ def topology_of(collection):
     return {k: summary[k] for k in TOPOLOGY}
 
 
-def _port_points(parts, elements, made, twin_uid):
+def _port_points(parts, elements, distinct, twin_uid):
     """World positions and anchors (uid, port, fraction) of every port vertex
     of every feature and its twins."""
     xyz, uid, port, fraction = [], [], [], []
     for k, part in enumerate(parts):
         on = np.flatnonzero(part.port > 0)
         length = np.bincount(part.port[on])[part.port[on]]
-        for c in np.flatnonzero(made[k]):
+        for c in np.flatnonzero(distinct[k]):
             g = elements[c]
             xyz.append(part.mesh.vertices[on] @ np.asarray(g).T)
             uid.append(np.full(len(on), part.uid if c == 0 else twin_uid[c, part.uid]))
@@ -121,7 +121,7 @@ def _port_points(parts, elements, made, twin_uid):
         np.concatenate(fraction)
 
 
-def _unfold_connector(collection, assembly, elements, made, twin_uid):
+def _unfold_connector(collection, assembly, elements, distinct, twin_uid):
     """The connector with every copy of its faces: anchored to the twins,
     welded where copies met, and anchored where a copy's free vertex lies on
     a port (the seams the group used to weld)."""
@@ -133,14 +133,14 @@ def _unfold_connector(collection, assembly, elements, made, twin_uid):
     xyz = np.concatenate([assembly.connector_positions @ np.asarray(g).T for g in elements])
     uid = np.tile(anchors.feature, copies)
     port, fraction = np.tile(anchors.port, copies), np.tile(anchors.fraction, copies)
-    repeats = {(c, p.uid) for p, m in zip(parts, made) for c in np.flatnonzero(~m)}
+    repeats = {(c, p.uid) for p, d in zip(parts, distinct) for c in np.flatnonzero(~d)}
     for c in range(1, copies):
         mine = slice(c * n, (c + 1) * n)
         # a copy's vertex on a feature's repeated copy (one kept once, say) is
         # found again by place below
         uid[mine] = [0 if (c, u) in repeats else twin_uid.get((c, u), u) if u else 0
                      for u in uid[mine]]
-    ports = _port_points(parts, elements, made, twin_uid)
+    ports = _port_points(parts, elements, distinct, twin_uid)
     size = max(float(np.ptp(np.concatenate([xyz, ports[0]]), axis=0).max()), 1e-12)
     tol = SEAM_TOLERANCE * size
     free = uid == 0
@@ -179,12 +179,12 @@ def unfold(collection, made):
         raise JitterError(f"{collection.name} does not assemble ({err})") from None
     objects = sculpture.feature_objects(collection)  # gather's order
     parts = assembly.parts[:len(objects)]
-    made = [distinct_copies(p.mesh.vertices, elements) for p in parts]
+    distinct = [distinct_copies(p.mesh.vertices, elements) for p in parts]
     twins = {}
     for c, g in enumerate(elements[1:], 1):
         turn = np.eye(4)
         turn[:3, :3] = g
-        for obj, copies in zip(objects, made):
+        for obj, copies in zip(objects, distinct):
             if not copies[c]:
                 continue
             twin = features.create(features.kind_of(obj), features.get_params(obj),
@@ -196,7 +196,7 @@ def unfold(collection, made):
     sculpture.ensure_uids(sculpture.feature_objects(collection))
     twin_uid = {key: twin[sculpture.UID_PROPERTY] for key, twin in twins.items()}
     if assembly.connector_positions is not None:
-        _unfold_connector(collection, assembly, elements, made, twin_uid)
+        _unfold_connector(collection, assembly, elements, distinct, twin_uid)
     s.symmetry = "NONE"
     # the group welded every border that met another copy's: so do the twins
     s.weld_features = True

@@ -13,7 +13,7 @@ from scipy.spatial import cKDTree
 
 from addon_state import MODULE
 from test_examples import batch, error_lines, examples, manifold_of, read_stl
-from test_symmetry import ABSENT, HOLDS, misfit, symmetry
+from test_symmetry import solid_of
 
 #: a sculpture modelled as one third with CYCLIC symmetry, and one modelled whole
 THIRDS, WHOLE = "lighthouse", "dyck_ring_5"
@@ -27,15 +27,6 @@ def jittered(name, tmp_path, seed, *more, levels=2):
                 *(["--jitter", seed, "--jitter-amount", AMOUNT[name]] if seed is not None
                   else []), *more)
     return run, stl
-
-
-def worst_misfit(points, name):
-    """The farthest an element of the example's stated group moves a vertex
-    off the solid, relative to its size."""
-    size = float(np.ptp(points, axis=0).max())
-    tree = cKDTree(points)
-    return max(misfit(tree, points, g, size)
-               for g in symmetry.elements(examples.module(name).SYMMETRY)[1:])
 
 
 @pytest.mark.parametrize("name", [THIRDS, WHOLE])
@@ -55,11 +46,12 @@ def test_jitter_keeps_topology_and_validity_moves_the_solid_and_breaks_its_symme
     assert 1 <= info["attempt"] == len(info["rejected"]) + 1
     # the lighthouse's two copies of its third became features of their own
     assert len(info["twins"]) == (2 if name == THIRDS else 0)
-    before, after = (read_stl(p).vertices.astype(np.float64) for p in (plain_stl, stl))
-    size = float(np.ptp(before, axis=0).max())
-    assert cKDTree(before).query(after)[0].max() / size > ABSENT
-    assert worst_misfit(before, name) < HOLDS
-    assert worst_misfit(after, name) > ABSENT
+    before, after = (read_stl(p) for p in (plain_stl, stl))
+    size = float(np.ptp(before.vertices, axis=0).max())
+    assert cKDTree(before.vertices).query(after.vertices)[0].max() / size > 1e-3
+    stated = examples.module(name).SYMMETRY
+    assert not solid_of(before).failing(stated)
+    assert solid_of(after).failing(stated)
 
 
 def test_same_seed_gives_the_same_solid_bit_for_bit_and_another_seed_another(tmp_path):
