@@ -62,6 +62,10 @@ def parser():
     p.add_argument("--jitter-amount", type=float, metavar="A",
                    help="how far --jitter perturbs, as a fraction of each feature's size "
                         "(default 0.05, at most 1)")
+    p.add_argument("--grade", metavar="SCALE[,TURN]",
+                   help="graded symmetry breaking (Fig. 19): the symmetry copies made "
+                        "independent, copy k scaled by SCALE**k about the origin and turned "
+                        "by k*TURN degrees about z (before any --jitter)")
     p.add_argument("--skeleton-png", metavar="PNG",
                    help="render the sculpture's skeleton (its control mesh, features and "
                         "connecting mesh coloured by kind) to a PNG picture")
@@ -141,9 +145,10 @@ def run(args, report):
             return explore_sculptures(args, report)
         return build_sculptures(args, report)
     if args.blend or args.png or args.skeleton_png or args.jitter is not None \
-            or args.jitter_amount is not None or args.explore or args.variant is not None:
-        return cli.fail("--blend, --png, --skeleton-png, --jitter, --explore and --variant are "
-                        "for sculptures, not --feature test pieces")
+            or args.jitter_amount is not None or args.explore or args.variant is not None \
+            or args.grade is not None:
+        return cli.fail("--blend, --png, --skeleton-png, --jitter, --grade, --explore and "
+                        "--variant are for sculptures, not --feature test pieces")
     if args.levels is None:
         args.levels = 3
     kind = KINDS.get(args.feature)
@@ -170,7 +175,7 @@ def build_sculptures(args, report):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
     from .headless import sculpture_batch as sb
 
-    problem = cli.check_options(args) or sb.jitter_problem(args)
+    problem = cli.check_options(args) or sb.jitter_problem(args) or sb.grade_problem(args)
     if problem:
         return cli.fail(problem)
     progress = None if args.quiet else cli.StderrProgress()

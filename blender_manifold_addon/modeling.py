@@ -31,7 +31,7 @@ from .assembly.explore import Variant
 from .assembly.preview import Change
 from .generators import KINDS, sweep
 from .model import features, sculpture, sweep_curve
-from .services import connect, moves
+from .services import connect, grade, moves
 
 
 @dataclass(frozen=True)
@@ -178,6 +178,14 @@ class Sculpt:
         return connect.append_faces(connector, xyz, faces,
                                     (anchors[:, 0].astype(np.int64), anchors[:, 1].astype(np.int64),
                                      anchors[:, 2]))
+
+    def grade(self, scale: float, turn: float = 0.0) -> "grade.Graded":
+        """Graded symmetry breaking (``grade``): the symmetry copies made
+        independent, copy k scaled by ``scale``**k about the origin and turned
+        by k·``turn`` degrees about z; builds the sculpture to check it keeps
+        (raises ``grade.GradeError`` if not). Returns ``grade.Graded``."""
+        self.update()
+        return grade.apply(self.collection, scale, turn)
 
     def facet(self, points: Sequence[Sequence[float] | PortVertex]) -> np.ndarray:
         """One n-sided connecting face."""

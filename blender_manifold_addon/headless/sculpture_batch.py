@@ -14,7 +14,7 @@ from pathlib import Path
 
 import bpy
 
-from ..services import display, jitter
+from ..services import display, grade, jitter
 from .. import examples
 from ..model import features, sculpture
 from ..core import io, outputs, printing
@@ -229,6 +229,32 @@ def jitter_problem(args):
     return f"--jitter-amount: {problem}" if problem else None
 
 
+def grade_values(args):
+    """(scale, turn) of --grade SCALE[,TURN]; raises ValueError saying what is wrong."""
+    parts = args.grade.split(",")
+    try:
+        values = [float(v) for v in parts]
+    except ValueError:
+        values = []
+    if not 1 <= len(values) <= 2:
+        raise ValueError(f"--grade {args.grade}: give SCALE or SCALE,TURN (numbers; the turn "
+                         "in degrees), e.g. --grade 0.9,-10")
+    scale, turn = values + [0.0] * (2 - len(values))
+    problem = grade.check(scale, turn)
+    if problem:
+        raise ValueError(f"--grade {args.grade}: {problem}")
+    return scale, turn
+
+
+def grade_problem(args):
+    """What is wrong with --grade, or None."""
+    try:
+        args.grade is None or grade_values(args)
+    except ValueError as err:
+        return str(err)
+    return None
+
+
 def print_checks(collection, args, thinnest_wall_mm=None):
     """(posed vertices, ``printing.PrintReport``) of the sculpture's built solid,
     in millimetres, its thinnest wall held to the printer's minimum."""
@@ -257,20 +283,27 @@ def build_each(collections, args, modelling, out, progress):
         def build():
             return sculpture.build(coll, progress=progress, min_wall=args.min_wall,
                                    memory=memory_limit(args))
-        jittered = None
+        jittered = graded = None
         try:
-            if args.jitter is None:
-                outcome = build()
-            else:
+            if args.grade is not None:
+                graded = grade.apply(coll, *grade_values(args), build)
+                outcome = graded.outcome
+            if args.jitter is not None:
                 jittered = jitter.apply(coll, args.jitter, jitter_amount(args), build)
                 outcome = jittered.outcome
+            elif graded is None:
+                outcome = build()
         except sculpture.BuildError as err:
             raise BadInput(f"{coll.name}: {err}") from None
+        except grade.GradeError as err:
+            raise BadInput(f"--grade {args.grade}: {err}") from None
         except jitter.JitterError as err:
             raise BadInput(f"--jitter {args.jitter}: {err}") from None
         report = {"sculpture": coll.name, **outcome.report}
         if jittered is not None:
             report["jitter"] = jittered.as_dict()
+        if graded is not None:
+            report["grade"] = graded.as_dict()
         report["timings"] = {**report["timings"], "model": round(modelling, 4),
                              "build": round(outcome.seconds, 4)}
         add_millimetres(report, s.mm_per_unit)

@@ -121,10 +121,11 @@ def _port_points(parts, elements, distinct, twin_uid):
         np.concatenate(fraction)
 
 
-def _unfold_connector(collection, assembly, elements, distinct, twin_uid):
+def _unfold_connector(collection, assembly, elements, distinct, twin_uid, shape):
     """The connector with every copy of its faces: anchored to the twins,
     welded where copies met, and anchored where a copy's free vertex lies on
-    a port (the seams the group used to weld)."""
+    a port (the seams the group used to weld); copy c's vertices moved by
+    ``shape(c)``, a seam's by the mean of its copies'."""
     connector = sculpture.connector_of(collection)
     anchors = sculpture.read_anchors(connector.data)
     parts = assembly.parts[:-1]
@@ -155,8 +156,12 @@ def _unfold_connector(collection, assembly, elements, distinct, twin_uid):
     index = np.cumsum(keep) - 1
     corners = np.concatenate([mesh.corner_verts + c * n for c in range(copies)])
     sizes = np.tile(mesh.face_sizes, copies)
+    placed = np.concatenate([xyz[c * n:(c + 1) * n] @ shape(c).T for c in range(copies)])
+    total = np.zeros_like(placed)
+    np.add.at(total, seams, placed)
+    placed = total / np.bincount(seams, minlength=len(xyz))[:, None].clip(1)
     to_local = np.array(connector.matrix_world.inverted(), dtype=np.float64)
-    local = xyz[keep] @ to_local[:3, :3].T + to_local[:3, 3]
+    local = placed[keep] @ to_local[:3, :3].T + to_local[:3, 3]
     data = write_polymesh(PolyMesh(local, index[seams[corners]],
                                    np.concatenate([[0], np.cumsum(sizes)])),
                           connector.data.name)
@@ -166,9 +171,12 @@ def _unfold_connector(collection, assembly, elements, distinct, twin_uid):
     sculpture.settings(collection).connector_mesh = data
 
 
-def unfold(collection, made):
+def unfold(collection, made, shape=None):
     """Make the symmetry copies independent objects (appended to ``made``)
-    and set the sculpture's symmetry to None; nothing to do without one."""
+    and set the sculpture's symmetry to None; nothing to do without one.
+    ``shape(c)`` (3 × 3, about the origin) moves copy c (of the group's
+    elements, in their order) after its element: ``grade``'s steps."""
+    shape = shape or (lambda c: np.eye(3))
     s = sculpture.settings(collection)
     elements = group(s.symmetry, s.symmetry_order)
     if len(elements) == 1:
@@ -183,7 +191,7 @@ def unfold(collection, made):
     twins = {}
     for c, g in enumerate(elements[1:], 1):
         turn = np.eye(4)
-        turn[:3, :3] = g
+        turn[:3, :3] = shape(c) @ g
         for obj, copies in zip(objects, distinct):
             if not copies[c]:
                 continue
@@ -196,7 +204,7 @@ def unfold(collection, made):
     sculpture.ensure_uids(sculpture.feature_objects(collection))
     twin_uid = {key: twin[sculpture.UID_PROPERTY] for key, twin in twins.items()}
     if assembly.connector_positions is not None:
-        _unfold_connector(collection, assembly, elements, distinct, twin_uid)
+        _unfold_connector(collection, assembly, elements, distinct, twin_uid, shape)
     s.symmetry = "NONE"
     # the group welded every border that met another copy's: so do the twins
     s.weld_features = True

@@ -256,7 +256,9 @@ class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):
         row = layout.row()
         row.scale_y = 1.4
         row.operator("object.manifold_build", icon="MOD_SOLIDIFY")
-        layout.operator("object.manifold_jitter", icon="RNDCURVE")
+        row = layout.row()
+        row.operator("object.manifold_jitter", icon="RNDCURVE")
+        row.operator("object.manifold_grade", icon="FORCE_VORTEX")
         if s.last_error:
             box = layout.box()
             box.alert = True
