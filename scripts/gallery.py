@@ -138,8 +138,9 @@ def section(record):
     by_name = {e["name"]: e for e in record}
     lines += [row(by_name[n]) for n in examples.NAMES if n in by_name]
     lines += ["", "Skeleton: the control mesh the build subdivides, as the paper draws it "
-              "(Figs. 8b–d, 17a): rims red, funnels blue, tunnels green, connecting mesh "
-              "yellow. Symmetry: the point group of the built solid (Schönflies; tested), "
+              "(Figs. 8b–d, 17a): rims red (a Dyck disk's disk too), funnels and bulbs blue, "
+              "tunnels, stubs, collars and toroids green, connecting mesh and saddles yellow. "
+              "Symmetry: the point group of the built solid (Schönflies; tested), "
               "where the paper's differs the example's docstring says why. "
               "b borders, s sides (1 = single-sided), χ Euler characteristic, genus "
               "(2 − χ − b)/s (the paper's formula (1)); counts of the control mesh, the solid "

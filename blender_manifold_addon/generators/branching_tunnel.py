@@ -132,6 +132,7 @@ for _name, _hole, _sign in BRANCHES:
 
 KIND = Kind(
     name="branching_tunnel",
+    colour="tunnel",
     label="Branching Tunnel",
     description="A tunnel that splits into two branches: a trunk and two tilted branches "
                 "from one domed junction, three border loops",

@@ -65,6 +65,7 @@ def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
 KIND = tube_kind(
     position,
     name="bulb",
+    colour="funnel",
     label="Bulb",
     description="A bulbous swelling between two tubular stubs of different diameters",
     params=(

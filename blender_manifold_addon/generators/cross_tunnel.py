@@ -112,6 +112,7 @@ _bottom, _top = SHEET.end_rows()
 
 KIND = Kind(
     name="cross_tunnel",
+    colour="tunnel",
     label="Cross Tunnel",
     description="Two tunnels crossed at right angles one above the other, their flared ends "
                 "merged into one collar",

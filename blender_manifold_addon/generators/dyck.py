@@ -92,9 +92,11 @@ def dyck_kind(name: str, label: str, description: str,
         ports.append(Port(f"stub_{len(ports)}_{'up' if up else 'down'}",
                           (Side(len(patches), "v1"),)))
         patches.append(Patch(counts=sheet.tube_counts("rings"),
-                             position=stub_position(sheet, hole, up), weld=("u0", "u1", "v0")))
+                             position=stub_position(sheet, hole, up), weld=("u0", "u1", "v0"),
+                             colour="tunnel"))
     return Kind(
-        name=name, label=label, description=description,
+        # the disk is drawn as a rim, its stubs as tunnels
+        name=name, label=label, description=description, colour="rim",
         params=(
             Param("disk_radius", 1.2, 0.2, 20.0, description="Radius of the disk's rim"),
             Param("stub_radius", 0.3, 0.01, 6.0,

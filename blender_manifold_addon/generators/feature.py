@@ -90,12 +90,20 @@ class Port:
     sides: tuple
 
 
+#: the skeleton's colour classes, as the paper draws them (Figs. 8b–d, 17a):
+#: rims red, funnels and bulbs blue, tunnels, stubs, collars and toroids
+#: green, connecting mesh yellow
+COLOURS = ("rim", "funnel", "tunnel", "connecting")
+
+
 @dataclass
 class Patch:
     #: (nu, nv) from the parameters (numbers, or node values in Blender)
     counts: Callable[[dict], tuple[Value, Value]]
     position: Position
     weld: tuple = ()
+    #: the skeleton colour class of its faces, if not its kind's (``COLOURS``)
+    colour: str | None = None
 
 
 @dataclass
@@ -106,6 +114,8 @@ class Kind:
     params: tuple
     patches: list
     ports: tuple = ()
+    #: the skeleton colour class of its faces (``COLOURS``; a patch may say its own)
+    colour: str = "tunnel"
     #: size(m, p): a length of the order of the whole feature; weld tolerance is relative to it
     size: Callable[[MathBase, dict], Value] | None = None
     #: wall of the feature's printable test piece, as a fraction of its size
@@ -124,6 +134,16 @@ class Kind:
 
     def expected_topology(self, values: dict) -> dict:
         return self.topology_of(values) if self.topology_of is not None else self.topology
+
+    def face_colours(self, values: dict) -> list[str]:
+        """The colour class of each of its faces (in patch order, as the
+        nodes and ``reference_mesh`` make them) for these parameter values."""
+        p = self.values(values)
+        out = []
+        for patch in self.patches:
+            nu, nv = (int(c) for c in patch.counts(p))
+            out += [patch.colour or self.colour] * (nu * nv)
+        return out
 
     def errors(self, values: dict) -> list[str]:
         return list(self.check(values)) if self.check is not None else []

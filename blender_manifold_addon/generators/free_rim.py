@@ -67,6 +67,7 @@ def nearest_point(points: list[Point], xyz: np.ndarray, samples: int = 32) -> in
 KIND = ribbon_kind(
     make_frame(lambda p: 0.0, POINTS), half_twisted=False,
     name="free_rim",
+    colour="rim",
     label="Free Rim",
     description="A ribbon along a closed B-spline curve of 16 control points in wide ranges, "
                 "checked never to cross itself",

@@ -15,6 +15,7 @@ def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
 KIND = tube_kind(
     position, ends=("bottom", "top"),
     name="funnel",
+    colour="funnel",
     label="Funnel",
     description="A funnel between two circular border loops, with a flaring profile",
     params=(

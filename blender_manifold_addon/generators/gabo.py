@@ -58,6 +58,7 @@ def frame(m: MathBase, u: Value, p: dict) -> tuple[Point, Point]:
 KIND = ribbon_kind(
     frame, half_twisted=False,
     name="gabo",
+    colour="rim",
     label="Gabo Ribbon",
     description="A ribbon along an undulating n-period curve on a sphere "
                 "(2 periods: a baseball seam)",

@@ -45,6 +45,7 @@ def frame(m: MathBase, u: Value, p: dict) -> tuple[Point, Point]:
 KIND = ribbon_kind(
     frame, half_twisted=True,
     name="moebius_rim",
+    colour="rim",
     label="Möbius Rim",
     description="A single-sided ribbon along a figure-8 whose lobes cross at different "
                 "heights, with an odd number of half-twists",

@@ -317,6 +317,7 @@ def curve_problems(points: ArrayLike, radius: float, spec: Points = EIGHT) -> li
 KIND = ribbon_kind(
     make_frame(lambda p: 0.0), half_twisted=False,
     name="rim",
+    colour="rim",
     label="Rim",
     description="A ribbon along a closed B-spline curve that you edit as a curve object",
     params=(*shape_params(tilt=0.5), *resolution(32, 1)),

@@ -27,6 +27,7 @@ def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
 
 KIND = Kind(
     name="saddle",
+    colour="connecting",
     label="Saddle",
     description="A saddle patch with its two principal curvatures set independently; "
                 "its four sides are the ends to glue to neighbours",

@@ -444,6 +444,7 @@ def path_problems(values: dict, path: Path) -> list[str]:
 
 KIND = Kind(
     name="sweep",
+    colour="rim",
     label="Sweep",
     description="A cross-section (ribbon or tube) swept along a curve you edit as a curve "
                 "object, with progressive width and twist",

@@ -63,6 +63,7 @@ def segment_position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
 SEGMENT = tube_kind(
     segment_position,
     name="toroid_segment",
+    colour="tunnel",
     label="Toroid Segment",
     description="A partial torus: a circular tube swept through part of a turn",
     params=torus_params() + (
@@ -111,6 +112,7 @@ def bridge(m: MathBase, u: Value, v: Value, p: dict) -> Point:
 
 END = Kind(
     name="toroid_end",
+    colour="tunnel",
     label="Toroid End",
     description="A whole torus with one opening on its outer side, to end a chain of tunnels",
     params=torus_params() + (

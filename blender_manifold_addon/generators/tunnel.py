@@ -28,6 +28,7 @@ def position(m: MathBase, u: Value, v: Value, p: dict) -> Point:
 KIND = tube_kind(
     position,
     name="tunnel",
+    colour="tunnel",
     label="Tunnel",
     description="A passage narrowing to a waist between two circular border loops",
     params=(

@@ -167,6 +167,7 @@ def _arch(j, sign):
 
 KIND = Kind(
     name="tunnel_chain",
+    colour="tunnel",
     label="Tunnel Chain",
     description="Four side-by-side tunnels separated by saddle walls, each section plane "
                 "stretched, turned and shifted on its own (after Wholly)",

@@ -17,6 +17,7 @@ from .rim import make_frame, shape_params
 KIND = ribbon_kind(
     make_frame(half_turns), half_twisted=True,
     name="twisted_rim",
+    colour="rim",
     label="Twisted Rim",
     description="A single-sided ribbon along a closed B-spline curve, with an odd number "
                 "of half-twists",

@@ -43,13 +43,8 @@ MODES = [("PLAIN", "Plain", "The result in its material colours"),
 
 #: ``KIND_ATTRIBUTE`` codes
 RIM, FUNNEL, TUNNEL, CONNECTING = 1, 2, 3, 4
-#: what each feature kind is drawn as; a saddle is connecting surface between tunnels
-KIND_CODES = {"rim": RIM, "twisted_rim": RIM, "free_rim": RIM, "gabo": RIM, "moebius_rim": RIM,
-              "sweep": RIM,
-              "funnel": FUNNEL, "bulb": FUNNEL,
-              "tunnel": TUNNEL, "branching_tunnel": TUNNEL, "cross_tunnel": TUNNEL, "tunnel_chain": TUNNEL,
-              "toroid_segment": TUNNEL, "toroid_end": TUNNEL, "dyck_disk": TUNNEL,
-              "dyck_disk4": TUNNEL, "saddle": CONNECTING}
+#: the code of each colour class of the feature kinds (``generators.feature.COLOURS``)
+KIND_CODES = {"rim": RIM, "funnel": FUNNEL, "tunnel": TUNNEL, "connecting": CONNECTING}
 #: display colours (sRGB)
 KIND_COLORS = {RIM: (0.85, 0.12, 0.1), FUNNEL: (0.15, 0.35, 0.9), TUNNEL: (0.15, 0.7, 0.25),
                CONNECTING: (0.95, 0.85, 0.2)}
@@ -67,14 +62,29 @@ def rim_icon(k):
     return f"COLLECTION_COLOR_0{(k - 1) % len(RIM_COLORS) + 1}"
 
 
+def part_codes(part):
+    """``KIND_ATTRIBUTE`` code of each face of a part: the colour class its
+    feature kind gives it (a Dyck disk's stubs are tunnels, the disk a
+    rim); the connector's faces are connecting mesh."""
+    obj = bpy.data.objects.get(part.name)
+    kind = features.kind_of(obj)
+    if kind is None:
+        return np.full(part.mesh.n_faces, CONNECTING, dtype=np.int64)
+    colours = kind.face_colours(features.get_params(obj))
+    if len(colours) != part.mesh.n_faces:  # a curve's rim, say: its kind's class
+        colours = [kind.colour] * part.mesh.n_faces
+    return np.array([KIND_CODES[c] for c in colours], dtype=np.int64)
+
+
 def kind_codes(assembly):
-    """``KIND_ATTRIBUTE`` code of every control face: its part's feature kind
-    (the connector's faces are connecting mesh)."""
-    per_part = []
-    for part in assembly.parts:
-        kind = features.kind_of(bpy.data.objects.get(part.name))
-        per_part.append(CONNECTING if kind is None else KIND_CODES.get(kind.name, TUNNEL))
-    return np.array(per_part, dtype=np.int64)[assembly.face_origin[:, 0]]
+    """``KIND_ATTRIBUTE`` code of every control face (``part_codes``)."""
+    per_part = [part_codes(part) for part in assembly.parts]
+    part, index = assembly.face_origin[:, 0], assembly.face_origin[:, 1]
+    out = np.empty(len(part), dtype=np.int64)
+    for k, codes in enumerate(per_part):
+        mine = part == k
+        out[mine] = codes[index[mine]]
+    return out
 
 
 def preferred_faces(connector, assembly):

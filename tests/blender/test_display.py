@@ -210,7 +210,9 @@ def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
 
 def test_features_coloured_by_kind(mods):
     sculpture, display, generators = mods["sculpture"], mods["display"], mods["generators"]
-    assert set(generators.KINDS) <= set(display.KIND_CODES)
+    classes = {k.colour for k in generators.KINDS.values()} | {
+        patch.colour for k in generators.KINDS.values() for patch in k.patches if patch.colour}
+    assert classes == set(display.KIND_CODES)
     assert bpy.ops.object.manifold_add_example(example="interruption") == {"FINISHED"}
     [coll] = [c for c in bpy.data.collections if sculpture.is_sculpture(c)]
     s = sculpture.settings(coll)
