@@ -20,7 +20,8 @@ PAPER = {"rim": "rim", "twisted_rim": "rim", "free_rim": "rim", "gabo": "rim",
 def test_every_face_of_a_kind_has_a_colour_class_in_the_order_it_is_made(name):
     kind = KINDS[name]
     colours = kind.face_colours({})
-    assert len(colours) == reference_mesh(kind).mesh.n_faces
+    # a sweep's mesh follows its curve, not patches: its faces take the kind's class
+    assert len(colours) == (reference_mesh(kind).mesh.n_faces if kind.patches else 0)
     assert set(colours) <= set(COLOURS)
     assert kind.colour == PAPER[name]
 
