@@ -106,7 +106,13 @@ class Sculpt:
         sweep_curve.write(sweep_curve.curve_data(obj), path.points, cyclic, path.tilt,
                           path.radius)
         found = features.errors(obj)
-        if found:
+        if found:  # leave nothing of the refused sweep behind
+            curve, data, mesh = (sweep_curve.curve_object(obj), sweep_curve.curve_data(obj),
+                                 obj.data)
+            for item, store in ((curve, bpy.data.objects), (obj, bpy.data.objects),
+                                (data, bpy.data.curves), (mesh, bpy.data.meshes)):
+                if item is not None:
+                    store.remove(item)
             raise ValueError("; ".join(found))
         return obj
 

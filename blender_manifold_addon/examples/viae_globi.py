@@ -53,6 +53,6 @@ def path():
 
 def build():
     s = Sculpt("Viae Globi", levels=LEVELS, thickness_mm=2.0, mm_per_unit=25.0)
-    s.sweep(path(), cyclic=True, name="Road", frame=2, width=WIDTH, width_end=WIDTH,
+    s.sweep(path(), cyclic=True, name="Road", frame=2, twist=0.0, width=WIDTH, width_end=WIDTH,
             arch=WIDTH / (8 * RADIUS), segments=SEGMENTS, segments_across=3)
     return s.collection

@@ -139,7 +139,8 @@ def _normalized(m, a):
 
 
 def _angle_about(m, a, b, axis):
-    """The angle turning unit ``a`` to ``b``'s direction about ``axis`` (both at right angles to it)."""
+    """The angle turning unit ``a`` to ``b``'s direction about ``axis`` (both
+    at right angles to it)."""
     return m.atan2(dot(cross(a, b), axis), dot(a, b))
 
 
@@ -395,9 +396,10 @@ def path_problems(values: dict, path: Path) -> list[str]:
         if abs(turns - round(turns)) * sym > TWIST_SLACK:
             what = ("an arched ribbon" if int(values["profile"]) == RIBBON and values["arch"]
                     else "a ribbon" if int(values["profile"]) == RIBBON else "this tube")
-            out.append(f"its path is closed and its twist of {math.degrees(values['twist']):.4g}° "
-                       f"does not close up: {what} lands on itself only after a multiple of "
-                       f"{math.degrees(sym):.4g}° (nearest: {math.degrees(round(turns) * sym):.4g}°)")
+            twist, nearest = math.degrees(values["twist"]), math.degrees(round(turns) * sym)
+            out.append(f"its path is closed and its twist of {twist:.4g}° does not close up: "
+                       f"{what} lands on itself only after a multiple of "
+                       f"{math.degrees(sym):.4g}° (nearest: {nearest:.4g}°)")
     reach = extent(values) * float(np.max(s.radius))
     # the path's bend at each sample: its turning angle over the length around it
     d = np.diff(np.vstack([pts, pts[:1]]) if path.cyclic else pts, axis=0)

@@ -218,3 +218,30 @@ def test_a_sweep_in_a_sculpture_builds_and_says_single_sided(m):
     m.features.set_params(obj, {"width": 3.0, "width_end": 3.0})
     with pytest.raises(RuntimeError, match="too wide for the bend"):
         bpy.ops.object.manifold_build()
+
+
+def test_the_moebius_rim_rebuilt_with_sculpt_sweep_has_its_topology(m):
+    """``Sculpt.sweep`` along the Möbius rim's figure-8 (its level frame the
+    fixed up-vector, its half-twist the twist) gives, through Geometry Nodes,
+    the topology the Möbius rim feature has; a path it cannot follow is refused."""
+    Sculpt = load("modeling").Sculpt
+    moebius = load("generators.moebius_rim")
+    s = Sculpt("Rebuilt", levels=1)
+    rim = s.feature("moebius_rim", segments=32)
+    p = m.features.get_params(rim)
+    u = np.arange(48) / 48
+    centre, _ = moebius.frame(load("generators.expr").NumpyMath(), u, p)
+    swept = s.sweep(np.stack(centre, 1), cyclic=True, frame=1, twist=math.pi, width=0.3,
+                    width_end=0.3, segments=48, segments_across=2)
+
+    def topology(obj):
+        got = m.classify(m.validate(m.blender_mesh.evaluated_feature(obj).mesh)[0]).summary()
+        return {k: got[k] for k in ("borders", "sides", "euler", "genus", "components")}
+    assert topology(swept) == topology(rim) == {"borders": 1, "sides": 1, "euler": 0,
+                                                "genus": 1, "components": 1}
+    before = (set(bpy.data.objects), set(bpy.data.curves), set(bpy.data.meshes))
+    with pytest.raises(ValueError, match="does not close up"):
+        s.sweep(np.stack(centre, 1), cyclic=True, twist=1.0)
+    assert (set(bpy.data.objects), set(bpy.data.curves), set(bpy.data.meshes)) == before
+    with pytest.raises(ValueError, match="unknown profile"):
+        s.sweep(np.stack(centre, 1), profile="star")
