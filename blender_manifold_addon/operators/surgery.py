@@ -10,12 +10,24 @@ import bpy
 
 from ..services import connect
 from ..assembly import surgery
+from ..model.sculpture import CONNECTOR_PROPERTY
 from .sculpt import (Previewing, SculptureOperator, _connector_edit, active_sculpture,
-                     draw_with_preview, preview_property)
+                     draw_with_preview, preview_property, with_preview)
 
 SIDES = [("FRONT", "Front", "Along the patch's normal (the side the sheet's faces face)"),
          ("BACK", "Back", "Against the patch's normal")]
 SIGN = {"FRONT": 1, "BACK": -1}
+
+
+def _planned(props, cut, obj, bm):
+    """(The connector's sheet, read from its edit mesh, whose mesh data lags
+    behind; the cut ``cut`` makes with the options ``props`` of its selected
+    faces).
+    Raises ``SurgeryError`` saying why there is none."""
+    bm.faces.index_update()
+    sheet = connect.bmesh_sheet(bm, obj.matrix_world)
+    selected = [f.index for f in bm.faces if f.select]
+    return sheet, cut(props, sheet[0], selected, sheet[1].feature != 0)
 
 
 class SurgeryOperator(SculptureOperator, Previewing):
@@ -26,23 +38,23 @@ class SurgeryOperator(SculptureOperator, Previewing):
     def poll(cls, context):
         return super().poll(context) and _connector_edit(cls, context)
 
-    def cut(self, mesh, selected, anchored):
+    @staticmethod
+    def cut(props, mesh, selected, anchored):
+        """The ``surgery.Cut`` the options ``props`` (the operator's, or a
+        button's for its tooltip) make of the selected faces."""
         raise NotImplementedError
 
     def execute(self, context):
         obj = context.edit_object
         coll = active_sculpture(context)
         bm = bmesh.from_edit_mesh(obj.data)
-        bm.faces.index_update()
-        sheet = connect.bmesh_sheet(bm, obj.matrix_world)  # the mesh data lags behind
-        selected = [f.index for f in bm.faces if f.select]
         try:
-            cut = self.cut(sheet[0], selected, sheet[1].feature != 0)
+            sheet, cut = _planned(self, self.cut, obj, bm)
         except surgery.SurgeryError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
         said = self.foresee(connect.preview, coll, surgery.cut_sheet(sheet, cut), sheet)
-        self.also(coll, sheet, selected)
+        self.also(coll, sheet, [f.index for f in bm.faces if f.select])
         new = connect.apply_cut(bm, cut, obj.matrix_world.inverted())
         for face in bm.faces:
             face.select_set(False)
@@ -51,6 +63,19 @@ class SurgeryOperator(SculptureOperator, Previewing):
         bmesh.update_edit_mesh(obj.data)
         self.report({"INFO"}, f"{self.bl_label}: {len(new)} new faces in {obj.name}" + said)
         return {"FINISHED"}
+
+    @classmethod
+    def description(cls, context, properties):
+        """The tooltip: what the cut of the faces selected now does."""
+        obj, coll = context.edit_object, active_sculpture(context)
+        if coll is None or obj is None or not obj.get(CONNECTOR_PROPERTY):
+            return cls.bl_description
+        try:
+            sheet, cut = _planned(properties, cls.cut, obj, bmesh.from_edit_mesh(obj.data))
+            return with_preview(cls.bl_description,
+                                connect.preview(coll, surgery.cut_sheet(sheet, cut), sheet))
+        except ValueError:
+            return cls.bl_description
 
     def also(self, coll, sheet, selected):
         """More for the redo panel (the handle's other choice)."""
@@ -78,9 +103,10 @@ class OBJECT_OT_manifold_add_handle(SurgeryOperator, bpy.types.Operator):
 
     shown = ("side_a", "side_b", "rows")
 
-    def cut(self, mesh, selected, anchored):
-        return surgery.handle(mesh, selected, SIGN[self.side_a], SIGN[self.side_b],
-                              rows=self.rows or None, anchored=anchored)
+    @staticmethod
+    def cut(props, mesh, selected, anchored):
+        return surgery.handle(mesh, selected, SIGN[props.side_a], SIGN[props.side_b],
+                              rows=props.rows or None, anchored=anchored)
 
     def also(self, coll, sheet, selected):
         other = "BACK" if self.side_b == "FRONT" else "FRONT"
@@ -106,8 +132,9 @@ class OBJECT_OT_manifold_split_tunnel(SurgeryOperator, bpy.types.Operator):
 
     shown = ("rows",)
 
-    def cut(self, mesh, selected, anchored):
-        return surgery.split(mesh, selected, self.rows or None, anchored)
+    @staticmethod
+    def cut(props, mesh, selected, anchored):
+        return surgery.split(mesh, selected, props.rows or None, anchored)
 
 
 class OBJECT_OT_manifold_punch_hole(SurgeryOperator, bpy.types.Operator):
@@ -123,8 +150,9 @@ class OBJECT_OT_manifold_punch_hole(SurgeryOperator, bpy.types.Operator):
 
     shown = ("width",)
 
-    def cut(self, mesh, selected, anchored):
-        return surgery.hole(mesh, selected, self.width, anchored)
+    @staticmethod
+    def cut(props, mesh, selected, anchored):
+        return surgery.hole(mesh, selected, props.width, anchored)
 
 
 class Growing(SurgeryOperator):
@@ -147,8 +175,10 @@ class OBJECT_OT_manifold_grow_funnel(Growing, bpy.types.Operator):
 
     shown = ("side", "length", "flare")
 
-    def cut(self, mesh, selected, anchored):
-        return surgery.funnel(mesh, selected, SIGN[self.side], self.length, self.flare, anchored)
+    @staticmethod
+    def cut(props, mesh, selected, anchored):
+        return surgery.funnel(mesh, selected, SIGN[props.side], props.length, props.flare,
+                              anchored)
 
 
 class OBJECT_OT_manifold_grow_bulb(Growing, bpy.types.Operator):
@@ -162,8 +192,10 @@ class OBJECT_OT_manifold_grow_bulb(Growing, bpy.types.Operator):
 
     shown = ("side", "length", "radius")
 
-    def cut(self, mesh, selected, anchored):
-        return surgery.bulb(mesh, selected, SIGN[self.side], self.length, self.radius, anchored)
+    @staticmethod
+    def cut(props, mesh, selected, anchored):
+        return surgery.bulb(mesh, selected, SIGN[props.side], props.length, props.radius,
+                            anchored)
 
 
 def draw_entries(layout):

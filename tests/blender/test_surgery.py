@@ -87,6 +87,24 @@ def test_surgery_says_what_the_build_then_reports(sheet, run, words, no_errors_p
     assert after(line) == built(sculpture, coll)
 
 
+def test_the_tooltip_says_before_what_the_cut_then_does(sheet, no_errors_printed):
+    """Add Handle's tooltip, for a button's options, on the faces selected now."""
+    sculpture, coll, conn = sheet
+    op = load("operators.surgery").OBJECT_OT_manifold_add_handle
+
+    class Button:
+        side_a, side_b, rows = "FRONT", "BACK", 0
+
+    edit_with(conn, [7, 10])
+    tooltip = op.description(bpy.context, Button())
+    assert tooltip.startswith(op.bl_description)
+    assert tooltip.endswith("makes the surface single-sided"), tooltip
+    assert len(bmesh.from_edit_mesh(conn.data).faces) == NX * NY  # nothing cut for a tooltip
+    reports(no_errors_printed)
+    assert bpy.ops.object.manifold_add_handle(side_a="FRONT", side_b="BACK") == {"FINISHED"}
+    assert after(said(no_errors_printed)) == after(tooltip) == built(sculpture, coll)
+
+
 def test_sculpt_methods_cut_as_the_operators_do(sheet):
     sculpture, coll, conn = sheet
     Sculpt = load("modeling").Sculpt
