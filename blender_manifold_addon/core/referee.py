@@ -143,8 +143,13 @@ _CHILD = ("import importlib, json, sys; sys.path[:0] = json.loads(sys.argv[1]); 
 
 class Helper:
     """The helper process and the pipe to it; one question at a time. A
-    question unanswered after ``timeout(triangles)`` seconds ends the helper
-    (a stopped process, a stuck library): the answer then comes from here."""
+    question unanswered after ``timeout(triangles)`` seconds (and
+    ``STARTUP`` more for a helper's first, which imports numpy and
+    manifold3d) ends the helper (a stopped process, a stuck library): the
+    answer then comes from here."""
+
+    #: what a new helper's first answer may take more, on a loaded machine
+    STARTUP = 60.0
 
     def __init__(self, seconds: float = 10.0, seconds_per_triangle: float = 20e-6):
         self.lock = threading.Lock()
@@ -177,7 +182,7 @@ class Helper:
                 try:
                     if fresh:
                         self.start()
-                    return self._exchange(vertices, triangles)
+                    return self._exchange(vertices, triangles, fresh)
                 except TimeoutError:
                     self._stop()
                     break
@@ -187,8 +192,9 @@ class Helper:
                         self.broken = f"{type(err).__name__}: {err}"
         return in_process(vertices, triangles)
 
-    def _exchange(self, vertices, triangles):
+    def _exchange(self, vertices, triangles, fresh):
         points, tri = _points(vertices), _triangles(triangles)
+        seconds = self.timeout(len(tri)) + (self.STARTUP if fresh else 0.0)
         self.asked += 1
         ident, process = self.asked, self.process
         # the watch kills a helper that does not answer in time: the pipe's
@@ -199,7 +205,7 @@ class Helper:
             late.set()
             process.kill()
 
-        watch = threading.Timer(self.timeout(len(tri)), end)
+        watch = threading.Timer(seconds, end)
         watch.start()
         try:
             pipe = process.stdin
@@ -216,7 +222,7 @@ class Helper:
             return status.decode()
         except (OSError, EOFError, ValueError) as err:
             if late.is_set():
-                raise TimeoutError(f"no answer in {self.timeout(len(tri)):.3g} s") from err
+                raise TimeoutError(f"no answer in {seconds:.3g} s") from err
             if isinstance(err, EOFError):
                 raise EOFError(f"the helper process ended "
                                f"(exit status {process.wait()})") from None

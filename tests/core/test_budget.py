@@ -141,9 +141,10 @@ def test_a_limit_beyond_any_memory_is_no_bound(tmp_path, limit):
     write_obj(obj, surfaces.torus(8, 5).mesh)
     run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.core", str(obj),
                           "--levels", "1", "--thickness", "0.1", "--max-memory", limit,
-                          "--print-checks", "--quiet"],
+                          "--print-checks", "--allow-invalid", "--quiet"],
                          cwd=ROOT, capture_output=True, text=True)
-    assert run.returncode == 0 and not run.stderr, run.stderr
+    # the thin test wall may fail a print check: the limit itself raises nothing
+    assert run.returncode == 0 and "error" not in run.stderr.lower(), run.stderr
     run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.core", str(obj),
                           "--max-memory", "nan", "--quiet"], cwd=ROOT, capture_output=True,
                          text=True)

@@ -179,7 +179,8 @@ def test_what_the_helper_prints_never_passes_for_a_verdict(banner, tmp_path, mon
 
 def test_a_stopped_helper_is_ended_and_the_answer_comes_from_here():
     """A SIGSTOPped helper: ``ask`` returns after the timeout with this
-    process's verdict, the helper is ended, and the next ``ask`` starts one."""
+    process's verdict, the helper is ended, and the next ``ask`` starts one
+    (a new helper's first answer has ``STARTUP`` more, whatever the load)."""
     helper = referee.Helper(seconds=0.5, seconds_per_triangle=0)
     try:
         points, triangles = a_small_solid()
