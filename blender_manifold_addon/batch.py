@@ -114,6 +114,9 @@ def feature_mesh(kind, values):
 
     bpy.ops.wm.read_homefile(use_empty=True)
     obj = features.create(kind, values)
+    found = features.errors(obj)  # those only its Blender object tells: a sweep's path
+    if found:
+        raise BadInput("; ".join(found))
     return evaluated_feature(obj)
 
 
@@ -164,7 +167,10 @@ def run(args, report):
     problem = cli.check_options(args)
     if problem:
         return cli.fail(problem)
-    mesh = feature_mesh(kind, values).mesh
+    try:
+        mesh = feature_mesh(kind, values).mesh
+    except BadInput as err:
+        return cli.fail(str(err))
     # a test piece is always thickened, by default with the kind's test wall
     thickness = args.thickness or kind.test_thickness(values)
     with contextlib.redirect_stdout(report):

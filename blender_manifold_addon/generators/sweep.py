@@ -401,15 +401,18 @@ def path_problems(values: dict, path: Path) -> list[str]:
                        f"{what} lands on itself only after a multiple of "
                        f"{math.degrees(sym):.4g}° (nearest: {nearest:.4g}°)")
     reach = extent(values) * float(np.max(s.radius))
-    # the path's bend at each sample: its turning angle over the length around it
-    d = np.diff(np.vstack([pts, pts[:1]]) if path.cyclic else pts, axis=0)
-    unit = d / np.maximum(np.linalg.norm(d, axis=1), 1e-300)[:, None]
-    inner = np.roll(unit, 1, axis=0) if path.cyclic else unit[:-1]
-    outer = unit if path.cyclic else unit[1:]
-    turn = np.arccos(np.clip((inner * outer).sum(axis=1), -1.0, 1.0))
-    span = 0.5 * ((np.roll(seg, 1) + seg) if path.cyclic else (seg[:-1] + seg[1:]))
-    bend = turn / np.maximum(span, 1e-300)
-    at = np.arange(n) if path.cyclic else np.arange(1, n - 1)
+    # the path's bend at each sample: the turn between the chords to the samples a
+    # reach away on either side, over their length (so a polyline's corner counts
+    # as the bend of the stretch around it, which is what the profile spans)
+    w = max(1, int(math.ceil(reach / max(float(np.median(seg)), 1e-300))))
+    w = w if path.cyclic else min(w, (n - 1) // 2)
+    at = np.arange(n) if path.cyclic else np.arange(w, n - w)
+    back, ahead = pts[at] - pts[(at - w) % n], pts[(at + w) % n] - pts[at]
+    lb, la = np.linalg.norm(back, axis=1), np.linalg.norm(ahead, axis=1)
+    cos = (back * ahead).sum(axis=1) / np.maximum(lb * la, 1e-300)
+    bend = np.arccos(np.clip(cos, -1.0, 1.0)) / np.maximum(0.5 * (lb + la), 1e-300)
+    if w < 1:
+        bend = bend[:0]
     if len(bend) and bend.max() * reach >= 1.0:
         k = int(at[int(np.argmax(bend))])
         out.append(f"its profile, reaching {reach:.3g} from the path, is too wide for the bend "

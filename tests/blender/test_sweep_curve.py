@@ -245,3 +245,16 @@ def test_the_moebius_rim_rebuilt_with_sculpt_sweep_has_its_topology(m):
     assert (set(bpy.data.objects), set(bpy.data.curves), set(bpy.data.meshes)) == before
     with pytest.raises(ValueError, match="unknown profile"):
         s.sweep(np.stack(centre, 1), profile="star")
+
+
+def test_batch_refuses_a_sweep_too_wide_for_its_path_with_one_error_line():
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2]
+    run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", "--feature",
+                          "sweep", "--set", "width=3", "--levels", "1", "--quiet"],
+                         cwd=root, capture_output=True, text=True)
+    assert run.returncode == 2
+    (line,) = [x for x in run.stderr.splitlines() if x.startswith("error:")]
+    assert "too wide for the bend" in line and "% along the path" in line
