@@ -252,3 +252,19 @@ def test_the_demo_scripts_build_to_the_topology_they_assert(mods, name):
     coll = mod.build()
     activate(mods.sculpture.feature_objects(coll)[0])
     assert built(mods, coll) == mod.EXPECT
+
+
+def test_a_band_or_tube_edited_by_hand_is_left_out_of_the_moves(mods):
+    import bmesh
+    m = mods
+    coll = example("dyck_disk4_same_side")
+    mesh = m.sculpture.connector_of(coll).data
+    tags = m.connect.face_tags(mesh)
+    bm = bmesh.new()
+    bm.from_mesh(mesh)
+    bm.faces.ensure_lookup_table()
+    bmesh.ops.delete(bm, geom=[bm.faces[int(tags.tolist().index(1))]], context="FACES_ONLY")
+    bm.to_mesh(mesh)
+    bm.free()
+    assert [c.id for c in m.connect.records(mesh)] == [1, 2]  # still recorded
+    assert [c.id for c in m.moves.scene_of(coll).connections] == [2]  # but not as made

@@ -301,3 +301,25 @@ def test_a_scene_with_faces_gone_drops_the_vertices_only_they_used():
     used[gone.connector.mesh.corner_verts] = True
     assert used.all() and len(gone.anchors.feature) == gone.connector.mesh.n_vertices
     assert (gone.tags != 1).all()
+
+
+def test_a_tube_between_the_two_sides_of_a_disk_goes_round_its_rim():
+    """Fig. 20a → 20b: the flipped tubes join an up stub to a down stub of one disk;
+    they cross the disk's plane only beyond its rim, never through the disk."""
+    scene = connected(bare(disks4(1)), [tube(1, 1, "stub_1_up", 1, "stub_4_up"),
+                                        tube(2, 1, "stub_2_down", 1, "stub_3_down")])
+    edit = moves.flip_end(scene, 1, "b")
+    after = scene.edited(edit)
+    radius = after.features[0].params["disk_radius"]
+    for c in after.connections:
+        assert moves.side(c.a.port) * moves.side(c.b.port) == -1 and c.options["via"]
+    for p, _ in edit.pieces:
+        free = p.points[p.uid == 0]
+        # between consecutive rows the tube's vertices change side of the plane z = 0
+        # only outside the disk
+        near_plane = np.abs(free[:, 2]) < 0.1 * radius
+        assert near_plane.any()
+        assert (np.hypot(free[near_plane, 0], free[near_plane, 1]) > radius).all()
+    # and flipping back makes them straight again
+    back = moves.flip_end(after, 1, "b", "stub_4_up")
+    assert all(c.options.get("via") is None for c in back.connections)
