@@ -63,13 +63,19 @@ def settings_for(draw, cyclic):
         "segments": draw(st.integers(4, 40)), "segments_across": across})
 
 
-@settings(max_examples=80, deadline=None)
-@given(data=st.data())
-def test_topology_is_what_path_profile_and_twist_imply(data):
-    path = data.draw(paths())
-    values = data.draw(settings_for(path.cyclic))
+@st.composite
+def sweeps(draw):
+    """(path, values, the sweep's FeatureMesh) of a sweep that can be built."""
+    path = draw(paths())
+    values = draw(settings_for(path.cyclic))
     assume(not sweep.path_problems(values, path))
-    fm = sweep.reference_mesh(values, path)
+    return path, values, sweep.reference_mesh(values, path)
+
+
+@settings(max_examples=80, deadline=None)
+@given(swept=sweeps())
+def test_topology_is_what_path_profile_and_twist_imply(swept):
+    path, values, fm = swept
     s = summary(fm)
     assert s["components"] == 1
     assert {k: s[k] for k in ("borders", "sides", "euler")} == sweep.topology(values, path.cyclic)
@@ -98,12 +104,9 @@ def test_every_row_of_the_table_occurs():
 
 
 @settings(max_examples=40, deadline=None)
-@given(data=st.data())
-def test_ports_are_the_border_loops_in_order(data):
-    path = data.draw(paths())
-    values = data.draw(settings_for(path.cyclic))
-    assume(not sweep.path_problems(values, path))
-    fm = sweep.reference_mesh(values, path)
+@given(swept=sweeps())
+def test_ports_are_the_border_loops_in_order(swept):
+    path, values, fm = swept
     loops = classify(validate(fm.mesh)[0]).components[0].border_loops
     names = sweep.port_names(values, path.cyclic)
     assert sorted(set(fm.port.tolist()) - {0}) == sorted(sweep.PORT_NAMES.index(n) + 1
