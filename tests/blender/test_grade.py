@@ -110,3 +110,27 @@ def test_step_is_a_scaled_turn_about_z(addon):
     assert np.allclose(m @ (1.0, 0.0, 0.0), 0.81 * np.array([math.cos(math.pi / 3),
                                                              math.sin(math.pi / 3), 0.0]))
     assert np.allclose(grade.step(0, 0.5, 90.0), np.eye(3))
+
+
+def test_sculpt_grade_in_a_build_script(tmp_path):
+    """``Sculpt.grade`` in a script: three copies of a funnel, graded, are
+    three funnels of other sizes (the same topology, another volume)."""
+    reports = {}
+    for graded in (False, True):
+        script = tmp_path / f"funnels_{graded}.py"
+        script.write_text(
+            "from blender_manifold_addon.modeling import Sculpt\n"
+            "def build():\n"
+            "    s = Sculpt('Funnels', levels=1, thickness_mm=1.0, mm_per_unit=20.0,\n"
+            "               symmetry='CYCLIC', order=3)\n"
+            "    s.feature('funnel', name='F', location=(3, 0, 0), segments=8, rings=2)\n"
+            + ("    s.grade(0.8, 10.0)\n" if graded else "")
+            + "    return s.collection\n")
+        run = batch(script, "--json", "--quiet", cwd=tmp_path)
+        assert run.returncode == 0, run.stderr
+        reports[graded] = json.loads(run.stdout)
+    plain, graded = reports[False], reports[True]
+    for key in ("components", "borders", "euler", "faces"):
+        assert plain[key] == graded[key], key
+    assert graded["components"] == 3
+    assert graded["solid"]["volume"] < 0.9 * plain["solid"]["volume"]
