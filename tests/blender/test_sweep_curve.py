@@ -258,3 +258,32 @@ def test_batch_refuses_a_sweep_too_wide_for_its_path_with_one_error_line():
     assert run.returncode == 2
     (line,) = [x for x in run.stderr.splitlines() if x.startswith("error:")]
     assert "too wide for the bend" in line and "% along the path" in line
+
+
+def test_editing_the_curve_rebuilds_a_live_sculpture(m):
+    from test_sculpture import result_points
+    sculpture, live = load("model.sculpture"), load("services.live")
+    coll = sculpture.new("Swept")
+    sculpture.settings(coll).levels = 1
+    obj = m.features.create(m.kind, {"segments": 16, "segments_across": 3}, collection=coll)
+    sculpture.build(coll)
+    live.remember(coll)
+    bpy.context.view_layer.update()
+    live.rebuild_pending()
+    before = result_points(sculpture, coll).copy()
+    curve = m.sweep_curve.curve_object(obj)
+    for other in bpy.context.view_layer.objects:
+        other.select_set(False)
+    curve.select_set(True)
+    bpy.context.view_layer.objects.active = curve
+    assert bpy.ops.object.mode_set(mode="EDIT") == {"FINISHED"}
+    bpy.ops.curve.select_all(action="DESELECT")
+    curve.data.splines[0].points[5].select = True
+    assert bpy.ops.transform.translate(value=(0.0, 0.0, 0.3)) == {"FINISHED"}
+    bpy.context.view_layer.update()
+    assert live.pending() == [coll]
+    assert live.rebuild_pending() == [coll]
+    assert sculpture.settings(coll).last_error == ""
+    after = result_points(sculpture, coll)
+    assert len(after) == len(before) and np.abs(after - before).max() > 0.1
+    bpy.ops.object.mode_set(mode="OBJECT")
