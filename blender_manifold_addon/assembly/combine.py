@@ -48,6 +48,11 @@ class Anchors:
     port: np.ndarray
     fraction: np.ndarray
 
+    @classmethod
+    def free(cls, n):
+        """``n`` vertices anchored nowhere."""
+        return cls(np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros(n))
+
 
 class AnchorError(MeshError):
     """Connector vertices whose anchors cannot be resolved."""
@@ -307,7 +312,7 @@ def with_faces(sheet, points, faces, added):
     old vertices then the new ones."""
     if sheet is None:
         sheet = PolyMesh(np.zeros((0, 3)), np.zeros(0, np.int64), np.zeros(1, np.int64)), \
-            Anchors(*(np.zeros(0, t) for t in (np.int64, np.int64, np.float64)))
+            Anchors.free(0)
     mesh, anchors = sheet
     faces = [list(f) for f in faces]
     sizes = np.array([len(f) for f in faces], dtype=np.int64)

@@ -272,10 +272,9 @@ def cut_sheet(sheet, cut: Cut):
     corners = np.r_[mesh.corner_verts[np.repeat(keep, mesh.face_sizes)],
                     np.array([v for f in cut.faces for v in f], dtype=np.int64)]
     points = np.vstack([mesh.vertices, cut.points.reshape(-1, 3)])
-    k = len(cut.points)
-    full = Anchors(np.r_[anchors.feature, np.zeros(k, np.int64)],
-                   np.r_[anchors.port, np.zeros(k, np.int64)],
-                   np.r_[anchors.fraction, np.zeros(k)])
+    more = Anchors.free(len(cut.points))
+    full = Anchors(*(np.r_[a, b] for a, b in zip(
+        (anchors.feature, anchors.port, anchors.fraction), (more.feature, more.port, more.fraction))))
     used = np.zeros(len(points), dtype=bool)
     used[corners] = True
     new_index = np.cumsum(used) - 1

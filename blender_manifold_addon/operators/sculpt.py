@@ -5,10 +5,12 @@ import json
 
 import bmesh
 import bpy
+import numpy as np
 
 from ..services import connect
 from ..model import features, rim_curve, sculpture, sweep_curve
 from ..bl import units
+from ..assembly.combine import Anchors, with_faces
 from ..assembly.preview import compare
 from .modes import in_object_mode, to_object_mode
 
@@ -343,6 +345,10 @@ class OBJECT_OT_manifold_anchor(SculptureOperator, Previewing, bpy.types.Operato
                                          "raise Max Distance") + said)
         return {"FINISHED"}
 
+    @classmethod
+    def description(cls, context, properties):
+        return edit_tooltip(cls, context, properties.max_distance, facet=False)
+
     def draw(self, context):
         draw_with_preview(self, ["max_distance"])
 
@@ -353,14 +359,40 @@ def anchor_and_edit(op, context, picked, distance, new_faces=0):
     to the topology, then back to Edit Mode. Returns (how many, the
     report's end)."""
     coll = active_sculpture(context)
-    chosen, anchors = connect.nearest_anchors(coll, picked, distance)
     sheet = sculpture.connector_sheet(coll)
-    said = "" if sheet is None else op.foresee(  # None: no vertices to anchor
-        connect.preview, coll, connect.anchored(sheet, chosen, anchors),
-        connect.without_last_faces(sheet, new_faces))
+    if sheet is None:  # no vertices to anchor
+        bpy.ops.object.mode_set(mode="EDIT")
+        return 0, ""
+    chosen, anchors = connect.nearest_anchors(coll, sheet, picked, distance)
+    said = op.foresee(connect.preview, coll, connect.anchored(sheet, chosen, anchors),
+                      connect.without_last_faces(sheet, new_faces))
     connect.write_anchors(coll, chosen, anchors)
     bpy.ops.object.mode_set(mode="EDIT")
     return len(chosen), said
+
+
+def edit_tooltip(cls, context, distance, facet):
+    """A tooltip for Anchor to Features (``facet`` False) or Make Facet: what
+    anchoring the selected connector vertices within ``distance`` (after a
+    facet through them in the order picked) does now, read from the edit mesh."""
+    obj, coll = context.edit_object, active_sculpture(context)
+    if coll is None or obj is None or not obj.get(sculpture.CONNECTOR_PROPERTY):
+        return cls.bl_description
+    bm = bmesh.from_edit_mesh(obj.data)
+    sheet = connect.bmesh_sheet(bm, obj.matrix_world)
+    if facet:
+        picked = [v.index for v in bm.select_history if isinstance(v, bmesh.types.BMVert)]
+        if len(picked) < 3:
+            return cls.bl_description
+        changed = with_faces(sheet, np.zeros((0, 3)), [picked], Anchors.free(0))
+    else:
+        picked, changed = [v.index for v in bm.verts if v.select], sheet
+    try:
+        chosen, anchors = connect.nearest_anchors(coll, sheet, picked, distance)
+        return with_preview(cls.bl_description, connect.preview(
+            coll, connect.anchored(changed, chosen, anchors), sheet))
+    except ValueError:
+        return cls.bl_description
 
 
 def _too_far(context, count, picked, distance, fix):
@@ -410,6 +442,10 @@ class OBJECT_OT_manifold_facet(SculptureOperator, Previewing, bpy.types.Operator
                                          "snap them onto the ports, or raise Anchor Within")
                               + said)
         return {"FINISHED"}
+
+    @classmethod
+    def description(cls, context, properties):
+        return edit_tooltip(cls, context, properties.snap_distance, facet=True)
 
     def draw(self, context):
         draw_with_preview(self, ["snap_distance"])

@@ -286,19 +286,15 @@ def add_tube(collection, obj_a, port_a, obj_b, port_b, **options):
     return add(collection, tube_addition(collection, obj_a, port_a, obj_b, port_b, **options))
 
 
-def nearest_anchors(collection, vertices, max_distance, depsgraph=None):
-    """Where connector ``vertices`` anchor: each to the nearest port vertex of
-    any feature within ``max_distance``. Returns (the vertices that anchor,
-    their Anchors)."""
+def nearest_anchors(collection, sheet, vertices, max_distance, depsgraph=None):
+    """Where ``vertices`` of the connector's ``sheet`` (world-space PolyMesh,
+    Anchors) anchor: each to the nearest port vertex of any feature within
+    ``max_distance``. Returns (the vertices that anchor, their Anchors)."""
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     feats = sculpture.feature_objects(collection)
     sculpture.ensure_uids(feats)
-    connector = sculpture.settings(collection).connector
-    world = np.array(connector.matrix_world, dtype=np.float64)
-    co = np.empty(len(connector.data.vertices) * 3)
-    connector.data.vertices.foreach_get("co", co)
-    pts = co.reshape(-1, 3)[np.asarray(vertices, dtype=np.int64)] @ world[:3, :3].T + world[:3, 3]
+    pts = sheet[0].vertices[np.asarray(vertices, dtype=np.int64)]
     best = np.full(len(pts), np.inf)
     uid = np.zeros(len(pts), np.int64)
     port = np.zeros(len(pts), np.int64)

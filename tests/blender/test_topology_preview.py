@@ -114,12 +114,14 @@ def test_make_facet_says_what_the_build_then_reports(two_funnels, no_errors_prin
     for p in (top[0], top[1], bottom[1], bottom[0]):
         bm.select_history.add(bm.verts.new(p))
     bmesh.update_edit_mesh(conn.data)
+    op = load("operators.sculpt").OBJECT_OT_manifold_facet
+    tooltip = op.description(bpy.context, Button(snap_distance=1e-4))
     reports(no_errors_printed)
     assert bpy.ops.object.manifold_make_facet() == {"FINISHED"}
     line = said(no_errors_printed)
     assert line.endswith("joins two pieces into one, joins two rims into one"), line
     bpy.ops.object.mode_set(mode="OBJECT")
-    assert after(line) == built(sculpture, coll)
+    assert after(line) == after(tooltip) == built(sculpture, coll)
 
 
 def test_anchor_says_what_the_build_then_reports(two_funnels, no_errors_printed):
@@ -136,13 +138,15 @@ def test_anchor_says_what_the_build_then_reports(two_funnels, no_errors_printed)
                           [[0, 1, 3, 2], [2, 3, 5, 4]])
     connector_in_edit_mode(sculpture, coll)
     bpy.ops.mesh.select_all(action="SELECT")
+    op = load("operators.sculpt").OBJECT_OT_manifold_anchor
+    tooltip = op.description(bpy.context, Button(max_distance=0.01))
     reports(no_errors_printed)
     assert bpy.ops.object.manifold_anchor_selected(max_distance=0.01) == {"FINISHED"}
     line = said(no_errors_printed)
     assert "Anchored 4 of 6 vertices" in line
     assert line.endswith("joins three pieces into one, turns three rims into one"), line
     bpy.ops.object.mode_set(mode="OBJECT")
-    assert after(line) == built(sculpture, coll)
+    assert after(line) == after(tooltip) == built(sculpture, coll)
 
 
 def test_count_coinciding_says_what_merging_then_builds(empty_scene, no_errors_printed):

@@ -23,8 +23,7 @@ def sheet(nx, ny, wave=0.0, flip=()):
              for j in range(ny) for i in range(nx)]
     faces = [f[::-1] if k in flip else f for k, f in enumerate(faces)]
     n = len(xy)
-    return PolyMesh.from_faces(xy, faces), Anchors(np.zeros(n, np.int64), np.zeros(n, np.int64),
-                                                   np.zeros(n))
+    return PolyMesh.from_faces(xy, faces), Anchors.free(n)
 
 
 def built(mesh):
@@ -141,8 +140,7 @@ def tunnel(around=8, along=5, radius=1.5):
     faces = [[j * around + i, j * around + (i + 1) % around, (j + 1) * around + (i + 1) % around,
               (j + 1) * around + i] for j in range(along) for i in range(around)]
     n = len(xyz)
-    return PolyMesh.from_faces(xyz, faces), Anchors(np.zeros(n, np.int64), np.zeros(n, np.int64),
-                                                    np.zeros(n))
+    return PolyMesh.from_faces(xyz, faces), Anchors.free(n)
 
 
 @pytest.mark.parametrize("flip", [False, True])
