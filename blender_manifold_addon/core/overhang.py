@@ -3,9 +3,10 @@
 A face overhangs when its outward normal points down and the face leans
 further than ``overhang_angle`` from the vertical: ``-n_z > sin(angle)``.
 Faces lying on the bed are not overhangs. The support an overhang needs is
-estimated by its footprint: the overhanging faces' area projected onto the
-bed, which is the area the support's top meets whether it stands on the bed
-or on the part below."""
+measured by its footprint (the overhanging faces' area projected onto the
+bed, the area the support's top meets) and by the columns under it
+(``support``: their volume, down to the bed or the part below, which the
+filament follows)."""
 
 from dataclasses import dataclass
 
@@ -13,6 +14,7 @@ import numpy as np
 
 from .findings import WARNING, Finding
 from .printer import PrinterSettings
+from .support import Support, support
 
 #: entries of one (faces × candidates) block, to bound memory
 _BLOCK = 1 << 22
@@ -37,19 +39,23 @@ def _overhanging(down_dot: np.ndarray, heights: np.ndarray, triangles: np.ndarra
 
 
 def support_areas(vertices: np.ndarray, triangles: np.ndarray, downs: np.ndarray,
-                  settings: PrinterSettings,
-                  frames: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
-    """Projected overhang area for each unit direction in ``downs`` (k, 3)
-    taken as the direction to the bed."""
+                  settings: PrinterSettings, frames=None) -> tuple[np.ndarray, np.ndarray]:
+    """For each unit direction in ``downs`` (k, 3) taken as the direction to
+    the bed: the projected overhang area, and the volume of its columns were
+    they all to stand on the bed (an upper bound of ``support``'s)."""
     normals, areas = face_frames(vertices, triangles) if frames is None else frames
+    centres = vertices[triangles].mean(axis=1)
     step = max(1, _BLOCK // max(len(triangles), 1))
-    out = []
+    area, volume = [], []
     for s in range(0, len(downs), step):
         d = downs[s:s + step].T
         dot = normals @ d
-        over = _overhanging(dot, vertices @ d, triangles, settings)
-        out.append(np.einsum("i,ij->j", areas, np.where(over, dot, 0.0)))
-    return np.concatenate(out) if out else np.zeros(0)
+        heights = vertices @ d
+        over = _overhanging(dot, heights, triangles, settings)
+        footprint = np.where(over, areas[:, None] * dot, 0.0)
+        area.append(footprint.sum(axis=0))
+        volume.append(np.einsum("ij,ij->j", footprint, heights.max(axis=0) - centres @ d))
+    return (np.concatenate(area), np.concatenate(volume)) if area else (np.zeros(0),) * 2
 
 
 @dataclass
@@ -59,6 +65,7 @@ class Overhang:
     support_area_mm2: float
     #: per face of the mesh: 1 where it overhangs, else 0 (a face attribute)
     mask: np.ndarray
+    columns: Support
 
     def findings(self, settings: PrinterSettings) -> list[Finding]:
         if not len(self.faces):
@@ -66,7 +73,8 @@ class Overhang:
         return [Finding("overhang", WARNING,
                         f"{len(self.faces)} triangles ({self.area_mm2:.1f} mm²) lean more than "
                         f"{settings.overhang_angle:g}° from the vertical and need support under "
-                        f"{self.support_area_mm2:.1f} mm²", self.faces,
+                        f"{self.support_area_mm2:.1f} mm² ({self.columns.volume_mm3:.0f} mm³ of "
+                        f"columns)", self.faces,
                         value=self.support_area_mm2)]
 
 
@@ -78,4 +86,4 @@ def overhang(posed: np.ndarray, triangles: np.ndarray, settings: PrinterSettings
     mask = _overhanging(dot, -posed[:, 2], triangles, settings)
     faces = np.flatnonzero(mask)
     return Overhang(faces, float(areas[faces].sum()), float(areas[faces] @ dot[faces]),
-                    mask.astype(np.uint8))
+                    mask.astype(np.uint8), support(posed, triangles, normals, areas, faces))

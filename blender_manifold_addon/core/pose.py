@@ -8,28 +8,37 @@ coplanar facets merged, and the six directions of the principal axes.
 
 - ``stand``: the stable candidate closest to the model's own down (−z): the
   piece upright, on its lowest stable base, such as a foot funnel;
-- ``auto``: the stable candidate with the least support area (ties: the
-  larger stability margin); the ``stand`` candidate is always among those
-  compared, so ``auto`` never needs more support than ``stand``.
+- ``auto``: the stable candidate with the least support volume
+  (``support``: columns down to the bed or the part; ties: the least contact
+  area, then the larger margin). The model's own down is a candidate too.
+  Every candidate's columns are bounded from above by their volume were they
+  all to stand on the bed (one pass over the faces); those of the
+  ``MAX_MEASURED`` least bounds, the ``stand`` candidate and the model's own
+  pose are measured, so ``auto`` never needs more support than ``stand`` or,
+  where it is stable, the pose as modelled.
 
-Where no candidate is stable, both take the one with the largest margin and
-the stability finding says so."""
+Stable: the centre of mass at least ``PrinterSettings.needed_margin`` inside
+the footprint (more for a taller piece). Where no candidate is stable, both
+take the one closest to it and the stability finding says so."""
 
 from dataclasses import dataclass
 
 import numpy as np
 
 from .hull import hull_3d
-from .overhang import face_frames, support_areas
+from .overhang import face_frames, overhang, support_areas
 from .printer import PrinterSettings
 from .stability import footprint_margin, mass_properties
+from .support import Support
 
 MODES = ("model", "stand", "auto")
 
 #: candidate bases examined for stability (the largest hull planes first)
 MAX_BASES = 512
-#: stable candidates whose support area is computed (each costs a pass over the faces)
+#: stable candidates whose support is bounded (each costs a pass over the faces)
 MAX_COMPARED = 48
+#: of those, the ones with the least bounds whose columns are measured (each a ray cast)
+MAX_MEASURED = 6
 #: facet normals closer than this (radians, about) are one plane
 _PLANE_ANGLE = 1e-4
 DOWN = np.array([0.0, 0.0, -1.0])
@@ -94,16 +103,29 @@ def candidate_bases(vertices: np.ndarray, covariance: np.ndarray
 
 
 def _margins(downs: np.ndarray, points: np.ndarray, centre: np.ndarray,
-             settings: PrinterSettings) -> np.ndarray:
+             settings: PrinterSettings) -> tuple[np.ndarray, np.ndarray]:
     """Stability margin of resting along each of ``downs``, from the hull's
-    ``points`` (the only ones that can touch the bed)."""
-    out = np.empty(len(downs))
+    ``points`` (the only ones that can touch the bed), and the margin needed
+    there (it grows with the centre of mass's height)."""
+    out, needed = np.empty(len(downs)), np.empty(len(downs))
     for i, d in enumerate(downs):  # one small 2-D hull per candidate, at most MAX_BASES
         r = rotation_down(d)
         q = points @ r.T
         touch = q[:, 2] <= q[:, 2].min() + settings.bed_tolerance
-        out[i] = footprint_margin(q[touch, :2], (r @ centre)[:2])[0]
-    return out
+        c = r @ centre
+        out[i] = footprint_margin(q[touch, :2], c[:2])[0]
+        needed[i] = settings.needed_margin(float(c[2] - q[:, 2].min()))
+    return out, needed
+
+
+def columns(down: np.ndarray, vertices: np.ndarray, triangles: np.ndarray,
+            settings: PrinterSettings, frames) -> Support:
+    """The support columns of the piece resting along ``down``."""
+    rotation = rotation_down(down)
+    v = vertices @ rotation.T
+    v[:, 2] -= v[:, 2].min()
+    normals, areas = frames[0] @ rotation.T, frames[1]
+    return overhang(v, triangles, settings, (normals, areas)).columns
 
 
 def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
@@ -116,16 +138,27 @@ def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
     _, centre, covariance = mass_properties(vertices, triangles)
     downs, area, hull_points = candidate_bases(vertices, covariance)
     downs = downs[np.argsort(-area, kind="stable")[:MAX_BASES]]
-    margin = _margins(downs, vertices[hull_points], centre, settings)
-    stable = np.flatnonzero(margin >= settings.stability_margin)
+    # the model's own down last: auto compares it too (never the stand, which lies on a base)
+    downs = np.r_[downs, DOWN[None]]
+    margin, needed = _margins(downs, vertices[hull_points], centre, settings)
+    stable = np.flatnonzero(margin >= needed)
     if not len(stable):
-        return posed(mode, downs[np.argmax(margin)], vertices, settings)
-    stand = stable[np.argmax(downs[stable] @ DOWN)]
+        return posed(mode, downs[np.argmax(margin - needed)], vertices, settings)
+    bases = stable[stable < len(downs) - 1]
+    stand = bases[np.argmax(downs[bases] @ DOWN)] if len(bases) else stable[0]
     if mode == "stand":
         return posed(mode, downs[stand], vertices, settings)
-    compared = np.unique(np.r_[stand, stable[np.argsort(-margin[stable], kind="stable")]
-                               [:MAX_COMPARED - 1]])
-    support = support_areas(vertices, triangles, downs[compared], settings,
-                            face_frames(vertices, triangles))
-    best = compared[np.lexsort((-margin[compared], support))[0]]
+    frames = face_frames(vertices, triangles)
+    model = [len(downs) - 1] if stable[-1] == len(downs) - 1 else []
+    compared = np.unique(np.r_[stand, model, stable[np.argsort(-margin[stable], kind="stable")]
+                               [:MAX_COMPARED - 2]]).astype(np.int64)
+    # the columns to the bed bound each volume from above; the least bounds measured
+    _, bound = support_areas(vertices, triangles, downs[compared], settings, frames)
+    measured = np.unique(np.r_[stand, model, compared[np.argsort(bound, kind="stable")
+                                                      [:MAX_MEASURED]]]).astype(np.int64)
+    support = [columns(downs[k], vertices, triangles, settings, frames) for k in measured]
+    volume = np.array([c.volume_mm3 for c in support])
+    contact = np.array([c.contact_mm2 for c in support])
+    # the least volume (to a thousandth of a mm³); ties by the contact area, then the margin
+    best = measured[np.lexsort((-margin[measured], contact, np.round(volume, 3)))[0]]
     return posed(mode, downs[best], vertices, settings)

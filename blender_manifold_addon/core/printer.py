@@ -16,8 +16,15 @@ The defaults are those of a hobby FDM printer with a 0.4 mm nozzle:
 - ``bed_tolerance`` 0.1 mm: points that close to the bed count as touching it
   (half of a 0.2 mm first layer);
 - ``stability_margin`` 1 mm: how far inside the footprint the centre of mass
-  must stand for the piece not to tip when the nozzle nudges it."""
+  must stand for the piece not to tip when the nozzle nudges it, at least;
+- ``tipping_angle`` 3°: and far enough that it would not tip with the bed
+  tilted by that much, ``height · tan(angle)`` for a centre of mass ``height``
+  above the bed: a bed slinger's acceleration leans the weight as a tilt of
+  atan(a / g) does, and the Marlin configurations Creality ships for its 220 mm
+  printers set a maximum X/Y acceleration of 500 mm/s² (atan(500 / 9807) is
+  2.9°), so a tall piece needs a wider margin than a flat one."""
 
+import math
 from dataclasses import asdict, dataclass
 
 #: the longest side of a print the checks take, in millimetres: from a speck
@@ -49,6 +56,12 @@ class PrinterSettings:
     bed_size: tuple[float, float, float] = (220.0, 220.0, 250.0)
     bed_tolerance: float = 0.1
     stability_margin: float = 1.0
+    tipping_angle: float = 3.0
+
+    def needed_margin(self, height: float) -> float:
+        """How far inside its footprint a centre of mass ``height`` mm above
+        the bed must stand."""
+        return max(self.stability_margin, height * math.tan(math.radians(self.tipping_angle)))
 
     def __post_init__(self):
         lengths = {"min_wall": self.min_wall, "min_gap": self.min_gap,
@@ -60,6 +73,8 @@ class PrinterSettings:
             bad.append(f"bed_size={self.bed_size} (three positive sizes)")
         if not self.stability_margin >= 0:
             bad.append(f"stability_margin={self.stability_margin}")
+        if not 0 <= self.tipping_angle < 90:
+            bad.append(f"tipping_angle={self.tipping_angle} (0 to 90 degrees)")
         if bad:
             raise ValueError("bad printer settings: " + ", ".join(bad))
 

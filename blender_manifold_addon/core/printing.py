@@ -66,8 +66,11 @@ class PrintReport:
                 "bed_size_mm": list(self.settings.bed_size),
                 "overhang_area_mm2": self.overhang.area_mm2,
                 "support_area_mm2": self.overhang.support_area_mm2,
+                "support_volume_mm3": self.overhang.columns.volume_mm3,
+                "support_contact_mm2": self.overhang.columns.contact_mm2,
                 "stable": self.stability.stable,
                 "stability_margin_mm": self.stability.margin_mm,
+                "stability_needed_mm": self.stability.needed_mm,
                 "centre_of_mass_mm": self.stability.centre_of_mass_mm,
                 "min_gap_mm": self.gaps.narrowest, "min_bore_mm": self.bores.narrowest,
                 "findings": [f.as_dict() for f in self.findings]}

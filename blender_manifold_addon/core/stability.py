@@ -60,6 +60,8 @@ class Stability:
     footprint_mm: list
     #: vertices touching the bed
     contact: np.ndarray
+    #: how far inside the footprint it must stand (``PrinterSettings.needed_margin``)
+    needed_mm: float
 
     def findings(self, settings: PrinterSettings) -> list[Finding]:
         if self.stable:
@@ -67,7 +69,8 @@ class Stability:
         where = ("outside its footprint by" if self.margin_mm < 0 else "only inside its footprint by")
         return [Finding("stability", ERROR,
                         f"the centre of mass stands {where} {abs(self.margin_mm):.2f} mm "
-                        f"(needs {settings.stability_margin:.2f} mm inside): the piece may tip over",
+                        f"(needs {self.needed_mm:.2f} mm inside, "
+                        f"{self.centre_of_mass_mm[2]:.1f} mm up): the piece may tip over",
                         self.contact, "vertex", self.centre_of_mass_mm, self.margin_mm)]
 
 
@@ -79,5 +82,5 @@ def stability(posed: np.ndarray, triangles: np.ndarray, settings: PrinterSetting
         centre = mass_properties(posed, triangles)[1]
     contact = np.flatnonzero(posed[:, 2] <= posed[:, 2].min() + settings.bed_tolerance)
     margin, corners = footprint_margin(posed[contact, :2], centre[:2])
-    return Stability(margin >= settings.stability_margin, margin, centre.tolist(),
-                     corners.tolist(), contact)
+    needed = settings.needed_margin(float(centre[2] - posed[:, 2].min()))
+    return Stability(margin >= needed, margin, centre.tolist(), corners.tolist(), contact, needed)

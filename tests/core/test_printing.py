@@ -76,7 +76,23 @@ def test_mushroom_cap_overhangs_by_its_underside_ring():
     ring = polygon_area(12, 32) - polygon_area(3, 32)
     assert report.overhang.area_mm2 == pytest.approx(ring)
     assert report.overhang.support_area_mm2 == pytest.approx(ring)
+    # nothing under the cap: columns 20 mm tall, down to the bed
+    assert report.overhang.columns.volume_mm3 == pytest.approx(ring * 20)
+    assert report.overhang.columns.contact_mm2 == pytest.approx(ring)
     assert report.stability.stable
+
+
+def test_support_under_a_shelf_stands_on_the_floor_below_it():
+    """A C of two plates, 4 mm apart: the columns under the upper plate stand on
+    the lower one (4 mm tall, touching the part at both ends), not on the bed."""
+    from .test_clearance import slot
+
+    v, t = slot(4.0)  # the upper plate's underside: x from 2 to 8, 6 long, at z = 6
+    _, report = check_print(v, t, pose="model")
+    block = report.as_dict()
+    assert block["support_area_mm2"] == pytest.approx(36, rel=1e-6)
+    assert block["support_volume_mm3"] == pytest.approx(36 * 4, rel=1e-6)
+    assert block["support_contact_mm2"] == pytest.approx(72, rel=1e-6)
 
 
 @settings(deadline=None, max_examples=25)
@@ -176,12 +192,15 @@ def test_box_stands_with_half_its_narrower_side(size):
 
 
 @pytest.mark.parametrize("shape", [mushroom, spike, cube, tube])
-def test_auto_never_needs_more_support_than_stand(shape):
+def test_auto_never_needs_more_support_than_stand_or_the_model(shape):
     v, t = shape()
     _, stand = check_print(v, t, pose="stand")
     _, auto = check_print(v, t, pose="auto")
+    _, model = check_print(v, t, pose="model")
     assert auto.stability.stable
-    assert auto.overhang.support_area_mm2 <= stand.overhang.support_area_mm2 + 1e-9
+    assert auto.overhang.columns.volume_mm3 <= stand.overhang.columns.volume_mm3 + 1e-6
+    if model.stability.stable:
+        assert auto.overhang.columns.volume_mm3 <= model.overhang.columns.volume_mm3 + 1e-6
 
 
 def test_auto_puts_the_mushroom_on_its_cap():
@@ -374,3 +393,15 @@ def test_a_crowded_tiny_piece_stays_within_its_memory_estimate():
     triangles, samples, used, estimate = map(int, run.stdout.split())
     assert samples >= triangles > 3000
     assert used <= estimate, run.stdout
+
+
+def test_a_tall_piece_needs_a_wider_margin():
+    """A column 2 × 2 × 60 mm stands 1 mm inside its footprint, enough for the
+    1 mm margin but not for a bed tilted 3°: 30 mm × tan 3° = 1.57 mm."""
+    _, report = check_print(*box((0, 0, 0), (2, 2, 60)), pose="model")
+    assert report.stability.margin_mm == pytest.approx(1.0)
+    assert report.stability.needed_mm == pytest.approx(30 * np.tan(np.radians(3)))
+    assert not report.stability.stable
+    assert any("needs 1.57 mm inside" in f.message for f in report.findings)
+    _, flat = check_print(*box((0, 0, 0), (2, 2, 10)), pose="model")
+    assert flat.stability.stable and flat.stability.needed_mm == 1.0

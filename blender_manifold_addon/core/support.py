@@ -1,0 +1,118 @@
+"""Support as a slicer builds it: a column under every overhang, down to what
+lies below it, the bed or the part.
+
+Each overhanging triangle holds up a column of its area projected on the
+bed; the column stands on the first surface straight below the triangle's
+centre (a face looking up: the top of the part under it), or on the bed
+where nothing is below. The support's volume is the sum of each column's
+area times its height; its contact area is where the columns touch the part:
+under the overhangs, and where they stand on the part rather than the bed.
+Slicers' support is a sparse infill of these columns, so its filament
+follows their volume (not their area: a tall column under a high overhang
+costs more than a short one under a low overhang of the same area).
+
+What lies below is found by a vertical ray from each overhang's centre,
+against the faces looking up, binned in a grid over the bed (cells about a
+face wide): each ray meets only the faces of its cell, a bounded batch of
+pairs at a time."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .neighbours import MAX_PAIRS
+
+#: a column starts at least this far (mm) below its overhang: the face it
+#: hangs from, and its neighbours, are not what it stands on
+CLEARANCE = 1e-6
+
+
+@dataclass
+class Support:
+    volume_mm3: float
+    contact_mm2: float
+    #: per overhanging face: the column's height and whether it stands on the part
+    height: np.ndarray
+    on_part: np.ndarray
+
+
+def _runs(first: np.ndarray, count: np.ndarray) -> np.ndarray:
+    return np.repeat(first - (np.cumsum(count) - count), count) + np.arange(int(count.sum()))
+
+
+def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.ndarray
+          ) -> np.ndarray:
+    """Per point ``x`` (k, 3): the height of the highest face looking up that
+    lies straight below it, or -inf where none does."""
+    up = np.flatnonzero(normals[:, 2] > 0)
+    out = np.full(len(x), -np.inf)
+    if not len(up) or not len(x):
+        return out
+    p = posed[triangles[up]]
+    lo, hi = p[:, :, :2].min(axis=1), p[:, :, :2].max(axis=1)
+    # cells about as wide as a face looking up (their median bounding box), wider
+    # where a few large faces would otherwise cover more than MAX_PAIRS cells
+    cell = max(float(np.median((hi - lo).max(axis=1))), 1e-9)
+    origin = np.minimum(lo.min(axis=0), x[:, :2].min(axis=0))
+    while True:
+        i0, i1 = (np.floor((b - origin) / cell).astype(np.int64) for b in (lo, hi))
+        if ((i1 - i0 + 1).prod(axis=1).sum()) <= max(MAX_PAIRS, 4 * len(up)):
+            break
+        cell *= 2
+    span = np.floor((np.maximum(hi.max(axis=0), x[:, :2].max(axis=0)) - origin) / cell)
+    width = int(span[1]) + 1
+    # every face in each cell its bounding box covers
+    nx, ny = i1[:, 0] - i0[:, 0] + 1, i1[:, 1] - i0[:, 1] + 1
+    face = np.repeat(np.arange(len(up)), nx * ny)
+    k = np.arange(len(face)) - np.repeat(np.cumsum(nx * ny) - nx * ny, nx * ny)
+    cx, cy = i0[face, 0] + k // ny[face], i0[face, 1] + k % ny[face]
+    key = cx * width + cy
+    order = np.argsort(key, kind="stable")
+    key, face = key[order], face[order]
+    cells, start = np.unique(key, return_index=True)
+    start = np.r_[start, len(key)]
+    # each point's cell, and the faces in it
+    qk = np.floor((x[:, :2] - origin) / cell).astype(np.int64)
+    qkey = qk[:, 0] * width + qk[:, 1]
+    at = np.searchsorted(cells, qkey)
+    found = (at < len(cells)) & (cells[np.minimum(at, len(cells) - 1)] == qkey)
+    query = np.flatnonzero(found)
+    count = start[at[query] + 1] - start[at[query]]
+    batch = np.cumsum(count) // MAX_PAIRS
+    bounds = np.r_[0, np.flatnonzero(np.diff(batch)) + 1, len(query)]
+    for b0, b1 in zip(bounds[:-1], bounds[1:]):
+        q = np.repeat(query[b0:b1], count[b0:b1])
+        f = face[_runs(start[at[query[b0:b1]]], count[b0:b1])]
+        z = _height_over(p[f], x[q])
+        ok = z < x[q, 2] - CLEARANCE
+        np.maximum.at(out, q[ok], z[ok])
+    return out
+
+
+def _height_over(corners: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The height of each triangle ``corners[i]`` straight under (or over)
+    ``x[i]``, or -inf where the vertical through ``x[i]`` misses it."""
+    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+    e0, e1, d = (b - a)[:, :2], (c - a)[:, :2], (x - a)[:, :2]
+    det = e0[:, 0] * e1[:, 1] - e0[:, 1] * e1[:, 0]
+    safe = np.where(np.abs(det) > 1e-300, det, 1.0)
+    v = (d[:, 0] * e1[:, 1] - d[:, 1] * e1[:, 0]) / safe
+    w = (e0[:, 0] * d[:, 1] - e0[:, 1] * d[:, 0]) / safe
+    inside = (np.abs(det) > 1e-300) & (v >= 0) & (w >= 0) & (v + w <= 1)
+    z = a[:, 2] + v * (b - a)[:, 2] + w * (c - a)[:, 2]
+    return np.where(inside, z, -np.inf)
+
+
+def support(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, areas: np.ndarray,
+            faces: np.ndarray) -> Support:
+    """The columns under the overhanging ``faces`` of ``posed`` (millimetres,
+    the bed at z = 0), from its unit ``normals`` and ``areas``."""
+    if not len(faces):
+        return Support(0.0, 0.0, np.zeros(0), np.zeros(0, bool))
+    centre = posed[triangles[faces]].mean(axis=1)
+    under = below(posed, triangles, normals, centre)
+    on_part = np.isfinite(under)
+    floor = np.where(on_part, under, posed[:, 2].min())
+    height = np.maximum(centre[:, 2] - floor, 0.0)
+    footprint = areas[faces] * -normals[faces, 2]
+    return Support(float(footprint @ height), float(footprint @ (1.0 + on_part)), height, on_part)
