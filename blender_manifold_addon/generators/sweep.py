@@ -91,11 +91,18 @@ class Path:
     radius: np.ndarray = None
 
     def __post_init__(self):
-        self.points = np.asarray(self.points, dtype=np.float64).reshape(-1, 3)
+        self.points = np.asarray(self.points, dtype=np.float64)
+        if self.points.ndim != 2 or self.points.shape[1] != 3:
+            raise ValueError(f"a path's points are (x, y, z) rows, not an array of shape "
+                             f"{self.points.shape}")
         n = len(self.points)
         self.tilt = np.zeros(n) if self.tilt is None else np.asarray(self.tilt, np.float64)
         self.radius = np.ones(n) if self.radius is None else np.asarray(self.radius,
                                                                          np.float64)
+        for name in ("tilt", "radius"):
+            if getattr(self, name).shape != (n,):
+                raise ValueError(f"the path has {n} points and {getattr(self, name).size} "
+                                 f"{name} values: give one a point")
 
 
 #: the path of a new sweep: a rising arc a little over half round the z axis

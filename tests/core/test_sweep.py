@@ -257,3 +257,10 @@ def test_an_up_vector_along_the_path_is_refused():
 @pytest.mark.parametrize("points", [[(0, 0, 0)], [(1, 1, 1), (1, 1, 1)]])
 def test_a_path_of_no_length_is_refused(points):
     assert sweep.path_problems(KIND.values(), sweep.Path(points))
+
+
+def test_a_tilt_or_radius_for_other_points_is_refused():
+    with pytest.raises(ValueError, match="3 points and 2 tilt values"):
+        sweep.Path([(0, 0, 0), (1, 0, 0), (2, 0, 0)], tilt=[0.0, 1.0])
+    with pytest.raises(ValueError, match=r"shape \(2, 2\)"):
+        sweep.Path([(0, 0), (1, 0)])
