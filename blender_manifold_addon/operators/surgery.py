@@ -19,6 +19,12 @@ SIDES = [("FRONT", "Front", "Along the patch's normal (the side the sheet's face
 SIGN = {"FRONT": 1, "BACK": -1}
 
 
+def tube_rows():
+    return bpy.props.IntProperty(name="Rows", default=0, min=0, max=64,
+                                 description="Quad rows along the tube (0: about as long as "
+                                             "the rims' edges)")
+
+
 def _planned(props, cut, obj, bm):
     """(The connector's sheet, read from its edit mesh, whose mesh data lags
     behind; the cut ``cut`` makes with the options ``props`` of its selected
@@ -97,9 +103,7 @@ class OBJECT_OT_manifold_add_handle(SurgeryOperator, bpy.types.Operator):
     side_b: bpy.props.EnumProperty(name="Second End", items=SIDES, default="FRONT",
                                    description="Side of the sheet the tube enters the second "
                                                "patch from")
-    rows: bpy.props.IntProperty(name="Rows", default=0, min=0, max=64,
-                                description="Quad rows along the tube (0: about as long as "
-                                            "the rims' edges)")
+    rows: tube_rows()
 
     shown = ("side_a", "side_b", "rows")
 
@@ -126,9 +130,7 @@ class OBJECT_OT_manifold_split_tunnel(SurgeryOperator, bpy.types.Operator):
                       "across a tunnel with a tube straight between them: the tunnel splits "
                       "into two branches that recombine")
 
-    rows: bpy.props.IntProperty(name="Rows", default=0, min=0, max=64,
-                                description="Quad rows along the tube (0: about as long as "
-                                            "the rims' edges)")
+    rows: tube_rows()
 
     shown = ("rows",)
 
