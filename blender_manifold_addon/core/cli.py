@@ -245,6 +245,7 @@ def run_build(mesh: PolyMesh, args: argparse.Namespace, thickness: float | None,
         out_report = result.as_dict()
         if printed is not None:
             out_report["print"] = printed[1].as_dict()
+            out_report["timings"] = {**out_report.get("timings", {}), **printed[1].timing_dict()}
         json.dump(out_report, sys.stdout, indent=1)
         print()
     return 0 if ok or args.allow_invalid else 1

@@ -6,6 +6,7 @@ longest side to ``fit_mm``), poses it at that scale (``pose.MODES``), refits
 the posed piece, and runs every check on it; it returns the posed vertices (what a 3MF should hold) and a
 ``PrintReport`` whose ``as_dict`` is the JSON ``print`` block."""
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +20,18 @@ from .overhang import Overhang, face_frames, overhang
 from .pose import Pose, choose, placement
 from .printer import PRINT_SIZE_MM, PrinterSettings
 from .stability import Stability, mass_properties, stability
+
+
+class Clock:
+    """Seconds since the last call, per name called with."""
+
+    def __init__(self):
+        self.seconds, self.last = {}, time.perf_counter()
+
+    def __call__(self, name: str) -> None:
+        now = time.perf_counter()
+        self.seconds[name] = self.seconds.get(name, 0.0) + now - self.last
+        self.last = now
 
 
 class ScaleError(MeshError):
@@ -58,6 +71,14 @@ class PrintReport:
     gaps: Clearance
     bores: Clearance
     findings: list[Finding]
+    #: seconds per part of the checks (pose, overhang and support, stability, gaps, bores)
+    timings: dict
+
+    def timing_dict(self) -> dict:
+        """The entries of a JSON report's ``timings``: ``print`` (all of it) and
+        ``print_<part>``."""
+        parts = {f"print_{k}": round(v, 4) for k, v in self.timings.items()}
+        return {"print": round(sum(self.timings.values()), 4), **parts}
 
     def as_dict(self) -> dict:
         return {"pose": self.pose.rotation.tolist(), "pose_mode": self.pose.mode,
@@ -110,7 +131,9 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
         raise ScaleError(f"scale must be positive: mm_per_unit={mm_per_unit}, fit_mm={fit_mm}")
     mm, mm_per_unit = scaled(vertices, mm_per_unit, fit_mm)
     triangles = np.asarray(triangles, np.int64)
+    clock = Clock()
     chosen = choose(pose, mm, triangles, settings)  # at (about) the printed size
+    clock("pose")
     rotated = mm @ chosen.rotation.T
     if fit_mm is not None:  # the posed piece's longest side, exactly
         factor = fit_mm / float(np.ptp(rotated, axis=0).max())
@@ -119,10 +142,14 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     posed = rotated + chosen.translation
     frames = face_frames(posed, triangles)
     over = overhang(posed, triangles, settings, frames)
+    clock("overhang")
     stand = stability(posed, triangles, settings, mass_properties(posed, triangles)[1])
+    clock("stability")
     graph = EdgeGraph(posed, triangles)  # paths along the surface, for both
     gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory, graph)
+    clock("gaps")
     bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory, graph)
+    clock("bores")
     size = np.ptp(posed, axis=0)
     wall = None if thinnest_wall is None else thinnest_wall * mm_per_unit
     findings = (bed_findings(size, settings) + wall_findings(wall, settings)
@@ -136,4 +163,4 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
                 + clearance.coarse_finding("bore", bore.samples, settings.min_bore / 10)
                 + over.findings(settings))
     return posed, PrintReport(chosen, float(mm_per_unit), size.tolist(), settings, over, stand,
-                              gap, bore, findings)
+                              gap, bore, findings, clock.seconds)

@@ -325,6 +325,7 @@ def build_each(collections, args, modelling, out, progress):
                 progress(f"print checks of {coll.name}", 1.0)
             posed, printed = print_checks(coll, args, solid.get("mm", {}).get("min_wall"))
             report["print"] = printed.as_dict()
+            report["timings"] = {**report["timings"], **printed.timing_dict()}
             for finding in printed.findings:
                 if finding.severity == ERROR:
                     print(f"check failed: {coll.name}: {finding.message}", file=sys.stderr)

@@ -94,6 +94,8 @@ def test_print_checks_on_a_sculpture_report_its_print_block_and_write_it_posed(t
     assert run.returncode == 0, run.stderr
     printed = json.loads(run.stdout)["print"]
     assert printed["pose_mode"] == "auto" and max(printed["size_mm"]) == pytest.approx(80)
+    timings = json.loads(run.stdout)["timings"]
+    assert {"print", "print_pose", "print_gaps", "print_bores"} <= timings.keys()
     # the same checks on the written solid (millimetres) give the same report
     mesh = read_stl(stl)
     posed, again = check_print(mesh.vertices, mesh.triangles(), pose="auto", fit_mm=80)

@@ -28,6 +28,10 @@ def test_a_posed_fitted_3mf_holds_the_reported_solid_on_the_bed(torus_obj, tmp_p
     report = json.loads(run.stdout)
     printed = report["print"]
     assert printed["pose_mode"] == "stand" and printed["stable"]
+    parts = {f"print_{k}" for k in ("pose", "overhang", "stability", "gaps", "bores")}
+    assert parts | {"print"} <= report["timings"].keys()
+    assert report["timings"]["print"] == pytest.approx(
+        sum(report["timings"][k] for k in parts), abs=1e-3)
     assert max(printed["size_mm"]) == pytest.approx(60.0)
     assert [f for f in printed["findings"] if f["severity"] == "error"] == []
     model, _, vertices, triangles = read(out)
