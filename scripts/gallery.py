@@ -157,7 +157,7 @@ def section(record):
               "the automatic pose (the turn from the model; the least support among the "
               "stable candidates), the support area under its overhangs, and the narrowest "
               "gap between walls and the narrowest passage (bore) within the checks' reach "
-              "(twice the minimum gap, twice the minimum bore).", END]
+              "(twice the minimum gap, the minimum bore).", END]
     return "\n".join(lines)
 
 
