@@ -169,3 +169,26 @@ def test_count_coinciding_says_what_merging_then_builds(empty_scene, no_errors_p
     assert "joins two pieces into one, closes two rims)" in line
     s.weld_features = True
     assert after(line) == after(tooltip) == built(sculpture, coll)
+
+
+@pytest.mark.parametrize("name", ["bridge", "anchor_selected", "make_facet", "add_handle",
+                                  "split_tunnel", "punch_hole", "grow_funnel", "grow_bulb"])
+def test_each_redo_panel_draws_its_options_then_the_topology(empty_scene, name):
+    """The redo panel of every previewing operator, drawn on a recording layout
+    that fails on a property, icon or call Blender does not have."""
+    from types import SimpleNamespace
+
+    from test_ui_live_export import Layout, texts
+    operator = getattr(bpy.ops.object, f"manifold_{name}")
+    rna = operator.get_rna_type()
+    cls = next(c for c in load("operators").classes if c.bl_idname == operator.idname_py())
+    log = []
+    values = {p.identifier: getattr(p, "default", None) for p in rna.properties
+              if p.identifier != "rna_type"}
+    values["topology"] = "b 1 → 1, s 2 → 1, χ 0 → -1, genus 0 → 3\nadds a handle"
+    stand_in = SimpleNamespace(layout=Layout(log), bl_rna=rna, **values,
+                               **({"shown": cls.shown} if hasattr(cls, "shown") else {}))
+    cls.draw(stand_in, bpy.context)
+    drawn = [kw["property"] for kind, kw in log if kind == "prop"]
+    assert drawn and "topology" not in drawn
+    assert texts(log)[-2:] == values["topology"].split("\n")
