@@ -214,7 +214,7 @@ def test_a_sweep_in_a_sculpture_builds_and_says_single_sided(m):
     import json
     report = json.loads(s.last_report)
     assert (report["borders"], report["sides"], report["euler"]) == (1, 1, 0)
-    assert report["solid"]["valid"]
+    assert report["solid"]["valid"], report["solid"]["problems"]
     m.features.set_params(obj, {"width": 3.0, "width_end": 3.0})
     with pytest.raises(RuntimeError, match="too wide for the bend"):
         bpy.ops.object.manifold_build()
@@ -287,3 +287,22 @@ def test_editing_the_curve_rebuilds_a_live_sculpture(m):
     after = result_points(sculpture, coll)
     assert len(after) == len(before) and np.abs(after - before).max() > 0.1
     bpy.ops.object.mode_set(mode="OBJECT")
+
+
+def test_a_tube_sweeps_ends_take_a_band_to_a_funnel(m):
+    """An open tube sweep's ports are its end loops: ``Sculpt.band`` joins one
+    to a funnel's top and the whole builds, an annulus longer by the band."""
+    Sculpt = load("modeling").Sculpt
+    s = Sculpt("Piped", levels=1)
+    funnel = s.feature("funnel", bottom_radius=0.5, top_radius=0.3, height=0.8, segments=8,
+                       rings=2)
+    t = np.linspace(0.0, 1.0, 9)
+    pipe = s.sweep(np.c_[1.5 * (1 - np.cos(2 * t)), 0 * t, 1.2 + 1.5 * np.sin(2 * t)],
+                   profile="tube", twist=0.0, width=0.6, width_end=0.6, segments=12,
+                   segments_across=8)
+    assert s.port_length(pipe, "end_a") == s.port_length(funnel, "top") == 8
+    # the pipe's end loop runs the other way round, its first slot 5 on from the funnel's
+    s.band(funnel, "top", pipe, "end_a", rows=2, reverse=True, twist=5)
+    report = load("model.sculpture").build(s.collection).report
+    assert (report["borders"], report["sides"], report["euler"]) == (2, 2, 0)
+    assert report["solid"]["valid"], report["solid"]["problems"]
