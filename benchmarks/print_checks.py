@@ -99,22 +99,31 @@ def main(argv=None):
             v, t = built(name, folder)
             normals = face_frames(v, t)[0]
             print(f"==> {name}: {len(t):,} triangles", flush=True)
+            base = memory("VmRSS")
             full = timed(lambda: check_print(v, t, settings, pose="auto"), args.repeat)
+            peak = memory("VmHWM") - base  # the first of them: the process's peak then
             gaps = timed(lambda: clearance.gaps(v, t, normals, settings), args.repeat)
             bores = timed(lambda: clearance.bores(v, t, normals, settings), args.repeat)
             thick = timed(lambda: blender_rays(v, t, settings.min_wall, True), args.repeat)
-            across = timed(lambda: blender_rays(v, t, 2 * settings.min_bore, False), args.repeat)
+            across = timed(lambda: blender_rays(v, t, settings.min_bore, False), args.repeat)
             report = full[2][1]
             rows.append({"name": name, "level": examples.module(name).LEVELS,
                          "triangles": len(t), "size": np.ptp(v, axis=0).max(),
                          "gap samples": len(gaps[2].samples.points),
                          "bore samples": len(bores[2].samples.points),
-                         "full": full, "gaps": gaps, "bores": bores, "thick": thick,
+                         "full": full, "peak": peak, "parts": full[2][1].timings,
+                         "gaps": gaps, "bores": bores, "thick": thick,
                          "across": across, "min_gap": report.gaps.narrowest,
                          "min_bore": report.bores.narrowest})
             print({k: (round(x[0], 2), round(x[1], 2)) if isinstance(x, tuple) else x
                    for k, x in rows[-1].items()}, flush=True)
     write(rows, args.repeat, start, state())
+
+
+def memory(key):
+    """This process's resident memory (VmRSS) or its peak (VmHWM), in bytes."""
+    with open("/proc/self/status") as f:
+        return int(next(x for x in f if x.startswith(key)).split()[1]) * 1024
 
 
 def fmt(x):
@@ -134,18 +143,24 @@ def write(rows, repeat, start, end):
              "*bores* = those checks alone (samples every min_gap/2 and min_bore/10); "
              "*Blender thickness* = one `BVHTree.ray_cast` per face inwards up to the "
              "minimum wall, as the 3D-Print Toolbox checks thickness; *Blender across* = "
-             "one per face outwards up to twice the minimum bore, the peer of our bore "
+             "one per face outwards up to the minimum bore, the peer of our bore "
              "check (which casts from every sample, several per face). Ratio = our bores / "
-             "Blender across, wall-clock (above 1: we take longer).", "",
+             "Blender across, wall-clock (above 1: we take longer). *peak MB*: the "
+             "process's resident memory at its peak during the first *all checks* run, less "
+             "what it held before; *parts*: that run's `timings` (pose, overhang, stability, "
+             "gaps, bores). Target (issue 25): all checks within 3 s and 300 MB per "
+             "gallery piece on this 2-core machine.", "",
              "| example | level | triangles | size mm | samples (gap / bore) | all checks s "
-             "(CPU) | gaps s (CPU) | bores s (CPU) | Blender thickness s | Blender across s "
-             "| ratio | narrowest gap / bore mm |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "(CPU) | peak MB | parts s | gaps s (CPU) | bores s (CPU) | Blender thickness s "
+             "| Blender across s | ratio | narrowest gap / bore mm |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['name']} | {r['level']} | {r['triangles']:,} | {r['size']:.0f} "
             f"| {r['gap samples']:,} / {r['bore samples']:,} "
-            f"| {r['full'][0]:.2f} ({r['full'][1]:.2f}) | {r['gaps'][0]:.2f} ({r['gaps'][1]:.2f}) "
+            f"| {r['full'][0]:.2f} ({r['full'][1]:.2f}) | {r['peak'] / 1e6:.0f} "
+            f"| {' / '.join(f'{x:.1f}' for x in r['parts'].values())} "
+            f"| {r['gaps'][0]:.2f} ({r['gaps'][1]:.2f}) "
             f"| {r['bores'][0]:.2f} ({r['bores'][1]:.2f}) | {r['thick'][0]:.2f} "
             f"| {r['across'][0]:.2f} | {r['bores'][0] / r['across'][0]:.2f} "
             f"| {fmt(r['min_gap'])} / {fmt(r['min_bore'])} |")

@@ -38,7 +38,7 @@ MAX_BASES = 512
 #: stable candidates whose support is bounded (each costs a pass over the faces)
 MAX_COMPARED = 48
 #: of those, the ones with the least bounds whose columns are measured (each a ray cast)
-MAX_MEASURED = 6
+MAX_MEASURED = 3
 #: facet normals closer than this (radians, about) are one plane
 _PLANE_ANGLE = 1e-4
 DOWN = np.array([0.0, 0.0, -1.0])
