@@ -47,6 +47,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 import uuid
 from pathlib import Path
@@ -76,7 +77,7 @@ class BadInput(ValueError):
 
 
 def parser():
-    p = argparse.ArgumentParser(prog="python -m blender_manifold_addon.sweep",
+    p = Parser(prog="python -m blender_manifold_addon.sweep",
                                 description="Build many variants of a sculpture on a Dask "
                                             "cluster and compare them.")
     p.add_argument("sculpture", help="example name, build script (.py) or .blend file")
@@ -368,6 +369,21 @@ def client_for(args):
         yield client
 
 
+#: seconds between looks at the running variants
+POLL = 0.1
+
+
+@contextlib.contextmanager
+def interrupt_flag():
+    """An event that SIGINT (Ctrl-C) sets while the sweep waits for its variants."""
+    flag = threading.Event()
+    previous = signal.signal(signal.SIGINT, lambda *_: flag.set())
+    try:
+        yield flag
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def run(args):
     """The sweep the parsed ``args`` ask for; the exit status."""
     problem = rank_problem(args.rank)
@@ -388,21 +404,29 @@ def run(args):
                                  args.rank))
 
     if todo:
-        with client_for(args) as client:
-            from distributed import as_completed
-            futures = {client.submit(build_variant, v, str(out.resolve()), args.png,
-                                     key=f"variant-{v['name']}", pure=False): v for v in todo}
-            for future in as_completed(futures):
-                v = futures[future]
-                try:
-                    row = future.result()
-                except Exception as err:  # the task itself broke (a worker killed too often)
-                    row = {"variant": v["name"], "label": v["label"],
-                           "parameters": v["parameters"], "argv": v["argv"],
-                           "error": f"{type(err).__name__}: {err}"}
-                rows[v["name"]] = row
-                progress(row)
-                tables()
+        with client_for(args) as client, interrupt_flag() as interrupted:
+            remaining = {client.submit(build_variant, v, str(out.resolve()), args.png,
+                                       key=f"variant-{v['name']}", pure=False): v for v in todo}
+            while remaining:
+                if interrupted.is_set():
+                    # said here, not inside Dask's waiting (where a KeyboardInterrupt
+                    # leaves its event loop printing tracebacks as the cluster closes)
+                    client.cancel(list(remaining))
+                    raise KeyboardInterrupt
+                finished = [f for f in remaining if f.done()]
+                if not finished:
+                    time.sleep(POLL)
+                for future in finished:
+                    v = remaining.pop(future)
+                    try:
+                        row = future.result()
+                    except Exception as err:  # the task itself broke (a worker killed too often)
+                        row = {"variant": v["name"], "label": v["label"],
+                               "parameters": v["parameters"], "argv": v["argv"],
+                               "error": f"{type(err).__name__}: {err}"}
+                    rows[v["name"]] = row
+                    progress(row)
+                    tables()
         # the folders of builds whose worker died (each was run again)
         for left in out.glob(".v-*.tmp"):
             shutil.rmtree(left, ignore_errors=True)
