@@ -77,7 +77,7 @@ class BadInput(ValueError):
 
 
 def parser():
-    p = Parser(prog="python -m blender_manifold_addon.sweep",
+    p = argparse.ArgumentParser(prog="python -m blender_manifold_addon.sweep",
                                 description="Build many variants of a sculpture on a Dask "
                                             "cluster and compare them.")
     p.add_argument("sculpture", help="example name, build script (.py) or .blend file")
