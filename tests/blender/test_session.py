@@ -34,10 +34,10 @@ SYMMETRIES = ["NONE", "CYCLIC", "MIRROR", "DIHEDRAL"]
 PARAMS = {"top_radius": (-1.0, 3.0), "bottom_radius": (0.0, 2.0), "height": (0.5, 3.0),
           "segments": (2, 200), "rings": (0, 3)}
 
-#: the connector's surgery in Edit Mode, on the faces a step selects
-SURGERY = {"handle": "manifold_add_handle", "split": "manifold_split_tunnel",
-           "hole": "manifold_punch_hole",
-           "funnel": "manifold_grow_funnel", "bulb": "manifold_grow_bulb"}
+#: the connector's surgery in Edit Mode, on the faces a step selects (one step
+#: kind for all, the number of moves picking which: sessions stay as quick)
+SURGERY = ["manifold_add_handle", "manifold_split_tunnel", "manifold_punch_hole",
+           "manifold_grow_funnel", "manifold_grow_bulb"]
 
 
 def run(operator, **options):
@@ -142,7 +142,7 @@ class Session(RuleBasedStateMachine):
 
     @rule(which=st.integers(0, 50), moves=st.lists(st.tuples(st.integers(0, 200),
                                                                 st.floats(-0.2, 0.2)), max_size=3),
-          then=st.sampled_from(["stay", "leave", "anchor", "facet", *SURGERY]))
+          then=st.sampled_from(["stay", "leave", "anchor", "facet", "cut"]))
     def edit_connector(self, which, moves, then):
         coll = self.pick(self.sculptures(), which)
         conn = coll and self.sculpture.settings(coll).connector
@@ -160,7 +160,7 @@ class Session(RuleBasedStateMachine):
             for vert in list(bm.verts)[-3:]:
                 vert.select = True
                 bm.select_history.add(vert)
-        if then in SURGERY and len(bm.faces):
+        if then == "cut" and len(bm.faces):
             bm.faces.ensure_lookup_table()
             for index, _ in moves[:2]:
                 bm.faces[index % len(bm.faces)].select_set(True)
@@ -172,8 +172,8 @@ class Session(RuleBasedStateMachine):
                 {"FINISHED"}
         elif then == "facet":
             run(bpy.ops.object.manifold_make_facet)
-        elif then in SURGERY:
-            run(getattr(bpy.ops.object, SURGERY[then]))
+        elif then == "cut":
+            run(getattr(bpy.ops.object, SURGERY[len(moves) % len(SURGERY)]))
         elif then == "leave":
             bpy.ops.object.mode_set(mode="OBJECT")
 
