@@ -35,7 +35,7 @@ PARAMS = {"top_radius": (-1.0, 3.0), "bottom_radius": (0.0, 2.0), "height": (0.5
           "segments": (2, 200), "rings": (0, 3)}
 
 #: the connector's surgery in Edit Mode, on the faces a step selects (one step
-#: kind for all, the number of moves picking which: sessions stay as quick)
+#: kind for all, its moves picking which: sessions stay as quick)
 SURGERY = ["manifold_add_handle", "manifold_split_tunnel", "manifold_punch_hole",
            "manifold_grow_funnel", "manifold_grow_bulb"]
 
@@ -173,7 +173,7 @@ class Session(RuleBasedStateMachine):
         elif then == "facet":
             run(bpy.ops.object.manifold_make_facet)
         elif then == "cut":
-            run(getattr(bpy.ops.object, SURGERY[len(moves) % len(SURGERY)]))
+            run(getattr(bpy.ops.object, SURGERY[sum(i for i, _ in moves) % len(SURGERY)]))
         elif then == "leave":
             bpy.ops.object.mode_set(mode="OBJECT")
 
