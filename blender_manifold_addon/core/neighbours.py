@@ -46,7 +46,7 @@ def may_face(mean_a: np.ndarray, spread_a: np.ndarray, mean_b: np.ndarray,
                                                                      np.pi / 2))
 
 
-def _runs(first: np.ndarray, count: np.ndarray) -> np.ndarray:
+def runs(first: np.ndarray, count: np.ndarray) -> np.ndarray:
     """first[0], first[0] + 1, ..., first[0] + count[0] - 1, first[1], ..."""
     total = int(count.sum())
     return np.repeat(first - (np.cumsum(count) - count), count) + np.arange(total)
@@ -154,22 +154,22 @@ class CellGrid:
             qorder, first, size, c = self._links(x[lo:lo + CHUNK], radius, part)
             per_query = self.starts[c + 1] - self.starts[c]
             # a link with more pairs than the budget, split into runs of fewer queries
-            runs = np.maximum(1, MAX_PAIRS // np.maximum(per_query, 1))
-            pieces = -(-size // runs)
+            most = np.maximum(1, MAX_PAIRS // np.maximum(per_query, 1))
+            pieces = -(-size // most)
             link = np.repeat(np.arange(len(c)), pieces)
             k = np.arange(len(link)) - np.repeat(np.cumsum(pieces) - pieces, pieces)
-            first = first[link] + k * runs[link]
-            size = np.minimum(runs[link], size[link] - k * runs[link])
+            first = first[link] + k * most[link]
+            size = np.minimum(most[link], size[link] - k * most[link])
             c, per_query = c[link], per_query[link]
             # links in batches of about MAX_PAIRS pairs (or one link)
             batch = np.cumsum(size * per_query) // MAX_PAIRS
             bounds = np.r_[0, np.flatnonzero(np.diff(batch)) + 1, len(c)]
             for b0, b1 in zip(bounds[:-1], bounds[1:]):
                 s = slice(b0, b1)
-                query = qorder[_runs(first[s], size[s])]
+                query = qorder[runs(first[s], size[s])]
                 cc = np.repeat(c[s], size[s])
                 count = np.repeat(per_query[s], size[s])
-                q, p = np.repeat(query, count), self.order[_runs(self.starts[cc], count)]
+                q, p = np.repeat(query, count), self.order[runs(self.starts[cc], count)]
                 step = self.points[p] - x[lo + q]
                 d2 = np.einsum("ij,ij->i", step, step)
                 keep = d2 <= radius * radius  # squared, as a k-d tree compares

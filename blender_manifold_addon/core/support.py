@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .neighbours import MAX_PAIRS
+from .neighbours import MAX_PAIRS, runs
 
 #: a column starts at least this far (mm) below its overhang: the face it
 #: hangs from, and its neighbours, are not what it stands on
@@ -34,10 +34,6 @@ class Support:
     #: per overhanging face: the column's height and whether it stands on the part
     height: np.ndarray
     on_part: np.ndarray
-
-
-def _runs(first: np.ndarray, count: np.ndarray) -> np.ndarray:
-    return np.repeat(first - (np.cumsum(count) - count), count) + np.arange(int(count.sum()))
 
 
 def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.ndarray
@@ -82,7 +78,7 @@ def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.n
     bounds = np.r_[0, np.flatnonzero(np.diff(batch)) + 1, len(query)]
     for b0, b1 in zip(bounds[:-1], bounds[1:]):
         q = np.repeat(query[b0:b1], count[b0:b1])
-        f = face[_runs(start[at[query[b0:b1]]], count[b0:b1])]
+        f = face[runs(start[at[query[b0:b1]]], count[b0:b1])]
         z = _height_over(p[f], x[q])
         ok = z < x[q, 2] - CLEARANCE
         np.maximum.at(out, q[ok], z[ok])
