@@ -3,8 +3,8 @@ the faces alone (no subdivision, no bpy).
 
     change = compare(before, after)       # two PolyMesh, e.g. ``combine(...).mesh``
     change.before, change.after           # Shape: components, b, s, χ, genus, solid
-    change.words()                        # ["adds a handle", "makes the surface single-sided"]
-    change.line()                         # "b 1 → 1, s 2 → 1, χ -1 → -2, genus 1 → 4: ..."
+    change.words()                        # ["adds a handle"]
+    change.line()                         # "b 2 → 2, s 2 → 2, χ 0 → -2, genus 0 → 1: adds a handle"
     change.problem                        # why ``after`` is no 2-manifold, else None
 
 ``shape(mesh)`` alone classifies one mesh. The figures are those the build
@@ -12,8 +12,8 @@ reports at the top of its report (``Topology.summary``): sums over the
 surface's pieces, sides 1 as soon as one piece is single-sided; ``solid``
 is what the thickened wall must be (``checks.expected_shells``). Which rims
 a change opens, closes, splits or joins is told by matching border loops of
-the two meshes by their vertices' places: the features' border vertices
-are where they were, so a loop that is in both meshes is the same rim.
+the two meshes by their edges' places: the features' border vertices are
+where they were, so a loop that is in both meshes is the same rim.
 """
 
 from dataclasses import dataclass

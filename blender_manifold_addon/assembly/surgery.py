@@ -65,11 +65,6 @@ def _submesh(mesh, faces):
     return PolyMesh(mesh.vertices, cv, np.r_[0, np.cumsum(sizes)])
 
 
-def _edge_keys(mesh, n):
-    a, b = mesh.corner_verts, mesh.corner_verts[mesh.next_corner()]
-    return np.minimum(a, b) * np.int64(n) + np.maximum(a, b), a, b
-
-
 def regions(mesh: PolyMesh, selected, anchored=None) -> list[Region]:
     """The selected faces of ``mesh`` as regions (joined across edges), in the
     order of their lowest face. Raises ``SurgeryError`` for none selected, a
@@ -79,13 +74,10 @@ def regions(mesh: PolyMesh, selected, anchored=None) -> list[Region]:
     selected = np.unique(np.asarray(selected, dtype=np.int64))
     if not len(selected):
         raise SurgeryError("Select faces of the connector first (a patch of them per end)")
-    n = mesh.n_vertices
     he = HalfEdges.build(mesh)
     sheet = classify(he)
     label, n_groups = face_components(HalfEdges.build(_submesh(mesh, selected)))
-    keys, a, b = _edge_keys(mesh, n)
-    uses = np.bincount(np.unique(keys, return_inverse=True)[1])
-    edge_uses = dict(zip(np.unique(keys).tolist(), uses.tolist()))
+    border = set(map(tuple, np.sort(he.edge_verts[he.edge_border], axis=1).tolist()))
     groups = [selected[label == k] for k in range(n_groups)]
     used = [set(np.unique(_submesh(mesh, g).corner_verts).tolist()) for g in groups]
     for i in range(len(groups)):
@@ -101,10 +93,10 @@ def regions(mesh: PolyMesh, selected, anchored=None) -> list[Region]:
             raise SurgeryError(f"Faces {listing(faces)} are not a disk (b {comp.borders}, "
                                f"χ {comp.euler}): select a patch without holes")
         rim = np.asarray(comp.border_loops[0], dtype=np.int64)
-        ends = np.minimum(rim, np.roll(rim, -1)) * np.int64(n) + np.maximum(rim, np.roll(rim, -1))
+        ends = np.sort(np.stack([rim, np.roll(rim, -1)], axis=1), axis=1).tolist()
         joined = np.zeros(len(rim), bool) if anchored is None else \
             anchored[rim] & anchored[np.roll(rim, -1)]
-        if any(edge_uses[int(e)] < 2 and not j for e, j in zip(ends, joined)):
+        if any(tuple(e) in border and not j for e, j in zip(ends, joined)):
             raise SurgeryError(f"Faces {listing(faces)} reach the connector's border: select "
                                "faces with connector faces all round them")
         out.append(_region(mesh, sheet, own.face_flip, faces, rim))
@@ -231,8 +223,8 @@ def handle(mesh: PolyMesh, selected, side_a: int = 1, side_b: int = 1,
                            "select patches with rims of as many vertices")
     loop_a, loop_b = mesh.vertices[a.rim], mesh.vertices[b.rim]
     t = tubes.tube(loop_a, side_a * a.normal, loop_b, side_b * b.normal, rows=rows)
-    n, k = len(a.rim), len(t.inner)
-    index = np.r_[a.rim, b.rim[t.order], mesh.n_vertices + np.arange(k)]
+    # the tube's vertices: the first rim, the second in the order matched, then its own
+    index = np.r_[a.rim, b.rim[t.order], mesh.n_vertices + np.arange(len(t.inner))]
     faces = [[int(index[v]) for v in f] for f in t.faces]
     return Cut(np.r_[a.faces, b.faces], t.inner.reshape(-1, 3), faces)
 
