@@ -4,7 +4,8 @@ the faces alone (no subdivision, no bpy).
     change = compare(before, after)  # two PolyMesh, e.g. ``combine(...).mesh``
     change.before, change.after      # Shape: components, b, s, χ, genus, solid
     change.words()                   # ["adds a handle"]
-    change.line()                    # "b 2 → 2, s 2 → 2, χ 0 → -2, genus 0 → 1: adds a handle"
+    change.line()                    # "b 2 → 2, s 2 → 2, χ 0 → -2, genus 0 → 1: adds a
+                                     #  handle"
     change.problem                   # why ``after`` is no 2-manifold, else None
 
 ``shape(mesh)`` alone classifies one mesh. The figures are those the build

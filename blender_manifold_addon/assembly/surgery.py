@@ -265,8 +265,8 @@ def cut_sheet(sheet, cut: Cut):
                     np.array([v for f in cut.faces for v in f], dtype=np.int64)]
     points = np.vstack([mesh.vertices, cut.points.reshape(-1, 3)])
     more = Anchors.free(len(cut.points))
-    full = Anchors(*(np.r_[a, b] for a, b in zip(
-        (anchors.feature, anchors.port, anchors.fraction), (more.feature, more.port, more.fraction))))
+    full = Anchors(np.r_[anchors.feature, more.feature], np.r_[anchors.port, more.port],
+                   np.r_[anchors.fraction, more.fraction])
     used = np.zeros(len(points), dtype=bool)
     used[corners] = True
     new_index = np.cumsum(used) - 1
