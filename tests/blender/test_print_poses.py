@@ -1,4 +1,6 @@
-"""Issue 14: the automatic pose never needs more support than standing, on
+"""Issue 14: the automatic pose never needs more support than standing (nor,
+where that is stable, than the pose as modelled; support as issue 25 measures
+it: the volume of its columns), on
 the built solid of every gallery example (at level 1, to keep it quick; the
 pose looks at the solid's hull and its overhangs, which the first level
 already has)."""
@@ -35,10 +37,12 @@ def test_automatic_pose_needs_no_more_support_than_standing(name, tmp_path):
     v, t = mesh.vertices, mesh.triangles()
     settings = PrinterSettings()
     support, stable = {}, {}
-    for mode in ("stand", "auto"):
+    for mode in ("model", "stand", "auto"):
         posed = pose.choose(mode, v, t, settings).apply(v)
-        support[mode] = overhang(posed, t, settings).support_area_mm2
+        support[mode] = overhang(posed, t, settings).columns.volume_mm3  # what auto minimises
         stable[mode] = stability(posed, t, settings).stable
-    assert support["auto"] <= support["stand"] * (1 + 1e-9) + 1e-9, support
+    assert support["auto"] <= support["stand"] * (1 + 1e-6) + 1e-6, support
+    if stable["model"]:  # the pose as modelled is among auto's candidates
+        assert support["auto"] <= support["model"] * (1 + 1e-6) + 1e-6, support
     # and it stands whenever standing does
     assert stable["auto"] or not stable["stand"], stable
