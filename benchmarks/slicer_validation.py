@@ -124,8 +124,8 @@ def main(argv=None):
         print("skipped: PrusaSlicer's command line (prusa-slicer) is not installed "
               "(Debian: apt-get install prusa-slicer); nothing written")
         return 0
-    version = subprocess.run([tool, "--help"], capture_output=True, text=True).stdout
-    version = (version.splitlines() or ["PrusaSlicer"])[0].strip()
+    said = subprocess.run([tool, "--help"], capture_output=True, text=True).stdout.splitlines()
+    version = next((x.split()[0] for x in said if x.startswith("PrusaSlicer")), "PrusaSlicer")
     rows = []
     with tempfile.TemporaryDirectory() as folder:
         for name in args.names:
