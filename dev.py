@@ -203,6 +203,8 @@ def cmd_docs(_args):
     python = ensure_venv(*MAIN)
     step("rendering the feature palette into docs/")
     run(python, ROOT / "scripts" / "render_docs.py", cwd=ROOT)
+    step("writing the README's Layout from the tree")
+    run(python, ROOT / "scripts" / "layout.py", cwd=ROOT)
 
 
 def main():
@@ -220,7 +222,7 @@ def main():
     example.set_defaults(fn=cmd_example)
     commands.add_parser("build", help="build the extension zips into dist/").set_defaults(fn=cmd_build)
     commands.add_parser("setup", help="set up every venv only").set_defaults(fn=cmd_setup)
-    commands.add_parser("docs", help="render the pictures in docs/").set_defaults(fn=cmd_docs)
+    commands.add_parser("docs", help="render the pictures in docs/, write the README Layout").set_defaults(fn=cmd_docs)
     gallery = commands.add_parser("gallery", help="rebuild the example pictures and the README gallery")
     gallery.add_argument("names", nargs="*", help="examples to rebuild (default: all)")
     gallery.set_defaults(fn=cmd_gallery)

@@ -7,7 +7,7 @@ control mesh after the same kind of change.
 The sculpture is a ring of funnels, each one's top bridged to the next one's
 bottom (a closed two-sided surface of genus 1, a few hundred control faces). A
 run changes one funnel's top radius and
-  - ours: rebuilds as live rebuild does (``sculpture.build`` with the slow
+  - ours: rebuilds as live rebuild does (``build.build`` with the slow
     checks deferred): evaluate the features, gather them with the anchored
     connector, validate, subdivide, thicken, run the quick print checks and
     write the result mesh and its report into the scene, until then the clock
@@ -45,7 +45,7 @@ import blender_manifold_addon as addon  # noqa: E402
 addon.register()
 
 from blender_manifold_addon.model import features, sculpture  # noqa: E402
-from blender_manifold_addon.services import connect  # noqa: E402
+from blender_manifold_addon.services import build, connect  # noqa: E402
 from blender_manifold_addon.bl.mesh import write_polymesh  # noqa: E402
 from blender_manifold_addon.core import referee  # noqa: E402
 from blender_manifold_addon.core.checks import finish, manifold_status, patch_block  # noqa: E402
@@ -108,22 +108,22 @@ class Ours:
         the slow checks after, the checked report)."""
         self.change()
         start = time.perf_counter()
-        outcome = sculpture.build(self.coll, levels=sculpture.settings(self.coll).live_levels,
+        outcome = build.build(self.coll, levels=sculpture.settings(self.coll).live_levels,
                                   defer_checks=True)
         live = time.perf_counter() - start
         verdict = outcome.deferred.pending.run()
         slow = time.perf_counter() - start - live
-        sculpture.finish_checks(self.coll, outcome, verdict)
+        build.finish_checks(self.coll, outcome, verdict)
         return live, slow, outcome.report
 
     def stall(self, ask):
         """For faces new to the plan (emptied first): (seconds of the build on the
         main thread, the worst lateness of a ``TICK`` on the main thread while the
         slow checks run on a worker thread, manifold3d's status given by ``ask``)."""
-        sculpture.plan_of(self.coll).clear()
+        build.plan_of(self.coll).clear()
         self.change()
         start = time.perf_counter()
-        outcome = sculpture.build(self.coll, levels=sculpture.settings(self.coll).live_levels,
+        outcome = build.build(self.coll, levels=sculpture.settings(self.coll).live_levels,
                                   defer_checks=True)
         built = time.perf_counter() - start
         late = 0.0
@@ -133,11 +133,11 @@ class Ours:
                 tick = time.perf_counter()
                 time.sleep(TICK)
                 late = max(late, time.perf_counter() - tick - TICK)
-        sculpture.finish_checks(self.coll, outcome, verdict.result())
+        build.finish_checks(self.coll, outcome, verdict.result())
         return built, late
 
     def stages(self):
-        """The steps of ``sculpture.build``, one by one (seconds per stage)."""
+        """The steps of ``build.build``, one by one (seconds per stage)."""
         s = sculpture.settings(self.coll)
         self.change()
         clock = [time.perf_counter()]
@@ -148,11 +148,11 @@ class Ours:
 
         depsgraph = bpy.context.evaluated_depsgraph_get()
         out = {"evaluate": lap()}
-        assembly = sculpture.gather(self.coll, depsgraph)
+        assembly = build.gather(self.coll, depsgraph)
         out["gather"] = lap()
         result = core_build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
                             even=s.even, keep_corners=s.keep_corners,
-                            plan=sculpture.plan_of(self.coll), defer_checks=True)
+                            plan=build.plan_of(self.coll), defer_checks=True)
         lap()
         out.update({k: result.timings[k] for k in ("validate", "subdivide", "thicken", "check")})
         mesh = write_polymesh(result.solid.mesh, "stage timing")
@@ -179,7 +179,7 @@ class Blender:
         positions = []
         for _ in TOP_RADII:
             ours.change()
-            assembly = sculpture.gather(coll, bpy.context.evaluated_depsgraph_get())
+            assembly = build.gather(coll, bpy.context.evaluated_depsgraph_get())
             positions.append(assembly.mesh.vertices.astype(np.float32).ravel())
         he, _ = validate(assembly.mesh)
         control = assembly.mesh.flipped(orientation_flips(he))  # as an artist's mesh would be
@@ -229,9 +229,9 @@ def measure(levels, repeat, ours, blender, coll):
     stage_runs = [ours.stages() for _ in range(repeat)]
     stalls = {name: [ours.stall(ask) for _ in range(repeat)] for name, ask in ASKS.items()}
     report = ours_runs[-1][2]
-    row = {"levels": levels, "control_faces": report["faces"],
-           "our_faces": report["solid"]["faces"], "blender_faces": blender_runs[-1][1],
-           "valid": report["solid"]["valid"],
+    row = {"levels": levels, "control_faces": report.faces,
+           "our_faces": report.solid.faces, "blender_faces": blender_runs[-1][1],
+           "valid": report.solid.valid,
            "ours_ms": 1e3 * median(t for t, _, _ in ours_runs),
            "full_ms": 1e3 * median(t + slow for t, slow, _ in ours_runs),
            "blender_ms": 1e3 * median(t for t, _ in blender_runs)}
@@ -278,7 +278,7 @@ def write_results(rows, args, start, end):
         f"A ring of {FUNNELS} funnels ({FUNNEL['segments']} × {FUNNEL['rings']} quads each), "
         "each one's top bridged to the next one's bottom; a run changes one funnel's top "
         "radius. *ours* = `features.set_params` then what live rebuild runs "
-        "(`sculpture.build` with the slow checks deferred), until the new result mesh and "
+        "(`build.build` with the slow checks deferred), until the new result mesh and "
         "its quick checks (watertightness proof, shells, volume, folds, walls) are in the "
         "scene; *full* adds the slow checks (manifold3d, self-intersections), which live "
         "rebuild runs on a worker thread while the artist goes on (manifold3d's verdict "

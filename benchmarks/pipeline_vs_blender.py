@@ -212,11 +212,13 @@ def cluster_mesh():
     import bpy
     import blender_manifold_addon as addon
     addon.register()
-    from blender_manifold_addon import examples, sculpture
+    from blender_manifold_addon import examples
+    from blender_manifold_addon.model import sculpture
+    from blender_manifold_addon.services import build
     bpy.ops.wm.read_homefile(use_empty=True)
     example = examples.module("dyck_rhombic_dodecahedron")
     coll = example.build()
-    mesh = sculpture.gather(coll, bpy.context.evaluated_depsgraph_get()).mesh
+    mesh = build.gather(coll, bpy.context.evaluated_depsgraph_get()).mesh
     return example, mesh, sculpture.settings(coll)
 
 

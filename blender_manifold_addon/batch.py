@@ -23,7 +23,6 @@ CLI: 0 success, 1 a print check failed (nothing written; with
 --allow-invalid written anyway, status 0), 2 bad input (one ``error:`` line on stderr).
 """
 
-import argparse
 import contextlib
 import json
 import os
@@ -38,10 +37,12 @@ if __package__ in (None, ""):
 from . import examples  # noqa: E402
 from .core import cli  # noqa: E402
 from .generators import KINDS  # noqa: E402
+from .model.settings import SETTINGS  # noqa: E402
+from .names import LEVELS  # noqa: E402
 
 
 def parser():
-    p = argparse.ArgumentParser(prog="python -m blender_manifold_addon.batch",
+    p = cli.Parser(prog="python -m blender_manifold_addon.batch",
                                 description="Build features into printable test pieces "
                                             "in headless Blender.")
     p.add_argument("sculpture", nargs="?",
@@ -74,8 +75,15 @@ def parser():
                         "and tubes allow, by borders, sides, χ and genus (builds nothing)")
     p.add_argument("--variant", type=int, metavar="K",
                    help="build variant K of --explore's list instead of the sculpture")
+    levels, wall = SETTINGS["levels"], SETTINGS["thickness_mm"]
+    p.add_argument("--levels", type=int,
+                   help=f"Catmull-Clark levels, {levels.min}–{levels.max} (default: each "
+                        f"sculpture's own setting; a --feature test piece {LEVELS})")
+    p.add_argument("--thickness", type=float, metavar="T",
+                   help=f"the wall: for a sculpture the printed wall in millimetres, at least "
+                        f"{wall.min:g} (default: its own setting); for a --feature test piece "
+                        f"in model units (default: the kind's test wall)")
     cli.add_build_options(p)
-    p.set_defaults(levels=None)
     return p
 
 
@@ -153,7 +161,7 @@ def run(args, report):
         return cli.fail("--blend, --png, --skeleton-png, --jitter, --grade, --explore and "
                         "--variant are for sculptures, not --feature test pieces")
     if args.levels is None:
-        args.levels = 3
+        args.levels = LEVELS
     kind = KINDS.get(args.feature)
     if kind is None:
         return cli.fail(f"unknown feature kind {args.feature!r}; "

@@ -32,6 +32,7 @@ from .assembly.preview import Change
 from .generators import KINDS, sweep
 from .model import features, sculpture, sweep_curve
 from .services import connect, grade, moves
+from .names import LEVELS, MM_PER_UNIT, THICKNESS_MM
 
 
 @dataclass(frozen=True)
@@ -45,8 +46,8 @@ class PortVertex:
 class Sculpt:
     """One sculpture collection being modelled."""
 
-    def __init__(self, name: str, *, levels: int = 3, thickness_mm: float = 2.0,
-                 mm_per_unit: float = 25.0, symmetry: str = "NONE", order: int = 1,
+    def __init__(self, name: str, *, levels: int = LEVELS, thickness_mm: float = THICKNESS_MM,
+                 mm_per_unit: float = MM_PER_UNIT, symmetry: str = "NONE", order: int = 1,
                  weld_features: bool = False):
         self.collection = sculpture.new(name)
         s = sculpture.settings(self.collection)

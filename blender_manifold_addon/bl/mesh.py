@@ -4,7 +4,8 @@ import bpy
 import numpy as np
 
 from ..core.mesh import PolyMesh
-from ..generators.feature import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE, FeatureMesh
+from ..generators.feature import FeatureMesh
+from ..names import PORT_ATTRIBUTE, PORT_INDEX_ATTRIBUTE
 
 
 def _attribute(mesh, name, dtype, width=1):

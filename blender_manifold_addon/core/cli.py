@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import outputs, printing
+from ..names import LEVELS, MAX_LEVELS
 from .checks import MIN_WALL
 from .errors import MeshError
 from .findings import ERROR
@@ -33,12 +34,18 @@ from .threemf import write_3mf
 DEFAULT_THICKNESS = 2.0
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse that says a bad argument as every other bad input is said: one line
+    beginning ``error:`` on stderr, exit status 2 (not the usage and the program's name)."""
+
+    def error(self, message: str) -> None:
+        print(f"error: {message} (see --help)", file=sys.stderr)
+        sys.exit(2)
+
+
 def add_build_options(p: argparse.ArgumentParser) -> None:
-    """Options shared with the Blender batch entry."""
-    p.add_argument("--levels", type=int, default=3, help="Catmull-Clark levels (default 3)")
-    p.add_argument("--thickness", type=float,
-                   help=f"wall thickness; builds the solid (default {DEFAULT_THICKNESS} "
-                        "when --stl is given)")
+    """The options of a build's outputs and checks, shared with the Blender batch entry
+    (each entry says its own ``--levels`` and ``--thickness``: their defaults differ)."""
     p.add_argument("--stl", help="write the solid as binary STL")
     p.add_argument("--ascii", action="store_true", help="write ASCII STL instead of binary")
     p.add_argument("--obj", help="write the solid (or, without a thickness, the subdivided "
@@ -83,11 +90,16 @@ def wants_print_checks(args: argparse.Namespace) -> bool:
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = Parser(
         prog="python -m blender_manifold_addon.core",
         description="Classify a 2-manifold control mesh (OBJ), subdivide it with Catmull-Clark "
                     "and thicken it into a printable solid, orientable or not.")
     p.add_argument("input", help="control mesh, Wavefront OBJ")
+    p.add_argument("--levels", type=int, default=LEVELS,
+                   help=f"Catmull-Clark levels (default {LEVELS}, at most {MAX_LEVELS})")
+    p.add_argument("--thickness", type=float,
+                   help=f"wall thickness in model units; builds the solid (default "
+                        f"{DEFAULT_THICKNESS} when --stl is given)")
     add_build_options(p)
     p.add_argument("--mm-per-unit", type=float, default=1.0,
                    help="millimetres per model unit, for the print checks and 3MF (default 1)")

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..names import LEVELS
 from . import budget, memo
 from .checks import MIN_WALL, Report, SlowChecks, Wording, finish, quick_checks
 from .errors import MAX_COORDINATE, UnreferencedVertexWarning
@@ -119,7 +120,7 @@ def thickness_problem(thickness: float) -> str | None:
     return None
 
 
-def build(mesh: PolyMesh, levels: int = 3, thickness: float | None = None, *,
+def build(mesh: PolyMesh, levels: int = LEVELS, thickness: float | None = None, *,
           even: bool = True, keep_corners: bool = False,
           creases: tuple[ArrayLike, ArrayLike] | None = None, check: bool = True,
           intersections: bool = True,

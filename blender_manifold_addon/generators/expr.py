@@ -17,10 +17,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 if TYPE_CHECKING:
-    from .nodes import Expr
+    from .node_math import Expr
 
 #: what a formula computes on: a number, a numpy array (``NumpyMath``) or a
-#: Geometry Nodes value (``nodes.Expr``)
+#: Geometry Nodes value (``node_math.Expr``)
 Value = Union[float, np.ndarray, "Expr"]
 #: a formula's (x, y, z)
 Point = tuple[Value, Value, Value]

@@ -31,8 +31,6 @@ Position = Callable[[MathBase, Value, Value, dict], Point]
 #: relative distance (to the feature's size) under which weld borders merge
 WELD_TOLERANCE = 1e-5
 
-PORT_ATTRIBUTE = "bma_port"          # 1-based port number, 0 where no port
-PORT_INDEX_ATTRIBUTE = "bma_port_index"
 
 #: Blender's property subtype for each unit: a DISTANCE shows in the scene's
 #: length unit (system, unit scale, length unit), an ANGLE in its rotation unit

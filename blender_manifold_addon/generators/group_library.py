@@ -16,6 +16,7 @@ from pathlib import Path
 
 import bpy
 
+from ..names import GROUP_VERSION_PROPERTY
 from .feature import Kind
 
 FOLDER = "blender_manifold_addon/node_groups"
@@ -49,7 +50,7 @@ def appended(kind: Kind, tag: str, version: int) -> bpy.types.NodeTree | None:
     except (OSError, RuntimeError):  # not a .blend file, or a damaged one
         return None
     came = [g for g in loaded.node_groups if g is not None]
-    found = [g for g in came if g.get(tag) == kind.name and g.get("bma_version") == version]
+    found = [g for g in came if g.get(tag) == kind.name and g.get(GROUP_VERSION_PROPERTY) == version]
     if len(found) != 1:
         for group in came:
             bpy.data.node_groups.remove(group)

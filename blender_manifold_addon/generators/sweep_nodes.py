@@ -5,7 +5,8 @@ samples and then the mesh on a grid, as numpy does on the same samples."""
 from typing import TYPE_CHECKING
 
 from .feature import WELD_TOLERANCE, Kind
-from .nodes import TAG, Expr, new_tree, placed_grid, store_ports_and_weld, weld
+from ..names import GROUP_TAG as TAG
+from .node_math import Expr, new_tree, placed_grid, store_ports_and_weld, weld
 from .sweep import grid_point, path_frame, port_and_weld, size
 
 if TYPE_CHECKING:

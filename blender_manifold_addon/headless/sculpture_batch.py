@@ -7,9 +7,9 @@ temporary file in its folder, and all are renamed into place together, only
 after every sculpture passed its checks (or ``--allow-invalid``), so a
 failed build never clobbers an earlier good file (``core.outputs``)."""
 
-import json
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import bpy
@@ -17,14 +17,15 @@ import bpy
 from ..services import display, grade, jitter
 from .. import examples
 from ..model import features, sculpture
+from ..model.settings import SETTINGS, BuildSettings
 from ..core import io, outputs, printing
 from ..core.budget import BudgetError
 from ..core.cli import memory_limit, wants_print_checks
 from ..core.findings import ERROR
 from ..core.threemf import write_3mf
+from ..services import build
+from ..names import SCULPTURE_SETTINGS, VIEW_PROPERTY
 
-#: the camera angles (render.frame_camera keywords) an example asks for
-VIEW_PROPERTY = "bma_view"
 
 
 def view_of(collection):
@@ -40,7 +41,7 @@ def ensure_registered():
     """The sculpture settings on collections, whether or not the add-on is
     enabled (``python -m`` with the bpy module has no add-ons enabled;
     ``blender -b`` may have it installed, and then it is already there)."""
-    if "manifold_sculpture" not in bpy.types.Collection.bl_rna.properties:
+    if SCULPTURE_SETTINGS not in bpy.types.Collection.bl_rna.properties:
         for cls in sculpture.classes:
             bpy.utils.register_class(cls)
         sculpture.register()
@@ -137,7 +138,7 @@ def save_blend(out, path):
 def write_outputs(out, collection, args, many, posed=None):
     """Stage the sculpture's outputs in ``out`` (renamed into place together);
     ``posed``: its vertices as the print checks placed them, for the 3MF."""
-    mesh = sculpture.printable_mesh(collection)
+    mesh = build.printable_mesh(collection)
     if args.three_mf and posed is None:
         print(f"warning: {collection.name}: no 3MF written: the print checks run on a valid "
               f"solid only", file=sys.stderr)
@@ -165,7 +166,7 @@ def render_skeleton(collection, path):
     seen as its result picture is, to the PNG file ``path``."""
     from ..bl.render import render
     objects = display.skeleton(
-        sculpture.gather(collection, bpy.context.evaluated_depsgraph_get()),
+        build.gather(collection, bpy.context.evaluated_depsgraph_get()),
         f"{collection.name} Skeleton")
     try:
         render(objects, path, color_type="VERTEX", **view_of(collection))
@@ -200,19 +201,6 @@ def apply_variant(collection, number):
         return moves.apply_variant(collection, number)
     except moves.MoveError as err:
         raise BadInput(f"--variant {number}: {collection.name}: {err}") from None
-
-
-def add_millimetres(report, mm_per_unit):
-    """The scale, and the solid's sizes in millimetres (as the STL has them)
-    beside those in model units."""
-    report["mm_per_unit"] = mm_per_unit
-    solid = report.get("solid")
-    if solid and "volume" in solid:
-        k = mm_per_unit
-        solid["mm"] = {"volume": solid["volume"] * k ** 3, "area": solid["area"] * k ** 2,
-                       "bbox": [[c * k for c in corner] for corner in solid["bbox"]],
-                       "thickness": solid["thickness"] * k,
-                       "min_wall": solid["min_wall"]["value"] * k}
 
 
 def jitter_amount(args):
@@ -258,7 +246,7 @@ def grade_problem(args):
 def print_checks(collection, args, thinnest_wall_mm=None):
     """(posed vertices, ``printing.PrintReport``) of the sculpture's built solid,
     in millimetres, its thinnest wall held to the printer's minimum."""
-    mesh = sculpture.printable_mesh(collection)
+    mesh = build.printable_mesh(collection)
     try:
         return printing.check_print(mesh.vertices, mesh.triangles(), pose=args.pose or "model",
                                     fit_mm=args.fit_mm, memory=memory_limit(args),
@@ -267,70 +255,86 @@ def print_checks(collection, args, thinnest_wall_mm=None):
         raise BadInput(f"{collection.name}: {err}") from None
 
 
+#: the batch's options that override a build setting: (setting, option, its args name)
+OVERRIDES = (("levels", "--levels", "levels"), ("thickness_mm", "--thickness", "thickness"))
+
+
+def settings_overrides(args):
+    """The build settings the options override, within the settings' own bounds; the
+    scene keeps its own."""
+    overrides = {}
+    for name, option, dest in OVERRIDES:
+        value, spec = getattr(args, dest), SETTINGS[name]
+        if value is None:
+            continue
+        if value < spec.min or spec.max is not None and value > spec.max:
+            most = f"at most {spec.max:g}" if spec.max is not None else "no more"
+            raise BadInput(f"{option} {value:g}: {spec.label} is at least {spec.min:g} and {most}")
+        overrides[name] = value
+    return overrides
+
+
 def build_each(collections, args, modelling, out, progress):
     """Build every sculpture and stage its outputs in ``out``; returns (exit
     status, reports)."""
     reports, status, many = [], 0, len(collections) > 1
+    overrides = settings_overrides(args)
     for coll in collections:
         s = sculpture.settings(coll)
-        if args.levels is not None:
-            most = type(s).bl_rna.properties["levels"].hard_max
-            if args.levels > most:
-                raise BadInput(f"--levels {args.levels}: a sculpture has at most {most}")
-            s.levels = args.levels
-        if args.thickness is not None:
-            s.thickness_mm = args.thickness
-        def build():
-            return sculpture.build(coll, progress=progress, min_wall=args.min_wall,
-                                   memory=memory_limit(args))
+
+        def rebuild():
+            # read now: a jitter unfolds the symmetry between builds
+            return build.build(coll, progress=progress, min_wall=args.min_wall,
+                               memory=memory_limit(args),
+                               settings=replace(BuildSettings.of(coll), **overrides))
         jittered = graded = None
         try:
             if args.grade is not None:
-                graded = grade.apply(coll, *grade_values(args), build)
+                graded = grade.apply(coll, *grade_values(args), rebuild)
                 outcome = graded.outcome
             if args.jitter is not None:
-                jittered = jitter.apply(coll, args.jitter, jitter_amount(args), build)
+                jittered = jitter.apply(coll, args.jitter, jitter_amount(args), rebuild)
                 outcome = jittered.outcome
             elif graded is None:
-                outcome = build()
-        except sculpture.BuildError as err:
+                outcome = rebuild()
+        except build.BuildError as err:
             raise BadInput(f"{coll.name}: {err}") from None
         except grade.GradeError as err:
             raise BadInput(f"--grade {args.grade}: {err}") from None
         except jitter.JitterError as err:
             raise BadInput(f"--jitter {args.jitter}: {err}") from None
-        report = {"sculpture": coll.name, **outcome.report}
+        built = outcome.report
+        # the batch's JSON: the build's report, then what the batch adds
+        report = {"sculpture": coll.name, **built.in_millimetres(s.mm_per_unit)}
         if jittered is not None:
             report["jitter"] = jittered.as_dict()
         if graded is not None:
             report["grade"] = graded.as_dict()
         report["timings"] = {**report["timings"], "model": round(modelling, 4),
                              "build": round(outcome.seconds, 4)}
-        add_millimetres(report, s.mm_per_unit)
-        for warning in report["warnings"]:
+        for warning in built.warnings:
             print(f"warning: {coll.name}: {warning}", file=sys.stderr)
-        solid = report.get("solid", {})
-        if not solid.get("valid"):
-            for problem in solid.get("problems", []):
+        valid = built.solid is not None and bool(built.solid.valid)
+        if not valid:
+            for problem in built.solid.problems if built.solid else ():
                 print(f"check failed: {coll.name}: {problem}", file=sys.stderr)
-            where = json.loads(s.last_problem) if s.last_problem else None
-            if where:
-                print(f"check failed: {coll.name}: at {where['object']} {where['element']}s "
-                      f"{', '.join(map(str, where['indices'][:12]))}"
-                      f"{' …' if len(where['indices']) > 12 else ''}", file=sys.stderr)
+            where = sculpture.problem_of(coll)
+            if where is not None:
+                print(f"check failed: {coll.name}: at {where.where()}", file=sys.stderr)
             status = 0 if args.allow_invalid else 1
         posed = None
-        if solid.get("valid") and wants_print_checks(args):
+        if valid and wants_print_checks(args):
             if progress:
                 progress(f"print checks of {coll.name}", 1.0)
-            posed, printed = print_checks(coll, args, solid.get("mm", {}).get("min_wall"))
+            wall = built.solid.min_wall
+            posed, printed = print_checks(coll, args, None if wall is None else wall * s.mm_per_unit)
             report["print"] = printed.as_dict()
             report["timings"] = {**report["timings"], **printed.timing_dict()}
             for finding in printed.findings:
                 if finding.severity == ERROR:
                     print(f"check failed: {coll.name}: {finding.message}", file=sys.stderr)
                     status = 0 if args.allow_invalid else 1
-        if solid.get("valid") or args.allow_invalid:
+        if valid or args.allow_invalid:
             write_outputs(out, coll, args, many, posed)
         reports.append(report)
     return status, reports

@@ -10,9 +10,8 @@ from . import rim_curve, sweep_curve
 from ..generators import KINDS
 from ..generators.nodes import group_for
 from ..generators.sweep_nodes import CURVE_INPUT
+from ..names import KIND_PROPERTY, MODIFIER_NAME
 
-KIND_PROPERTY = "bma_feature"
-MODIFIER_NAME = "Manifold Feature"
 
 
 def kind_of(obj):

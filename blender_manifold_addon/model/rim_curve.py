@@ -33,9 +33,8 @@ import numpy as np
 
 from ..generators import free_rim, rim
 from ..generators.expr import NumpyMath
+from ..names import CURVE_PROPERTY, KIND_PROPERTY
 
-#: on a rim: its curve's data (an ID property, which keeps the data alive)
-CURVE_PROPERTY = "bma_rim_curve"
 LOCKS = ("lock_location", "lock_rotation", "lock_scale")
 #: the kinds that come with a curve, and their control points
 SPECS = {"rim": rim.EIGHT, "twisted_rim": rim.EIGHT, "free_rim": free_rim.POINTS}
@@ -51,8 +50,7 @@ def has_curve(kind):
 
 def spec_of(obj):
     """The control points of the rim ``obj``."""
-    from .features import kind_of  # features imports this module
-    return SPECS[kind_of(obj).name]
+    return SPECS[obj[KIND_PROPERTY]]
 
 
 def curve_data(obj):

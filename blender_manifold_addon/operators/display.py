@@ -9,6 +9,8 @@ from ..services import display
 from ..model import sculpture
 from .modes import to_object_mode
 from .sculpt import NO_SCULPTURE, SculptureOperator, _connector_edit, active_sculpture, build_with_progress, refuse
+from ..services import build
+from .. import names
 
 
 def border_labels(obj):
@@ -26,12 +28,12 @@ class OBJECT_OT_manifold_display(SculptureOperator, bpy.types.Operator):
     bl_label = "Display"
     bl_description = "Colour the sculpture's result by what it shows of its topology"
 
-    mode: bpy.props.EnumProperty(name="Display", items=display.MODES,
+    mode: bpy.props.EnumProperty(name="Display", items=names.DISPLAY_MODES,
                                  description="What the result's colours show")
 
     @classmethod
     def description(cls, context, properties):
-        return next(text for key, _, text in display.MODES if key == properties.mode)
+        return next(text for key, _, text in names.DISPLAY_MODES if key == properties.mode)
 
     def execute(self, context):
         coll = active_sculpture(context)
@@ -123,12 +125,12 @@ class OBJECT_OT_manifold_move_seam(SculptureOperator, bpy.types.Operator):
         mesh.update()
         try:
             outcome = build_with_progress(context, coll)
-        except sculpture.BuildError as err:
+        except build.BuildError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
         finally:
             bpy.ops.object.mode_set(mode="EDIT")
-        if outcome.report["sides"] == 2:
+        if outcome.report.sides == 2:
             self.report({"INFO"}, f"{coll.name} is two-sided: it has no seam (the faces are "
                                   f"kept for when it becomes single-sided)")
         else:

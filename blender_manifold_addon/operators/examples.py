@@ -4,9 +4,9 @@
 import bpy
 
 from .. import examples
-from ..model import sculpture
 from .modes import to_object_mode
 from .sculpt import build_with_progress
+from ..services import build
 
 # Blender keeps only pointers to enum strings: the items must outlive the call
 EXAMPLE_ITEMS = []
@@ -47,7 +47,7 @@ class OBJECT_OT_manifold_add_example(bpy.types.Operator):
             return {"FINISHED"}
         try:
             outcome = build_with_progress(context, coll)
-        except sculpture.BuildError as err:
+        except build.BuildError as err:
             self.report({"WARNING"}, f"Modelled {coll.name}, but the build stopped: {err}")
             return {"FINISHED"}
         self.report({"INFO"}, f"Built {coll.name} in {1e3 * outcome.seconds:.0f} ms")

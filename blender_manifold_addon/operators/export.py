@@ -22,11 +22,13 @@ from ..core import io
 from ..core.threemf import write_3mf
 from .modes import in_object_mode
 from .sculpt import NO_SCULPTURE, active_sculpture, refuse
+from ..services import build
+from .. import names
 
 
 def export(collection, path, write):
     """Write the printable mesh with ``write(path, mesh)``; returns the mesh."""
-    mesh = sculpture.printable_mesh(collection)
+    mesh = build.printable_mesh(collection)
     write(path, mesh)
     return mesh
 
@@ -52,7 +54,7 @@ class ExportSolid(ExportHelper):
         return super().invoke(context, event)
 
     def refusals(self, collection):
-        return sculpture.export_refusals(collection)
+        return build.export_refusals(collection)
 
     def write_file(self, collection):
         """Write the file; returns the mesh written."""
@@ -69,7 +71,7 @@ class ExportSolid(ExportHelper):
                                        f"Export Anyway)")
                 return {"CANCELLED"}
             mesh = self.write_file(coll)
-        except (sculpture.ExportError, OSError, ValueError) as err:
+        except (build.ExportError, OSError, ValueError) as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
         if refusals:
@@ -104,9 +106,9 @@ class EXPORT_MESH_OT_manifold_obj(ExportSolid, bpy.types.Operator):
 def sheet_of_triangles(mesh, poly):
     """Per triangle of ``poly`` (the result ``mesh``'s faces fanned) 0 or 1: the
     wall's sheet it lies on (rims go with the first)."""
-    attr = mesh.attributes.get(sculpture.SHEET_ATTRIBUTE)
+    attr = mesh.attributes.get(names.SHEET_ATTRIBUTE)
     if attr is None:
-        raise sculpture.ExportError(f"{mesh.name} has no {sculpture.SHEET_ATTRIBUTE} "
+        raise build.ExportError(f"{mesh.name} has no {names.SHEET_ATTRIBUTE} "
                                     f"attribute: build it again for two materials")
     sheet = np.zeros(len(mesh.polygons), np.int32)
     attr.data.foreach_get("value", sheet)

@@ -8,12 +8,12 @@ where it cannot apply, and comes back to the mode it was started in.
 import bpy
 import numpy as np
 
-from ..model import sculpture
 from ..services import moves
 from ..assembly import explore as explorer
 from ..assembly import moves as plans
 from .modes import in_object_mode
 from .sculpt import SculptureOperator, active_sculpture
+from ..services import build
 
 # Blender keeps only pointers to dynamic enum strings: they must outlive the call
 _ITEMS = {}
@@ -210,7 +210,7 @@ _CANDIDATES = {}
 def _candidates(context):
     coll = active_sculpture(context)
     view = moves.view_direction(context)
-    key = (coll.name, sculpture.fingerprint(coll), None if view is None else tuple(
+    key = (coll.name, build.fingerprint(coll), None if view is None else tuple(
         np.round(view, 3)))
     if key not in _CANDIDATES:
         _CANDIDATES.clear()

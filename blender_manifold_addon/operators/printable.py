@@ -16,6 +16,7 @@ from ..core import budget
 from ..model.print_settings import POSE_ITEMS
 from .modes import to_object_mode
 from .sculpt import NO_SCULPTURE, SculptureOperator, active_sculpture, build_with_progress, refuse
+from ..services import build
 
 
 #: the most faces Make Printable builds: past this the print checks take minutes
@@ -47,7 +48,7 @@ class OBJECT_OT_manifold_print_checks(SculptureOperator, bpy.types.Operator):
         coll = active_sculpture(context)
         try:
             report = print_checks.run(coll)
-        except (sculpture.ExportError, ValueError) as err:
+        except (build.ExportError, ValueError) as err:
             self.report({"ERROR"}, f"Print checks of {coll.name}: {err}")
             return {"CANCELLED"}
         level = "WARNING" if print_checks.errors(report) else "INFO"
@@ -153,12 +154,11 @@ class OBJECT_OT_manifold_make_printable(bpy.types.Operator):
                       "result, and run the print checks. The mesh itself is not changed")
     bl_options = {"REGISTER", "UNDO"}
 
-    levels: sculpture.levels_property(default=2)
-    thickness_mm: sculpture.thickness_property()
-    mm_per_unit: bpy.props.FloatProperty(
-        name="Scale (mm per unit)", default=25.0, min=1e-3, soft_max=1000.0,
-        description="Printed size of one Blender unit (unset: from the scene's unit scale, "
-                    "as a new sculpture's)")
+    levels: sculpture.setting_property("levels", default=2)
+    thickness_mm: sculpture.setting_property("thickness_mm")
+    mm_per_unit: sculpture.setting_property(
+        "mm_per_unit", description="Printed size of one Blender unit (unset: from the scene's "
+                                   "unit scale, as a new sculpture's)")
     pose: bpy.props.EnumProperty(name="Pose", items=POSE_ITEMS, default="model",
                                  description="How the piece stands on the bed")
 
@@ -198,7 +198,7 @@ class OBJECT_OT_manifold_make_printable(bpy.types.Operator):
         try:
             build_with_progress(context, coll)
             report = print_checks.run(coll)
-        except (sculpture.BuildError, ValueError) as err:
+        except (build.BuildError, ValueError) as err:
             _discard(coll, obj)
             self.report({"ERROR"}, f"{obj.name} cannot be made printable: {err}")
             return {"CANCELLED"}

@@ -1,7 +1,6 @@
 """Sculpture operators: new sculpture, build, connecting tools, problem
 selection. Each is a thin wrapper over ``sculpture`` and ``connect``."""
 
-import json
 
 import bmesh
 import bpy
@@ -13,6 +12,7 @@ from ..bl import units
 from ..assembly.combine import Anchors, with_faces
 from ..assembly.preview import compare
 from .modes import in_object_mode, to_object_mode
+from ..services import build
 
 NO_SCULPTURE = "Select an object of a sculpture, or make one with New Sculpture"
 
@@ -123,11 +123,11 @@ class OBJECT_OT_manifold_sculpture_new(bpy.types.Operator):
 
 
 def build_with_progress(context, coll):
-    """``sculpture.build`` with progress in the status bar; raises BuildError."""
+    """``build.build`` with progress in the status bar; raises BuildError."""
     wm = context.window_manager
     wm.progress_begin(0, 100)
     try:
-        outcome = sculpture.build(coll, context.evaluated_depsgraph_get(),
+        outcome = build.build(coll, context.evaluated_depsgraph_get(),
                                   progress=lambda stage, f: wm.progress_update(int(100 * f)))
     finally:
         wm.progress_end()
@@ -138,34 +138,45 @@ class OBJECT_OT_manifold_build(SculptureOperator, bpy.types.Operator):
     bl_idname = "object.manifold_build"
     bl_label = "Build Printable Solid"
     bl_description = ("Subdivide and thicken the sculpture into a watertight solid in its "
-                      "result object (the artist's objects are not changed)")
+                      "result object (the connector's free vertices follow the features, as a "
+                      "rubber sheet; a deleted connector is made again from its kept mesh)")
 
     def execute(self, context):
         coll = active_sculpture(context)
+        if sculpture.missing_connector(coll):
+            _, done = sculpture.ensure_connector(coll)
+            self.report({"INFO"}, f"{done[0].upper()}{done[1:]}")
         try:
             with in_object_mode(context):  # the connector's edits reach its mesh
                 outcome = build_with_progress(context, coll)
-        except sculpture.BuildError as err:
+        except build.BuildError as err:
             self.report({"ERROR"}, str(err))
             return {"CANCELLED"}
-        solid = outcome.report.get("solid", {})
-        if solid.get("valid"):
+        solid = outcome.report.solid
+        if outcome.report.printable:
             k = sculpture.settings(coll).mm_per_unit
             self.report({"INFO"}, f"Built {coll.name} in {1e3 * outcome.seconds:.0f} ms: "
-                                  f"{solid['faces']:,} faces, "
-                                  f"{units.print_size(solid['bbox'], k)}, "
-                                  f"{units.print_volume(solid['volume'], k)}")
+                                  f"{solid.faces:,} faces, "
+                                  f"{units.print_size(solid.bbox, k)}, "
+                                  f"{units.print_volume(solid.volume, k)}")
         else:
             self.report({"WARNING"}, f"Built {coll.name}, but print checks failed: "
-                                     + "; ".join(solid.get("problems", []))
+                                     + "; ".join(solid.problems if solid else ())
                                      + where_problem(coll))
         return {"FINISHED"}
 
 
 def where_problem(coll):
     """Where Select Problem points on the artist's objects, as a sentence's end."""
-    problem = sculpture.settings(coll).last_problem
-    return f" (Select Problem shows it on {json.loads(problem)['object']})" if problem else ""
+    problem = sculpture.problem_of(coll)
+    return f" (Select Problem shows it on {problem.object})" if selectable(problem) else ""
+
+
+def selectable(problem):
+    """Whether Select Problem has something to select: a problem at an object still in
+    the scene."""
+    return (problem is not None and problem.object is not None
+            and problem.object in bpy.context.view_layer.objects)
 
 
 # Blender keeps only pointers to dynamic enum strings: they must outlive the call
@@ -315,7 +326,7 @@ class OBJECT_OT_manifold_bridge(SculptureOperator, Previewing, bpy.types.Operato
 def _connector_edit(cls, context):
     """Whether the connector is in Edit Mode (else says why not)."""
     obj = context.edit_object
-    if obj is None or not obj.get(sculpture.CONNECTOR_PROPERTY):
+    if obj is None or not sculpture.is_connector(obj):
         return refuse(cls, "Edit the sculpture's connector: select it and press Tab")
     return True
 
@@ -461,18 +472,17 @@ class OBJECT_OT_manifold_select_problem(SculptureOperator, bpy.types.Operator):
         coll = active_sculpture(context)
         if coll is None:
             return refuse(cls, NO_SCULPTURE)
-        return bool(sculpture.settings(coll).last_problem) or refuse(
-            cls, "The last build found nothing to select")
+        problem = sculpture.problem_of(coll)
+        if problem is None or problem.object is None:
+            return refuse(cls, "The last build found nothing to select")
+        return selectable(problem) or refuse(
+            cls, f"{problem.object} is no longer in the scene: build again to find the problem")
 
     def execute(self, context):
-        problem = json.loads(sculpture.settings(active_sculpture(context)).last_problem)
-        obj = bpy.data.objects.get(problem["object"] or "")
-        if obj is None or obj.name not in context.view_layer.objects:
-            self.report({"WARNING"}, f"{problem['object'] or 'The object at fault'} is no "
-                                     f"longer in the scene: build again to find the problem")
-            return {"CANCELLED"}
+        problem = sculpture.problem_of(active_sculpture(context))
+        obj = context.view_layer.objects[problem.object]
         to_object_mode(context)
-        sculpture.select_elements(obj, problem["element"], problem["indices"])
+        sculpture.select_elements(obj, problem.element, problem.indices)
         for other in context.selected_objects:
             other.select_set(False)
         obj.select_set(True)
@@ -521,7 +531,7 @@ def coinciding(coll, depsgraph):
     merged) of the sculpture's control mesh with Merge Coinciding Borders
     off and on. Raises ``MeshError`` (a ValueError) where it cannot be
     gathered or classified."""
-    apart, merged = (sculpture.gather(coll, depsgraph, weld=weld).mesh for weld in (False, True))
+    apart, merged = (build.gather(coll, depsgraph, weld=weld).mesh for weld in (False, True))
     return apart.n_vertices, merged.n_vertices, compare(apart, merged)
 
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..bl import units
 from ..core.checks import Wording
+from ..core.reports import Problem
 from ..core.errors import listing
 
 
@@ -49,10 +50,9 @@ class ObjectWording(Wording):
         return _and(said)
 
     def problem(self):
-        """What Select Problem selects ({object, element, indices}): every connector face
-        named, else the first feature named (as an object); None if nothing was named."""
+        """What Select Problem selects (a ``Problem``): every connector face named, else the
+        first feature named (as an object); None if nothing was named."""
         if not self.named:
             return None
         part = self.connector if self.connector in self.named else next(iter(self.named))
-        return {"object": self.assembly.parts[part].name, "element": "face",
-                "indices": sorted(self.named[part])}
+        return Problem(self.assembly.parts[part].name, "face", tuple(sorted(self.named[part])))

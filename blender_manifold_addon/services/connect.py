@@ -1,5 +1,5 @@
 """Editing a sculpture's connecting mesh: bands between ports, anchors,
-facets. The operators in ``operators/connect.py`` are thin wrappers.
+facets. The operators in ``operators/sculpt.py`` are thin wrappers.
 
 Bands and tubes are recorded on the connector's mesh: each face carries the
 id of the connection that made it (``CONNECTION_ATTRIBUTE``) and the mesh
@@ -22,6 +22,8 @@ from ..assembly.connection import (BAND, TUBE, Connection, End, Piece, PortEnd, 
 from ..assembly.preview import Change, compare, shape
 from ..core.mesh import PolyMesh
 from ..bl.mesh import evaluated_feature
+from .. import names
+from . import build
 
 
 def port_number(obj, name):
@@ -115,8 +117,8 @@ def edit_connector(connector, remove_faces, pieces):
     number = layers.int.get(sculpture.ANCHOR_PORT) or layers.int.new(sculpture.ANCHOR_PORT)
     fraction = layers.float.get(sculpture.ANCHOR_FRACTION) \
         or layers.float.new(sculpture.ANCHOR_FRACTION)
-    tag = bm.faces.layers.int.get(sculpture.CONNECTION_ATTRIBUTE) \
-        or bm.faces.layers.int.new(sculpture.CONNECTION_ATTRIBUTE)
+    tag = bm.faces.layers.int.get(names.CONNECTION_ATTRIBUTE) \
+        or bm.faces.layers.int.new(names.CONNECTION_ATTRIBUTE)
     old = list(bm.verts)
     if remove_faces is not None and np.any(remove_faces):
         bmesh.ops.delete(bm, geom=[bm.faces[int(i)] for i in np.flatnonzero(remove_faces)],
@@ -207,7 +209,7 @@ def add_band(collection, obj_a, port_a, obj_b, port_b, **options):
 def face_tags(mesh):
     """Per connector face, the id of the recorded connection that made it (0: none)."""
     out = np.zeros(len(mesh.polygons), np.int32)
-    attr = mesh.attributes.get(sculpture.CONNECTION_ATTRIBUTE)
+    attr = mesh.attributes.get(names.CONNECTION_ATTRIBUTE)
     if attr is not None and attr.domain == "FACE" and len(attr.data) == len(out):
         attr.data.foreach_get("value", out)
     return out.astype(np.int64)
@@ -216,12 +218,12 @@ def face_tags(mesh):
 def records(mesh):
     """The connections recorded on a connector mesh (none on a mesh made
     before connections were recorded)."""
-    text = mesh.get(sculpture.CONNECTIONS_PROPERTY) if mesh is not None else None
+    text = mesh.get(names.CONNECTIONS_PROPERTY) if mesh is not None else None
     return [Connection.from_dict(d) for d in json.loads(text)] if text else []
 
 
 def write_records(mesh, connections):
-    mesh[sculpture.CONNECTIONS_PROPERTY] = json.dumps([c.as_dict() for c in connections])
+    mesh[names.CONNECTIONS_PROPERTY] = json.dumps([c.as_dict() for c in connections])
 
 
 def preview(collection, sheet, before=False, depsgraph=None):
@@ -233,9 +235,9 @@ def preview(collection, sheet, before=False, depsgraph=None):
     import bpy
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     # before anchoring, free vertices may lie unjoined on a feature's border
-    before = sculpture.gather(collection, depsgraph, sheet=before, gaps=True).mesh
+    before = build.gather(collection, depsgraph, sheet=before, gaps=True).mesh
     try:
-        after = sculpture.gather(collection, depsgraph, sheet=sheet).mesh
+        after = build.gather(collection, depsgraph, sheet=sheet).mesh
     except AnchorError as err:
         return Change(shape(before), None, str(err))
     return compare(before, after)

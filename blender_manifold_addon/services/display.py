@@ -16,30 +16,10 @@ import numpy as np
 
 from ..model import features
 from ..core import labels, seam
+from ..names import (BORDER_ATTRIBUTE, COLOR_ATTRIBUTE, KIND_ATTRIBUTE, LABELS_PROPERTY,
+                     SEAM_ATTRIBUTE, SEAM_HERE_ATTRIBUTE, SHEET_ATTRIBUTE)
 
-#: integer attributes of the result mesh, for display and scripts: per face
-#: the sheet of the wall (1 or 2; 0 on rims) and the feature kind (``KIND_CODES``),
-#: per point its border loop (k on the k-th, 0 off the border), per edge 1 on
-#: the orientation seam
-SHEET_ATTRIBUTE = "manifold_sheet"
-BORDER_ATTRIBUTE = "manifold_border"
-KIND_ATTRIBUTE = "manifold_kind"
-SEAM_ATTRIBUTE = "manifold_seam"
-#: the colour attribute a display mode paints
-COLOR_ATTRIBUTE = "manifold_display"
-#: custom property of the result mesh: what its labels were made from (``label``)
-LABELS_PROPERTY = "bma_labels_of"
-#: face attribute of the connector: 1 on the faces the seam should pass (Move Seam Here)
-SEAM_HERE_ATTRIBUTE = "manifold_seam_here"
 
-MODES = [("PLAIN", "Plain", "The result in its material colours"),
-         ("SHEETS", "Sheets and seam",
-          "The two sheets of the wall in two colours; on a single-sided surface they swap "
-          "across the seam, drawn dark"),
-         ("RIMS", "Rims", "Each border loop (rim) in its own colour, as listed below"),
-         ("KINDS", "Feature kinds",
-          "Rims red, funnels blue, tunnels green, connecting mesh yellow, as the paper "
-          "draws them")]
 
 #: ``KIND_ATTRIBUTE`` codes
 RIM, FUNNEL, TUNNEL, CONNECTING = 1, 2, 3, 4

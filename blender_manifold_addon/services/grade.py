@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from ..assembly.symmetry import group, rotation
 from ..model import sculpture
 from .jitter import JitterError, Saved, rejection, topology_of, unfold
+from . import build
 
 #: the scale per step: from a tenth to ten times (a copy of a C_12 at 0.1¹¹ is a speck)
 MIN_SCALE, MAX_SCALE = 0.1, 10.0
@@ -33,7 +34,7 @@ class GradeError(Exception):
 
 @dataclass
 class Graded:
-    outcome: sculpture.Outcome
+    outcome: build.Outcome
     scale: float
     turn: float
     #: names of the features made from symmetry copies
@@ -63,9 +64,9 @@ def step(k, scale, turn):
     return scale ** k * rotation((0.0, 0.0, 1.0), math.radians(k * turn))
 
 
-def apply(collection, scale, turn=0.0, build=None):
-    """Grade the copies of the sculpture's symmetry; ``build()`` (default
-    ``sculpture.build``) builds it and returns the ``Outcome``. Returns
+def apply(collection, scale, turn=0.0, rebuild=None):
+    """Grade the copies of the sculpture's symmetry; ``rebuild()`` (default
+    ``build.build``) builds it and returns the ``Outcome``. Returns
     ``Graded``; raises ``GradeError`` with the sculpture as it was."""
     problem = check(scale, turn)
     if problem:
@@ -76,7 +77,7 @@ def apply(collection, scale, turn=0.0, build=None):
     if sculpture.connector_in_edit_mode(collection):
         raise GradeError(f"{s.connector.name} is in Edit Mode: leave it (Tab) to grade "
                          f"{collection.name}")
-    build = build or (lambda: sculpture.build(collection))
+    rebuild = rebuild or (lambda: build.build(collection))
     try:
         before = topology_of(collection)
     except JitterError as err:
@@ -86,9 +87,9 @@ def apply(collection, scale, turn=0.0, build=None):
     try:
         unfold(collection, made, lambda k: step(k, scale, turn))
         try:
-            outcome = build()
+            outcome = rebuild()
             reason = rejection(outcome.report, before)
-        except sculpture.BuildError as err:
+        except build.BuildError as err:
             reason = f"the build failed: {err}"
     except JitterError as err:
         saved.restore(made)

@@ -43,6 +43,7 @@ from ..core.mesh import PolyMesh
 from ..core.topology import classify
 from ..core.validate import validate
 from ..core.weld import merge_targets
+from . import build
 
 #: perturbations drawn before giving up
 ATTEMPTS = 8
@@ -61,7 +62,7 @@ class JitterError(Exception):
 
 @dataclass
 class Jittered:
-    outcome: sculpture.Outcome
+    outcome: build.Outcome
     seed: int
     amount: float
     #: 1-based number of the perturbation kept
@@ -93,7 +94,7 @@ def check_amount(amount):
 def topology_of(collection):
     """Borders, sides and Euler characteristic of the assembled control mesh."""
     try:
-        mesh = sculpture.gather(collection, bpy.context.evaluated_depsgraph_get()).mesh
+        mesh = build.gather(collection, bpy.context.evaluated_depsgraph_get()).mesh
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the build says it again
             he, _ = validate(mesh)
@@ -182,7 +183,7 @@ def unfold(collection, made, shape=None):
     if len(elements) == 1:
         return
     try:
-        assembly = sculpture.gather(collection, bpy.context.evaluated_depsgraph_get())
+        assembly = build.gather(collection, bpy.context.evaluated_depsgraph_get())
     except AnchorError as err:
         raise JitterError(f"{collection.name} does not assemble ({err})") from None
     objects = sculpture.feature_objects(collection)  # gather's order
@@ -308,13 +309,12 @@ def perturb(collection, pose, seed, attempt, amount):
 
 def rejection(report, before):
     """Why a built perturbation is not kept, or None."""
-    after = {k: report[k] for k in TOPOLOGY}
+    after = {k: getattr(report, k) for k in TOPOLOGY}
     if after != before:
         return "the topology changed (" + ", ".join(
             f"{k} {before[k]} → {after[k]}" for k in TOPOLOGY if before[k] != after[k]) + ")"
-    solid = report.get("solid", {})
-    if not solid.get("valid"):
-        return "print checks failed: " + "; ".join(solid.get("problems", []))
+    if not report.printable:
+        return "print checks failed: " + "; ".join(report.solid.problems if report.solid else ())
     return None
 
 
@@ -380,10 +380,10 @@ class Saved:
                 bpy.data.meshes.remove(data)
 
 
-def apply(collection, seed, amount=DEFAULT_AMOUNT, build=None):
+def apply(collection, seed, amount=DEFAULT_AMOUNT, rebuild=None):
     """Unfold the sculpture's symmetry, then perturb it by ``seed`` until a
-    perturbation builds valid with the topology it had; ``build()`` (default
-    ``sculpture.build``) builds it and returns the ``Outcome``. Returns
+    perturbation builds valid with the topology it had; ``rebuild()`` (default
+    ``build.build``) builds it and returns the ``Outcome``. Returns
     ``Jittered``; raises ``JitterError`` with the sculpture as it was."""
     problem = check_amount(amount)
     if problem:
@@ -393,7 +393,7 @@ def apply(collection, seed, amount=DEFAULT_AMOUNT, build=None):
     if sculpture.connector_in_edit_mode(collection):
         raise JitterError(f"{sculpture.settings(collection).connector.name} is in Edit Mode: "
                           f"leave it (Tab) to jitter {collection.name}")
-    build = build or (lambda: sculpture.build(collection))
+    rebuild = rebuild or (lambda: build.build(collection))
     before = topology_of(collection)
     saved = Saved(collection)
     made, rejected = [], []
@@ -405,9 +405,9 @@ def apply(collection, seed, amount=DEFAULT_AMOUNT, build=None):
                 pose.restore(collection)
             perturb(collection, pose, seed, attempt, amount)
             try:
-                outcome = build()
+                outcome = rebuild()
                 reason = rejection(outcome.report, before)
-            except sculpture.BuildError as err:
+            except build.BuildError as err:
                 reason = f"the build failed: {err}"
             if reason is None:
                 saved.drop()

@@ -38,7 +38,7 @@ one (``wait_for_checks``).
 
 import concurrent.futures
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
@@ -46,7 +46,9 @@ from bpy.app.handlers import persistent
 
 from ..model import sculpture
 from ..core import referee
+from ..model.settings import NAMES as BUILD_SETTINGS
 from ..core.checks import Verdict
+from . import build
 
 #: seconds after the last change before the rebuild starts
 DEBOUNCE = 0.15
@@ -55,28 +57,44 @@ DEBOUNCE = 0.15
 POLL = 0.05
 
 #: every settings property whose change may call for a rebuild
-WATCHED = (*sculpture.BUILD_SETTINGS, "live", "live_levels", "connector")
+WATCHED = (*BUILD_SETTINGS, "live", "live_levels", "connector")
 _OWNER = object()  # of the message bus subscriptions, to drop them all at once
-
-# keyed by Collection.session_uid, which survives renames within a session
-_pending = set()
-_built = {}
-_changed = set()  # changed since their last build
-_last_change = 0.0
-_building = False
-
 
 @dataclass(eq=False)
 class Check:
     """The slow checks of one live build, running or queued."""
     future: concurrent.futures.Future
-    outcome: sculpture.Outcome
+    outcome: build.Outcome
 
 
-#: per sculpture, the check that counts: that of its latest build. Each build
-#: replaces it (a new generation), and a verdict is written only by the check
-#: still held here, so a stale one finishing late is never written.
-_checks = {}
+@dataclass
+class State:
+    """Everything live rebuild remembers, per sculpture by ``Collection.session_uid``
+    (which survives renames within a session)."""
+    #: waiting for a rebuild
+    pending: set = field(default_factory=set)
+    #: what each one's last build saw (``inputs``)
+    built: dict = field(default_factory=dict)
+    #: changed since their last build
+    changed: set = field(default_factory=set)
+    #: the check that counts: that of its latest build. Each build replaces it (a new
+    #: generation), and a verdict is written only by the check still held here, so a
+    #: stale one finishing late is never written.
+    checks: dict = field(default_factory=dict)
+    last_change: float = 0.0
+    #: a rebuild is writing: its own updates are not changes
+    building: bool = False
+
+    def reset(self):
+        """Forget everything (a file loaded, the add-on unregistered); a running check
+        finishes unread."""
+        for check in self.checks.values():
+            check.future.cancel()
+        self.__init__()
+
+
+state = State()
+#: the thread the slow checks run on, made on first use
 _worker = None
 #: for tests: called on the worker before each check runs, to hold it back
 before_check = None
@@ -92,30 +110,30 @@ def inputs(collection):
     """What a build reads of a sculpture besides its features' geometry and
     placement, as one comparable value."""
     s = sculpture.settings(collection)
-    return (tuple(getattr(s, name) for name in (*sculpture.BUILD_SETTINGS, "live_levels")),
+    return (tuple(getattr(s, name) for name in (*BUILD_SETTINGS, "live_levels")),
             tuple(sorted(o.name for o in sculpture.feature_objects(collection))),
-            sculpture.connector_digest(sculpture.connector_of(collection)))
+            build.connector_digest(sculpture.connector_of(collection)))
 
 
 def remember(collection):
     """Note what a build just saw, so its own writes are not taken for changes
     and changes it already took in are not built again. Every successful build
-    calls it (``sculpture.on_built``), a failed live one too."""
-    _built[collection.session_uid] = inputs(collection)
-    _pending.discard(collection.session_uid)
-    _changed.discard(collection.session_uid)
+    calls it (``build.on_built``), a failed live one too."""
+    state.built[collection.session_uid] = inputs(collection)
+    state.pending.discard(collection.session_uid)
+    state.changed.discard(collection.session_uid)
 
 
 def changed_since_build(collection):
     """Whether the sculpture changed (in this session) since its last build."""
-    return collection.session_uid in _changed
+    return collection.session_uid in state.changed
 
 
 def out_of_date(collection):
     """Whether the sculpture is not what its result was built from (in Edit Mode
     the connector's mesh data lags its edit: taken as changed)."""
     return sculpture.connector_in_edit_mode(collection) \
-        or sculpture.fingerprint(collection) != sculpture.settings(collection).built_from
+        or build.fingerprint(collection) != sculpture.settings(collection).built_from
 
 
 def dirty_sculptures(objects, collections=()):
@@ -135,50 +153,49 @@ def dirty_sculptures(objects, collections=()):
             continue
         s = sculpture.settings(coll)
         feature_names = {o.name for o in sculpture.feature_objects(coll)}
-        if not feature_names:
+        if not sculpture.has_parts(coll):
             # nothing to build: a fresh sculpture must not show an error, and a built
-            # one whose features are all gone keeps its result, out of date
+            # one whose parts are all gone keeps its result, out of date
             if s.built_from and out_of_date(coll):
-                _changed.add(coll.session_uid)
-                _built.pop(coll.session_uid, None)
+                state.changed.add(coll.session_uid)
+                state.built.pop(coll.session_uid, None)
             continue
         touched = coll.name in collections or (s.connector is not None
                                                and s.connector.name in objects)
         if sculpture.connector_in_edit_mode(coll):
             if touched or feature_names & objects:
-                _built.pop(coll.session_uid, None)  # leaving Edit Mode rebuilds it
-                _changed.add(coll.session_uid)
+                state.built.pop(coll.session_uid, None)  # leaving Edit Mode rebuilds it
+                state.changed.add(coll.session_uid)
             continue
         changed = bool(feature_names & objects) or (
-            touched and inputs(coll) != _built.get(coll.session_uid))
+            touched and inputs(coll) != state.built.get(coll.session_uid))
         if not changed:
             continue
-        _changed.add(coll.session_uid)
+        state.changed.add(coll.session_uid)
         if live_everywhere and s.live:
             out.append(coll)
         else:
-            _built.pop(coll.session_uid, None)
+            state.built.pop(coll.session_uid, None)
     return out
 
 
 def schedule(collections):
     """Rebuild these sculptures once no change has come for ``DEBOUNCE`` seconds."""
-    global _last_change
     if not collections:
         return
-    _pending.update(c.session_uid for c in collections)
-    _last_change = time.monotonic()
+    state.pending.update(c.session_uid for c in collections)
+    state.last_change = time.monotonic()
     if not bpy.app.background and not bpy.app.timers.is_registered(_tick):
         bpy.app.timers.register(_tick, first_interval=DEBOUNCE)
 
 
 def pending():
     """The sculptures waiting for a rebuild."""
-    return [c for c in bpy.data.collections if c.session_uid in _pending]
+    return [c for c in bpy.data.collections if c.session_uid in state.pending]
 
 
 def _tick():
-    wait = _last_change + DEBOUNCE - time.monotonic()
+    wait = state.last_change + DEBOUNCE - time.monotonic()
     if wait > 1e-3:
         return wait  # a change came since this timer was set: wait for quiet
     rebuild_pending()
@@ -188,20 +205,19 @@ def _tick():
 def rebuild_pending():
     """Rebuild every live sculpture waiting for it; returns those built. A failed
     build leaves its message in the sculpture's ``last_error``, never raises."""
-    global _building
     # changes not yet evaluated become pending now; none can come during the builds
     bpy.context.evaluated_depsgraph_get()
     todo = [c for c in pending() if sculpture.is_sculpture(c) and sculpture.settings(c).live]
-    _pending.clear()
+    state.pending.clear()
     for coll in [c for c in todo if sculpture.connector_in_edit_mode(c)]:
         todo.remove(coll)  # changed before Edit Mode began: built when it ends
-        _built.pop(coll.session_uid, None)
-    _building = True
+        state.built.pop(coll.session_uid, None)
+    state.building = True
     try:
         for coll in todo:
             _build(coll)
     finally:
-        _building = False
+        state.building = False
     _redraw()
     return todo
 
@@ -216,12 +232,12 @@ def _redraw():
 def _build(collection):
     prefs = sculpture.preferences()
     try:
-        outcome = sculpture.build(collection, max_faces=prefs.live_face_limit if prefs else None,
+        outcome = build.build(collection, max_faces=prefs.live_face_limit if prefs else None,
                                   levels=sculpture.settings(collection).live_levels,
                                   defer_checks=True)
         if outcome.deferred is not None:
             _start_checks(collection, outcome)
-    except sculpture.BuildError:
+    except build.BuildError:
         remember(collection)  # build() has put the message in last_error, kept the result
     except Exception as err:  # a timer must not raise into Blender's event loop
         sculpture.settings(collection).last_error = f"{type(err).__name__}: {err}"
@@ -243,7 +259,7 @@ def _run_checks(slow):
 
 
 def _start_checks(collection, outcome):
-    _checks[collection.session_uid] = Check(
+    state.checks[collection.session_uid] = Check(
         _worker_pool().submit(_run_checks, outcome.deferred.pending), outcome)
     if not bpy.app.background and not bpy.app.timers.is_registered(poll_checks):
         bpy.app.timers.register(poll_checks, first_interval=POLL)
@@ -251,14 +267,14 @@ def _start_checks(collection, outcome):
 
 def drop_checks(collection):
     """Forget the sculpture's pending check (a newer build replaced its result)."""
-    check = _checks.pop(collection.session_uid, None)
+    check = state.checks.pop(collection.session_uid, None)
     if check is not None:
         check.future.cancel()  # if it has not started; a running one is ignored
 
 
 def checking(collection):
     """Whether the sculpture's result still waits for its slow checks."""
-    return collection.session_uid in _checks
+    return collection.session_uid in state.checks
 
 
 def _verdict(future):
@@ -270,37 +286,31 @@ def _verdict(future):
 
 
 def _write_verdict(uid, check):
-    if _checks.get(uid) is not check:
+    if state.checks.get(uid) is not check:
         return  # a newer build's check counts now
-    del _checks[uid]
+    del state.checks[uid]
     coll = next((c for c in bpy.data.collections if c.session_uid == uid), None)
     if coll is not None and sculpture.is_sculpture(coll):
-        sculpture.finish_checks(coll, check.outcome, _verdict(check.future))
+        build.finish_checks(coll, check.outcome, _verdict(check.future))
 
 
 def poll_checks():
     """Write the verdict of every finished check; the timer's callback (while
     checks run, it comes back every ``POLL`` seconds)."""
-    done = [(uid, c) for uid, c in _checks.items() if c.future.done()]
+    done = [(uid, c) for uid, c in state.checks.items() if c.future.done()]
     for uid, check in done:
         _write_verdict(uid, check)
     if done:
         _redraw()
-    return POLL if _checks else None
+    return POLL if state.checks else None
 
 
 def wait_for_checks(collection):
     """Wait for the sculpture's pending check and write its verdict."""
-    check = _checks.get(collection.session_uid)
+    check = state.checks.get(collection.session_uid)
     if check is not None:
         concurrent.futures.wait([check.future])
         _write_verdict(collection.session_uid, check)
-
-
-def _forget_checks():
-    for check in _checks.values():
-        check.future.cancel()
-    _checks.clear()
 
 
 def on_settings_change():
@@ -319,7 +329,7 @@ def subscribe(*_):
 
 @persistent
 def on_depsgraph_update(scene, depsgraph):
-    if _building:
+    if state.building:
         return
     objects, collections = set(), set()
     for update in depsgraph.updates:
@@ -334,16 +344,16 @@ def on_depsgraph_update(scene, depsgraph):
 
 @persistent
 def on_load(*_):
-    """Drop the build plans of the file before. A loaded sculpture changed since
-    its last build when what it is now is not what its result was built from (the
-    notes of the session it was saved in are gone); an unbuilt one has nothing to
-    be out of date."""
-    sculpture.forget_plans()
-    _forget_checks()  # of the file before; a running one finishes unread
+    """Forget the file before (its notes and checks, its build plans). A loaded
+    sculpture changed since its last build when what it is now is not what its result
+    was built from (the notes of the session it was saved in are gone); an unbuilt one
+    has nothing to be out of date."""
+    build.forget_plans()
+    state.reset()
     for coll in bpy.data.collections:
         if sculpture.is_sculpture(coll) and sculpture.settings(coll).last_report \
                 and out_of_date(coll):
-            _changed.add(coll.session_uid)
+            state.changed.add(coll.session_uid)
 
 
 HANDLERS = ((bpy.app.handlers.depsgraph_update_post, on_depsgraph_update),
@@ -354,15 +364,15 @@ HANDLERS = ((bpy.app.handlers.depsgraph_update_post, on_depsgraph_update),
 def register():
     for handlers, fn in HANDLERS:
         handlers.append(fn)
-    sculpture.on_built.append(remember)
-    sculpture.on_built.append(drop_checks)
+    build.on_built.append(remember)
+    build.on_built.append(drop_checks)
     subscribe()
 
 
 def unregister():
     global _worker
-    sculpture.on_built.remove(remember)
-    sculpture.on_built.remove(drop_checks)
+    build.on_built.remove(remember)
+    build.on_built.remove(drop_checks)
     bpy.msgbus.clear_by_owner(_OWNER)
     for handlers, fn in HANDLERS:
         if fn in handlers:
@@ -370,13 +380,11 @@ def unregister():
     for timer in (_tick, poll_checks):
         if bpy.app.timers.is_registered(timer):
             bpy.app.timers.unregister(timer)
-    _forget_checks()
+    state.reset()
     if _worker is not None:
         # a running check reads arrays and waits on the helper: let it end
         # before the module goes, then end the helper
         _worker.shutdown(wait=True, cancel_futures=True)
         _worker = None
     referee.close()
-    _pending.clear()
-    _built.clear()
-    _changed.clear()
+    build.forget_plans()

@@ -18,7 +18,7 @@ from ..assembly.symmetry import group
 from ..core.mesh import PolyMesh
 from ..generators import KINDS
 from ..model import features, rim_curve, sculpture
-from . import connect
+from . import build, connect
 
 MoveError = plans.MoveError
 
@@ -45,7 +45,7 @@ def scene_of(collection, depsgraph=None) -> Scene:
                         f"leave it (Tab) first")
     depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
     s = sculpture.settings(collection)
-    parts, conn, anchors = sculpture.parts_of(collection, depsgraph)
+    parts, conn, anchors = build.parts_of(collection, depsgraph)
     feats = [Feature(part.uid, obj.name, features.kind_of(obj).name, features.get_params(obj),
                      np.array(obj.matrix_world, dtype=np.float64), part) for obj, part in parts]
     connector = sculpture.connector_of(collection)

@@ -19,11 +19,9 @@ from ..bl.mesh import to_polymesh
 from ..core.findings import ERROR
 from ..core.printing import check_print
 from ..model.print_settings import fit, printer_of
+from . import build
+from ..names import OVERHANG_ATTRIBUTE, OVERHANG_COLOR
 
-#: per face of the result: 1 where it overhangs (as of the last print check)
-OVERHANG_ATTRIBUTE = "manifold_overhang"
-#: the same as a colour per face corner, for Viewport Shading → Color → Attribute
-OVERHANG_COLOR = "manifold_overhang_color"
 COLORS = {False: (0.8, 0.8, 0.8, 1.0), True: (0.9, 0.15, 0.1, 1.0)}
 
 
@@ -38,15 +36,15 @@ def checked_key(collection) -> str:
 def _result(collection):
     obj = sculpture.result_of(collection)
     if obj is None or obj.type != "MESH" or not len(obj.data.polygons):
-        raise sculpture.ExportError(f"{collection.name} has no printable result yet: build it "
+        raise build.ExportError(f"{collection.name} has no printable result yet: build it "
                                     f"first")
     return obj
 
 
 def _thinnest_wall(collection):
     """The build's thinnest wall, in model units, if it measured one."""
-    report = json.loads(sculpture.settings(collection).last_report or "{}")
-    return report.get("solid", {}).get("min_wall", {}).get("value")
+    report = sculpture.report_of(collection)
+    return report.solid.min_wall if report is not None and report.solid else None
 
 
 def run(collection) -> dict:
@@ -95,9 +93,11 @@ def report_of(collection) -> dict | None:
 
 
 def stale(collection) -> bool:
-    """Whether the last print check is of another build or other settings."""
+    """Whether the last print check is of another build or other settings, or of a result
+    the artist has since deleted."""
     p = sculpture.settings(collection).printing
-    return bool(p.report) and p.checked_from != checked_key(collection)
+    return bool(p.report) and (p.checked_from != checked_key(collection)
+                               or sculpture.result_of(collection) is None)
 
 
 def current_report(collection) -> dict:

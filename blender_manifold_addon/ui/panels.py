@@ -6,8 +6,6 @@ them (``topology_rows``, ``solid_rows``, ``check_rows``; a feature's inputs come
 which tests call directly, since a real UILayout exists only in a window.
 """
 
-import functools
-import json
 import textwrap
 
 import bpy
@@ -22,20 +20,10 @@ from ..operators import printable
 from ..operators.export import OPERATORS as EXPORT_OPERATORS
 from ..operators.sculpt import active_sculpture
 from ..operators.surgery import draw_entries as surgery_entries
+from .. import names
 
 SIDES = {1: "One-sided", 2: "Two-sided"}
 WRAP = 40  # characters per line of long messages; a sidebar label does not wrap
-
-
-@functools.lru_cache(maxsize=8)
-def parse_report(text):
-    """The build report as a dict, parsed once per report string (panels redraw
-    often); the dict is shared, so callers must not change it."""
-    return json.loads(text) if text else None
-
-
-def report_of(collection):
-    return parse_report(sculpture.settings(collection).last_report)
 
 
 def _count(n):
@@ -44,32 +32,31 @@ def _count(n):
 
 def topology_rows(report):
     """(label, value) rows of the control mesh's topology."""
-    return [("Borders", _count(report["borders"])),
-            ("Sided", SIDES[report["sides"]]),
-            ("Euler Characteristic χ", str(report["euler"])),
-            ("Genus", str(report["genus"])),
-            ("Components", _count(report["components"])),
-            ("Faces", _count(report["faces"]))]
+    return [("Borders", _count(report.borders)),
+            ("Sided", SIDES[report.sides]),
+            ("Euler Characteristic χ", str(report.euler)),
+            ("Genus", str(report.genus)),
+            ("Components", _count(report.components)),
+            ("Faces", _count(report.faces))]
 
 
 def solid_rows(report):
     """(label, value) rows of the solid's topology; none before a solid exists."""
-    solid = report.get("solid")
+    solid = report.solid
     if solid is None:
         return []
-    shells = sum(len(shell["volumes"]) for shell in solid.get("shells", []))
-    genus = str(solid["genus"])
-    if solid.get("expected_genus") not in (None, solid["genus"]):
-        genus += f" (expected {solid['expected_genus']})"
-    return [("Faces", _count(solid["faces"])), ("Vertices", _count(solid["vertices"])),
-            ("Shells", _count(shells)), ("Genus", genus)]
+    genus = str(solid.genus)
+    if solid.expected_genus not in (None, solid.genus):
+        genus += f" (expected {solid.expected_genus})"
+    return [("Faces", _count(solid.faces)), ("Vertices", _count(solid.vertices)),
+            ("Shells", _count(solid.shells)), ("Genus", genus)]
 
 
 def rim_rows(report, scene):
     """(number, length, icon) of each border loop (rim), its length in the
     scene's units."""
     return [(k, units.length(scene, length), display.rim_icon(k))
-            for k, length in enumerate(report.get("border_lengths", []), start=1)]
+            for k, length in enumerate(report.border_lengths, start=1)]
 
 
 def _found(count, things):
@@ -83,27 +70,27 @@ def check_rows(report, mm_per_unit, current=True):
     """(label, value, icon) rows of the print checks, lengths in millimetres;
     a report that is not ``current`` (of an older build) says nothing of what
     is printable now."""
-    solid = report.get("solid")
-    if solid is None or "valid" not in solid:
+    solid = report.solid
+    if solid is None or not solid.checked:
         return []
-    wall = solid["min_wall"]
-    pending = solid.get("pending", False)
+    pending = solid.pending
     if not current:
         printable = ("Printable", "Not checked", "QUESTION")
     elif pending:
         printable = ("Printable", "Checking…", "TIME")
     else:
-        printable = ("Printable", "Yes", "CHECKMARK") if solid["valid"] else \
+        printable = ("Printable", "Yes", "CHECKMARK") if solid.valid else \
             ("Printable", "No", "ERROR")
     return [
         printable,
-        ("Size", units.print_size(solid["bbox"], mm_per_unit), "NONE"),
-        ("Volume", units.print_volume(solid["volume"], mm_per_unit), "NONE"),
+        ("Size", units.print_size(solid.bbox, mm_per_unit), "NONE"),
+        ("Volume", units.print_volume(solid.volume, mm_per_unit), "NONE"),
         ("Minimum Wall",
-         f"{wall['value'] * mm_per_unit:.2f} of {wall['target'] * mm_per_unit:.2f} mm", "NONE"),
-        ("Folds", *_found(solid["folds"]["count"], "faces")),
+         f"{solid.min_wall * mm_per_unit:.2f} of {solid.min_wall_target * mm_per_unit:.2f} mm",
+         "NONE"),
+        ("Folds", *_found(solid.folds, "faces")),
         ("Self-Intersections", *(("Checking…", "TIME") if pending else
-                                 _found(solid["self_intersections"]["count"], "pairs"))),
+                                 _found(solid.self_intersections, "pairs"))),
     ]
 
 
@@ -118,7 +105,7 @@ def _mm(value, unit="mm"):
 def modelled_size(report, mm_per_unit, fit_mm=None):
     """The print size as modelled, before a print check poses the piece: the
     solid's box at the sculpture's scale, or fitted to ``fit_mm``."""
-    low, high = report["solid"]["bbox"]
+    low, high = report.solid.bbox
     size = [mm_per_unit * (b - a) for a, b in zip(low, high)]
     k = fit_mm / max(size) if fit_mm and max(size) > 0 else 1.0
     return print_checks.size_text({"size_mm": [k * v for v in size]})
@@ -265,7 +252,7 @@ class VIEW3D_PT_manifold_sculpture(SidebarPanel, bpy.types.Panel):
             _message(box, s.last_error, "ERROR")
         elif s.last_report:
             layout.label(text=f"Last build: {s.last_build_ms:,.0f} ms", icon="TIME")
-            for warning in report_of(coll).get("warnings", []):
+            for warning in sculpture.report_of(coll).warnings:
                 _message(layout.box(), warning, "ERROR")
 
 
@@ -276,7 +263,7 @@ class VIEW3D_PT_manifold_connect(SculpturePanel, bpy.types.Panel):
         layout = self.layout
         col = layout.column(align=True)
         edit = context.edit_object
-        if edit is not None and edit.get(sculpture.CONNECTOR_PROPERTY):
+        if edit is not None and sculpture.is_connector(edit):
             col.operator("object.manifold_anchor_selected", icon="PINNED")
             col.operator("object.manifold_make_facet", icon="FACESEL")
             surgery_entries(layout)
@@ -309,11 +296,16 @@ def build_state(collection):
     s = sculpture.settings(collection)
     if s.last_error:
         return "From an earlier build: the last one failed", "ERROR"
+    if sculpture.result_of(collection) is None:
+        return "The result object was deleted: build to make it again", "ERROR"
+    missing = sculpture.missing_connector(collection)
+    if missing:
+        return f"{missing} was deleted: build to make it again", "ERROR"
     if live.changed_since_build(collection):
         return "Changed since this build: build to check it", "QUESTION"
-    report = report_of(collection)
-    if report is not None and report.get("draft"):
-        return (f"A live draft at level {report['levels']} of {s.levels}: build for the full "
+    report = sculpture.report_of(collection)
+    if report is not None and report.draft:
+        return (f"A live draft at level {report.levels} of {s.levels}: build for the full "
                 f"levels", "INFO")
     return None
 
@@ -324,7 +316,7 @@ class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         coll = active_sculpture(context)
-        report = report_of(coll)
+        report = sculpture.report_of(coll)
         if report is None:
             layout.label(text="Not built yet", icon="INFO")
             return
@@ -340,7 +332,7 @@ class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
         s = sculpture.settings(coll)
         layout.label(text="Display", icon="COLOR")
         grid = layout.grid_flow(columns=2, even_columns=True, align=True)
-        for mode, label, _ in display.MODES:
+        for mode, label, _ in names.DISPLAY_MODES:
             grid.operator("object.manifold_display", text=label,
                           depress=s.display == mode).mode = mode
         rims = rim_rows(report, context.scene)
@@ -353,9 +345,9 @@ class VIEW3D_PT_manifold_topology(SculpturePanel, bpy.types.Panel):
                 row.label(text=length)
                 row.operator("object.manifold_select_rim", text="Select",
                              icon="RESTRICT_SELECT_OFF").index = k
-        if report["sides"] == 1:
+        if report.sides == 1:
             edit = context.edit_object
-            if edit is not None and edit.get(sculpture.CONNECTOR_PROPERTY):
+            if edit is not None and sculpture.is_connector(edit):
                 layout.operator("object.manifold_move_seam", icon="MOD_EDGESPLIT")
             else:
                 _message(layout, "Single-sided: edit the connector and select faces to move "
@@ -369,7 +361,7 @@ class VIEW3D_PT_manifold_checks(SculpturePanel, bpy.types.Panel):
         layout = self.layout
         coll = active_sculpture(context)
         s = sculpture.settings(coll)
-        report = report_of(coll)
+        report = sculpture.report_of(coll)
         if s.last_error:
             box = layout.box()
             box.alert = True
@@ -381,7 +373,7 @@ class VIEW3D_PT_manifold_checks(SculpturePanel, bpy.types.Panel):
             if state is not None:
                 layout.label(text=state[0], icon=state[1])
             _rows(layout, check_rows(report, s.mm_per_unit, current=state is None))
-            for problem in report.get("solid", {}).get("problems", []):
+            for problem in report.solid.problems if report.solid else ():
                 box = layout.box()
                 box.alert = True
                 _message(box, problem, "ERROR")
@@ -408,7 +400,7 @@ def _draw_print(layout, coll, s, report):
         print_settings.draw_printer(col, p)
     printed = print_checks.report_of(coll)
     current = printed is not None and not print_checks.stale(coll)
-    if not current and report is not None and "solid" in report:
+    if not current and report is not None and report.solid is not None:
         _rows(layout, [("Print size", modelled_size(report, s.mm_per_unit, print_settings.fit(p)),
                         "NONE")])
     row = layout.row()
@@ -436,14 +428,14 @@ class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
         layout = self.layout
         coll = active_sculpture(context)
         s = sculpture.settings(coll)
-        report = report_of(coll)
+        report = sculpture.report_of(coll)
         if s.result is None or report is None:
             layout.label(text="Build the sculpture to export it", icon="INFO")
         elif build_state(coll) is not None:
             layout.label(text="Out of date: build before exporting", icon="ERROR")
-        elif report.get("solid", {}).get("pending"):
+        elif report.solid is not None and report.solid.pending:
             layout.label(text="Print checks running: export waits for them", icon="TIME")
-        elif not report.get("solid", {}).get("valid"):
+        elif not report.printable:
             layout.label(text="Print checks failed: export refuses it", icon="ERROR")
         row = layout.row(align=True)
         for op in EXPORT_OPERATORS:

@@ -1,6 +1,7 @@
 """What of the add-on Blender currently holds: shared by conftest.py and install_probe.py,
 which runs in a subprocess of its own."""
 
+import importlib
 import sys
 
 import bpy
@@ -8,6 +9,11 @@ import bpy
 REPOSITORY = "user_default"
 PACKAGE = "blender_manifold_addon"
 MODULE = f"bl_ext.{REPOSITORY}.{PACKAGE}"
+
+
+def building():
+    """The enabled add-on's build (``services.build``)."""
+    return importlib.import_module(f"{MODULE}.services.build")
 
 
 def loaded_modules():

@@ -16,6 +16,7 @@ import pytest
 from conftest import disable_addon
 from test_sculpture import load, tube
 from test_ui_live_export import draw, texts
+from addon_state import building
 
 
 @pytest.fixture
@@ -78,9 +79,8 @@ def gates(live):
 
 
 def live_tube(mods):
-    sculpture = mods[0]
     coll, low, high = tube(mods)
-    sculpture.build(coll)
+    building().build(coll)
     bpy.context.view_layer.objects.active = low
     return coll, low
 
@@ -106,7 +106,7 @@ def solid_report(sculpture, coll):
 def fresh(sculpture, coll, levels=None):
     """A synchronous build of the sculpture as it is now, from nothing."""
     s = sculpture.settings(coll)
-    assembly = sculpture.gather(coll, bpy.context.evaluated_depsgraph_get())
+    assembly = building().gather(coll, bpy.context.evaluated_depsgraph_get())
     return load("core.pipeline").build(
         assembly.mesh, s.levels if levels is None else levels, s.thickness_mm / s.mm_per_unit,
         even=s.even, keep_corners=s.keep_corners)
@@ -218,7 +218,7 @@ def test_unregister_with_a_pending_check_waits_for_the_worker(live, gates, mods)
         disable_addon()  # the harness fails the test on any traceback, from any thread
     finally:
         opener.join()
-    assert live._worker is None and live._checks == {}
+    assert live._worker is None and live.state.checks == {}
 
 
 def test_live_checks_have_manifold3d_run_in_the_helper_which_unregister_ends(live, mods):

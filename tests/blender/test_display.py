@@ -13,8 +13,9 @@ import bpy
 import numpy as np
 import pytest
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 from test_ui_live_export import draw, texts
+from blender_manifold_addon.names import DISPLAY_MODES
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
@@ -89,7 +90,7 @@ def connector_sculpture(mods, surface, levels=2):
     conn.data.from_pydata(mesh.vertices.tolist(), [], [list(f) for f in mesh.faces()])
     conn.data.update()
     sculpture.settings(coll).levels = levels
-    report = sculpture.build(coll).report
+    report = building().build(coll).report.data
     bpy.context.view_layer.objects.active = sculpture.settings(coll).result
     return coll, report
 
@@ -120,7 +121,7 @@ def test_every_example_result_carries_its_labels(mods, name):
     sculpture = mods["sculpture"]
     coll = examples.module(name).build()
     sculpture.settings(coll).levels = 1
-    check_labels(mods, coll, sculpture.build(coll).report)
+    check_labels(mods, coll, building().build(coll).report.data)
 
 
 @pytest.mark.parametrize("surface, sides", [(surfaces.torus(12, 6), 2),
@@ -168,24 +169,24 @@ def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
     assert bpy.ops.object.manifold_add_example(example="dyck_ring_5") == {"FINISHED"}
     [coll] = [c for c in bpy.data.collections if sculpture.is_sculpture(c)]
     s = sculpture.settings(coll)
-    report = ui.report_of(coll)
+    report = sculpture.report_of(coll)
     rows = ui.rim_rows(report, bpy.context.scene)
-    assert [k for k, _, _ in rows] == list(range(1, report["borders"] + 1))
-    assert report["borders"] > 1
+    assert [k for k, _, _ in rows] == list(range(1, report.borders + 1))
+    assert report.borders > 1
     mesh = s.result.data
-    assert np.allclose(report["border_lengths"], rim_lengths(mesh), rtol=1e-4)
+    assert np.allclose(report.border_lengths, rim_lengths(mesh), rtol=1e-4)
     units = importlib.import_module(f"{MODULE}.bl.units")
     assert [length for _, length, _ in rows] == [units.length(bpy.context.scene, x)
-                                                 for x in report["border_lengths"]]
+                                                 for x in report.border_lengths]
     # each rim in its own colour, the rest plain
     assert bpy.ops.object.manifold_display(mode="RIMS") == {"FINISHED"}
     assert s.display == "RIMS"
     rgb = colors(mesh)
     border = ints(mesh, "manifold_border", "POINT")[corner_verts(mesh)]
-    for k in range(1, report["borders"] + 1):
+    for k in range(1, report.borders + 1):
         assert np.allclose(rgb[border == k], display.RIM_COLORS[(k - 1) % 8], atol=2 / 255)
     assert np.allclose(rgb[border == 0], display.PLAIN_COLOR, atol=2 / 255)
-    for k in (1, report["borders"]):
+    for k in (1, report.borders):
         assert bpy.ops.object.manifold_select_rim(index=k) == {"FINISHED"}
         assert bpy.context.active_object == s.result and s.result.mode == "EDIT"
         bpy.ops.object.mode_set(mode="OBJECT")
@@ -194,16 +195,16 @@ def test_rims_listed_with_their_lengths_coloured_and_selected(mods):
         assert np.array_equal(np.flatnonzero(picked),
                               np.flatnonzero(ints(mesh, "manifold_border", "POINT") == k))
     with pytest.raises(RuntimeError, match="no rim"):
-        bpy.ops.object.manifold_select_rim(index=report["borders"] + 1)
+        bpy.ops.object.manifold_select_rim(index=report.borders + 1)
     # the Topology panel: the display option, and a Select button per rim
     log = draw(ui.VIEW3D_PT_manifold_topology)
     modes = [kw for name, kw in log
              if name == "operator" and kw["operator"] == "object.manifold_display"]
     assert [(kw["set"]["mode"], kw["depress"]) for kw in modes] == [
-        (mode, mode == "RIMS") for mode, _, _ in display.MODES]
+        (mode, mode == "RIMS") for mode, _, _ in DISPLAY_MODES]
     buttons = [kw for name, kw in log
                if name == "operator" and kw["operator"] == "object.manifold_select_rim"]
-    assert [kw["set"]["index"] for kw in buttons] == list(range(1, report["borders"] + 1))
+    assert [kw["set"]["index"] for kw in buttons] == list(range(1, report.borders + 1))
     assert [length for _, length, _ in rows] == [t for t in texts(log) if t in
                                                  {length for _, length, _ in rows}]
 

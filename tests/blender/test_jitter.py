@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 from test_examples import batch, error_lines, examples, manifold_of, read_stl
 from test_symmetry import solid_of
 
@@ -136,7 +136,7 @@ def lighthouse(empty_scene):
     assert bpy.ops.object.manifold_add_example(example=THIRDS, build=False) == {"FINISHED"}
     coll = next(c for c in bpy.data.collections if sculpture.is_sculpture(c))
     sculpture.settings(coll).levels = 2
-    sculpture.build(coll)
+    building().build(coll)
     tunnel = coll.objects["Cross Tunnel"]
     bpy.context.view_layer.objects.active = tunnel
     return coll

@@ -14,6 +14,7 @@ import bpy
 import pytest
 
 from test_sculpture import load
+from blender_manifold_addon import names
 
 ROOT = Path(__file__).resolve().parents[2]
 FIGURES = ("borders", "sides", "euler", "genus")
@@ -67,7 +68,7 @@ def state(m, coll):
     """What a move changes: the features and the connector's faces and records."""
     conn = m.sculpture.connector_of(coll)
     return (sorted(o.name for o in m.sculpture.feature_objects(coll)), len(conn.data.polygons),
-            conn.data.get(m.sculpture.CONNECTIONS_PROPERTY))
+            conn.data.get(names.CONNECTIONS_PROPERTY))
 
 
 def undo_redo(m, name, before, after):
@@ -206,7 +207,7 @@ def test_moves_refuse_with_the_reason_and_change_nothing(mods, capfd):
         bpy.ops.object.manifold_make_single_sided("EXEC_DEFAULT")
     assert state(m, coll) == before
     # an older connector, without records: the explorer says so
-    del m.sculpture.connector_of(coll).data[m.sculpture.CONNECTIONS_PROPERTY]
+    del m.sculpture.connector_of(coll).data[names.CONNECTIONS_PROPERTY]
     with pytest.raises(RuntimeError, match="has no recorded connections"):
         bpy.ops.object.manifold_explore("EXEC_DEFAULT")
     capfd.readouterr()

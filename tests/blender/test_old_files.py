@@ -10,7 +10,7 @@ from pathlib import Path
 import bpy
 import pytest
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 
 OLD_FILE = Path(__file__).with_name("data") / "rim-4.2.blend"
 
@@ -51,7 +51,7 @@ def test_the_old_sculpture_builds_as_it_was_saved(rim):
     sculpture = load("model.sculpture")
     coll = sculpture.of_object(rim)
     saved = json.loads(sculpture.settings(coll).last_report)
-    report = sculpture.build(coll).report
+    report = building().build(coll).report.data
     assert report["solid"]["valid"]
     for key in ("faces", "borders", "sides", "genus"):
         assert report[key] == saved[key], key

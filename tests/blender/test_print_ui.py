@@ -15,6 +15,8 @@ import pytest
 from conftest import ROOT
 from test_sculpture import load, tube
 from test_ui_live_export import draw, operators, texts
+from addon_state import building
+from blender_manifold_addon import names
 
 lib3mf = pytest.importorskip("lib3mf")
 manifold3d = pytest.importorskip("manifold3d")
@@ -28,9 +30,8 @@ def mods(empty_scene):
 @pytest.fixture
 def built(mods):
     """The two-funnel tube, built, with its lower funnel active."""
-    sculpture = mods[0]
     coll, low, _ = tube(mods)
-    sculpture.build(coll)
+    building().build(coll)
     bpy.context.view_layer.objects.active = low
     return coll
 
@@ -218,7 +219,7 @@ def test_3mf_with_two_materials_gives_each_sheet_its_own(mods, built, tmp_path):
     _, _, triangles, props = read_3mf(path)
     mesh = sculpture.settings(built).result.data
     sheet = np.zeros(len(mesh.polygons), np.int32)
-    mesh.attributes[sculpture.SHEET_ATTRIBUTE].data.foreach_get("value", sheet)
+    mesh.attributes[names.SHEET_ATTRIBUTE].data.foreach_get("value", sheet)
     per_triangle = np.repeat(sheet, [len(p.vertices) - 2 for p in mesh.polygons])
     assert len(set(props)) == 2
     first, second = sorted(set(props))

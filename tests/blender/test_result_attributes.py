@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from addon_state import MODULE
+from blender_manifold_addon import names
 
 
 def attribute(mesh, name, domain):
@@ -41,8 +42,8 @@ def test_the_result_carries_its_sheets_and_border_loops(empty_scene, example):
     s = sculpture.settings(coll)
     report = json.loads(s.last_report)
     mesh = s.result.data
-    sheet = attribute(mesh, sculpture.SHEET_ATTRIBUTE, "FACE")
-    border = attribute(mesh, sculpture.BORDER_ATTRIBUTE, "POINT")
+    sheet = attribute(mesh, names.SHEET_ATTRIBUTE, "FACE")
+    border = attribute(mesh, names.BORDER_ATTRIBUTE, "POINT")
     assert set(np.unique(sheet)) == {0, 1, 2}  # both have borders, so rims
     assert set(np.unique(border)) - {0} == set(range(1, report["borders"] + 1))
     # a seam (faces of the two sheets meeting without a rim) exactly on a single-sided one

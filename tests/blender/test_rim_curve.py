@@ -9,7 +9,7 @@ import bpy
 import numpy as np
 import pytest
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 
 RIMS = ["rim", "twisted_rim", "free_rim"]
 
@@ -251,7 +251,7 @@ def test_editing_the_curve_rebuilds_a_live_sculpture(m):
     coll = sculpture.new("Sculpture")
     sculpture.settings(coll).levels = 1
     obj = m.features.create(m.kinds["rim"], {"segments": 16}, collection=coll)
-    sculpture.build(coll)
+    building().build(coll)
     live.remember(coll)
     bpy.context.view_layer.update()
     live.rebuild_pending()
@@ -285,9 +285,9 @@ def test_a_sculpture_build_reports_a_rim_that_does_not_follow_its_curve(m):
     coll = sculpture.new("Rimmed")
     obj = m.features.create(m.kinds["rim"], {}, collection=coll)
     sculpture.settings(coll).levels = 1
-    assert sculpture.build(coll).report["warnings"] == []
+    assert building().build(coll).report.data["warnings"] == []
     m.rim_curve.curve_object(obj).data.splines[0].points[3].co[3] = 2.0
-    warnings = sculpture.build(coll).report["warnings"]
+    warnings = building().build(coll).report.data["warnings"]
     assert warnings == ["Rim: point 4 has weight 2; the rim takes every weight as 1"]
 
 
@@ -298,7 +298,7 @@ def test_a_free_rim_whose_curve_doubles_back_stops_the_build_naming_its_points(m
     coll = sculpture.new("Free")
     obj = m.features.create(m.kinds["free_rim"], {}, collection=coll)
     sculpture.settings(coll).levels = 1
-    assert sculpture.build(coll).report["solid"]["valid"]
+    assert building().build(coll).report.data["solid"]["valid"]
     result = sculpture.settings(coll).result.data
     # points 6 and 7 swap places round the axis: each within ±30° of its own
     points = m.rim_curve.curve_object(obj).data.splines[0].points
@@ -307,9 +307,9 @@ def test_a_free_rim_whose_curve_doubles_back_stops_the_build_naming_its_points(m
     bpy.context.view_layer.update()
     values = m.features.get_params(obj)
     assert abs(values["turn_6"]) < m.kinds["free_rim"].param("turn_6").max
-    with pytest.raises(sculpture.BuildError, match="doubles back where control points "
+    with pytest.raises(building().BuildError, match="doubles back where control points "
                                                    r"[0-9, ]*\b6, 7\b") as err:
-        sculpture.build(coll)
+        building().build(coll)
     assert err.value.object_name == "Free Rim"
     assert sculpture.settings(coll).result.data == result
     assert sculpture.settings(coll).last_error.startswith("Free Rim: the curve doubles back")

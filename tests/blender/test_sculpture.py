@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 
 
 def load(name):
@@ -52,8 +52,8 @@ def tube(mods):
 def test_build_gives_a_printable_solid_and_a_topology_readout(mods):
     sculpture = mods[0]
     coll, _, _ = tube(mods)
-    outcome = sculpture.build(coll)
-    r = outcome.report
+    outcome = building().build(coll)
+    r = outcome.report.data
     assert (r["borders"], r["sides"], r["genus"], r["components"]) == (2, 2, 0, 1)
     assert r["solid"]["valid"] and r["solid"]["manifold"] == "NoError"
     assert sculpture.settings(coll).result.name in coll.objects
@@ -63,11 +63,11 @@ def test_build_gives_a_printable_solid_and_a_topology_readout(mods):
 def test_connector_follows_a_changed_feature(mods):
     sculpture, _, features, _ = mods
     coll, low, _ = tube(mods)
-    first = sculpture.build(coll).report
+    first = building().build(coll).report.data
     before = result_points(sculpture, coll).copy()
     features.set_params(low, {"top_radius": 1.2})
     low.location.z -= 0.5
-    second = sculpture.build(coll).report
+    second = building().build(coll).report.data
     for key in ("borders", "sides", "euler", "genus", "faces"):
         assert first[key] == second[key]
     assert second["solid"]["valid"]
@@ -85,12 +85,12 @@ def test_connector_follows_a_changed_feature(mods):
 def test_lost_anchor_stops_the_build_and_keeps_the_result(mods):
     sculpture = mods[0]
     coll, _, high = tube(mods)
-    sculpture.build(coll)
+    building().build(coll)
     result = sculpture.settings(coll).result
     data, points = result.data, result_points(sculpture, coll).copy()
     bpy.data.objects.remove(high)
-    with pytest.raises(sculpture.BuildError, match="no longer exists") as info:
-        sculpture.build(coll)
+    with pytest.raises(building().BuildError, match="no longer exists") as info:
+        building().build(coll)
     assert info.value.object_name == sculpture.settings(coll).connector.name
     assert len(info.value.indices) == 12
     assert result.data is data
@@ -103,15 +103,15 @@ def test_lost_anchor_stops_the_build_and_keeps_the_result(mods):
 def test_bad_assembly_names_the_problem_and_keeps_the_result(mods, second_band, message):
     sculpture, connect, features, kinds = mods
     coll, low, high = tube(mods)
-    sculpture.build(coll)
+    building().build(coll)
     data = sculpture.settings(coll).result.data
     # a second band on the same loops repeats faces; one from the same loop to
     # another funnel puts three faces on the port's edges
     other = high if second_band == "same" else funnel(features, kinds, coll, 5.0,
                                                       segments=12, rings=2)
     connect.add_band(coll, low, "top", other, "bottom")
-    with pytest.raises(sculpture.BuildError, match=message) as info:
-        sculpture.build(coll)
+    with pytest.raises(building().BuildError, match=message) as info:
+        building().build(coll)
     assert info.value.indices and info.value.object_name
     assert sculpture.settings(coll).result.data is data
     assert message in sculpture.settings(coll).last_error
@@ -121,7 +121,7 @@ def test_bad_assembly_names_the_problem_and_keeps_the_result(mods, second_band, 
 def test_save_reload_rebuild_gives_the_same_result(mods, tmp_path):
     sculpture = mods[0]
     coll, _, _ = tube(mods)
-    sculpture.build(coll)
+    building().build(coll)
     before = result_points(sculpture, coll).copy()
     path = str(tmp_path / "tube.blend")
     bpy.ops.wm.save_as_mainfile(filepath=path)
@@ -129,7 +129,7 @@ def test_save_reload_rebuild_gives_the_same_result(mods, tmp_path):
     sculpture = load("model.sculpture")
     coll = bpy.data.collections["Tube"]
     assert sculpture.is_sculpture(coll)
-    sculpture.build(coll)
+    building().build(coll)
     assert np.allclose(result_points(sculpture, coll), before, atol=1e-6)
 
 
@@ -164,8 +164,8 @@ def test_one_third_with_c3_symmetry_equals_the_full_model(mods):
     bpy.data.objects.remove(neighbour)
     for coll in (full, third):
         sculpture.settings(coll).levels = 1
-    a = sculpture.build(full).report
-    b = sculpture.build(third).report
+    a = building().build(full).report.data
+    b = building().build(third).report.data
     for key in ("components", "vertices", "faces", "euler", "borders", "sides", "genus"):
         assert a[key] == b[key], key
     pa, pb = result_points(sculpture, full), result_points(sculpture, third)
@@ -230,12 +230,12 @@ def test_merge_coinciding_borders_joins_modules_into_one_surface(mods):
            top_radius=0.7)
     bpy.context.view_layer.objects.active = low
     sculpture.settings(coll).levels = 1
-    apart = sculpture.build(coll).report
+    apart = building().build(coll).report.data
     assert apart["components"] == 2
     assert bpy.ops.object.manifold_count_coinciding() == {"FINISHED"}
     assert not sculpture.settings(coll).weld_features  # counting changes nothing
     sculpture.settings(coll).weld_features = True
-    merged = sculpture.build(coll).report
+    merged = building().build(coll).report.data
     assert (merged["components"], merged["borders"], merged["euler"]) == (1, 2, 0)
     assert merged["vertices"] == apart["vertices"] - 10
 
@@ -258,7 +258,7 @@ def test_two_saddles_and_a_twisted_bridge_make_a_printable_moebius_band(mods):
         connect.add_band(coll, a, "border", b, "border", arc_a=plus_x, arc_b=plus_x, rows=4)
         connect.add_band(coll, a, "border", b, "border", arc_a=minus_x, arc_b=minus_x,
                          reverse=reverse_second, rows=4)
-        return sculpture.build(coll).report
+        return building().build(coll).report.data
 
     outcomes = {flag: build_ring(flag) for flag in (False, True)}
     kinds_seen = {(r["borders"], r["sides"]) for r in outcomes.values()}
@@ -271,11 +271,10 @@ def test_two_saddles_and_a_twisted_bridge_make_a_printable_moebius_band(mods):
 
 
 def test_renamed_feature_keeps_its_anchors(mods):
-    sculpture = mods[0]
     coll, low, high = tube(mods)
-    first = sculpture.build(coll).report
+    first = building().build(coll).report.data
     low.name, high.name = "Base Funnel", "Top Funnel"
-    assert sculpture.build(coll).report["faces"] == first["faces"]
+    assert building().build(coll).report.data["faces"] == first["faces"]
 
 
 def test_make_facet_anchors_picked_vertices_on_feature_ports(mods):
@@ -306,7 +305,7 @@ def test_make_facet_anchors_picked_vertices_on_feature_ports(mods):
     # moving a funnel moves the facet's corners with it at the next build
     high.location.z += 1.0
     sculpture.settings(coll).levels = 1
-    sculpture.build(coll)
+    building().build(coll)
     zs = sorted(round((conn.matrix_world @ v.co).z, 4) for v in conn.data.vertices)
     assert zs == [1.5, 1.5, 3.5, 3.5]
 
@@ -340,14 +339,14 @@ def test_bow_tie_in_the_connector_is_named_and_keeps_the_result(mods):
     """Two connector triangles meeting at one vertex only: a bow-tie."""
     sculpture, connect, _, _ = mods
     coll, _, _ = tube(mods)
-    sculpture.build(coll)
+    building().build(coll)
     data = sculpture.settings(coll).result.data
     conn = sculpture.settings(coll).connector
     pts = [(5.0, 0.0, 0.0), (6.0, 0.0, 0.0), (5.0, 1.0, 0.0), (4.0, 0.0, 0.0), (5.0, -1.0, 0.0)]
     connect.append_faces(conn, np.array(pts), [[0, 1, 2], [0, 3, 4]],
                     (np.zeros(5, np.int64), np.zeros(5, np.int64), np.zeros(5)))
-    with pytest.raises(sculpture.BuildError, match="NonManifoldVertex") as info:
-        sculpture.build(coll)
+    with pytest.raises(building().BuildError, match="NonManifoldVertex") as info:
+        building().build(coll)
     assert info.value.object_name == conn.name
     first_new = len(conn.data.vertices) - 5
     assert info.value.indices == [first_new]
@@ -358,7 +357,7 @@ def test_failed_print_check_points_select_problem_at_the_faces(mods):
     sculpture = mods[0]
     coll, low, _ = tube(mods)
     sculpture.settings(coll).thickness_mm = 40.0  # 2 units: far thicker than the bends allow
-    report = sculpture.build(coll).report
+    report = building().build(coll).report.data
     assert not report["solid"]["valid"]
     problem = json.loads(sculpture.settings(coll).last_problem)
     assert problem["element"] == "face" and problem["indices"]
@@ -366,7 +365,7 @@ def test_failed_print_check_points_select_problem_at_the_faces(mods):
     bpy.context.view_layer.objects.active = low
     assert bpy.ops.object.manifold_select_problem() == {"FINISHED"}
     assert obj.name in coll.objects
-    parts = {p.name: p for p in sculpture.gather(coll, bpy.context.evaluated_depsgraph_get()).parts}
+    parts = {p.name: p for p in building().gather(coll, bpy.context.evaluated_depsgraph_get()).parts}
     assert max(problem["indices"]) < parts[obj.name].mesh.n_faces
     assert bpy.context.active_object == obj
     # on the connector (a mesh of the artist's) the faces themselves get selected
@@ -406,7 +405,7 @@ def test_curved_bridge_makes_a_handle_between_two_upward_ports(mods):
         obj.select_set(obj in (left, right))
     bpy.context.view_layer.objects.active = right
     assert bpy.ops.object.manifold_bridge(port_a="top", port_b="top", curved=True) == {"FINISHED"}
-    r = sculpture.build(coll).report
+    r = building().build(coll).report.data
     assert (r["components"], r["borders"], r["sides"], r["euler"]) == (1, 2, 2, 0)
     assert r["solid"]["valid"], r["solid"]["problems"]
     # the handle rises above both tops

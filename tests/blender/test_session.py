@@ -29,6 +29,7 @@ from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, pr
 
 from test_sculpture import load
 from test_ui_live_export import draw, texts
+from addon_state import building
 
 SYMMETRIES = ["NONE", "CYCLIC", "MIRROR", "DIHEDRAL"]
 PARAMS = {"top_radius": (-1.0, 3.0), "bottom_radius": (0.0, 2.0), "height": (0.5, 3.0),
@@ -267,7 +268,7 @@ class Session(RuleBasedStateMachine):
         """The file holds what a build of the sculpture as it is now gives, and
         that passed its checks."""
         s = self.sculpture.settings(coll)
-        assembly = self.sculpture.gather(coll, bpy.context.evaluated_depsgraph_get())
+        assembly = building().gather(coll, bpy.context.evaluated_depsgraph_get())
         fresh = load("core.pipeline").build(assembly.mesh, s.levels, s.thickness_mm / s.mm_per_unit,
                                             even=s.even, keep_corners=s.keep_corners)
         assert fresh.report.valid
@@ -295,12 +296,12 @@ class Session(RuleBasedStateMachine):
     def checks_never_claim_an_unchecked_printable(self):
         for coll in self.sculptures():
             s = self.sculpture.settings(coll)
-            report = self.ui.report_of(coll)
+            report = self.sculpture.report_of(coll)
             if report is None:
                 continue
             current = not s.last_error and not self.live.changed_since_build(coll)
             rows = self.ui.check_rows(report, s.mm_per_unit, current=self.ui.build_state(coll) is None)
-            if not current or report.get("solid", {}).get("pending"):
+            if not current or (report.solid is not None and report.solid.pending):
                 assert ("Printable", "Yes", "CHECKMARK") not in rows
         member = bpy.context.view_layer.objects.active
         if self.ui.VIEW3D_PT_manifold_checks.poll(bpy.context):
@@ -311,7 +312,7 @@ class Session(RuleBasedStateMachine):
                 assert "Yes" not in shown
             if "Yes" in shown:  # what it calls printable is what was built and checked
                 assert bpy.context.mode != "OBJECT" or \
-                    self.sculpture.fingerprint(coll) == s.built_from
+                    building().fingerprint(coll) == s.built_from
 
 
 def test_a_random_session_never_breaks(empty_scene, no_errors_printed, tmp_path):

@@ -10,7 +10,7 @@ import bpy
 import numpy as np
 import pytest
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 from test_topology_preview import after, said
 from test_units import reports
 
@@ -61,7 +61,7 @@ def edit_with(conn, faces):
 
 def built(sculpture, coll):
     bpy.ops.object.mode_set(mode="OBJECT")
-    r = sculpture.build(coll).report
+    r = building().build(coll).report
     assert r["solid"]["genus"] == r["solid"]["expected_genus"]
     return r["borders"], r["sides"], r["euler"], r["genus"]
 

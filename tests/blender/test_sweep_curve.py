@@ -10,7 +10,7 @@ import bpy
 import numpy as np
 import pytest
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 
 
 def load(name):
@@ -266,7 +266,7 @@ def test_editing_the_curve_rebuilds_a_live_sculpture(m):
     coll = sculpture.new("Swept")
     sculpture.settings(coll).levels = 1
     obj = m.features.create(m.kind, {"segments": 16, "segments_across": 3}, collection=coll)
-    sculpture.build(coll)
+    building().build(coll)
     live.remember(coll)
     bpy.context.view_layer.update()
     live.rebuild_pending()

@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
-from addon_state import MODULE
+from addon_state import MODULE, building
 from test_units import reports
 
 FIGURES = re.compile(r"b (-?\d+) → (-?\d+), s (\d) → (\d), χ (-?\d+) → (-?\d+), "
@@ -30,7 +30,7 @@ def built(sculpture, coll):
     """(b, s, χ, genus) the build reports, whose solid has the genus the
     surface's topology asks for (a twisted band may run through itself:
     that fails the print checks, not the topology)."""
-    r = sculpture.build(coll).report
+    r = building().build(coll).report.data
     assert r["solid"]["genus"] == r["solid"]["expected_genus"]
     return r["borders"], r["sides"], r["euler"], r["genus"]
 

@@ -3,9 +3,9 @@
 A real UILayout exists only in a window, so panels draw into ``Layout``, which
 records the calls and checks each against UILayout's own RNA description."""
 
-import copy
 import json
 import os
+from dataclasses import replace
 from types import SimpleNamespace
 
 import bpy
@@ -16,6 +16,7 @@ import pytest
 
 from conftest import MANIFEST
 from test_sculpture import load, result_points, tube
+from addon_state import building
 
 UILAYOUT = bpy.types.UILayout.bl_rna
 ICONS = set(UILAYOUT.functions["label"].parameters["icon"].enum_items.keys())
@@ -111,9 +112,8 @@ def live(mods):
 
 
 def built_tube(mods):
-    sculpture = mods[0]
     coll, low, high = tube(mods)
-    sculpture.build(coll)
+    building().build(coll)
     bpy.context.view_layer.objects.active = low
     return coll, low, high
 
@@ -184,11 +184,10 @@ def test_connect_panel_offers_the_connector_tools_in_edit_mode(ui, mods):
 
 
 def test_a_failed_build_shows_its_message_and_keeps_the_last_checks(ui, mods):
-    sculpture = mods[0]
     coll, low, high = built_tube(mods)
     bpy.data.objects.remove(high)
-    with pytest.raises(sculpture.BuildError):
-        sculpture.build(coll)
+    with pytest.raises(building().BuildError):
+        building().build(coll)
     message = " ".join(texts(draw(ui.VIEW3D_PT_manifold_sculpture)))
     assert "no longer exists" in message
     checks = texts(draw(ui.VIEW3D_PT_manifold_checks))
@@ -197,28 +196,26 @@ def test_a_failed_build_shows_its_message_and_keeps_the_last_checks(ui, mods):
 
 def test_readout_rows_from_a_report(ui, mods):
     coll, _, _ = built_tube(mods)
-    report = ui.report_of(coll)
+    report = load("model.sculpture").report_of(coll)
     assert ui.topology_rows(report) == [
         ("Borders", "2"), ("Sided", "Two-sided"), ("Euler Characteristic χ", "0"),
         ("Genus", "0"), ("Components", "1"), ("Faces", "60")]
-    assert ui.topology_rows(dict(report, sides=1, borders=1, euler=-1, genus=2))[1] == \
+    assert ui.topology_rows(replace(report, sides=1, borders=1, euler=-1, genus=2))[1] == \
         ("Sided", "One-sided")
-    solid = report["solid"]
+    solid = report.solid
     assert ui.solid_rows(report) == [
-        ("Faces", f"{solid['faces']:,}"), ("Vertices", f"{solid['vertices']:,}"),
+        ("Faces", f"{solid.faces:,}"), ("Vertices", f"{solid.vertices:,}"),
         ("Shells", "1"), ("Genus", "1")]
 
     rows = {label: (value, icon) for label, value, icon in ui.check_rows(report, 20.0)}
     assert rows["Printable"] == ("Yes", "CHECKMARK")
-    (lx, ly, lz), (hx, hy, hz) = solid["bbox"]
+    (lx, ly, lz), (hx, hy, hz) = solid.bbox
     assert rows["Size"][0] == f"{20 * (hx - lx):.1f} × {20 * (hy - ly):.1f} × {20 * (hz - lz):.1f} mm"
-    assert rows["Volume"][0] == f"{solid['volume'] * 8000:,.0f} mm³"
+    assert rows["Volume"][0] == f"{solid.volume * 8000:,.0f} mm³"
     assert rows["Minimum Wall"][0].endswith("of 2.00 mm")
     assert rows["Folds"] == rows["Self-Intersections"] == ("None", "CHECKMARK")
 
-    bad = copy.deepcopy(report)
-    bad["solid"].update(valid=False, folds={"count": 3, "faces": [1, 2, 3]},
-                        self_intersections={"count": None, "pairs": []})
+    bad = replace(report, solid=replace(solid, valid=False, folds=3, self_intersections=None))
     rows = {label: (value, icon) for label, value, icon in ui.check_rows(bad, 20.0)}
     assert rows["Printable"] == ("No", "ERROR")
     assert rows["Folds"] == ("3 faces", "ERROR")
@@ -228,12 +225,12 @@ def test_readout_rows_from_a_report(ui, mods):
 def test_the_report_is_parsed_once_per_build(ui, mods):
     sculpture, _, features, _ = mods
     coll, low, _ = built_tube(mods)
-    first = ui.report_of(coll)
-    assert ui.report_of(coll) is first
+    first = sculpture.report_of(coll)
+    assert sculpture.report_of(coll) is first
     features.set_params(low, {"segments": 16})
-    sculpture.build(coll)
-    second = ui.report_of(coll)
-    assert second is not first and second["faces"] == first["faces"] + 8
+    building().build(coll)
+    second = sculpture.report_of(coll)
+    assert second is not first and second.faces == first.faces + 8
 
 
 def test_the_inputs_shown_are_the_feature_parameters(mods):
@@ -457,5 +454,7 @@ def test_an_export_that_fails_while_writing_leaves_nothing_behind(mods, tmp_path
     assert target.is_dir() and os.listdir(tmp_path) == ["taken.obj"]
 
 
-def test_the_manifest_asks_for_file_access():
-    assert MANIFEST["permissions"]["files"] == "Export printable STL and OBJ files"
+def test_the_manifest_asks_for_file_access_naming_every_format_it_writes(mods):
+    said = MANIFEST["permissions"]["files"]
+    for op in load("operators.export").OPERATORS:
+        assert op.filename_ext[1:].upper() in said, op.bl_idname

@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from blender_manifold_addon.generators import KINDS, feature, sweep  # the plain kinds, no bpy
 from test_sculpture import load
 from test_ui_live_export import draw, texts
+from addon_state import building
 
 #: scenes as an artist sets them: (system, unit scale, length unit)
 SCENES = {"millimetres": ("METRIC", 0.001, "MILLIMETERS"),
@@ -175,8 +176,8 @@ def test_build_report_and_panels_say_print_sizes_in_mm_and_one_volume_unit(
     built = [r for r in reports(no_errors_printed) if r.startswith("Info: Built Piece")]
     assert len(built) == 1, built
     extent = result_extent(sculpture, coll) * k
-    report = ui.report_of(coll)
-    volume_mm3 = report["solid"]["volume"] * k ** 3
+    report = sculpture.report_of(coll)
+    volume_mm3 = report.solid.volume * k ** 3
     size_text = re.search(r"([\d.]+ × [\d.]+ × [\d.]+ mm)", built[0]).group(1)
     assert numbers(size_text) == pytest.approx(extent, abs=0.051)
     volume_text = re.search(r"([\d,.]+) mm³", built[0]).group(1)
@@ -189,8 +190,7 @@ def test_build_report_and_panels_say_print_sizes_in_mm_and_one_volume_unit(
     assert rows["Volume"] in drawn and rows["Size"] in drawn
     assert not any("cm³" in t or "m³" in t.replace("mm³", "") for t in drawn + built)
     # the batch JSON's print volume is the same figure, in the same unit
-    batch_report = dict(report)
-    load("headless.sculpture_batch").add_millimetres(batch_report, s.mm_per_unit)
+    batch_report = report.in_millimetres(s.mm_per_unit)
     assert batch_report["solid"]["mm"]["volume"] == pytest.approx(volume_mm3)
 
     export = " ".join(texts(draw(ui.VIEW3D_PT_manifold_export)))
@@ -289,7 +289,7 @@ def test_check_findings_name_the_connector_faces_that_select_problem_selects(
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     said = " ".join(reports(no_errors_printed))
     assert said.startswith("Warning: Built Ridge, but print checks failed")
-    problems = ui_problems = load("ui.panels").report_of(coll)["solid"]["problems"]
+    problems = ui_problems = load("model.sculpture").report_of(coll).solid.problems
     assert any("turn over" in p for p in problems), problems
     text = " ".join(problems)
     assert "subdivided-surface" not in text and "surface vertex" not in text
@@ -300,7 +300,7 @@ def test_check_findings_name_the_connector_faces_that_select_problem_selects(
     assert f"Select Problem shows it on {conn.name}" in said
     # sizes in millimetres of the print: half the 40 mm wall
     assert "against a half thickness of 20 mm" in text and "mm" in said
-    assert ui_problems == json.loads(sculpture.settings(coll).last_report)["solid"]["problems"]
+    assert list(ui_problems) == json.loads(sculpture.settings(coll).last_report)["solid"]["problems"]
 
     assert bpy.ops.object.manifold_select_problem() == {"FINISHED"}
     assert bpy.context.active_object == conn and conn.mode == "EDIT"
@@ -313,7 +313,7 @@ def test_check_findings_name_the_features(mods):
     from test_sculpture import tube
     coll, low, high = tube((sculpture, load("services.connect"), mods[1], mods[2]))
     sculpture.settings(coll).thickness_mm = 40.0
-    problems = sculpture.build(coll).report["solid"]["problems"]
+    problems = building().build(coll).report.data["solid"]["problems"]
     text = " ".join(problems)
     assert "turn over, on Funnel" in text and "subdivided-surface" not in text
     assert json.loads(sculpture.settings(coll).last_problem)["object"] in (low.name, high.name)
@@ -338,9 +338,9 @@ def test_the_slow_checks_of_a_live_build_name_the_connector_faces_too(mods):
     Problem then points at both."""
     sculpture = mods[0]
     coll, conn = ridge_sculpture(mods, thickness_mm=40.0)
-    outcome = sculpture.build(coll, defer_checks=True)
-    assert outcome.report["solid"]["pending"]
-    sculpture.finish_checks(coll, outcome, outcome.deferred.pending.run())
+    outcome = building().build(coll, defer_checks=True)
+    assert outcome.report.data["solid"]["pending"]
+    building().finish_checks(coll, outcome, outcome.deferred.pending.run())
     problems = json.loads(sculpture.settings(coll).last_report)["solid"]["problems"]
     crossing = next(p for p in problems if "pairs of triangles intersect" in p)
     assert crossing.endswith(f"offsets of {conn.name} faces 2, 3")
@@ -361,7 +361,7 @@ def test_a_bad_assembly_is_said_at_the_objects_vertices_not_the_combined_meshs(
     load("services.connect").append_faces(conn, np.array(pts), [[0, 1, 2], [0, 3, 4]],
                                  (np.zeros(5, np.int64), np.zeros(5, np.int64), np.zeros(5)))
     tie = len(conn.data.vertices) - 5
-    combined = sculpture.gather(coll, bpy.context.evaluated_depsgraph_get())
+    combined = building().gather(coll, bpy.context.evaluated_depsgraph_get())
     at = int(np.flatnonzero((combined.vertex_origin[:, 0] == len(combined.parts) - 1)
                             & (combined.vertex_origin[:, 1] == tie))[0])
     assert at != tie

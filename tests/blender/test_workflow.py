@@ -13,6 +13,7 @@ import pytest
 
 from test_sculpture import funnel, load, tube
 from test_ui_live_export import draw, texts
+from addon_state import building
 
 
 @pytest.fixture
@@ -36,7 +37,7 @@ def select(active, *others):
 
 def built(mods):
     coll, low, high = tube(mods)
-    mods[0].build(coll)
+    building().build(coll)
     select(low)
     return coll, low, high
 
@@ -75,8 +76,8 @@ def test_a_build_of_an_edited_connector_refuses_outside_the_operator(mods):
     sculpture = mods[0]
     coll, _, _ = built(mods)
     edit(sculpture.settings(coll).connector)
-    with pytest.raises(sculpture.BuildError, match="is in Edit Mode: leave it"):
-        sculpture.build(coll)
+    with pytest.raises(building().BuildError, match="is in Edit Mode: leave it"):
+        building().build(coll)
     bpy.ops.object.mode_set(mode="OBJECT")
 
 
@@ -91,8 +92,8 @@ def test_build_and_count_in_connector_edit_mode_take_the_edits_in(mods):
     bmesh.update_edit_mesh(conn.data)
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     assert conn.mode == "EDIT"
-    report = load("ui.panels").report_of(coll)
-    assert report["faces"] == 2 * 12 * 2 + faces - 1  # two funnels' faces, the band's less one
+    report = load("model.sculpture").report_of(coll)
+    assert report.faces == 2 * 12 * 2 + faces - 1  # two funnels' faces, the band's less one
     assert bpy.ops.object.manifold_count_coinciding() == {"FINISHED"}
     assert conn.mode == "EDIT"
     bpy.ops.object.mode_set(mode="OBJECT")
@@ -112,7 +113,7 @@ def test_bridging_a_feature_outside_the_sculpture_asks_to_move_it_in(mods):
     assert bpy.ops.object.manifold_bridge(port_a="bottom", port_b="top", move_in=True) == \
         {"FINISHED"}
     assert sculpture.of_object(loose) == coll
-    assert sculpture.build(coll).report["components"] == 1
+    assert building().build(coll).report.data["components"] == 1
 
 
 def test_bridging_after_the_connector_was_deleted_makes_it_again_with_its_anchors(mods):
@@ -149,7 +150,6 @@ def test_a_bridge_that_could_never_build_is_refused(mods, options, message):
 
 
 def test_a_second_band_between_the_same_ports_is_refused(mods):
-    sculpture = mods[0]
     coll, low, high = built(mods)
     select(high, low)  # the tube's band joins low's top to high's bottom already
     with pytest.raises(RuntimeError, match="already has a band along 12 of these edges"):
@@ -253,7 +253,9 @@ def test_deleting_a_built_sculptures_object_ends_its_printable_claim(mods, live,
     bpy.context.view_layer.update()
     select(sculpture.result_of(coll))
     shown = texts(draw(ui.VIEW3D_PT_manifold_checks))
-    assert shown[0].startswith("Changed since this build") and "Yes" not in shown
+    said = f"{coll.name} Connector was deleted" if deleted == "connector" else \
+        "Changed since this build"
+    assert shown[0].startswith(said) and "Yes" not in shown
 
 
 def test_a_sculpture_without_features_takes_its_connector_into_edit_mode_quietly(mods, live):
@@ -290,7 +292,7 @@ def test_new_sculpture_leaves_another_sculptures_features_where_they_are(mods):
     assert bpy.ops.object.manifold_sculpture_new(name="Second") == {"FINISHED"}
     second = bpy.data.collections["Second"]
     assert sculpture.of_object(low) == coll and sculpture.of_object(loose) == second
-    assert sculpture.build(coll).report["components"] == 1
+    assert building().build(coll).report.data["components"] == 1
 
 
 # ---------------------------------------------------------------- 8, 11: limits, tooltips
@@ -314,14 +316,14 @@ def test_a_feature_input_past_its_range_acts_as_the_end_of_the_range(mods, name,
 def test_live_rebuild_skips_a_build_past_the_face_limit(live, mods, prefs):
     sculpture, _, features, _ = mods
     coll, low, _ = built(mods)
-    faces = load("ui.panels").report_of(coll)["solid"]["faces"]
+    faces = load("model.sculpture").report_of(coll).solid.faces
     prefs.live_face_limit = 1000
     features.set_params(low, {"top_radius": 1.1})
     bpy.context.view_layer.update()
     assert live.rebuild_pending() == [coll]
     error = sculpture.settings(coll).last_error
     assert "would have about" in error and "press Build" in error
-    assert load("ui.panels").report_of(coll)["solid"]["faces"] == faces  # nothing built
+    assert load("model.sculpture").report_of(coll).solid.faces == faces  # nothing built
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
     assert sculpture.settings(coll).last_error == ""
 
@@ -387,7 +389,7 @@ def test_a_reloaded_file_knows_which_results_are_out_of_date(mods, tmp_path):
     path = str(tmp_path / "two.blend")
     built(mods)
     stale, _, _ = tube(mods)  # a second sculpture, "Tube.001", changed after its build
-    sculpture.build(stale)
+    building().build(stale)
     features.set_params(sculpture.feature_objects(stale)[0], {"top_radius": 1.1})
     assert bpy.ops.wm.save_as_mainfile(filepath=path) == {"FINISHED"}
     assert bpy.ops.wm.open_mainfile(filepath=path) == {"FINISHED"}
@@ -407,10 +409,11 @@ def test_adding_an_example_from_edit_mode_leaves_edit_mode_first(mods):
     assert bpy.context.mode == "OBJECT" and modes() == {}
 
 
-def test_a_connector_deleted_in_the_viewport_is_gone_from_the_build(mods):
-    """Delete (X) only unlinks an object a setting still points at: the build
-    must not go on using the invisible connector, and the result it writes
-    into a deleted result object comes back into view."""
+def test_a_connector_and_result_deleted_in_the_viewport_come_back_with_build(mods):
+    """Delete (X) only unlinks an object a setting still points at: Build makes the
+    connector again from its kept mesh (never builds without it: see
+    test_every_sculpture.py), and the result it writes into a deleted result object
+    comes back into view."""
     sculpture = mods[0]
     coll, _, _ = built(mods)
     s = sculpture.settings(coll)
@@ -420,6 +423,6 @@ def test_a_connector_deleted_in_the_viewport_is_gone_from_the_build(mods):
     assert bpy.ops.object.delete() == {"FINISHED"}
     select(sculpture.feature_objects(coll)[0])
     assert bpy.ops.object.manifold_build() == {"FINISHED"}
-    report = load("ui.panels").report_of(coll)
-    assert (report["components"], report["faces"]) == (2, 2 * 12 * 2)  # two funnels, no band
+    report = load("model.sculpture").report_of(coll)
+    assert report.components == 1 and s.connector.name in coll.objects  # the band is back
     assert s.result.name in coll.objects
