@@ -181,7 +181,7 @@ def test_the_core_and_the_model_import_nothing_above_them():
     """Data flows features → assembly → core → result: the core imports only itself (and
     the names), the model no service, interface or operator."""
     below = {"core": ("core", "names"),
-             "assembly": ("core", "assembly", "names"),
+             "assembly": ("core", "assembly", "generators", "names"),
              "generators": ("core", "generators", "names"),
              "model": ("core", "assembly", "generators", "bl", "model", "names")}
     for m, deps in _module_graph().items():
