@@ -387,7 +387,7 @@ def edit_tooltip(cls, context, distance, facet):
     anchoring the selected connector vertices within ``distance`` (after a
     facet through them in the order picked) does now, read from the edit mesh."""
     obj, coll = context.edit_object, active_sculpture(context)
-    if coll is None or obj is None or not obj.get(sculpture.CONNECTOR_PROPERTY):
+    if coll is None or obj is None or not sculpture.is_connector(obj):
         return cls.bl_description
     bm = bmesh.from_edit_mesh(obj.data)
     sheet = connect.bmesh_sheet(bm, obj.matrix_world)

@@ -10,7 +10,7 @@ import bpy
 
 from ..services import connect
 from ..assembly import surgery
-from ..model.sculpture import CONNECTOR_PROPERTY
+from ..model import sculpture
 from .sculpt import (Previewing, SculptureOperator, _connector_edit, active_sculpture,
                      draw_with_preview, preview_property, with_preview)
 
@@ -74,7 +74,7 @@ class SurgeryOperator(SculptureOperator, Previewing):
     def description(cls, context, properties):
         """The tooltip: what the cut of the faces selected now does."""
         obj, coll = context.edit_object, active_sculpture(context)
-        if coll is None or obj is None or not obj.get(CONNECTOR_PROPERTY):
+        if coll is None or obj is None or not sculpture.is_connector(obj):
             return cls.bl_description
         try:
             sheet, cut = _planned(properties, cls.cut, obj, bmesh.from_edit_mesh(obj.data))
