@@ -61,7 +61,7 @@ def edit_with(conn, faces):
 
 def built(sculpture, coll):
     bpy.ops.object.mode_set(mode="OBJECT")
-    r = building().build(coll).report
+    r = building().build(coll).report.data
     assert r["solid"]["genus"] == r["solid"]["expected_genus"]
     return r["borders"], r["sides"], r["euler"], r["genus"]
 

@@ -303,6 +303,6 @@ def test_a_tube_sweeps_ends_take_a_band_to_a_funnel(m):
     assert s.port_length(pipe, "end_a") == s.port_length(funnel, "top") == 8
     # the pipe's end loop runs the other way round, its first slot 5 on from the funnel's
     s.band(funnel, "top", pipe, "end_a", rows=2, reverse=True, twist=5)
-    report = load("model.sculpture").build(s.collection).report
+    report = building().build(s.collection).report.data
     assert (report["borders"], report["sides"], report["euler"]) == (2, 2, 0)
     assert report["solid"]["valid"], report["solid"]["problems"]
