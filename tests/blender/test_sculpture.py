@@ -214,7 +214,7 @@ def test_the_lower_half_with_a_horizontal_mirror_equals_the_full_model(mods):
         return s.collection
 
     full, half = model("Full", "NONE"), model("Half", "CYCLIC_HORIZONTAL")
-    a, b = (mods[0].build(coll).report for coll in (full, half))
+    a, b = (building().build(coll).report.data for coll in (full, half))
     for key in ("components", "vertices", "faces", "euler", "borders", "sides", "genus"):
         assert a[key] == b[key], key
     assert (b["borders"], b["euler"], b["sides"]) == (2, 0, 2) and b["solid"]["valid"]
