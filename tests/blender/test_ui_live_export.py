@@ -121,7 +121,9 @@ def built_tube(mods):
 # ---------------------------------------------------------------- panels
 
 def test_panels_sit_in_the_manifold_tab_of_the_sidebar(ui):
-    assert len(ui.classes) == 6
+    defined = {c for c in vars(ui).values() if isinstance(c, type)
+               and issubclass(c, bpy.types.Panel) and c.__module__ == ui.__name__}
+    assert defined == set(ui.classes)  # every panel registered
     for panel in ui.classes:
         assert panel.is_registered
         assert (panel.bl_space_type, panel.bl_region_type, panel.bl_category) == \
