@@ -1,6 +1,6 @@
 """Each example's stated symmetry (``SYMMETRY``) is the largest group its
 built solid has: every element of the group maps the solid onto itself, and
-no larger group's generators do (``assembly.symmetry_fit``: the 95th
+no larger group's generators do (``tests/core/symmetry_fit.py``: the 95th
 percentile of the vertices' distances to the surface, so that copies meshed
 differently count as the same shape and a misplaced part does not). A
 failure names the elements that fail and by how much. Solids are built by
@@ -15,7 +15,7 @@ import pytest
 from test_examples import batch, examples, read_stl
 
 symmetry = importlib.import_module("blender_manifold_addon.assembly.symmetry")
-fit = importlib.import_module("blender_manifold_addon.assembly.symmetry_fit")
+fit = importlib.import_module("tests.core.symmetry_fit")
 
 
 def solid_of(mesh):

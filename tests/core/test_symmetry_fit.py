@@ -1,11 +1,11 @@
-"""Measuring a symmetry on a solid (``assembly.symmetry_fit``): a shape
+"""Measuring a symmetry on a solid (``tests/core/symmetry_fit.py``): a shape
 meshed differently keeps its symmetry, a misplaced part breaks it, and the
 elements are said in words."""
 
 import numpy as np
 
 from blender_manifold_addon.assembly import symmetry
-from blender_manifold_addon.assembly import symmetry_fit as fit
+from tests.core import symmetry_fit as fit
 
 
 def test_a_misplaced_part_breaks_a_symmetry_and_a_remeshed_one_does_not():

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..core.clearance import closest_on_triangles
-from .symmetry import elements, generators
+from blender_manifold_addon.assembly.symmetry import elements, generators
+from blender_manifold_addon.core.clearance import closest_on_triangles
 
 #: an element holds when 95 % of the vertices land this close to the
 #: surface (of the solid's size). At level 1, copies meshed differently (the
