@@ -222,7 +222,7 @@ def bare(features, symmetry=(np.eye(3),), weld=False) -> Scene:
     """A scene of features and an empty connector."""
     return Scene(list(features), Part("Connector", PolyMesh(np.zeros((0, 3)), np.zeros(0, np.int64),
                                                             np.zeros(1, np.int64))),
-                 Anchors(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)),
+                 Anchors.free(0),
                  np.zeros(0, np.int64), [], symmetry, weld)
 
 

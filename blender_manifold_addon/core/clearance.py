@@ -48,7 +48,7 @@ import numpy as np
 
 from . import budget
 from .detour import EdgeGraph, close_along
-from .findings import ERROR, WARNING, Finding, worst_per_region
+from .findings import WARNING, Finding, worst_per_region
 from .neighbours import MAX_PAIRS, CellGrid
 from .printer import PrinterSettings
 

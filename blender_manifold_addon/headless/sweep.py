@@ -35,7 +35,6 @@ running one (``dask scheduler`` on one machine, ``dask worker tcp://HOST:8786
 installed in its Python, and ``--out`` on a file system all of them share).
 """
 
-import argparse
 import contextlib
 import csv
 import hashlib
@@ -54,6 +53,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.cli import Parser
 from ..core.outputs import atomic_write
 from ..core.pose import MODES
 
@@ -77,7 +77,7 @@ class BadInput(ValueError):
 
 
 def parser():
-    p = argparse.ArgumentParser(prog="python -m blender_manifold_addon.sweep",
+    p = Parser(prog="python -m blender_manifold_addon.sweep",
                                 description="Build many variants of a sculpture on a Dask "
                                             "cluster and compare them.")
     p.add_argument("sculpture", help="example name, build script (.py) or .blend file")

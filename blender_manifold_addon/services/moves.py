@@ -52,7 +52,7 @@ def scene_of(collection, depsgraph=None) -> Scene:
     if conn is None:
         conn = Part(connector.name if connector else f"{collection.name} Connector",
                     PolyMesh(np.zeros((0, 3)), np.zeros(0, np.int64), np.zeros(1, np.int64)))
-        anchors = Anchors(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0))
+        anchors = Anchors.free(0)
     tags = connect.face_tags(connector.data) if connector is not None else np.zeros(0, np.int64)
     scene = Scene(feats, conn, anchors, tags, [], group(s.symmetry, s.symmetry_order),
                   s.weld_features)

@@ -5,7 +5,6 @@ map, the posed 3MF, Make Printable on any mesh, and the findings kept in the
 
 import json
 import math
-from pathlib import Path
 
 import bmesh
 import bpy

@@ -7,7 +7,6 @@ Dask is installed in the development venv (.venv) only: elsewhere these
 tests are skipped."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
