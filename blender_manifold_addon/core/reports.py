@@ -8,6 +8,10 @@ the add-on handles values, not dictionaries.
 import json
 from dataclasses import dataclass
 
+import numpy as np
+
+from .findings import ERROR, Finding
+
 #: the elements a problem can name
 ELEMENTS = ("vertex", "face")
 
@@ -131,3 +135,53 @@ class BuildReport:
     def printable(self) -> bool:
         """Whether the solid passed every check (none pending)."""
         return self.solid is not None and bool(self.solid.valid) and not self.solid.pending
+
+
+@dataclass(frozen=True)
+class PrintReport:
+    """A sculpture's print checks as kept in the .blend: the pose on the bed, the size and
+    support in millimetres, stability, the narrowest gap and bore, and the findings, whose
+    indices are faces of the result object. ``data`` is the JSON as kept."""
+    pose: tuple[tuple[float, float, float], ...]
+    pose_mode: str
+    translation_mm: tuple[float, float, float]
+    mm_per_unit: float
+    size_mm: tuple[float, float, float]
+    support_area_mm2: float
+    stable: bool
+    min_gap_mm: float | None
+    min_bore_mm: float | None
+    findings: tuple[Finding, ...]
+    data: dict
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "PrintReport":
+        return cls(pose=tuple(map(tuple, d["pose"])), pose_mode=d["pose_mode"],
+                   translation_mm=tuple(d["translation_mm"]), mm_per_unit=d["mm_per_unit"],
+                   size_mm=tuple(d["size_mm"]), support_area_mm2=d["support_area_mm2"],
+                   stable=d["stable"], min_gap_mm=d["min_gap_mm"], min_bore_mm=d["min_bore_mm"],
+                   findings=tuple(Finding(f["check"], f["severity"], f["message"],
+                                          np.asarray(f["indices"], np.int64), f["element"],
+                                          f.get("location"), f.get("value"))
+                                  for f in d["findings"]),
+                   data=d)
+
+    @classmethod
+    def from_json(cls, text: str) -> "PrintReport | None":
+        """The print checks a sculpture keeps, or None for ``""`` (not run)."""
+        return cls.from_dict(json.loads(text)) if text else None
+
+    def to_json(self) -> str:
+        return json.dumps(self.data)
+
+    def errors(self) -> list[str]:
+        """The messages of the findings that fail the print."""
+        return [f.message for f in self.findings if f.severity == ERROR]
+
+    def size_text(self) -> str:
+        return size_text(self.size_mm)
+
+
+def size_text(size_mm) -> str:
+    """A printed size, as the panels and reports say it: ``59.0 × 59.0 × 81.0 mm``."""
+    return " × ".join(f"{v:.1f}" for v in size_mm) + " mm"

@@ -133,7 +133,7 @@ class EXPORT_MESH_OT_manifold_3mf(ExportSolid, bpy.types.Operator):
         if sculpture.result_of(collection) is None:
             return out  # write_file says: build it first
         return out + [f"the print checks of {collection.name} found: {e}"
-                      for e in print_checks.errors(print_checks.current_report(collection))]
+                      for e in print_checks.current_report(collection).errors()]
 
     def write_file(self, collection):
         report = print_checks.current_report(collection)

@@ -24,9 +24,9 @@ MAX_FACES = 2_000_000
 
 
 def _summary(report):
-    bad = len(print_checks.errors(report))
-    return (f"{len(report['findings'])} findings, {bad} errors" if report["findings"]
-            else "no findings") + f"; {print_checks.size_text(report)} as posed"
+    bad = len(report.errors())
+    return (f"{len(report.findings)} findings, {bad} errors" if report.findings
+            else "no findings") + f"; {report.size_text()} as posed"
 
 
 class OBJECT_OT_manifold_print_checks(SculptureOperator, bpy.types.Operator):
@@ -51,7 +51,7 @@ class OBJECT_OT_manifold_print_checks(SculptureOperator, bpy.types.Operator):
         except (build.ExportError, ValueError) as err:
             self.report({"ERROR"}, f"Print checks of {coll.name}: {err}")
             return {"CANCELLED"}
-        level = "WARNING" if print_checks.errors(report) else "INFO"
+        level = "WARNING" if report.errors() else "INFO"
         self.report({level}, f"Print checks of {coll.name}: {_summary(report)}")
         return {"FINISHED"}
 
@@ -95,8 +95,8 @@ class OBJECT_OT_manifold_select_finding(SculptureOperator, bpy.types.Operator):
 
     def execute(self, context):
         coll = active_sculpture(context)
-        findings = print_checks.report_of(coll)["findings"]
-        if self.index >= len(findings) or not findings[self.index]["indices"]:
+        findings = print_checks.report_of(coll).findings
+        if self.index >= len(findings) or not len(findings[self.index].indices):
             self.report({"ERROR"}, f"Finding {self.index + 1} of {coll.name} points at no faces")
             return {"CANCELLED"}
         if print_checks.stale(coll):
@@ -110,7 +110,7 @@ class OBJECT_OT_manifold_select_finding(SculptureOperator, bpy.types.Operator):
         obj.hide_set(False)
         obj.select_set(True)
         context.view_layer.objects.active = obj
-        face = finding["element"] == "face"
+        face = finding.element == "face"
         context.tool_settings.mesh_select_mode = (not face, False, face)
         bpy.ops.object.mode_set(mode="EDIT")
         # in Edit Mode, as Select Rim does: writing a result's selection in Object
@@ -120,7 +120,7 @@ class OBJECT_OT_manifold_select_finding(SculptureOperator, bpy.types.Operator):
         for seq in (bm.verts, bm.edges, bm.faces):
             for item in seq:
                 item.select = False
-        on = set(finding["indices"])
+        on = set(finding.indices.tolist())
         for i, item in enumerate(items):
             if i in on:
                 item.select_set(True)
@@ -202,7 +202,7 @@ class OBJECT_OT_manifold_make_printable(bpy.types.Operator):
             _discard(coll, obj)
             self.report({"ERROR"}, f"{obj.name} cannot be made printable: {err}")
             return {"CANCELLED"}
-        self.report({"WARNING"} if print_checks.errors(report) else {"INFO"},
+        self.report({"WARNING"} if report.errors() else {"INFO"},
                     f"Made {coll.name} from {obj.name}: {_summary(report)}")
         return {"FINISHED"}
 

@@ -11,12 +11,13 @@ a live rebuild; ``stale`` tells a report of an older build or older settings.
 
 import functools
 import json
+from dataclasses import replace
 
 import numpy as np
 
 from ..model import sculpture
 from ..bl.mesh import to_polymesh
-from ..core.findings import ERROR
+from ..core.reports import PrintReport
 from ..core.printing import check_print
 from ..model.print_settings import fit, printer_of
 from . import build
@@ -56,16 +57,16 @@ def run(collection) -> dict:
     _, report = check_print(poly.vertices, poly.triangles(), printer_of(s.printing),
                             s.mm_per_unit, s.printing.pose, fit(s.printing),
                             thinnest_wall=_thinnest_wall(collection))
-    out = report.as_dict()
-    for finding in out["findings"]:
-        if finding["element"] == "face":  # triangles → the result's faces
-            finding["indices"] = np.unique(face_of[finding["indices"]]).tolist()
+    # a finding's triangles → the result's faces
+    findings = [replace(f, indices=np.unique(face_of[f.indices])) if f.element == "face" else f
+                for f in report.findings]
+    kept = PrintReport.from_dict({**report.as_dict(), "findings": [f.as_dict() for f in findings]})
     over = np.zeros(poly.n_faces, bool)
     over[face_of[report.overhang.mask.astype(bool)]] = True
     _write_overhang(obj.data, over)
-    s.printing.report = json.dumps(out)
+    s.printing.report = kept.to_json()
     s.printing.checked_from = checked_key(collection)
-    return out
+    return kept
 
 
 def _write_overhang(mesh, over):
@@ -84,11 +85,12 @@ def _write_overhang(mesh, over):
 
 @functools.lru_cache(maxsize=8)
 def _parse(text):
-    return json.loads(text) if text else None
+    return PrintReport.from_json(text)
 
 
-def report_of(collection) -> dict | None:
-    """The last print check's report (shared: do not change it), or None."""
+def report_of(collection) -> PrintReport | None:
+    """The last print check's report (``core.reports.PrintReport``), or None; parsed once
+    per report (panels redraw often)."""
     return _parse(sculpture.settings(collection).printing.report)
 
 
@@ -100,22 +102,14 @@ def stale(collection) -> bool:
                                or sculpture.result_of(collection) is None)
 
 
-def current_report(collection) -> dict:
+def current_report(collection) -> PrintReport:
     """The print report of the result as it is now: the stored one, or a new check."""
     report = report_of(collection)
     return run(collection) if report is None or stale(collection) else report
 
 
-def errors(report) -> list[str]:
-    return [f["message"] for f in report["findings"] if f["severity"] == ERROR]
-
-
-def posed_vertices(collection, report) -> np.ndarray:
+def posed_vertices(collection, report: PrintReport) -> np.ndarray:
     """The result's vertices in millimetres as the report poses them on the bed."""
     poly = to_polymesh(_result(collection).data)
-    rotation = np.asarray(report["pose"])
-    return (poly.vertices * report["mm_per_unit"]) @ rotation.T + report["translation_mm"]
-
-
-def size_text(report) -> str:
-    return " × ".join(f"{v:.1f}" for v in report["size_mm"]) + " mm"
+    rotation = np.asarray(report.pose)
+    return (poly.vertices * report.mm_per_unit) @ rotation.T + np.asarray(report.translation_mm)

@@ -13,6 +13,7 @@ import bpy
 from ..services import display, live, print_checks
 from ..model import features, print_settings, rim_curve, sculpture, sweep_curve
 from ..bl import node_inputs, units
+from ..core.reports import size_text
 from ..assembly.symmetry import ORDERED
 from ..generators import KINDS
 from ..operators.add_feature import OPERATORS as ADD_OPERATORS, curve_rim, curve_sweep
@@ -108,18 +109,18 @@ def modelled_size(report, mm_per_unit, fit_mm=None):
     low, high = report.solid.bbox
     size = [mm_per_unit * (b - a) for a, b in zip(low, high)]
     k = fit_mm / max(size) if fit_mm and max(size) > 0 else 1.0
-    return print_checks.size_text({"size_mm": [k * v for v in size]})
+    return size_text([k * v for v in size])
 
 
 def print_rows(report):
     """(label, value, icon) rows of a print check's figures, in millimetres."""
-    stable = ("Yes", "CHECKMARK") if report["stable"] else ("No", "ERROR")
-    return [("Pose", report["pose_mode"].title(), "NONE"),
-            ("Print size", print_checks.size_text(report), "NONE"),
-            ("Support area", f"{report['support_area_mm2']:.1f} mm²", "NONE"),
+    stable = ("Yes", "CHECKMARK") if report.stable else ("No", "ERROR")
+    return [("Pose", report.pose_mode.title(), "NONE"),
+            ("Print size", report.size_text(), "NONE"),
+            ("Support area", f"{report.support_area_mm2:.1f} mm²", "NONE"),
             ("Stable", *stable),
-            ("Narrowest gap", _mm(report["min_gap_mm"]), "NONE"),
-            ("Narrowest bore", _mm(report["min_bore_mm"]), "NONE")]
+            ("Narrowest gap", _mm(report.min_gap_mm), "NONE"),
+            ("Narrowest bore", _mm(report.min_bore_mm), "NONE")]
 
 
 def _rows(layout, rows):
@@ -412,11 +413,11 @@ def _draw_print(layout, coll, s, report):
         layout.label(text="Changed since these print checks: run them again",
                      icon="QUESTION")
     _rows(layout, print_rows(printed))
-    for i, finding in enumerate(printed["findings"]):
+    for i, finding in enumerate(printed.findings):
         box = layout.box()
-        _message(box, f"{finding['check'].title()}: {finding['message']}",
-                 SEVERITY_ICONS[finding["severity"]])
-        if finding["indices"] and current:
+        _message(box, f"{finding.check.title()}: {finding.message}",
+                 SEVERITY_ICONS[finding.severity])
+        if len(finding.indices) and current:
             box.operator("object.manifold_select_finding", text="Select",
                          icon="RESTRICT_SELECT_OFF").index = i
 

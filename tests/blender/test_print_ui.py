@@ -40,7 +40,7 @@ def checks():
 
 
 def findings_of(coll, check=None):
-    return [f for f in checks().report_of(coll)["findings"] if check in (None, f["check"])]
+    return [f for f in checks().report_of(coll).data["findings"] if check in (None, f["check"])]
 
 
 def mesh_arrays(mesh):
@@ -79,7 +79,7 @@ def test_preferences_start_from_the_core_printer_and_a_sculpture_can_override(pr
 
     sculpture = load("model.sculpture")
     p = sculpture.settings(built).printing
-    size = np.array(checks().run(built)["size_mm"])
+    size = np.array(checks().run(built).data["size_mm"])
     assert not findings_of(built, "bed")
     prefs.bed_size = tuple(size.min() / 2 for _ in range(3))  # too small every way
     prefs.min_bore = 50.0  # the tube's bore is about 21 mm
@@ -97,7 +97,7 @@ def test_preferences_start_from_the_core_printer_and_a_sculpture_can_override(pr
     p.bed_size, p.min_bore = (1000.0, 1000.0, 1000.0), 5.0
     checks().run(built)
     assert not findings_of(built, "bed") and not findings_of(built, "bore")
-    assert checks().report_of(built)["bed_size_mm"] == [1000.0] * 3
+    assert checks().report_of(built).data["bed_size_mm"] == [1000.0] * 3
 
 
 def test_the_thinnest_wall_is_held_to_the_printers_minimum(prefs, built):
@@ -116,15 +116,15 @@ def test_the_thinnest_wall_is_held_to_the_printers_minimum(prefs, built):
 def test_pose_and_fit_decide_the_print_size(built):
     sculpture = load("model.sculpture")
     s = sculpture.settings(built)
-    as_modelled = np.array(checks().run(built)["size_mm"])
+    as_modelled = np.array(checks().run(built).data["size_mm"])
     bbox = np.array(json.loads(s.last_report)["solid"]["bbox"])
     assert as_modelled == pytest.approx(s.mm_per_unit * (bbox[1] - bbox[0]), rel=1e-6)
     s.printing.scale, s.printing.fit_mm = "FIT", 60.0
-    fitted = np.array(checks().run(built)["size_mm"])
+    fitted = np.array(checks().run(built).data["size_mm"])
     assert fitted.max() == pytest.approx(60.0) and fitted == pytest.approx(
         as_modelled * 60.0 / as_modelled.max())
     s.printing.pose = "auto"
-    report = checks().run(built)
+    report = checks().run(built).data
     rotation = np.array(report["pose"])
     assert rotation @ rotation.T == pytest.approx(np.eye(3), abs=1e-9)
     assert max(report["size_mm"]) == pytest.approx(60.0)
@@ -204,10 +204,10 @@ def test_3mf_is_posed_and_fitted_on_the_bed_in_millimetres(mods, built, tmp_path
     points, faces = mesh_arrays(s.result.data)
     tris = [(f[0], f[k], f[k + 1]) for f in faces for k in range(1, len(f) - 1)]
     original = solid_of(points, tris)
-    k = checks().report_of(built)["mm_per_unit"]
+    k = checks().report_of(built).data["mm_per_unit"]
     assert solid.volume() == pytest.approx(original.volume() * k ** 3, rel=1e-4)
     assert sorted(np.ptp(back, axis=0)) == pytest.approx(
-        sorted(checks().report_of(built)["size_mm"]), abs=1e-3)
+        sorted(checks().report_of(built).data["size_mm"]), abs=1e-3)
 
 
 def test_3mf_with_two_materials_gives_each_sheet_its_own(mods, built, tmp_path):
@@ -277,7 +277,7 @@ def assert_printable_from(obj, sides):
     assert solid_of(points, tris).status() == manifold3d.Error.NoError
     found = findings_of(coll)
     assert found and all(f["severity"] in ("error", "warning") and f["message"] for f in found)
-    assert set(checks().report_of(coll)) >= {"pose", "support_area_mm2", "stable", "min_gap_mm",
+    assert set(checks().report_of(coll).data) >= {"pose", "support_area_mm2", "stable", "min_gap_mm",
                                              "min_bore_mm", "size_mm"}
     return coll
 
@@ -314,7 +314,7 @@ def test_make_printable_on_an_imported_obj(mods):
     coll = assert_printable_from(obj, sides=control["sides"])
     s = load("model.sculpture").settings(coll)
     assert (s.mm_per_unit, s.printing.pose) == (1.0, "stand")
-    assert checks().report_of(coll)["pose_mode"] == "stand"
+    assert checks().report_of(coll).data["pose_mode"] == "stand"
 
 
 def t_junction(name="Fin"):
@@ -363,12 +363,12 @@ def test_make_printable_is_only_offered_for_a_plain_mesh(mods, built):
 # ---------------------------------------------------------------- saved
 
 def test_findings_and_the_overhang_map_survive_save_and_reload(mods, built, tmp_path):
-    report = checks().run(built)
+    report = checks().run(built).data
     path = str(tmp_path / "checked.blend")
     bpy.ops.wm.save_as_mainfile(filepath=path)
     bpy.ops.wm.open_mainfile(filepath=path)
     coll = bpy.data.collections["Tube"]
-    assert checks().report_of(coll) == report
+    assert checks().report_of(coll).data == report
     assert not checks().stale(coll)
     mesh = load("model.sculpture").settings(coll).result.data
     flags = np.zeros(len(mesh.polygons), bool)
