@@ -126,7 +126,7 @@ class OBJECT_OT_manifold_select_finding(SculptureOperator, bpy.types.Operator):
                 item.select_set(True)
         bm.select_flush(True)
         bmesh.update_edit_mesh(obj.data)
-        self.report({"INFO"}, f"Selected {len(finding['indices'])} "
+        self.report({"INFO"}, f"Selected {len(finding.indices)} "
                               f"{'faces' if face else 'vertices'} of {obj.name}")
         return {"FINISHED"}
 
