@@ -51,7 +51,7 @@ from blender_manifold_addon.core import referee  # noqa: E402
 from blender_manifold_addon.core.checks import finish, manifold_status, patch_block  # noqa: E402
 from blender_manifold_addon.core.intersect import self_intersections  # noqa: E402
 from blender_manifold_addon.core.pipeline import build as core_build  # noqa: E402
-from blender_manifold_addon.core.thicken import patches  # noqa: E402
+from blender_manifold_addon.core.patch_layout import patches  # noqa: E402
 from blender_manifold_addon.core.topology import orientation_flips  # noqa: E402
 from blender_manifold_addon.core.validate import validate  # noqa: E402
 from blender_manifold_addon.generators import KINDS  # noqa: E402

@@ -25,7 +25,8 @@ from .intersect import corner_coordinates, self_intersections, triangle_normals
 from .mesh import HalfEdges, PolyMesh
 from .referee import UNCHECKED, in_process
 from .subdivide import Level
-from .thicken import Solid, patches
+from .patch_layout import patches
+from .thicken import Solid
 from .topology import Topology
 
 

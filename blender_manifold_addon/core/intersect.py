@@ -34,12 +34,11 @@ other's plane. Zero-area triangles (height within the tolerance) have no
 plane and are skipped; validation rejects them on input (``ZeroAreaFaceError``).
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import BadFaceIndexError, NonFiniteVertexError
+from .patch_layout import Patches, ranks, region_boundaries, region_table
 
 #: distances below this times the largest bounding-box side count as zero
 REL_TOL = 1e-9
@@ -354,7 +353,7 @@ def _cell_entries(geo, rows, h):
     if big.size:
         ex, ey, ez = np.take(ext, big, axis=1) + 1
         count = ex * ey * ez
-        local = _ranks(count)
+        local = ranks(count)
         ey, ez = np.repeat(ey, count), np.repeat(ez, count)
         dz = local % ez
         local //= ez
@@ -627,92 +626,12 @@ _SPLITS = 3
 _MIN_SPLIT = 8
 
 
-@dataclass
-class Patches:
-    """The triangles of a closed, consistently oriented solid in patches,
-    and regions of patches that may be certified free of intersections as a
-    whole.
-
-    Patch ``p`` is triangles ``first[p]:first[p + 1]`` (never empty). Region
-    ``r`` is the patches ``member[region == r]``, to be seen along ``axis[r]``
-    (a unit vector) from ``center[r]``. Boundary edges: every edge of a
-    patch's triangles that a triangle of another patch shares, as
-    ``edge_verts`` (E, 2) in the patch's winding, with the patch
-    ``edge_patch`` and the one across ``edge_twin`` (-1 for none in a
-    region).
-
-    A region is certified (the criterion of Volino and Magnenat-Thalmann)
-    when (1) every member triangle's unit normal has a component above
-    ``_CONE_MARGIN`` along the axis and (2) seen along the axis, every edge
-    of the region's boundary (edges of members whose twin is no member)
-    turns strictly counter-clockwise around the centre, by 2π in all.
-    Projected along the axis, the triangles then all keep their winding, so
-    a point of the plane is covered as often as the boundary winds around
-    it; the boundary is one simple loop winding once around the centre, so
-    nothing is covered twice: the projection is one-to-one on the region.
-    Two member triangles then meet only where they share a vertex or an
-    edge, which is no intersection (a triangle folded flat onto a
-    neighbour would be turned over, against (1)). Pairs within a certified
-    region are not tested at all, so near misses within the tolerance are
-    not reported there either: at that scale they cannot be told from the
-    mesh's own joins."""
-    first: np.ndarray
-    region: np.ndarray
-    member: np.ndarray
-    axis: np.ndarray
-    center: np.ndarray
-    edge_patch: np.ndarray
-    edge_twin: np.ndarray
-    edge_verts: np.ndarray
-    #: ``region_boundaries`` of the above, where already at hand
-    boundary: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-
-
-def _ranks(count):
-    """Position of every item within its group, for groups of ``count``
-    consecutive items."""
-    return np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-
-
 def _contains(sorted_keys, keys):
     """Which ``keys`` occur in ``sorted_keys``."""
     if not len(sorted_keys):
         return np.zeros(len(keys), dtype=bool)
     pos = np.searchsorted(sorted_keys, keys).clip(max=len(sorted_keys) - 1)
     return sorted_keys[pos] == keys
-
-
-def _region_table(region, member, n_patches, keep=None):
-    """(patch, k) table of the regions each patch is a member of (those in
-    ``keep``, where given), padded with -1."""
-    if keep is not None:
-        region, member = region[keep[region]], member[keep[region]]
-    order = np.argsort(member, kind="stable")
-    count = np.bincount(member, minlength=n_patches)
-    table = np.full((n_patches, max(int(count.max(initial=0)), 1)), -1, dtype=np.int64)
-    table[member[order], _ranks(count)] = region[order]
-    return table
-
-
-def region_boundaries(patches: Patches, n_patches: int
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The edges of each region's boundary — member edges whose twin is no
-    member of the region — in the order of their regions: the number of
-    edges of each region, and the start and end vertex of each edge."""
-    table = _region_table(patches.region, patches.member, n_patches)
-    # the table's last row, all -1, stands for "no twin"
-    table = np.concatenate([table, np.full((1, table.shape[1]), -1, table.dtype)])
-    r = table[patches.edge_patch]
-    twin_regions = table[patches.edge_twin]
-    shared = np.zeros(r.shape, dtype=bool)
-    for slot in range(table.shape[1]):
-        shared |= r == twin_regions[:, slot, None]
-    flat = np.flatnonzero((r >= 0) & ~shared)
-    r, item = np.take(r, flat), flat // r.shape[1]
-    order = np.argsort(r, kind="stable")
-    item = item[order]
-    count = np.bincount(r, minlength=int(patches.region.max(initial=-1)) + 1)
-    return count, patches.edge_verts[item, 0], patches.edge_verts[item, 1]
 
 
 def _certified(xyz, patches, normal, cone):
@@ -766,6 +685,10 @@ def _frames(normal, along):
     across the normal (an edge along it, or of no length), the coordinate
     axis farthest from the normal, made so."""
     along = np.array(along, dtype=np.float64)
+    # in units of its largest component: a tiny edge's squares would underflow into
+    # subnormals and its direction come out askew (the frame is normalised anyway)
+    scale = np.abs(along).max(axis=0)
+    along /= np.where(scale > 0, scale, 1.0)
     edge = np.sqrt(_dot(along, along))
     along -= _dot(along, normal) * normal
     length = np.sqrt(_dot(along, along))
@@ -910,7 +833,7 @@ def _split(p, cross, i, j, runs, split, eps):
     used, inv = np.unique(np.concatenate([i, j]), return_inverse=True)
     parts = np.where(split[used] & (count[used] >= _MIN_SPLIT), 4, 1)
     owner = np.repeat(np.arange(len(used)), parts)
-    k, n = _ranks(parts), parts[owner]
+    k, n = ranks(parts), parts[owner]
     s0, c0 = start[used][owner], count[used][owner]
     sub_start = s0 + c0 * k // n
     sub_count = s0 + c0 * (k + 1) // n - sub_start
@@ -918,7 +841,7 @@ def _split(p, cross, i, j, runs, split, eps):
     a, b = inv[:len(i)], inv[len(i):]
     m = parts[a] * parts[b]
     pair = np.repeat(np.arange(len(a)), m)
-    r, across = _ranks(m), parts[b][pair]
+    r, across = ranks(m), parts[b][pair]
     base = np.cumsum(parts) - parts
     si, sj = base[a][pair] + r // across, base[b][pair] + r % across
     lo, hi, normal, extent, _ = _measured(p, cross, (sub_start, sub_count))
@@ -951,7 +874,7 @@ def _unresolved(vertices, tri, patches, rel_tol, corners=None, normals=None):
     hi += eps
     certified = _certified([np.ascontiguousarray(vertices[:, k]) for k in range(3)], patches,
                            normal, cone)
-    table = _region_table(patches.region, patches.member, n_p, keep=certified)
+    table = region_table(patches.region, patches.member, n_p, keep=certified)
     i, j = box_pairs(lo, hi, size)
     shared = ((table[i][:, :, None] == table[j][:, None, :]) & (table[i] >= 0)[:, :, None])
     keep = np.flatnonzero(~shared.any(axis=(1, 2)))

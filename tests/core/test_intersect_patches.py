@@ -1,6 +1,6 @@
 """The self-intersection test's patch shortcut: regions of a solid certified
-free of intersections as a whole (``intersect.Patches``), built for thickened
-solids by ``thicken.patches``.
+free of intersections as a whole (``patch_layout.Patches``), built for thickened
+solids by ``patch_layout.patches``.
 
 What the shortcut rests on is tested here apart: that the patches' boundary
 edges and corner stars are those of the solid's own triangles, that a region
@@ -10,14 +10,15 @@ also where a surface comes back near itself far along the surface."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 import blender_manifold_addon.core.intersect as intersect
 from blender_manifold_addon.core.checks import patch_block
-from blender_manifold_addon.core.intersect import Patches, self_intersections
+from blender_manifold_addon.core.intersect import self_intersections
+from blender_manifold_addon.core.patch_layout import Patches
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
-from blender_manifold_addon.core.thicken import patches
+from blender_manifold_addon.core.patch_layout import patches
 
 from . import surfaces
 from .strategies import any_surfaces, face_flips
@@ -294,6 +295,8 @@ UNIT = st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.dot(v, v) > 1e-6).
 
 
 @settings(max_examples=200, deadline=None)
+# an edge so short its squares underflow (found by hypothesis: the frame came out askew)
+@example([(np.array([1.0, 0.0, 0.0]), "any", (0.0, 1.7e-160, 3e-161), 0.0)], False)
 @given(st.lists(st.tuples(UNIT, st.sampled_from(["any", "along the normal", "none"]),
                           st.tuples(*[st.floats(-10, 10)] * 3), st.floats(-5, 5)),
                 min_size=1, max_size=6),
