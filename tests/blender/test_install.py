@@ -54,7 +54,10 @@ def probe(dist, tmp_path_factory):
 def test_zip_holds_the_package_and_only_this_platforms_wheels(dist):
     with zipfile.ZipFile(zip_for(dist, THIS_PLATFORM)) as archive:
         names = archive.namelist()
-    assert {"blender_manifest.toml", "__init__.py", "preferences.py"} <= set(names)
+    package = ROOT / "blender_manifold_addon"
+    modules = {p.relative_to(package).as_posix() for p in package.rglob("*.py")
+               if "__pycache__" not in p.parts}
+    assert {"blender_manifest.toml"} | modules <= set(names)  # every module, in its room
     assert [n for n in names if "__pycache__" in n or n.endswith(".pyc") or Path(n).name.startswith("test")] == []
     expected = {w.removeprefix("./") for w in MANIFEST["wheels"]
                 if blender_ext.blender_platform_compatible_with_wheel_platform_from_filepath(THIS_PLATFORM, w)}

@@ -106,7 +106,8 @@ def test_bad_jitter_options_are_named(options, message):
 def test_jitter_of_a_feature_test_piece_is_refused():
     run = batch("--feature", "funnel", "--jitter", "1")
     assert run.returncode == 2
-    assert "--jitter are for sculptures" in error_lines(run)[0]
+    line = error_lines(run)[0]
+    assert "--jitter" in line and "are for sculptures, not --feature test pieces" in line
 
 
 # -- the operator, on an example added from the menu
