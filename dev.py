@@ -104,8 +104,10 @@ def pytest_run(python, args, env, report):
     the counts as its JUnit report gives them."""
     start = time.monotonic()
     with tempfile.TemporaryFile("w+") as log:
-        code = subprocess.run([str(python), "-m", "pytest", *args, f"--junitxml={report}"], cwd=ROOT, env=env,
-                              stdout=log, stderr=subprocess.STDOUT).returncode
+        # the slowest tests listed in each run's log: where to look when CI grows
+        command = [str(python), "-m", "pytest", *args, "--durations=15", f"--junitxml={report}"]
+        code = subprocess.run(command, cwd=ROOT, env=env, stdout=log,
+                              stderr=subprocess.STDOUT).returncode
         log.seek(0)
         text = log.read()
     seconds = time.monotonic() - start
