@@ -75,9 +75,15 @@ def test_an_interrupt_while_writing_leaves_no_temporary(tmp_path, sig, capsys):
     def interrupted(f):
         f.write(b"half")
         os.kill(os.getpid(), sig)  # the handler raises here, in this thread
-    with pytest.raises(KeyboardInterrupt) as caught, cli.interrupts_as_errors(), \
-            Outputs() as out:
-        out.add(old, file_writer(interrupted))
+    # Python's own Ctrl-C handler, which a process started in the background (SIGINT
+    # ignored) does not get
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt) as caught, cli.interrupts_as_errors(), \
+                Outputs() as out:
+            out.add(old, file_writer(interrupted))
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert cli.interrupted(caught.value) == 128 + sig
     assert capsys.readouterr().err == f"error: interrupted by {sig.name}\n"
     assert os.listdir(tmp_path) == ["model.stl"] and old.read_bytes() == b"old"
