@@ -23,6 +23,9 @@ from blender_manifold_addon.assembly.connection import (BAND, TUBE, Connection, 
                                                         band_options, tube_options)
 from blender_manifold_addon.assembly.moebius_hang import matching_slots
 from blender_manifold_addon.assembly.rewire import Edit, bare, connected, feature_from_kind
+from blender_manifold_addon.core.mesh import HalfEdges
+from blender_manifold_addon.core.pipeline import build
+from blender_manifold_addon.core.topology import classify
 from blender_manifold_addon.examples.dyck_ring_parts import disk_frame, disk_shape
 from blender_manifold_addon.generators import KINDS
 
@@ -89,8 +92,33 @@ def expected(scene):
     return total
 
 
+FIGURES = ("components", "borders", "euler", "genus", "sides")
+
+
 def figures(shape):
-    return {k: getattr(shape, k) for k in ("components", "borders", "euler", "genus", "sides")}
+    return {k: getattr(shape, k) for k in FIGURES}
+
+
+def classified(scene):
+    """The figures of the scene's combined control mesh, classified by the core
+    itself (not through the preview)."""
+    summary = classify(HalfEdges.build(scene.combined().mesh)).summary()
+    return {k: summary[k] for k in FIGURES}
+
+
+def assert_built_as_predicted(scene, edit):
+    """The move's predicted before/after are the control meshes' topology, and
+    the sculpture after it thickens (level 1) to one valid shell of genus 1 − χ."""
+    change = moves.predict(scene, edit)
+    after = scene.edited(edit)
+    assert figures(change.before) == classified(scene)
+    assert figures(change.after) == classified(after)
+    solid = build(after.combined().mesh, levels=1, thickness=0.02).as_dict()["solid"]
+    assert [len(s["genus"]) for s in solid["shells"]] == [1], solid["shells"]
+    assert solid["genus"] == 1 - change.after.euler
+    assert change.after.solid == (1, 1 - change.after.euler)
+    assert solid["valid"], solid["problems"]
+    return change, after
 
 
 @st.composite
@@ -150,12 +178,13 @@ def test_flip_end_predicts_the_topology_it_makes(scene, data):
     assert getattr(moved, which) == End(end.uid, target)
 
 
-def ring(count, gap=0):
-    """``count`` Dyck disks on the circle of a ring of ``count + gap``, each
-    one's up stub joined by a tube to the next one's down stub."""
+def ring(count, gap=0, radius=2.35):
+    """``count`` Dyck disks on the circle (of ``radius``) of a ring of
+    ``count + gap``, each one's up stub joined by a tube to the next one's
+    down stub."""
     places = count + gap
     feats = [feature_from_kind(k + 1, f"Disk {k + 1}", "dyck_disk", disk_shape(1.0), disk_frame(
-        (2.35 * math.cos(a), 2.35 * math.sin(a), 0.0), (-math.sin(a), math.cos(a), 0.0)))
+        (radius * math.cos(a), radius * math.sin(a), 0.0), (-math.sin(a), math.cos(a), 0.0)))
         for k, a in enumerate(2 * math.pi * i / places for i in range(count))]
     return connected(bare(feats), [tube(k + 1, k + 1, "stub_1_up", (k + 1) % count + 1,
                                         "stub_2_down") for k in range(count)])
@@ -181,12 +210,38 @@ def test_a_dyck_disk_into_a_ring_turns_it_over_once_more(count):
         assert first.b == End(disk.uid, "stub_2_down") and second.a == End(disk.uid, "stub_1_up")
 
 
-def rim_on_a_funnel():
-    """A funnel and a rim above it joined by a wall of free rings: b = 2, s = 2, χ = 0."""
-    funnel = feature_from_kind(1, "Foot", "funnel", {"segments": 16}, np.eye(4))
+@st.composite
+def rings_with_room(draw):
+    """Rings of 2 to 5 disks, up to 2 places empty, the circle wide enough that
+    a disk more fits between any two neighbours (about 3.5 apart)."""
+    count, gap = draw(st.integers(2, 5)), draw(st.integers(0, 2))
+    return ring(count, gap, radius=max(2.35, 1.75 / math.sin(math.pi / (count + gap))))
+
+
+@settings(max_examples=15, deadline=None)
+@given(rings_with_room(), st.data())
+def test_insert_dyck_disk_predicts_the_topology_it_builds(scene, data):
+    cid = data.draw(st.sampled_from([c.id for c in scene.connections]), label="link")
+    scale = data.draw(st.floats(0.6, 1.2), label="disk scale")
+    edit = moves.insert_dyck_disk(scene, cid, scale=scale)
+    change, after = assert_built_as_predicted(scene, edit)
+    assert figures(change.after) == expected(after)
+    # one disk more in the loop: one border more, χ one less, the sides turn over
+    count = len(scene.features)
+    assert (change.after.borders, change.after.euler) == (count + 1, -count - 1)
+    assert change.after.sides == (1 if (count + 1) % 2 else 2)
+    assert after.features[-1].params["disk_radius"] == pytest.approx(
+        scene.features[0].params["disk_radius"] * scale)
+
+
+def rim_on_a_funnel(segments=16, radius=1.4, height=3.0, width=0.3):
+    """A funnel and a rim ``height`` above it joined by a wall of free rings:
+    b = 2, s = 2, χ = 0."""
+    funnel = feature_from_kind(1, "Foot", "funnel", {"segments": segments}, np.eye(4))
     m = np.eye(4)
-    m[2, 3] = 3.0
-    rim = feature_from_kind(2, "Rim", "rim", {"segments": 16, "radius": 1.4}, m)
+    m[2, 3] = height
+    rim = feature_from_kind(2, "Rim", "rim", {"segments": segments, "radius": radius,
+                                              "width": width}, m)
     low = funnel.port_end("top").loop
     high = rim.port_end("edge_a").loop
     high_slots = matching_slots(low, high)
@@ -218,6 +273,34 @@ def test_a_moebius_rim_for_a_rim_makes_it_single_sided_and_takes_one_from_chi(ro
     assert [f.kind for f in after.features] == ["funnel", "moebius_rim"]
     # the rows taken back were taken: fewer wall faces, the same new rows
     assert after.connector.mesh.n_faces < scene.connector.mesh.n_faces + 3 * 16
+
+
+@st.composite
+def walls_and_moebius_rims(draw):
+    """A generated funnel-and-rim wall (``rim_on_a_funnel``'s arguments) and the
+    shape of the Möbius rim that replaces its rim, in ranges where the thickened
+    wall stays clear of itself (with no row taken back, 2 rows hung, 12 segments
+    round or a rim under 2.8 high, the hang can crowd the wall into walls thinner
+    than asked: still one shell of the predicted genus, but no valid print)."""
+    wall = {"segments": draw(st.sampled_from([16, 20, 24])), "radius": draw(st.floats(1.2, 1.6)),
+            "height": draw(st.floats(2.8, 3.5)), "width": draw(st.floats(0.2, 0.4))}
+    shape = moves.RimShape(size=draw(st.one_of(st.none(), st.floats(1.5, 1.8))),
+                           stretch=draw(st.floats(3.0, 4.0)),
+                           undulation=draw(st.floats(0.3, 0.5)),
+                           notch_depth=draw(st.floats(0.05, 0.15)),
+                           rows=draw(st.integers(3, 5)), rows_back=draw(st.integers(1, 2)))
+    return wall, shape
+
+
+@settings(max_examples=15, deadline=None)
+@given(walls_and_moebius_rims())
+def test_swap_rim_predicts_the_topology_it_builds(wall_and_shape):
+    wall, shape = wall_and_shape
+    scene = rim_on_a_funnel(**wall)
+    change, after = assert_built_as_predicted(scene, moves.swap_rim(scene, 2, shape))
+    a = change.after
+    assert (a.components, a.borders, a.sides, a.euler, a.genus) == (1, 2, 1, -1, 1)
+    assert [f.kind for f in after.features] == ["funnel", "moebius_rim"]
 
 
 def test_a_moebius_rim_for_a_rim_cannot_go_further_down_than_the_wall():
