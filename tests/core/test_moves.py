@@ -176,6 +176,12 @@ def test_flip_end_predicts_the_topology_it_makes(scene, data):
     assert figures(change.after) == expected(after)
     moved = after.connection(cid)
     assert getattr(moved, which) == End(end.uid, target)
+    # and the thickened solid has the shells and genus foreseen (a tube may pass through
+    # a sheet here, which the print checks would refuse: that is no matter of topology)
+    solid = build(after.combined().mesh, levels=1, thickness=0.02,
+                  intersections=False).as_dict()["solid"]
+    assert (sum(len(s["genus"]) for s in solid["shells"]),
+            sum(sum(s["genus"]) for s in solid["shells"])) == change.after.solid
 
 
 def ring(count, gap=0, radius=2.35):
