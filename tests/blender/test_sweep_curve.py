@@ -3,18 +3,14 @@ or cyclic, tilted, of varying radius), the Geometry Nodes sweep is the numpy
 sweep of the path Blender evaluates; editing the curve moves the sweep live;
 a curve it cannot follow is an error naming the sweep and where."""
 
-import importlib
 import math
 
 import bpy
 import numpy as np
 import pytest
 
-from addon_state import MODULE, building
-
-
-def load(name):
-    return importlib.import_module(f"{MODULE}.{name}")
+from addon_state import building
+from test_sculpture import load
 
 
 @pytest.fixture
@@ -118,18 +114,24 @@ def test_bezier_and_nurbs_curves_are_swept_along_blenders_evaluation(m, spline, 
     assert_is_the_numpy_sweep(m, obj)
 
 
-def test_moving_a_curve_point_in_edit_mode_moves_the_sweep(m):
-    obj = make(m)
-    curve = m.sweep_curve.curve_object(obj)
-    before = m.blender_mesh.evaluated_feature(obj).mesh.vertices.copy()
+def lift_point_in_edit_mode(curve, k, dz):
+    """Move point ``k`` of the curve up by ``dz`` as an artist does: the curve active in
+    Edit Mode, the point alone selected, Move (G Z); the curve stays in Edit Mode."""
     for other in bpy.context.view_layer.objects:
         other.select_set(False)
     curve.select_set(True)
     bpy.context.view_layer.objects.active = curve
     assert bpy.ops.object.mode_set(mode="EDIT") == {"FINISHED"}
     bpy.ops.curve.select_all(action="DESELECT")
-    curve.data.splines[0].points[3].select = True
-    assert bpy.ops.transform.translate(value=(0.0, 0.0, 0.4)) == {"FINISHED"}
+    curve.data.splines[0].points[k].select = True
+    assert bpy.ops.transform.translate(value=(0.0, 0.0, dz)) == {"FINISHED"}
+
+
+def test_moving_a_curve_point_in_edit_mode_moves_the_sweep(m):
+    obj = make(m)
+    curve = m.sweep_curve.curve_object(obj)
+    before = m.blender_mesh.evaluated_feature(obj).mesh.vertices.copy()
+    lift_point_in_edit_mode(curve, 3, 0.4)
     # live, still in Edit Mode
     after = m.blender_mesh.evaluated_feature(obj).mesh.vertices
     assert np.abs(after - before).max() > 0.1
@@ -272,14 +274,7 @@ def test_editing_the_curve_rebuilds_a_live_sculpture(m):
     live.rebuild_pending()
     before = result_points(sculpture, coll).copy()
     curve = m.sweep_curve.curve_object(obj)
-    for other in bpy.context.view_layer.objects:
-        other.select_set(False)
-    curve.select_set(True)
-    bpy.context.view_layer.objects.active = curve
-    assert bpy.ops.object.mode_set(mode="EDIT") == {"FINISHED"}
-    bpy.ops.curve.select_all(action="DESELECT")
-    curve.data.splines[0].points[5].select = True
-    assert bpy.ops.transform.translate(value=(0.0, 0.0, 0.3)) == {"FINISHED"}
+    lift_point_in_edit_mode(curve, 5, 0.3)
     bpy.context.view_layer.update()
     assert live.pending() == [coll]
     assert live.rebuild_pending() == [coll]
