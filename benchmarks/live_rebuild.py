@@ -48,8 +48,9 @@ from blender_manifold_addon.model import features, sculpture  # noqa: E402
 from blender_manifold_addon.services import build, connect  # noqa: E402
 from blender_manifold_addon.bl.mesh import write_polymesh  # noqa: E402
 from blender_manifold_addon.core import referee  # noqa: E402
-from blender_manifold_addon.core.checks import finish, manifold_status, patch_block  # noqa: E402
+from blender_manifold_addon.core.checks import finish  # noqa: E402
 from blender_manifold_addon.core.intersect import self_intersections  # noqa: E402
+from blender_manifold_addon.core.slow_checks import manifold_status, patch_block  # noqa: E402
 from blender_manifold_addon.core.pipeline import build as core_build  # noqa: E402
 from blender_manifold_addon.core.patch_layout import patches  # noqa: E402
 from blender_manifold_addon.core.topology import orientation_flips  # noqa: E402
@@ -284,7 +285,7 @@ def write_results(rows, args, start, end):
         "rebuild runs on a worker thread while the artist goes on (manifold3d's verdict "
         "depends on the faces alone while the positions are finite, so the build plan "
         "keeps it: a change that moves vertices only, as here, does not ask it again; "
-        "`checks.manifold_status`); *Blender* = the same "
+        "`slow_checks.manifold_status`); *Blender* = the same "
         "change written into the control mesh, then Subdivision Surface (limit surface "
         "off) + Solidify (Complex) evaluated. Ratios are ours / Blender (below 1: we are "
         "faster).",

@@ -11,7 +11,7 @@ the faces alone (no subdivision, no bpy).
 ``shape(mesh)`` alone classifies one mesh. The figures are those the build
 reports at the top of its report (``Topology.summary``): sums over the
 surface's pieces, sides 1 as soon as one piece is single-sided; ``solid``
-is what the thickened wall must be (``checks.expected_shells``). Which rims
+is what the thickened wall must be (``shells.expected_shells``). Which rims
 a change opens, closes, splits or joins is told by matching border loops of
 the two meshes by their edges' places: the features' border vertices are
 where they were, so a loop that is in both meshes is the same rim.
@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..core.checks import expected_shells
+from ..core.shells import expected_shells
 from ..core.errors import MeshError
 from ..core.fans import corner_sides
 from ..core.mesh import HalfEdges, PolyMesh

@@ -1,7 +1,8 @@
 """The triangles of a thickened solid grouped for the self-intersection test: patches, and
 regions of patches that may be certified free of intersections as a whole (``Patches``).
 ``patches`` lays them out on a solid from its surface's faces (what the faces decide is kept
-per connectivity); ``intersect`` certifies them and tests only what is left.
+per connectivity); ``patch_certificate`` certifies them and ``intersect`` tests only what
+``patch_clearing`` leaves.
 """
 
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ class Patches:
 
     A region is certified (the criterion of Volino and Magnenat-Thalmann)
     when (1) every member triangle's unit normal has a component above
-    ``_CONE_MARGIN`` along the axis and (2) seen along the axis, every edge
+    ``patch_certificate._CONE_MARGIN`` along the axis and (2) seen along the axis, every edge
     of the region's boundary (edges of members whose twin is no member)
     turns strictly counter-clockwise around the centre, by 2π in all.
     Projected along the axis, the triangles then all keep their winding, so

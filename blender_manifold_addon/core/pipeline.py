@@ -13,9 +13,11 @@ from numpy.typing import ArrayLike
 
 from ..names import LEVELS
 from . import budget, memo
-from .checks import MIN_WALL, Report, SlowChecks, Wording, finish, quick_checks
+from .check_wording import Wording
+from .checks import MIN_WALL, Report, finish, quick_checks
 from .errors import MAX_COORDINATE, UnreferencedVertexWarning
 from .mesh import HalfEdges, PolyMesh
+from .slow_checks import SlowChecks
 from .subdivide import Level, subdivide
 from .thicken import Solid, thicken
 from .topology import Topology, classify
@@ -136,7 +138,7 @@ def build(mesh: PolyMesh, levels: int = LEVELS, thickness: float | None = None, 
     one nothing is kept. With ``defer_checks`` only the quick checks run:
     the report is pending and ``pending`` holds the slow ones, for the caller
     to run (on any thread) and ``finish``. ``say`` words the check problems'
-    sizes and places (``checks.Wording``). Raises a ``MeshError`` subclass on
+    sizes and places (``check_wording.Wording``). Raises a ``MeshError`` subclass on
     bad input."""
     timings = {}
     clock = time.perf_counter()

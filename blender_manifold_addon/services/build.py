@@ -207,7 +207,7 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
 
 
 def finish_checks(collection, outcome, verdict):
-    """Write the slow checks' ``verdict`` (``core.checks.Verdict``) into the
+    """Write the slow checks' ``verdict`` (``core.slow_checks.Verdict``) into the
     report of the deferred build ``outcome``, the sculpture's result."""
     s = sculpture_settings(collection)
     result = outcome.deferred

@@ -1,4 +1,4 @@
-"""The core's print-check problems worded for the artist (a ``core.checks.Wording``):
+"""The core's print-check problems worded for the artist (a ``core.check_wording.Wording``):
 sizes in millimetres of the print, volumes in mm³, and places on the artist's
 objects instead of indices of the subdivided surface: a feature by its name
 (its faces are generated, so there is nothing in it to select), the connector
@@ -8,7 +8,7 @@ selects."""
 import numpy as np
 
 from ..bl import units
-from ..core.checks import Wording
+from ..core.check_wording import Wording
 from ..core.reports import Problem
 from ..core.errors import listing
 

@@ -47,7 +47,7 @@ from bpy.app.handlers import persistent
 from ..model import sculpture
 from ..core import referee
 from ..model.settings import NAMES as BUILD_SETTINGS
-from ..core.checks import Verdict
+from ..core.slow_checks import Verdict
 from . import build
 
 #: seconds after the last change before the rebuild starts

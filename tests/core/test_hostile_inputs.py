@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from blender_manifold_addon.core import cli
-from blender_manifold_addon.core.checks import manifold_status
+from blender_manifold_addon.core.slow_checks import manifold_status
 from blender_manifold_addon.core.io import write_obj
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
@@ -75,10 +75,10 @@ def test_a_model_smaller_than_its_wall_is_refused_and_nothing_written(tmp_path, 
        st.booleans())
 def test_points_that_fall_together_as_float32_are_found_in_any_order(seed, n, clash, line,
                                                                      collide):
-    from blender_manifold_addon.core import checks
-    from blender_manifold_addon.core.checks import coinciding_points_problem
+    from blender_manifold_addon.core import slow_checks
+    from blender_manifold_addon.core.slow_checks import coinciding_points_problem
     if collide:  # every point's hash alike: the whole comparison alone decides
-        mix, checks._MIX = checks._MIX, np.zeros(3, dtype=np.uint64)
+        mix, slow_checks._MIX = slow_checks._MIX, np.zeros(3, dtype=np.uint64)
     rng = np.random.default_rng(seed)
     points = rng.normal(size=(n, 3)) * rng.choice([1e-20, 1.0, 1e6])
     if clash:  # a copy of one point, apart in float64 only
@@ -90,7 +90,7 @@ def test_points_that_fall_together_as_float32_are_found_in_any_order(seed, n, cl
         found = coinciding_points_problem(points[rng.permutation(len(points))])
     finally:
         if collide:
-            checks._MIX = mix
+            slow_checks._MIX = mix
     assert (found is not None) == clash
     if clash:
         assert found.startswith("1 points of the solid fall on another point")

@@ -14,9 +14,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-import blender_manifold_addon.core.intersect as intersect
+import blender_manifold_addon.core.chunks as chunks
 from blender_manifold_addon.core.errors import BadFaceIndexError, NonFiniteVertexError
-from blender_manifold_addon.core.intersect import has_self_intersections, self_intersections
+from blender_manifold_addon.core.broad_phase import candidate_pairs
+from blender_manifold_addon.core.intersect import REL_TOL, has_self_intersections, self_intersections
+from blender_manifold_addon.core.narrow_phase import Triangles
 
 
 # ------------------------------------------------------------------ reference
@@ -499,10 +501,10 @@ def test_broad_phase_yields_each_overlapping_pair_once(kind):
     else:
         v, t = torus(60, 24)
         v = generic(v, 4, jitter=0.02)
-    geo = intersect._Geometry(v, t, intersect.REL_TOL)
-    chunks = list(intersect._candidate_pairs(geo))
+    geo = Triangles(v, t, REL_TOL)
+    pairs = list(candidate_pairs(geo))
     cand = np.concatenate([np.sort(geo.ids[np.stack([i, j], axis=1)], axis=1)
-                           for i, j in chunks])
+                           for i, j in pairs])
     listed = [tuple(p) for p in cand.tolist()]
     assert len(listed) == len(set(listed))
     assert set(box_overlapping_pairs(v, t)) <= set(listed)
@@ -519,7 +521,7 @@ def test_small_chunks_give_the_same_pairs(monkeypatch):
     v[0] *= 0.4
     whole = self_intersections(v, t)
     assert len(whole)
-    monkeypatch.setattr(intersect, "_CHUNK", 7)
+    monkeypatch.setattr(chunks, "CHUNK", 7)
     assert np.array_equal(self_intersections(v, t), whole)
 
 

@@ -12,13 +12,16 @@ import numpy as np
 import pytest
 from hypothesis import example, given, settings, strategies as st
 
+import blender_manifold_addon.core.chunks as chunks
 import blender_manifold_addon.core.intersect as intersect
-from blender_manifold_addon.core.checks import patch_block
+import blender_manifold_addon.core.patch_clearing as patch_clearing
 from blender_manifold_addon.core.intersect import self_intersections
 from blender_manifold_addon.core.patch_layout import Patches
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
 from blender_manifold_addon.core.patch_layout import patches
+from blender_manifold_addon.core.patch_separation import frames
+from blender_manifold_addon.core.slow_checks import patch_block
 
 from . import surfaces
 from .strategies import any_surfaces, face_flips
@@ -144,8 +147,8 @@ def one_region(vertices, triangles, axis=(0.0, 0.0, 1.0), center=(0.0, 0.0, 0.0)
 
 
 def cleared_everything(vertices, triangles, groups):
-    rows, _, _ = intersect._unresolved(*intersect._validated(vertices, triangles), groups,
-                                       intersect.REL_TOL)
+    rows, _, _ = patch_clearing.unresolved(*intersect._validated(vertices, triangles), groups,
+                                           intersect.REL_TOL)
     return len(rows) == 0
 
 
@@ -253,7 +256,7 @@ def test_strongly_curved_patches_are_cleared_by_their_quarters(monkeypatch):
     mesh = result.solid.mesh
     groups = solid_patches(result, 3)
     assert cleared_everything(mesh.vertices, mesh.triangles(), groups)
-    monkeypatch.setattr(intersect, "_SPLITS", 0)
+    monkeypatch.setattr(patch_clearing, "_SPLITS", 0)
     assert not cleared_everything(mesh.vertices, mesh.triangles(), groups)
 
 
@@ -261,7 +264,7 @@ def test_strongly_curved_patches_are_cleared_by_their_quarters(monkeypatch):
 def test_quartered_patches_report_exactly_what_the_plain_test_reports(monkeypatch, splits):
     # a wall thicker than the spiral's gap: crossings that only the
     # triangle test finds, after any number of quarterings
-    monkeypatch.setattr(intersect, "_SPLITS", splits)
+    monkeypatch.setattr(patch_clearing, "_SPLITS", splits)
     result = build(spiral_strip(gap=0.08), 3, 0.1, check=False)
     mesh = result.solid.mesh
     plain = self_intersections(mesh.vertices, mesh.triangles())
@@ -280,13 +283,13 @@ def test_patch_tests_in_small_batches_report_the_same_pairs(monkeypatch, chunk):
     groups = solid_patches(result, 2)
     whole = self_intersections(mesh.vertices, mesh.triangles(), patches=groups)
     assert len(whole)
-    rows = intersect._unresolved(*intersect._validated(mesh.vertices, mesh.triangles()), groups,
-                                 intersect.REL_TOL)[0]
+    rows = patch_clearing.unresolved(*intersect._validated(mesh.vertices, mesh.triangles()),
+                                     groups, intersect.REL_TOL)[0]
     assert 0 < len(rows) < len(mesh.triangles())
-    monkeypatch.setattr(intersect, "_CHUNK", chunk)
+    monkeypatch.setattr(chunks, "CHUNK", chunk)
     assert np.array_equal(self_intersections(mesh.vertices, mesh.triangles(), patches=groups),
                           whole)
-    assert np.array_equal(intersect._unresolved(
+    assert np.array_equal(patch_clearing.unresolved(
         *intersect._validated(mesh.vertices, mesh.triangles()), groups, intersect.REL_TOL)[0], rows)
 
 
@@ -305,7 +308,6 @@ def test_patch_frames_are_orthonormal_whatever_the_first_edge(patches, flat):
     """A patch's frame (its normal, then its first edge across it) is
     orthonormal also where that edge runs along the normal or has no length;
     a patch of no area (zero normal) gets finite axes."""
-    from blender_manifold_addon.core.intersect import _frames
     normal = np.stack([n for n, _, _, _ in patches], axis=1)
     along = np.stack([n * s if kind == "along the normal" else
                       np.zeros(3) if kind == "none" else np.asarray(e)
@@ -313,7 +315,7 @@ def test_patch_frames_are_orthonormal_whatever_the_first_edge(patches, flat):
     if flat:
         normal[:, 0] = 0.0
     with np.errstate(divide="raise", invalid="raise"):
-        frame = _frames(normal, along)
+        frame = frames(normal, along)
     assert np.isfinite(frame).all()
     gram = np.einsum("akm,bkm->abm", frame, frame)
     whole = slice(1, None) if flat else slice(None)

@@ -8,7 +8,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from blender_manifold_addon.core.checks import face_products, finish, watertight_problem
+from blender_manifold_addon.core.checks import finish
+from blender_manifold_addon.core.shells import face_products, watertight_problem
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
 
