@@ -50,13 +50,17 @@ from blender_manifold_addon.bl.mesh import write_polymesh  # noqa: E402
 from blender_manifold_addon.core import referee  # noqa: E402
 from blender_manifold_addon.core.checks import finish  # noqa: E402
 from blender_manifold_addon.core.intersect import self_intersections  # noqa: E402
-from blender_manifold_addon.core.slow_checks import manifold_status, patch_block  # noqa: E402
+from blender_manifold_addon.core.refereeing import manifold_status  # noqa: E402
+from blender_manifold_addon.core.slow_checks import patch_block  # noqa: E402
 from blender_manifold_addon.core.pipeline import build as core_build  # noqa: E402
 from blender_manifold_addon.core.patch_layout import patches  # noqa: E402
 from blender_manifold_addon.core.topology import orientation_flips  # noqa: E402
 from blender_manifold_addon.core.validate import validate  # noqa: E402
 from blender_manifold_addon.generators import KINDS  # noqa: E402
 from machine import load_text, state  # noqa: E402  (beside this script)
+
+# this script runs the checks a build leaves itself, timed: not also live rebuild's threads
+build.on_deferred.clear()
 
 FUNNELS = 8
 RING_RADIUS = 3.0
@@ -113,8 +117,9 @@ class Ours:
                                   defer_checks=True)
         live = time.perf_counter() - start
         verdict = outcome.deferred.pending.run()
+        status = outcome.deferred.question.answer()
         slow = time.perf_counter() - start - live
-        build.finish_checks(self.coll, outcome, verdict)
+        build.finish_checks(self.coll, outcome, verdict, status)
         return live, slow, outcome.report
 
     def stall(self, ask):
@@ -128,13 +133,16 @@ class Ours:
                                   defer_checks=True)
         built = time.perf_counter() - start
         late = 0.0
-        with concurrent.futures.ThreadPoolExecutor(1) as pool:
-            verdict = pool.submit(outcome.deferred.pending.run, ask)
-            while not verdict.done():
+        # as live rebuild runs them: our slow checks on one thread, manifold3d's
+        # question on another
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            verdict = pool.submit(outcome.deferred.pending.run)
+            status = pool.submit(outcome.deferred.question.answer, ask)
+            while not (verdict.done() and status.done()):
                 tick = time.perf_counter()
                 time.sleep(TICK)
                 late = max(late, time.perf_counter() - tick - TICK)
-        build.finish_checks(self.coll, outcome, verdict.result())
+        build.finish_checks(self.coll, outcome, verdict.result(), status.result())
         return built, late
 
     def stages(self):
@@ -285,7 +293,7 @@ def write_results(rows, args, start, end):
         "rebuild runs on a worker thread while the artist goes on (manifold3d's verdict "
         "depends on the faces alone while the positions are finite, so the build plan "
         "keeps it: a change that moves vertices only, as here, does not ask it again; "
-        "`slow_checks.manifold_status`); *Blender* = the same "
+        "`refereeing.manifold_status`); *Blender* = the same "
         "change written into the control mesh, then Subdivision Surface (limit surface "
         "off) + Solidify (Complex) evaluated. Ratios are ours / Blender (below 1: we are "
         "faster).",

@@ -7,12 +7,17 @@ For each control mesh (a torus of 1,500 quads, a Möbius band of 800 quads) and 
 it times, in the same run:
   - ours: control mesh → validated, subdivided, thickened solid written into a Blender
     mesh ("build": positions only when the faces are those already there, as a live
-    rebuild writes them), and every print check on it (our watertightness proof,
-    manifold3d, shells/genus, folds, walls, self-intersections);
+    rebuild writes them), and our whole proof on it, as Build runs it before it returns
+    (watertightness, shells/genus, volumes, float32, folds, walls, self-intersections);
+    then, apart, manifold3d's verdict as Build has the helper process give it after
+    (the referee: it blocks nothing, but is timed too);
   - Blender: the same control mesh with a Subdivision Surface modifier (limit surface
     off) and a Solidify modifier, evaluated through the depsgraph: in Complex mode (the
     mode that handles single-sided input) on both, and in Simple mode (fast, but wrong
-    on single-sided input) on the orientable torus.
+    on single-sided input) on the orientable torus; and, once per level up to 3, the
+    fair peer of a checked build: Complex's result checked as the 3D-Print Toolbox
+    checks a mesh (non-manifold edges, self-intersections by a BVH overlap, degenerate
+    faces, thickness by a ray cast per face).
 Last, the largest gallery piece, the rhombic dodecahedral Dyck cluster of 24 disks
 (``examples/dyck_rhombic_dodecahedron.py``, at its gallery levels), built with every
 check against Subdivision Surface + Solidify Complex on the same control mesh.
@@ -23,7 +28,8 @@ decide (Blender's Subdivision Surface its OpenSubdiv topology, ours the arrays i
 fresh Blender object; our cache emptied). Each figure is the median of --repeat runs,
 the sides taking turns run by run.
 Peak memory is measured per case in a fresh subprocess (peak RSS during the build minus
-RSS just before it). The core count and load average at the start are recorded: the
+RSS just before it; manifold3d runs in the helper process, not counted: Blender's own
+process is what the artist's machine must hold). The core count and load average at the start are recorded: the
 machine may be shared, and the ratios, measured in one run, see the same load on both
 sides. Results are printed and written to pipeline_vs_blender.md beside this script.
 """
@@ -46,6 +52,8 @@ from machine import load_text, state  # noqa: E402  (beside this script)
 
 #: of the torus and the band; the cluster sets its own
 CASE_THICKNESS = THICKNESS = 0.05
+#: the Toolbox-style checks (a ray cast per face, in Python) run up to this level
+TOOLBOX_LEVELS = 3
 
 
 def control_mesh(case):
@@ -75,8 +83,8 @@ def scale(run):
 
 class Ours:
     def __init__(self, case, mesh=None, check=True):
-        from blender_manifold_addon.core import memo, pipeline
-        self.pipeline, self.runs = pipeline, 0
+        from blender_manifold_addon.core import memo, pipeline, referee
+        self.pipeline, self.referee, self.runs = pipeline, referee, 0
         self.mesh = control_mesh(case) if mesh is None else mesh
         self.plan = memo.Recent(2)  # this case's build plan, as a sculpture keeps one
         self.data = None  # the Blender mesh the result goes into
@@ -101,15 +109,23 @@ class Ours:
                         self.mesh.face_offsets)
         if cold:
             self.plan.clear()
-        result = self.pipeline.build(mesh, levels, THICKNESS, check=check, plan=self.plan)
+        # as Build: our proof here, manifold3d's verdict asked after, of the helper
+        result = self.pipeline.build(mesh, levels, THICKNESS, check=check, plan=self.plan,
+                                     referee=None)
         start = time.perf_counter()
         self.write(result.solid.mesh, cold)
         t = result.timings
-        return {"build": t["validate"] + t["subdivide"] + t["thicken"]
-                + time.perf_counter() - start,
-                "check": t.get("check", 0.0) + t.get("check_slow", 0.0),
-                "faces": result.solid.mesh.n_faces,
-                "valid": None if result.report is None else result.report.valid}
+        out = {"build": t["validate"] + t["subdivide"] + t["thicken"]
+               + time.perf_counter() - start,
+               "check": t.get("check", 0.0) + t.get("check_slow", 0.0),
+               "referee": 0.0, "faces": result.solid.mesh.n_faces,
+               "valid": None if result.report is None else result.report.valid}
+        if result.question is not None:
+            start = time.perf_counter()
+            status = result.question.answer(self.referee.ask)
+            out["referee"] = time.perf_counter() - start
+            out["valid"] = out["valid"] and status == "NoError"
+        return out
 
 
 class Blender:
@@ -158,10 +174,46 @@ class Blender:
         depsgraph = self.bpy.context.evaluated_depsgraph_get()
         evaluated = self.obj.evaluated_get(depsgraph)
         faces = len(evaluated.data.polygons)
-        out = {"build": time.perf_counter() - start, "check": 0.0, "faces": faces, "valid": None}
+        out = {"build": time.perf_counter() - start, "check": 0.0, "referee": 0.0,
+               "faces": faces, "valid": None}
         if check:
             out["valid"] = manifold_accepts(evaluated.data)
         return out
+
+    def toolbox_checked(self, levels):
+        """Seconds to evaluate Complex's result and check it as the 3D-Print
+        Toolbox does, and what the checks found."""
+        start = time.perf_counter()
+        self.run(levels)
+        evaluated = self.obj.evaluated_get(self.bpy.context.evaluated_depsgraph_get())
+        found = toolbox_checks(evaluated.data, THICKNESS)
+        return time.perf_counter() - start, found
+
+
+def toolbox_checks(mesh, thickness):
+    """The 3D-Print Toolbox's checks, with Blender's own bmesh and BVH tree
+    (written here from its documented behaviour): edges not manifold, pairs
+    of faces that intersect, faces of no area, and faces whose wall, by a ray
+    cast inwards from the centre, is thinner than ``thickness``."""
+    import bmesh
+    from mathutils.bvhtree import BVHTree
+    bm = bmesh.new()
+    bm.from_mesh(mesh)
+    bm.faces.ensure_lookup_table()
+    non_manifold = sum(1 for e in bm.edges if not e.is_manifold)
+    tree = BVHTree.FromBMesh(bm)
+    intersections = len(tree.overlap(tree))
+    degenerate = sum(1 for f in bm.faces if f.calc_area() <= 1e-12)
+    thin, start = 0, 1e-3 * thickness  # off the face, so the ray does not hit it
+    for f in bm.faces:
+        inward = -f.normal
+        hit = tree.ray_cast(f.calc_center_median() + inward * start, inward,
+                            0.99 * thickness - start)
+        if hit[0] is not None and hit[2] != f.index:
+            thin += 1
+    bm.free()
+    return {"non_manifold": non_manifold, "intersections": intersections,
+            "degenerate": degenerate, "thin": thin}
 
 
 def manifold_accepts(mesh):
@@ -203,7 +255,7 @@ def median_runs(runners, levels, repeat, cold=False):
     for _ in range(repeat):
         for runner, mine in zip(runners, runs):
             mine.append(runner.run(levels, cold=cold))
-    return [{k: statistics.median(r[k] for r in mine) for k in ("build", "check")} | {
+    return [{k: statistics.median(r[k] for r in mine) for k in ("build", "check", "referee")} | {
         "faces": mine[0]["faces"], "valid": mine[0]["valid"]} for mine in runs]
 
 
@@ -241,6 +293,7 @@ def cluster_row(repeat):
             "ours_ms": 1e3 * (o["build"] + o["check"]), "ours_build_ms": 1e3 * o["build"],
             "blender_ms": 1e3 * b["build"], "ratio": (o["build"] + o["check"]) / b["build"],
             "ours_cold_ms": 1e3 * (oc["build"] + oc["check"]),
+            "referee_cold_ms": 1e3 * oc["referee"],
             "blender_cold_ms": 1e3 * bc["build"],
             "ratio_cold": (oc["build"] + oc["check"]) / bc["build"]}
 
@@ -282,7 +335,11 @@ def main():
                         "ratio_build_simple": a["build"] / sm["build"]}
             b_valid = blender.run(levels, check=True)["valid"]
             oc, bc = median_runs((ours, blender), levels, repeat, cold=True)
+            if levels <= TOOLBOX_LEVELS:
+                seconds, found = blender.toolbox_checked(levels)
+                row |= {"toolbox_ms": 1e3 * seconds, "toolbox_found": found}
             row |= {"ours_cold_ms": 1e3 * (oc["build"] + oc["check"]),
+                    "referee_cold_ms": 1e3 * oc["referee"],
                     "blender_cold_ms": 1e3 * bc["build"],
                     "ratio_cold": (oc["build"] + oc["check"]) / bc["build"],
                     "ours_valid": o["valid"], "blender_manifold_ok": b_valid,
@@ -299,6 +356,14 @@ def main():
     write_results(rows, cluster, args, start, state())
 
 
+def toolbox(row):
+    """The Toolbox-style cell: milliseconds and what it found."""
+    if "toolbox_ms" not in row:
+        return "–"
+    found = ", ".join(f"{v} {k.replace('_', ' ')}" for k, v in row["toolbox_found"].items() if v)
+    return f"{row['toolbox_ms']:.0f}" + (f" ({found})" if found else "")
+
+
 def write_results(rows, cluster, args, start, end):
     lines = [
         "# Pipeline vs Blender (Subdivision Surface + Solidify)",
@@ -313,8 +378,14 @@ def write_results(rows, cluster, args, start, end):
         "Rerun: `.venv/bin/python benchmarks/pipeline_vs_blender.py`.",
         "",
         "*build* = validate + subdivide + thicken + the write into a Blender mesh (only the "
-        "positions when the faces are those already there); *checks* = our watertightness "
-        "proof, manifold3d, shells and genus, folds, walls, self-intersections. "
+        "positions when the faces are those already there); *checks* = our proof, which "
+        "decides (watertightness, shells and genus, volumes, float32, folds, walls, "
+        "self-intersections), as Build runs it before it returns; *manifold3d* = the "
+        "referee's verdict, which Build has the helper process give after it returns "
+        "(it blocks nothing; the verdict of the same faces is kept, so only cold builds "
+        "ask it). *Complex + Toolbox* = Complex's result checked as the 3D-Print Toolbox "
+        "does (non-manifold edges, BVH overlap, degenerate faces, a thickness ray per "
+        "face; one run): the fair peer of our checked build. "
         "*Complex* and *Simple* are Blender's Solidify modes after Subdivision Surface; "
         "Simple only on the orientable torus (it is wrong on single-sided input). Each ratio "
         "is measured with its two sides taking turns run by run: ours with every check "
@@ -330,9 +401,10 @@ def write_results(rows, cluster, args, start, end):
         "| case | levels | solid faces (ours / Blender) | ours build ms | ours checks ms "
         "| Complex ms | build+checks / Complex | ours build alone ms | Simple ms "
         "| build alone / Simple | cold: ours ms "
-        "| cold: Complex ms | cold ratio | ours MB (build / +checks) | Complex MB "
+        "| cold: Complex ms | cold ratio | cold: manifold3d ms (helper, after) "
+        "| Complex + Toolbox ms | ours MB (build / +checks) | Complex MB "
         "| Complex result accepted by manifold3d |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         simple = (f"{r['alone_ms']:.1f} | {r['simple_ms']:.1f} | {r['ratio_build_simple']:.2f}"
@@ -342,6 +414,8 @@ def write_results(rows, cluster, args, start, end):
             f"| {r['ours_build_ms']:.1f} | {r['ours_check_ms']:.1f} | {r['blender_ms']:.1f} "
             f"| {r['ratio_checked']:.2f} | {simple} "
             f"| {r['ours_cold_ms']:.1f} | {r['blender_cold_ms']:.1f} | {r['ratio_cold']:.2f} "
+            f"| {r['referee_cold_ms']:.0f} "
+            f"| {toolbox(r)} "
             f"| {r['ours_mb']:.0f} / {r['ours_checked_mb']:.0f} "
             f"| {r['blender_mb']:.0f} | {'yes' if r['blender_manifold_ok'] else 'no'} |")
     if cluster:
@@ -356,11 +430,12 @@ def write_results(rows, cluster, args, start, end):
             "such build of each.",
             "",
             "| solid faces (ours / Blender) | ours ms (build) | Complex ms | ratio "
-            "| cold: ours ms | cold: Complex ms | cold ratio |",
-            "|---|---|---|---|---|---|---|",
+            "| cold: ours ms | cold: Complex ms | cold ratio | cold: manifold3d ms |",
+            "|---|---|---|---|---|---|---|---|",
             f"| {c['our_faces']:,} / {c['blender_faces']:,} | {c['ours_ms']:.0f} "
             f"({c['ours_build_ms']:.0f}) | {c['blender_ms']:.0f} | {c['ratio']:.2f} "
-            f"| {c['ours_cold_ms']:.0f} | {c['blender_cold_ms']:.0f} | {c['ratio_cold']:.2f} |",
+            f"| {c['ours_cold_ms']:.0f} | {c['blender_cold_ms']:.0f} | {c['ratio_cold']:.2f} "
+            f"| {c['referee_cold_ms']:.0f} |",
         ]
     (HERE / "pipeline_vs_blender.md").write_text("\n".join(lines) + "\n")
 

@@ -77,6 +77,9 @@ DISPLAY_MODES = [
      "draws them")]
 
 # --- defaults, each defined here only ---
+#: where in Blender's user folder (its DATAFILES) solids are kept on which our proof and
+#: manifold3d disagree, for a bug report
+DISAGREEMENTS_FOLDER = "blender_manifold_addon/disagreements"
 #: Catmull-Clark levels of a new sculpture (and of the core's command line)
 LEVELS = 3
 #: the most levels anything builds: each level quadruples the faces

@@ -1,18 +1,17 @@
-"""Print checks on a thickened solid.
+"""Print checks on a thickened solid: our own proof that it is printable.
 
-manifold3d confirms that every half-edge has an opposite, but not outward
-orientation, folds or self-intersections, so those are checked here. Each
-check is one small function (``shells``, ``walls``, ``slow_checks``);
-``check_solid`` runs them all and collects a ``Report``.
+Each check is one small function (``shells``, ``walls``, ``slow_checks``). Our
+proof decides whether a build is printable; manifold3d, a library nobody here
+wrote, referees it before a file leaves (``refereeing``), and only confirms
+that the solid is closed.
 
-The checks come in two parts, so that a live rebuild never waits for the
-slow one: ``quick_checks`` (our own watertightness proof, shells, volume,
-folds, walls: milliseconds once the build plan is warm) gives a ``Report``
-marked ``pending`` and the ``SlowChecks`` still to run (manifold3d, points
-that fall together as float32, and the self-intersection test), which touch
-only arrays and so may run on another thread; ``finish`` merges their
-``Verdict`` into the report. This module is the entry: the report and the
-order the checks run in."""
+The proof comes in two parts, so that a live rebuild never waits for the
+slow one: ``quick_checks`` (watertightness, shells, volume, folds, walls:
+milliseconds once the build plan is warm) gives a ``Report`` marked
+``pending`` and the ``SlowChecks`` still to run (points that fall together as
+float32, and the self-intersection test), which touch only arrays and so may
+run on another thread; ``finish`` merges their ``Verdict`` into the report.
+This module is the entry: the report and the order the checks run in."""
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -48,6 +47,11 @@ class Report:
     bad_surface_faces: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     #: the slow checks have not reported yet (``valid`` is then False)
     pending: bool = False
+    #: our proof that the faces close up into consistently oriented shells on
+    #: points finite as float32: what manifold3d, the referee, is asked to confirm
+    watertight: bool = False
+    #: both verdicts, where manifold3d's differs from ``watertight`` (``refereeing``)
+    disagreement: str = ""
 
     def as_dict(self) -> dict:
         return {"valid": self.valid, "pending": self.pending, "problems": self.problems,
@@ -55,10 +59,11 @@ class Report:
                 "volume": self.volume, "area": self.area, "bbox": self.bbox,
                 "genus": self.genus, "expected_genus": self.expected_genus,
                 "shells": self.shells, "folds": self.folds,
-                "self_intersections": self.self_intersections, "min_wall": self.min_wall}
+                "self_intersections": self.self_intersections, "min_wall": self.min_wall,
+                "watertight": self.watertight, "disagreement": self.disagreement}
 
 
-#: manifold3d's verdict while the slow checks run
+#: manifold3d's verdict until the referee has answered
 CHECKING = "checking"
 
 #: the thinnest wall allowed, as a fraction of the thickness asked for
@@ -66,10 +71,11 @@ MIN_WALL = 0.5
 
 
 def finish(report: Report, verdict: Verdict) -> Report:
-    """``report`` of ``quick_checks`` with the slow checks' ``verdict`` in it."""
-    problems = verdict.manifold_problems + report.problems + verdict.intersection_problems
+    """``report`` of ``quick_checks`` with the slow checks' ``verdict`` in it:
+    our proof's whole verdict (manifold3d's comes apart, ``refereeing``)."""
+    problems = report.problems + verdict.problems + verdict.intersection_problems
     return replace(report, valid=not problems, pending=False, problems=problems,
-                   manifold=verdict.manifold, self_intersections=verdict.self_intersections,
+                   self_intersections=verdict.self_intersections,
                    bad_surface_faces=np.unique(np.concatenate(
                        [report.bad_surface_faces, verdict.bad_surface_faces])))
 
@@ -78,9 +84,13 @@ def quick_checks(solid: Solid, surface: Level, topology: Topology, *,
                  levels: int | None = None, intersections: bool = True,
                  min_wall: float = MIN_WALL, progress: Callable[[str, float], None] | None = None,
                  say: Wording = Wording()) -> tuple[Report, SlowChecks]:
-    """The checks that take milliseconds on a warm build plan, as a ``Report``
-    marked pending, and the ``SlowChecks`` still to run (arguments as
-    ``check_solid``'s)."""
+    """The checks of ``solid``, built from the ``surface`` of the control mesh
+    classified as ``topology``, that take milliseconds on a warm build plan,
+    as a ``Report`` marked pending, and the ``SlowChecks`` still to run.
+    Knowing ``levels`` (the subdivision steps) lets the self-intersection test
+    clear whole patches of the surface at once. A wall thinner than
+    ``min_wall`` times the solid's thickness fails. ``say`` words the
+    problems' sizes and places."""
     positions, he, sides = surface.positions, surface.he, surface.sides
     problems = []
     mesh = solid.mesh
@@ -95,6 +105,8 @@ def quick_checks(solid: Solid, surface: Level, topology: Topology, *,
                          lambda: [watertight_problem(mesh)])[0]
     if closed:
         problems.append(closed)
+    with np.errstate(over="ignore"):  # beyond float32 is infinite there
+        finite = bool(np.isfinite(np.asarray(mesh.vertices, dtype=np.float32)).all())
     for problem in (wall_size_problem(positions, solid.thickness, say),
                     float32_problem(mesh.vertices, solid.thickness, say)):
         if problem:
@@ -149,26 +161,8 @@ def quick_checks(solid: Solid, surface: Level, topology: Topology, *,
                     volume=float(volumes.sum()), area=float(area2.sum() / 2), bbox=[lo, hi],
                     genus=genus, expected_genus=exp_genus, shells=shells, folds=folds,
                     self_intersections={"count": None, "pairs": []}, min_wall=wall,
-                    bad_surface_faces=np.asarray(folds["faces"], dtype=np.int64), pending=True)
+                    bad_surface_faces=np.asarray(folds["faces"], dtype=np.int64), pending=True,
+                    watertight=closed is None and finite)
     block = None if levels is None else patch_block(surface, levels)
     return report, SlowChecks(solid, surface, he, sides, triangles, label, block, intersections,
-                              say)
-
-
-def check_solid(solid: Solid, surface: Level, topology: Topology, *,
-                levels: int | None = None, intersections: bool = True,
-                min_wall: float = MIN_WALL, progress: Callable[[str, float], None] | None = None,
-                say: Wording = Wording()) -> Report:
-    """Run every print check on ``solid``, built from the ``surface`` (a
-    ``subdivide.Level``) of the control mesh whose classification is
-    ``topology``, subdivided ``levels`` times. Knowing ``levels`` lets the
-    self-intersection test clear whole patches of the surface at once (once
-    manifold3d has confirmed that the solid is closed and oriented). A wall
-    thinner than ``min_wall`` times the solid's thickness fails. ``say`` words
-    the problems' sizes and places."""
-    report, slow = quick_checks(solid, surface, topology, levels=levels,
-                                intersections=intersections, min_wall=min_wall,
-                                progress=progress, say=say)
-    if progress:
-        progress("checking self-intersections", 0.6)
-    return finish(report, slow.run())
+                              report.watertight, say)

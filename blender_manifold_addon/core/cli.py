@@ -10,6 +10,7 @@ import contextlib
 import json
 import signal
 import sys
+import tempfile
 import threading
 import time
 import warnings
@@ -28,6 +29,7 @@ from .io import MeshFileError, obj_writer, read_obj, stl_writer
 from .mesh import PolyMesh
 from .pipeline import Build, build, thickness_problem
 from .pose import MODES
+from .refereeing import keep_case, referee_problem
 from .printer import scale_problem
 from .threemf import write_3mf
 
@@ -239,7 +241,10 @@ def run_build(mesh: PolyMesh, args: argparse.Namespace, thickness: float | None,
         ok = not problems
     for problem in problems:
         print(f"check failed: {problem}", file=sys.stderr)
-    if ok or args.allow_invalid:
+    held = report is not None and unconfirmed(result)
+    if held:  # manifold3d has not confirmed our proof: nothing leaves, even invalid
+        print(f"check failed: {held}", file=sys.stderr)
+    elif ok or args.allow_invalid:
         out_mesh = result.solid.mesh if result.solid is not None else result.surface.mesh()
         try:
             with outputs.Outputs() as out:
@@ -260,7 +265,22 @@ def run_build(mesh: PolyMesh, args: argparse.Namespace, thickness: float | None,
             out_report["timings"] = {**out_report.get("timings", {}), **printed[1].timing_dict()}
         json.dump(out_report, sys.stdout, indent=1)
         print()
-    return 0 if ok or args.allow_invalid else 1
+    return 0 if (ok or args.allow_invalid) and not held else 1
+
+
+#: where the command line keeps solids our proof and manifold3d disagree on
+DISAGREEMENTS = Path(tempfile.gettempdir()) / "blender_manifold_addon-disagreements"
+
+
+def unconfirmed(result: Build) -> str | None:
+    """Why manifold3d keeps the solid of ``result`` from leaving (its report
+    judged, ``refereeing``), or None; a case the verdicts differ on is kept."""
+    report = result.report
+    problem = referee_problem(report.manifold, report.disagreement)
+    if report.disagreement:
+        mesh = result.solid.mesh
+        problem += f" ({keep_case(DISAGREEMENTS, mesh.vertices, mesh.triangles(), report)})"
+    return problem
 
 
 def print_checks(result: Build, args: argparse.Namespace

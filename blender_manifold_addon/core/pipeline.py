@@ -15,6 +15,8 @@ from ..names import LEVELS
 from . import budget, memo
 from .check_wording import Wording
 from .checks import MIN_WALL, Report, finish, quick_checks
+from .referee import in_process
+from .refereeing import Question, judged
 from .errors import MAX_COORDINATE, UnreferencedVertexWarning
 from .mesh import HalfEdges, PolyMesh
 from .slow_checks import SlowChecks
@@ -38,6 +40,9 @@ class Build:
     pending: SlowChecks | None = None
     #: the control mesh's half-edges (what ``seam.winding`` works on)
     control: HalfEdges | None = None
+    #: what manifold3d is still to be asked, when the caller asks it
+    #: (``refereeing.judged`` puts its answer in ``report``)
+    question: Question | None = None
 
     def as_dict(self) -> dict:
         """The JSON the CLI prints: control-mesh topology at the top level, then
@@ -127,7 +132,9 @@ def build(mesh: PolyMesh, levels: int = LEVELS, thickness: float | None = None, 
           creases: tuple[ArrayLike, ArrayLike] | None = None, check: bool = True,
           intersections: bool = True,
           min_wall: float = MIN_WALL, memory: int | None = None, plan: memo.Recent | None = None,
-          defer_checks: bool = False, progress: Callable[[str, float], None] | None = None,
+          defer_checks: bool = False,
+          referee: Callable[[np.ndarray, np.ndarray], str] | None = in_process,
+          progress: Callable[[str, float], None] | None = None,
           say: Wording = Wording()) -> Build:
     """Run the pipeline on a ``PolyMesh``. ``thickness=None`` stops after
     subdivision. ``creases`` is ``(vertex pairs (k, 2), sharpness)``; a wall
@@ -137,9 +144,12 @@ def build(mesh: PolyMesh, levels: int = LEVELS, thickness: float | None = None, 
     decide for the caller's next build of the same faces (``memo``); without
     one nothing is kept. With ``defer_checks`` only the quick checks run:
     the report is pending and ``pending`` holds the slow ones, for the caller
-    to run (on any thread) and ``finish``. ``say`` words the check problems'
-    sizes and places (``check_wording.Wording``). Raises a ``MeshError`` subclass on
-    bad input."""
+    to run (on any thread) and ``finish``. Our checks decide whether the
+    solid is printable; manifold3d referees it, asked with ``referee``
+    (``referee.in_process`` or ``referee.ask``), or, when that is None or the
+    checks are deferred, by the caller (``question``). ``say`` words the check
+    problems' sizes and places (``check_wording.Wording``). Raises a
+    ``MeshError`` subclass on bad input."""
     timings = {}
     clock = time.perf_counter()
 
@@ -189,12 +199,19 @@ def build(mesh: PolyMesh, levels: int = LEVELS, thickness: float | None = None, 
                                            intersections=intersections, min_wall=min_wall,
                                            progress=check_progress, say=say)
         lap("check")
+        question = Question.of(slow)
         if defer_checks:
-            result.pending = slow
+            result.pending, result.question = slow, question
         else:
             check_progress("checking self-intersections", 0.5)
             result.report = finish(result.report, slow.run())
             lap("check_slow")
+            if referee is None:
+                result.question = question
+            else:
+                check_progress("asking manifold3d", 0.9)
+                result.report = judged(result.report, question.answer(referee))
+                lap("referee")
     plan.trim()
     if progress:
         progress("done", 1.0)

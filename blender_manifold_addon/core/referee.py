@@ -57,18 +57,26 @@ def _triangles(triangles, writable=False):
 
 def in_process(vertices: ArrayLike, triangles: ArrayLike) -> str:
     """manifold3d's status of the triangles (T, 3) on the vertices (V, 3) as
-    one solid (``NoError`` when it takes them), asked in this process."""
+    one solid (``NoError`` when it takes them as they are), asked in this
+    process. manifold3d mends some solids as it takes them, silently: it
+    drops triangles with a repeated corner and cancels a triangle against
+    its reverse. Such a solid is not the one asked about, so the status then
+    says so instead of ``NoError``."""
     try:
         import manifold3d
     except ImportError:
         return UNCHECKED
     try:
         # the binding takes writable arrays only (it copies them anyway)
-        mesh = manifold3d.Mesh(vert_properties=_points(vertices),
-                               tri_verts=_triangles(triangles, writable=True))
-        return manifold3d.Manifold(mesh).status().name
+        tri = _triangles(triangles, writable=True)
+        solid = manifold3d.Manifold(manifold3d.Mesh(vert_properties=_points(vertices),
+                                                    tri_verts=tri))
+        status = solid.status().name
     except Exception as err:  # manifold3d 4.x raises ManifoldError where 3.x gave a status
         return f"{type(err).__name__}: {err}"
+    if status == "NoError" and solid.num_tri() != len(tri):
+        return f"MendedTriangles: it keeps {solid.num_tri()} of {len(tri)} triangles"
+    return status
 
 
 #: the start of every message either way: a helper's stdout with anything

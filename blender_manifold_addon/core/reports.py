@@ -64,6 +64,10 @@ class SolidReport:
     self_intersections: int | None = None
     min_wall: float | None = None
     min_wall_target: float | None = None
+    #: manifold3d's status (``core.refereeing``; None in reports from before it referee'd)
+    manifold: str | None = None
+    #: our proof's and manifold3d's verdicts where they differ
+    disagreement: str = ""
 
     @classmethod
     def from_dict(cls, d: dict) -> "SolidReport":
@@ -77,7 +81,8 @@ class SolidReport:
                    shells=sum(len(shell["volumes"]) for shell in d.get("shells", [])),
                    folds=(d.get("folds") or {}).get("count"),
                    self_intersections=(d.get("self_intersections") or {}).get("count"),
-                   min_wall=wall.get("value"), min_wall_target=wall.get("target"))
+                   min_wall=wall.get("value"), min_wall_target=wall.get("target"),
+                   manifold=d.get("manifold"), disagreement=d.get("disagreement", ""))
 
     @property
     def checked(self) -> bool:

@@ -1,86 +1,21 @@
-"""The print checks too slow to wait for in a live rebuild: manifold3d's verdict (a shell
-at a time), points that fall together as float32, and the self-intersection test.
+"""The part of our proof too slow to wait for in a live rebuild: points that fall together
+as float32, and the self-intersection test.
 
 Apart from the quick checks because they touch only arrays (never changing them) and so may
 run on a worker thread while the next build goes on (``SlowChecks.run``); their ``Verdict``
 is merged into the report by ``checks.finish``.
 """
 
-from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import memo
 from .check_wording import Wording
 from .intersect import self_intersections
 from .mesh import HalfEdges
 from .patch_layout import patches
-from .referee import UNCHECKED, in_process
 from .subdivide import Level
 from .thicken import Solid
-
-
-def manifold_status(vertices: np.ndarray, triangles: np.ndarray, plan: object | None = None,
-                    shell: Callable[[], np.ndarray] | None = None,
-                    ask: Callable[[np.ndarray, np.ndarray], str] = in_process) -> str:
-    """manifold3d's verdict on the triangles as a closed solid. On finite
-    positions (as float32, as manifold3d reads them) it depends on the
-    triangles alone, so with ``plan`` (the object the build plan hangs its
-    arrays on, ``memo.cached``; these very ``triangles`` one of them)
-    manifold3d runs once per faces, and a rebuild that only moved vertices
-    gets the same verdict. Non-finite positions are rare and rejected
-    whatever the faces: manifold3d is asked again. ``shell`` (a function
-    giving a label per triangle) lets manifold3d take the shells one at a
-    time (``shell_pieces``). ``ask`` gives manifold3d's status of a piece
-    (``referee.in_process``, or ``referee.ask`` off this process)."""
-    with np.errstate(over="ignore"):  # beyond float32 is infinite there: not finite
-        finite = np.isfinite(np.asarray(vertices, dtype=np.float32)).all()
-    if not finite:
-        return ask(vertices, triangles)
-
-    def verdict():
-        for piece in shell_pieces(len(vertices), triangles,
-                                  None if shell is None else shell()):
-            status = ask(vertices[piece[0]], piece[1])
-            if status != "NoError":
-                return [status]
-        return ["NoError"]
-    return verdict()[0] if plan is None else memo.cached(plan, "manifold3d", (triangles,),
-                                                         verdict)[0]
-
-
-def shell_pieces(n_vertices: int, triangles: np.ndarray, shell: np.ndarray | None = None
-                 ) -> Iterable[tuple[np.ndarray | slice, np.ndarray]]:
-    """(vertices, triangles renumbered into them) of each shell in turn, or
-    (all vertices as a slice, the triangles) when a vertex lies on triangles
-    of two shells (or ``shell`` is None). Shells that share no vertex share
-    no edge either, and manifold3d pairs edges by their end vertices: it
-    accepts the whole exactly when it accepts each of them, and its memory
-    (about 280 bytes a triangle, above what the build holds) is then that of
-    the largest one."""
-    whole = [(slice(None), triangles)]
-    tri = np.asarray(triangles)
-    if shell is None or len(tri) == 0 or tri.min() < 0 or tri.max() >= n_vertices:
-        return whole
-    shell = np.asarray(shell)
-    if shell.min() == shell.max():
-        return whole
-    vertex_shell = np.full(n_vertices, -1, dtype=shell.dtype)
-    vertex_shell[tri] = shell[:, None]
-    if not (vertex_shell[tri] == shell[:, None]).all():
-        return whole
-    # a pass over the labels per shell: far less than manifold3d's own work on
-    # it, and nothing held meanwhile beyond the piece (sorting by shell first
-    # held 5 MB more at level 3, over Blender's peak)
-    return (_renumbered(tri[shell == s], vertex_shell == s) for s in np.unique(shell))
-
-
-def _renumbered(tri, used):
-    vertices = np.flatnonzero(used)
-    number = np.zeros(len(used), dtype=tri.dtype)
-    number[vertices] = np.arange(len(vertices), dtype=tri.dtype)
-    return vertices, number[tri]
 
 
 #: odd 64-bit multipliers (from splitmix64) that mix a point's three float32 words
@@ -129,11 +64,9 @@ def patch_block(surface: Level, levels: int) -> int:
 
 @dataclass
 class Verdict:
-    """What the slow checks found."""
-    manifold: str
-    #: manifold3d's problem (listed first: a solid it rejects makes the rest
-    #: moot) and the self-intersection test's
-    manifold_problems: list
+    """What the slow part of our proof found."""
+    #: points that fall together as float32
+    problems: list
     intersection_problems: list
     self_intersections: dict
     bad_surface_faces: np.ndarray
@@ -141,11 +74,9 @@ class Verdict:
 
 @dataclass
 class SlowChecks:
-    """manifold3d's verdict and the self-intersection test of one solid.
-    ``run`` reads only arrays (never changing them): it may run on a worker
-    thread while the next build goes on. numpy lets other threads run
-    between and within its steps; manifold3d holds the GIL while it works,
-    so a worker passes ``referee.ask`` to have a helper process run it."""
+    """The slow part of our proof on one solid. ``run`` reads only arrays
+    (never changing them): it may run on a worker thread while the next build
+    goes on (numpy lets other threads run between and within its steps)."""
     solid: Solid
     surface: Level
     he: HalfEdges
@@ -157,34 +88,23 @@ class SlowChecks:
     #: or None to test triangle against triangle
     block: int | None
     intersections: bool
+    #: the quick checks proved the solid closed and oriented (``Report.watertight``),
+    #: which clearing whole patches at once relies on
+    proven: bool
     say: Wording = field(default_factory=Wording)
 
-    def run(self, ask: Callable[[np.ndarray, np.ndarray], str] = in_process) -> Verdict:
-        """The verdict, manifold3d's status of each piece given by ``ask``
-        (``manifold_status``)."""
+    def run(self) -> Verdict:
         mesh = self.solid.mesh
         problems, found = [], []
-        # the points as float32 writes them, once for both checks that read them so
-        points = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
-        # asked only when manifold3d runs; the triangles are fans in face order
-        status = manifold_status(points, self.triangles, self.he,
-                                 lambda: np.repeat(self.shell, mesh.face_sizes - 2), ask)
-        if status == UNCHECKED:
-            problems.append("watertightness unchecked: manifold3d is not installed "
-                            "(pip install manifold3d)")
-        elif status != "NoError":
-            problems.append(f"manifold3d rejects the solid: {status}")
-        coinciding = coinciding_points_problem(points)
+        coinciding = coinciding_points_problem(mesh.vertices)
         if coinciding:
             problems.append(coinciding)
         inter = {"count": None, "pairs": []}
         bad = np.zeros(0, np.int64)
         if self.intersections:
             groups = None
-            if self.block is not None and status == "NoError":
+            if self.block is not None and self.proven:
                 groups = patches(self.solid, self.he, self.sides, self.block)
-            # the triangles' corners and normals are made here, after manifold3d: held
-            # while it ran they added 40 MB (level 3 torus) to its peak
             pairs = self_intersections(mesh.vertices, self.triangles, patches=groups)
             tri_face = np.searchsorted(np.cumsum(mesh.face_sizes - 2), pairs, side="right")
             src = self.solid.source_face[tri_face].reshape(-1, 2)
@@ -193,4 +113,4 @@ class SlowChecks:
                 found.append(f"{len(pairs)} pairs of triangles intersect, offsets of "
                              f"{self.say.faces(self.surface, src.ravel())}")
                 bad = src.ravel()
-        return Verdict(status, problems, found, inter, bad)
+        return Verdict(problems, found, inter, bad)

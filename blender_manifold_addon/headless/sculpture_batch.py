@@ -18,7 +18,7 @@ from ..services import display, grade, jitter
 from .. import examples
 from ..model import features, sculpture
 from ..model.settings import SETTINGS, BuildSettings
-from ..core import io, outputs, printing
+from ..core import io, outputs, printing, referee
 from ..core.budget import BudgetError
 from ..core.cli import memory_limit, wants_print_checks
 from ..core.findings import ERROR
@@ -285,7 +285,7 @@ def build_each(collections, args, modelling, out, progress):
         def rebuild():
             # read now: a jitter unfolds the symmetry between builds
             return build.build(coll, progress=progress, min_wall=args.min_wall,
-                               memory=memory_limit(args),
+                               memory=memory_limit(args), referee=referee.in_process,
                                settings=replace(BuildSettings.of(coll), **overrides))
         jittered = graded = None
         try:
@@ -334,7 +334,11 @@ def build_each(collections, args, modelling, out, progress):
                 if finding.severity == ERROR:
                     print(f"check failed: {coll.name}: {finding.message}", file=sys.stderr)
                     status = 0 if args.allow_invalid else 1
-        if valid or args.allow_invalid:
+        held = build.referee_refusal(coll)
+        if held:  # manifold3d has not confirmed our proof: nothing leaves, even invalid
+            print(f"check failed: {held}", file=sys.stderr)
+            status = 1
+        elif valid or args.allow_invalid:
             write_outputs(out, coll, args, many, posed)
         reports.append(report)
     return status, reports

@@ -7,7 +7,9 @@ Export writes only the truth: a result that is out of date (its sculpture
 changed since the build, or the last build failed) or that failed its build
 checks is refused unless Export Anyway is ticked, as the command line refuses
 one without ``--allow-invalid``; a 3MF is refused too on an error of the
-print checks (which it runs if the last ones are stale)."""
+print checks (which it runs if the last ones are stale). Export waits for
+manifold3d, the referee of every file that leaves, and writes nothing, even
+with Export Anyway, where it has not confirmed our proof."""
 
 import os
 
@@ -62,7 +64,11 @@ class ExportSolid(ExportHelper):
 
     def execute(self, context):
         coll = active_sculpture(context)
-        live.wait_for_checks(coll)  # a live rebuild's slow checks: only a checked solid goes out
+        live.wait_for_checks(coll)  # checks still running: only a checked solid goes out
+        held = build.referee_refusal(coll)
+        if held:
+            self.report({"ERROR"}, f"Nothing written: {held}")
+            return {"CANCELLED"}
         try:
             with in_object_mode(context):  # the connector's edits count
                 refusals = self.refusals(coll)

@@ -9,7 +9,7 @@ says which object and which vertices are at fault.
 
 import hashlib
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import bpy
 import numpy as np
@@ -18,7 +18,8 @@ from ..assembly.combine import AnchorError, Part, combine
 from ..assembly.symmetry import group
 from ..bl.mesh import evaluated_feature, same_faces, to_polymesh, write_polymesh, write_positions
 from ..core import budget, labels, memo
-from ..core.checks import MIN_WALL, finish
+from ..core.checks import CHECKING, MIN_WALL, finish
+from ..core.refereeing import judged, keep_case, referee_problem
 from ..core.errors import MeshError
 from ..core.mesh import PolyMesh
 from ..core.pipeline import Build, build as core_build
@@ -29,7 +30,7 @@ from ..model.sculpture import (connector_in_edit_mode, connector_of, connector_s
                                result_of)
 from ..model.sculpture import settings as sculpture_settings
 from ..model.settings import BuildSettings
-from ..names import UID_PROPERTY
+from ..names import DISAGREEMENTS_FOLDER, UID_PROPERTY
 from . import display
 from .check_wording import ObjectWording
 
@@ -52,6 +53,9 @@ def forget_plans():
 #: called with the collection after every successful build, however started
 #: (live rebuild notes what the build saw)
 on_built = []
+#: called with the collection and the ``Outcome`` of a build that left checks to
+#: run (live rebuild runs them off the main thread and writes their verdicts)
+on_deferred = []
 
 
 class BuildError(Exception):
@@ -126,23 +130,27 @@ def fingerprint(collection, depsgraph=None, settings=None):
 class Outcome:
     report: BuildReport
     seconds: float
-    #: of a build that deferred its slow checks: the core's build, with the
-    #: checks still to run (``pending``), for ``finish_checks``
+    #: of a build that left checks to run: the core's build, with our slow
+    #: checks (``pending``, when deferred) and manifold3d's question
+    #: (``question``), for ``finish_checks``
     deferred: Build | None = None
     #: where its checks' messages point (``check_wording``), for ``finish_checks``
     wording: ObjectWording | None = None
 
 
 def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MIN_WALL,
-          memory=None, levels=None, defer_checks=False, settings=None):
+          memory=None, levels=None, defer_checks=False, referee=None, settings=None):
     """Build the sculpture into its result object with ``settings`` (a ``BuildSettings``;
     default the sculpture's own); raises ``BuildError``, also
     for a solid of more than ``max_faces`` faces (before building it).
     ``min_wall`` and ``memory`` are the core's (``core.pipeline.build``).
     ``levels`` under the sculpture's makes a draft (live rebuild's Live
-    Levels), which export refuses. With ``defer_checks`` the result and its
-    quick checks are written at once, marked pending: the caller runs the
-    slow checks of ``Outcome.deferred`` and writes them with ``finish_checks``."""
+    Levels), which export refuses. Our checks decide whether the result is
+    printable; manifold3d referees it, asked with ``referee`` (the batch:
+    ``referee.in_process``, awaited), or by default afterwards, off the main
+    thread. With ``defer_checks`` the result and its quick checks are written
+    at once, marked pending. What is left to run is handed to ``on_deferred``
+    (live rebuild runs it and writes its verdicts with ``finish_checks``)."""
     start = time.perf_counter()
     s = sculpture_settings(collection)
     given = settings or BuildSettings.of(collection)
@@ -177,9 +185,10 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
         result = core_build(assembly.mesh, levels, given.thickness,
                             even=given.even, keep_corners=given.keep_corners, min_wall=min_wall,
                             memory=memory, plan=plan_of(collection), defer_checks=defer_checks,
-                            progress=progress, say=say)
+                            referee=referee, progress=progress, say=say)
     except MeshError as err:
         _fail(s, _locate(err, assembly))
+    _keep_disagreement(result)
     report = result.as_dict()
     # a feature that builds but is not what the artist sees (a rim held back
     # from its curve): said, not fatal
@@ -201,17 +210,25 @@ def build(collection, depsgraph=None, progress=None, max_faces=None, min_wall=MI
     s.built_from = fingerprint(collection, depsgraph, given)
     for fn in on_built:
         fn(collection)
-    if result.pending is None:
+    if result.pending is None and result.question is None:
         return Outcome(report, seconds)
-    return Outcome(report, seconds, result, say)
+    outcome = Outcome(report, seconds, result, say)
+    for fn in on_deferred:
+        fn(collection, outcome)
+    return outcome
 
 
-def finish_checks(collection, outcome, verdict):
-    """Write the slow checks' ``verdict`` (``core.slow_checks.Verdict``) into the
-    report of the deferred build ``outcome``, the sculpture's result."""
+def finish_checks(collection, outcome, verdict=None, status=None):
+    """Write what came of the checks the build ``outcome`` left to run into its
+    report, the sculpture's result's: our slow checks' ``verdict``
+    (``core.slow_checks.Verdict``), manifold3d's ``status``, or both."""
     s = sculpture_settings(collection)
     result = outcome.deferred
-    result.report = finish(result.report, verdict)
+    if verdict is not None:
+        result.report = finish(result.report, verdict)
+    if status is not None:
+        result.report = judged(result.report, status)
+        _keep_disagreement(result)
     data = dict(outcome.report.data, solid={**outcome.report.data["solid"],
                                             **result.report.as_dict()})
     outcome.report = BuildReport.from_dict(data)
@@ -219,6 +236,18 @@ def finish_checks(collection, outcome, verdict):
     if not s.last_error:  # a later failed build's problem stays the one to select
         problem = outcome.wording.problem()
         s.last_problem = problem.to_json() if problem else ""
+
+
+def _keep_disagreement(result):
+    """Where our proof and manifold3d disagree on the core's ``result``, keep the
+    solid for a bug report and say where in the report."""
+    report = result.report
+    if report is None or not report.disagreement:
+        return
+    folder = bpy.utils.user_resource("DATAFILES", path=DISAGREEMENTS_FOLDER)
+    mesh = result.solid.mesh
+    kept = keep_case(folder, mesh.vertices, mesh.triangles(), report)
+    result.report = replace(report, disagreement=f"{report.disagreement} ({kept})")
 
 
 class ExportError(Exception):
@@ -263,6 +292,21 @@ def export_refusals(collection, depsgraph=None):
         out.append(f"The result of {collection.name} failed its print checks: "
                    + "; ".join(solid.problems if solid else ()))
     return out
+
+
+def referee_refusal(collection):
+    """Why manifold3d keeps the sculpture's checked result from leaving, even
+    with Export Anyway (it has not confirmed our proof, or disagrees), or None."""
+    report = report_of(collection)
+    solid = report.solid if report is not None else None
+    if solid is None or not solid.checked or solid.pending or solid.manifold is None:
+        return None  # export_refusals says why (not built, checks running)
+    problem = referee_problem(solid.manifold, solid.disagreement)
+    if problem is None:
+        return None
+    if solid.manifold == CHECKING:  # its check was lost (a file saved while it ran)
+        problem += ": build it again"
+    return f"{collection.name}: {problem}"
 
 
 def _fail(s, error):

@@ -22,18 +22,20 @@ so live rebuild waits: the sculpture forgets what its last build saw, and the
 update that leaving Edit Mode brings rebuilds it.
 
 A live rebuild builds at the sculpture's Live Levels and never waits for the
-slow print checks (manifold3d, self-intersections): it writes the result and
-the quick checks at once, marked pending ("checking…"), and hands the slow
-ones to one worker thread, which touches only numpy arrays, never bpy, and
-has manifold3d run in a helper process (``core.referee``: manifold3d holds
-the GIL while it works, which on this thread would stop the interface for
-its whole run, about 2 s on the largest gallery piece). A timer on the main
-thread (headless: ``poll_checks``, called directly) writes their verdict.
-Each sculpture has at most one check that counts, the one of its latest
-build: any newer build drops it (the generation), so a stale check that
-finishes late is ignored.
-Build and the batch run every check themselves; export waits for a pending
-one (``wait_for_checks``).
+slow part of our proof (self-intersections, float32 coincidence): it writes
+the result and the quick checks at once, marked pending ("checking…"), and
+hands the slow ones to one worker thread, which touches only numpy arrays,
+never bpy. Every build, Build's too, also leaves manifold3d's verdict, the
+referee's, to come: a second thread asks it of a helper process
+(``core.referee``: manifold3d holds the GIL while it works, which on any
+thread here would stop the interface for its whole run, about 2 s on the
+largest gallery piece), waiting on a pipe meanwhile. A timer on the main
+thread (headless: ``poll_checks``, called directly) writes each verdict as it
+comes. Each sculpture has at most one check that counts, the one of its
+latest build: any newer build drops it (the generation), so a stale check
+that finishes late is ignored.
+The batch asks manifold3d itself; export waits for a pending check
+(``wait_for_checks``).
 """
 
 import concurrent.futures
@@ -62,9 +64,15 @@ _OWNER = object()  # of the message bus subscriptions, to drop them all at once
 
 @dataclass(eq=False)
 class Check:
-    """The slow checks of one live build, running or queued."""
-    future: concurrent.futures.Future
+    """What one build left to run, running or queued: our slow checks (None
+    when the build ran them) and manifold3d's verdict."""
+    proof: concurrent.futures.Future | None
+    referee: concurrent.futures.Future
     outcome: build.Outcome
+
+    @property
+    def futures(self):
+        return [f for f in (self.proof, self.referee) if f is not None]
 
 
 @dataclass
@@ -89,13 +97,14 @@ class State:
         """Forget everything (a file loaded, the add-on unregistered); a running check
         finishes unread."""
         for check in self.checks.values():
-            check.future.cancel()
+            for future in check.futures:
+                future.cancel()
         self.__init__()
 
 
 state = State()
-#: the thread the slow checks run on, made on first use
-_worker = None
+#: the threads our slow checks and manifold3d's questions run on, made on first use
+_workers = {}
 #: for tests: called on the worker before each check runs, to hold it back
 before_check = None
 
@@ -232,11 +241,8 @@ def _redraw():
 def _build(collection):
     prefs = sculpture.preferences()
     try:
-        outcome = build.build(collection, max_faces=prefs.live_face_limit if prefs else None,
-                                  levels=sculpture.settings(collection).live_levels,
-                                  defer_checks=True)
-        if outcome.deferred is not None:
-            _start_checks(collection, outcome)
+        build.build(collection, max_faces=prefs.live_face_limit if prefs else None,
+                    levels=sculpture.settings(collection).live_levels, defer_checks=True)
     except build.BuildError:
         remember(collection)  # build() has put the message in last_error, kept the result
     except Exception as err:  # a timer must not raise into Blender's event loop
@@ -244,23 +250,31 @@ def _build(collection):
         remember(collection)
 
 
-def _worker_pool():
-    global _worker
-    if _worker is None:
-        _worker = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="manifold-checks")
-    return _worker
+def _worker(name):
+    if name not in _workers:
+        _workers[name] = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix=name)
+    return _workers[name]
 
 
-def _run_checks(slow):
-    """On the worker thread: no bpy here."""
+def _run_proof(slow):
+    """On a worker thread: no bpy here."""
     if before_check is not None:
         before_check()
-    return slow.run(referee.ask)
+    return slow.run()
+
+
+def _ask_referee(question):
+    """On a worker thread, waiting on the helper process: no bpy here."""
+    return question.answer(referee.ask)
 
 
 def _start_checks(collection, outcome):
+    """Run what the build ``outcome`` left (``build.on_deferred``)."""
+    result = outcome.deferred
+    proof = None if result.pending is None else \
+        _worker("manifold-checks").submit(_run_proof, result.pending)
     state.checks[collection.session_uid] = Check(
-        _worker_pool().submit(_run_checks, outcome.deferred.pending), outcome)
+        proof, _worker("manifold-referee").submit(_ask_referee, result.question), outcome)
     if not bpy.app.background and not bpy.app.timers.is_registered(poll_checks):
         bpy.app.timers.register(poll_checks, first_interval=POLL)
 
@@ -269,7 +283,8 @@ def drop_checks(collection):
     """Forget the sculpture's pending check (a newer build replaced its result)."""
     check = state.checks.pop(collection.session_uid, None)
     if check is not None:
-        check.future.cancel()  # if it has not started; a running one is ignored
+        for future in check.futures:
+            future.cancel()  # if it has not started; a running one is ignored
 
 
 def checking(collection):
@@ -277,29 +292,48 @@ def checking(collection):
     return collection.session_uid in state.checks
 
 
+def _failed(err):
+    return f"the print checks failed to run: {type(err).__name__}: {err}"
+
+
 def _verdict(future):
     try:
         return future.result()
     except Exception as err:  # a failed check says so, and the result is not printable
-        problem = f"the print checks failed to run: {type(err).__name__}: {err}"
-        return Verdict("error", [problem], [], {"count": None, "pairs": []}, np.zeros(0, np.int64))
+        return Verdict([_failed(err)], [], {"count": None, "pairs": []}, np.zeros(0, np.int64))
 
 
-def _write_verdict(uid, check):
+def _status(future):
+    try:
+        return future.result()
+    except Exception as err:  # manifold3d's verdict is then missing: nothing leaves
+        return _failed(err)
+
+
+def _write_verdicts(uid, check):
+    """Write what of the check has finished; it is done when all of it has."""
     if state.checks.get(uid) is not check:
         return  # a newer build's check counts now
-    del state.checks[uid]
     coll = next((c for c in bpy.data.collections if c.session_uid == uid), None)
-    if coll is not None and sculpture.is_sculpture(coll):
-        build.finish_checks(coll, check.outcome, _verdict(check.future))
+    if coll is None or not sculpture.is_sculpture(coll):
+        del state.checks[uid]
+        return
+    proof = check.proof
+    if proof is not None and proof.done():
+        check.proof = None
+        build.finish_checks(coll, check.outcome, verdict=_verdict(proof))
+    if check.proof is None and check.referee.done():
+        # our proof's verdict first: manifold3d's is judged against all of it
+        del state.checks[uid]
+        build.finish_checks(coll, check.outcome, status=_status(check.referee))
 
 
 def poll_checks():
     """Write the verdict of every finished check; the timer's callback (while
     checks run, it comes back every ``POLL`` seconds)."""
-    done = [(uid, c) for uid, c in state.checks.items() if c.future.done()]
+    done = [(uid, c) for uid, c in state.checks.items() if any(f.done() for f in c.futures)]
     for uid, check in done:
-        _write_verdict(uid, check)
+        _write_verdicts(uid, check)
     if done:
         _redraw()
     return POLL if state.checks else None
@@ -309,8 +343,8 @@ def wait_for_checks(collection):
     """Wait for the sculpture's pending check and write its verdict."""
     check = state.checks.get(collection.session_uid)
     if check is not None:
-        concurrent.futures.wait([check.future])
-        _write_verdict(collection.session_uid, check)
+        concurrent.futures.wait(check.futures)
+        _write_verdicts(collection.session_uid, check)
 
 
 def on_settings_change():
@@ -366,13 +400,14 @@ def register():
         handlers.append(fn)
     build.on_built.append(remember)
     build.on_built.append(drop_checks)
+    build.on_deferred.append(_start_checks)
     subscribe()
 
 
 def unregister():
-    global _worker
     build.on_built.remove(remember)
     build.on_built.remove(drop_checks)
+    build.on_deferred.remove(_start_checks)
     bpy.msgbus.clear_by_owner(_OWNER)
     for handlers, fn in HANDLERS:
         if fn in handlers:
@@ -381,10 +416,10 @@ def unregister():
         if bpy.app.timers.is_registered(timer):
             bpy.app.timers.unregister(timer)
     state.reset()
-    if _worker is not None:
-        # a running check reads arrays and waits on the helper: let it end
+    for worker in _workers.values():
+        # a running check reads arrays or waits on the helper: let it end
         # before the module goes, then end the helper
-        _worker.shutdown(wait=True, cancel_futures=True)
-        _worker = None
+        worker.shutdown(wait=True, cancel_futures=True)
+    _workers.clear()
     referee.close()
     build.forget_plans()

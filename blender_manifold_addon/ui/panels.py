@@ -10,9 +10,12 @@ import textwrap
 
 import bpy
 
-from ..services import display, live, print_checks
+from ..services import build, display, live, print_checks
 from ..model import features, print_settings, rim_curve, sculpture, sweep_curve
 from ..bl import node_inputs, units
+from ..core.checks import CHECKING
+from ..core.referee import UNCHECKED
+from ..core.refereeing import CONFIRMED
 from ..core.reports import size_text
 from ..assembly.symmetry import ORDERED
 from ..generators import KINDS
@@ -67,10 +70,29 @@ def _found(count, things):
     return (f"{count:,} {things}", "ERROR") if count else ("None", "CHECKMARK")
 
 
-def check_rows(report, mm_per_unit, current=True):
+def referee_row(solid, asking):
+    """(label, value, icon) of manifold3d's verdict on our proof's; ``asking``:
+    it is being asked now."""
+    status = solid.manifold
+    if status is None:
+        value = "Not asked", "QUESTION"  # a report from before manifold3d refereed
+    elif solid.disagreement:
+        value = "Disagrees: nothing is exported", "ERROR"
+    elif status == CHECKING:
+        value = ("Checking…", "TIME") if asking else ("Not answered: build again", "QUESTION")
+    elif status == UNCHECKED:
+        value = "Not installed: nothing is exported", "ERROR"
+    elif status == CONFIRMED:
+        value = "Confirms" if solid.valid else "Confirms it is closed", "CHECKMARK"
+    else:
+        value = f"Rejects ({status}), as ours", "ERROR"
+    return ("manifold3d", *value)
+
+
+def check_rows(report, mm_per_unit, current=True, asking=False):
     """(label, value, icon) rows of the print checks, lengths in millimetres;
     a report that is not ``current`` (of an older build) says nothing of what
-    is printable now."""
+    is printable now; ``asking``: manifold3d is being asked."""
     solid = report.solid
     if solid is None or not solid.checked:
         return []
@@ -84,6 +106,7 @@ def check_rows(report, mm_per_unit, current=True):
             ("Printable", "No", "ERROR")
     return [
         printable,
+        referee_row(solid, asking),
         ("Size", units.print_size(solid.bbox, mm_per_unit), "NONE"),
         ("Volume", units.print_volume(solid.volume, mm_per_unit), "NONE"),
         ("Minimum Wall",
@@ -373,8 +396,10 @@ class VIEW3D_PT_manifold_checks(SculpturePanel, bpy.types.Panel):
             state = build_state(coll)
             if state is not None:
                 layout.label(text=state[0], icon=state[1])
-            _rows(layout, check_rows(report, s.mm_per_unit, current=state is None))
-            for problem in report.solid.problems if report.solid else ():
+            _rows(layout, check_rows(report, s.mm_per_unit, current=state is None,
+                                     asking=live.checking(coll)))
+            solid = report.solid
+            for problem in [p for p in (*solid.problems, solid.disagreement) if p] if solid else []:
                 box = layout.box()
                 box.alert = True
                 _message(box, problem, "ERROR")
@@ -438,6 +463,10 @@ class VIEW3D_PT_manifold_export(SculpturePanel, bpy.types.Panel):
             layout.label(text="Print checks running: export waits for them", icon="TIME")
         elif not report.printable:
             layout.label(text="Print checks failed: export refuses it", icon="ERROR")
+        elif live.checking(coll):
+            layout.label(text="manifold3d is checking: export waits for it", icon="TIME")
+        elif held := build.referee_refusal(coll):
+            _message(layout, f"Export refuses it: {held}", "ERROR")
         row = layout.row(align=True)
         for op in EXPORT_OPERATORS:
             row.operator(op.bl_idname, text=op.filename_ext[1:].upper(), icon="EXPORT")

@@ -16,6 +16,13 @@ def building():
     return importlib.import_module(f"{MODULE}.services.build")
 
 
+def refereed(collection):
+    """The sculpture's report (``BuildReport``) once every check its last build
+    left to run has answered, manifold3d's too."""
+    importlib.import_module(f"{MODULE}.services.live").wait_for_checks(collection)
+    return importlib.import_module(f"{MODULE}.model.sculpture").report_of(collection)
+
+
 def loaded_modules():
     """Names in sys.modules that belong to the add-on."""
     return sorted(n for n in sys.modules if n == MODULE or n.startswith(MODULE + "."))

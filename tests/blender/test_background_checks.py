@@ -1,6 +1,7 @@
 """Checks that never block the artist (issue 13): a live rebuild writes its result
-and quick checks at once, marked pending, and the slow checks (manifold3d, the
-self-intersection test) run on a worker thread whose verdict a timer writes.
+and quick checks at once, marked pending, and the slow part of our proof (the
+self-intersection test) runs on a worker thread whose verdict a timer writes;
+manifold3d's verdict, every build's, comes from a helper process (issue 27).
 The worker is real; ``live.before_check`` only holds it back, as a slow check
 would. A live rebuild at Live Levels is a draft that export refuses."""
 
@@ -16,7 +17,7 @@ import pytest
 from conftest import disable_addon
 from test_sculpture import load, tube
 from test_ui_live_export import draw, texts
-from addon_state import building
+from addon_state import building, refereed
 
 
 @pytest.fixture
@@ -162,11 +163,15 @@ def test_a_build_drops_the_pending_check_of_the_live_one_before(live, gates, mod
     coll, low = live_tube(mods)
     change(live, features, low, top_radius=1.1)
     assert live.checking(coll)
-    assert bpy.ops.object.manifold_build() == {"FINISHED"}  # runs every check itself
-    assert not live.checking(coll)
-    gates.open(0)
+    held = live.state.checks[coll.session_uid]
+    assert bpy.ops.object.manifold_build() == {"FINISHED"}  # runs our whole proof itself
+    # the live check is dropped; only manifold3d's verdict on the Build is to come
+    check = live.state.checks[coll.session_uid]
+    assert check is not held and check.proof is None
     written = solid_report(sculpture, coll)
     assert written["valid"] and not written["pending"]
+    gates.open(0)
+    assert refereed(coll).solid.manifold == "NoError"
 
 
 def test_export_during_a_pending_check_waits_and_writes_the_checked_solid(live, gates, mods,
@@ -218,18 +223,20 @@ def test_unregister_with_a_pending_check_waits_for_the_worker(live, gates, mods)
         disable_addon()  # the harness fails the test on any traceback, from any thread
     finally:
         opener.join()
-    assert live._worker is None and live.state.checks == {}
+    assert live._workers == {} and live.state.checks == {}
 
 
 def test_live_checks_have_manifold3d_run_in_the_helper_which_unregister_ends(live, mods):
-    """manifold3d holds the GIL while it works: on the worker thread it would
-    stop the interface, so a live check has the helper process
+    """manifold3d holds the GIL while it works: on a thread here it would stop
+    the interface, so Build and a live check have the helper process
     (``core.referee``) run it; the add-on's unregister ends the helper."""
     sculpture = mods[0]
     referee = load("core.referee")
     referee.close()
-    coll, _ = live_tube(mods)  # built in this process, as Build does
-    assert referee.helper().pid() is None
+    coll, _ = live_tube(mods)  # Build: our proof here, manifold3d in the helper
+    assert refereed(coll).solid.manifold == "NoError"
+    first = referee.helper().pid()
+    assert first not in (None, os.getpid())
     s = sculpture.settings(coll)
     s.live_levels = 1  # faces new to the sculpture's plan: manifold3d is asked of them
     live.on_settings_change()
@@ -237,7 +244,7 @@ def test_live_checks_have_manifold3d_run_in_the_helper_which_unregister_ends(liv
     live.wait_for_checks(coll)
     report = solid_report(sculpture, coll)
     assert report["valid"] and report["manifold"] == "NoError"
-    assert referee.helper().pid() not in (None, os.getpid())
+    assert referee.helper().pid() == first  # the same helper, kept for later solids
     assert referee.helper().broken is None
     disable_addon()
     assert referee.helper().pid() is None

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from addon_state import MODULE, building
+from addon_state import MODULE, building, refereed
 
 
 def load(name):
@@ -55,7 +55,9 @@ def test_build_gives_a_printable_solid_and_a_topology_readout(mods):
     outcome = building().build(coll)
     r = outcome.report.data
     assert (r["borders"], r["sides"], r["genus"], r["components"]) == (2, 2, 0, 1)
-    assert r["solid"]["valid"] and r["solid"]["manifold"] == "NoError"
+    # our proof decides at once; manifold3d's confirmation comes after
+    assert r["solid"]["valid"] and r["solid"]["manifold"] == "checking"
+    assert refereed(coll).solid.manifold == "NoError"
     assert sculpture.settings(coll).result.name in coll.objects
     assert sculpture.settings(coll).last_build_ms > 0
 
@@ -258,7 +260,8 @@ def test_two_saddles_and_a_twisted_bridge_make_a_printable_moebius_band(mods):
         connect.add_band(coll, a, "border", b, "border", arc_a=plus_x, arc_b=plus_x, rows=4)
         connect.add_band(coll, a, "border", b, "border", arc_a=minus_x, arc_b=minus_x,
                          reverse=reverse_second, rows=4)
-        return building().build(coll).report.data
+        building().build(coll)
+        return refereed(coll).data
 
     outcomes = {flag: build_ring(flag) for flag in (False, True)}
     kinds_seen = {(r["borders"], r["sides"]) for r in outcomes.values()}

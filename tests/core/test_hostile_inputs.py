@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from blender_manifold_addon.core import cli
-from blender_manifold_addon.core.slow_checks import manifold_status
+from blender_manifold_addon.core.refereeing import manifold_status
 from blender_manifold_addon.core.io import write_obj
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build

@@ -207,7 +207,7 @@ def test_a_plan_gives_manifold3d_s_own_verdict_for_any_positions(data):
     """The plan runs manifold3d once per triangles; for any later positions
     (finite, NaN, infinite, beyond float32) and triangles that may be
     broken, its verdict is what manifold3d says afresh."""
-    from blender_manifold_addon.core.slow_checks import manifold_status
+    from blender_manifold_addon.core.refereeing import manifold_status
     from blender_manifold_addon.core.referee import in_process
     solid = cold(surfaces.torus(8, 5).mesh, 1).solid.mesh
     triangles = solid.triangles(np.int32)

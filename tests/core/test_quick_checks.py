@@ -1,6 +1,6 @@
 """The checks split in two (issue 13): the quick ones, with our own watertightness
-proof, and the slow ones (manifold3d, self-intersections) that may run on another
-thread; together they are every check, the same as one synchronous build."""
+proof, and the slow ones (float32 coincidence, self-intersections) that may run on another
+thread; with manifold3d's verdict they are every check, the same as one synchronous build."""
 
 import threading
 
@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from blender_manifold_addon.core.checks import finish
+from blender_manifold_addon.core.refereeing import judged
 from blender_manifold_addon.core.shells import face_products, watertight_problem
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
@@ -72,7 +73,7 @@ def test_quick_and_slow_checks_on_a_thread_make_the_synchronous_report(name, lev
     worker = threading.Thread(target=lambda: verdict.append(deferred.pending.run()))
     worker.start()
     worker.join()
-    done = finish(deferred.report, verdict[0])
+    done = judged(finish(deferred.report, verdict[0]), deferred.question.answer())
     assert done.as_dict() == whole.report.as_dict()
     assert np.array_equal(done.bad_surface_faces, whole.report.bad_surface_faces)
 

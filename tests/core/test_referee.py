@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from blender_manifold_addon.core import referee
 from blender_manifold_addon.core.checks import finish
+from blender_manifold_addon.core.refereeing import judged
 from blender_manifold_addon.core.pipeline import build
 
 from . import surfaces
@@ -127,10 +128,11 @@ def test_without_an_interpreter_for_the_helper_the_answer_comes_from_here(monkey
                          ids=["torus", "band"])
 def test_slow_checks_through_the_helper_give_the_verdict_of_checks_here(surface):
     result = build(surface.mesh, 2, 0.05, defer_checks=True)
-    here = finish(result.report, result.pending.run())
+    here = judged(finish(result.report, result.pending.run()), result.question.answer())
     # a plan of the same faces anew: manifold3d is asked again, of the helper
     again = build(surface.mesh, 2, 0.05, defer_checks=True)
-    there = finish(again.report, again.pending.run(referee.ask))
+    there = judged(finish(again.report, again.pending.run()),
+                   again.question.answer(referee.ask))
     assert there.as_dict() == here.as_dict()
     assert there.valid and there.manifold == "NoError"
 

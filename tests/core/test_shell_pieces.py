@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from blender_manifold_addon.core.slow_checks import manifold_status, shell_pieces
+from blender_manifold_addon.core.refereeing import manifold_status, shell_pieces
 from blender_manifold_addon.core.referee import in_process
 from blender_manifold_addon.core.pipeline import build
 
