@@ -49,7 +49,7 @@ import numpy as np
 from . import budget
 from .detour import EdgeGraph, close_along
 from .findings import WARNING, Finding, worst_per_region
-from .neighbours import MAX_PAIRS, CellGrid
+from .neighbours import MAX_PAIRS, CellGrid, stable_order
 from .printer import PrinterSettings
 
 MAX_SAMPLES = 2_000_000
@@ -120,10 +120,31 @@ def _grid(k1: int, k2: int) -> np.ndarray:
     return uv if len(uv) else np.array([[1 / 3, 1 / 3]])
 
 
+def _shapes(cuts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The grid shapes (k, 2) of ``cuts`` in lexicographic order, and each
+    triangle's shape (an index into them)."""
+    key = cuts[:, 0] * (int(cuts[:, 1].max()) + 1) + cuts[:, 1] if len(cuts) else cuts[:, 0]
+    _, first, which = np.unique(key, return_index=True, return_inverse=True)
+    return cuts[first], which.ravel()
+
+
+def _grid_count(k1: int, k2: int) -> int:
+    """``len(_grid(k1, k2))`` without making the grid (a huge triangle's would
+    not fit in memory): per row u, the v with u + v <= 1 are a prefix (the
+    sum rounds monotonically), found by bisection and made exact at its end."""
+    u, v = (np.arange(k1) + 0.5) / k1, (np.arange(k2) + 0.5) / k2
+    c = np.searchsorted(v, 1 - u, side="right")
+    for _ in range(3):  # the rounding of 1 - u moves the bisection by an element at most
+        c -= (c > 0) & (u + v[np.maximum(c - 1, 0)] > 1)
+        c += (c < k2) & (u + v[np.minimum(c, k2 - 1)] <= 1)
+    return max(1, int(c.sum()))
+
+
 def _count(cuts: np.ndarray) -> int:
     """The samples the cuts keep: per grid shape, the cell centres in the triangle."""
-    shapes, many = np.unique(cuts, axis=0, return_counts=True)
-    return int(sum(len(_grid(int(k1), int(k2))) * int(m) for (k1, k2), m in zip(shapes, many)))
+    shapes, which = _shapes(cuts)
+    many = np.bincount(which, minlength=len(shapes))
+    return int(sum(_grid_count(int(k1), int(k2)) * int(m) for (k1, k2), m in zip(shapes, many)))
 
 
 def memory_need(n_samples: int) -> int:
@@ -165,11 +186,12 @@ def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
         cuts = _cuts(widths, spacing)
         count = _count(cuts)
     check_memory(count, spacing, memory)
-    pairs, which = np.unique(cuts, axis=0, return_inverse=True)
-    which = which.ravel()
+    pairs, which = _shapes(cuts)
+    by_shape = stable_order(which)
+    bounds = np.searchsorted(which[by_shape], np.arange(len(pairs) + 1))
     points, face = [], []
     for g, (k1, k2) in enumerate(pairs):  # one pass per grid shape
-        rows = np.flatnonzero(which == g)
+        rows = by_shape[bounds[g]:bounds[g + 1]]
         uv = _grid(int(k1), int(k2))
         a = p[rows, 0][:, None]
         points.append((a + uv[:, :1] * (p[rows, 1][:, None] - a)

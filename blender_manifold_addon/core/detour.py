@@ -17,9 +17,12 @@ far plus the straight distance still to go exceeds the limit (so each pair
 explores only an ellipse around its two points), and dropped as soon as it
 reaches ``fb``. Blender has no scipy, so no ``csgraph``."""
 
+from functools import cached_property
+
 import numpy as np
 
 from .findings import edge_neighbours
+from .neighbours import run_starts, stable_order
 
 #: pairs searched at once (each holds the front of its ellipse)
 CHUNK = 1 << 10
@@ -34,21 +37,44 @@ class EdgeGraph:
     triangles, edges alone give half as much again as the true distance)."""
 
     def __init__(self, vertices: np.ndarray, triangles: np.ndarray):
-        self.vertices = v = np.asarray(vertices, float)
+        self.vertices = np.asarray(vertices, float)
         self.triangles = np.asarray(triangles, np.int64)
-        a = self.triangles.ravel()
-        b = self.triangles[:, [1, 2, 0]].ravel()
-        c, d, across = unfolded(v, self.triangles)
+
+    @cached_property
+    def _links(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(start, next, length): built on first use, since most pieces have
+        no pair to search."""
+        v, tri = self.vertices, self.triangles
+        a, b = tri.ravel(), tri[:, [1, 2, 0]].ravel()
+        c, d, across = unfolded(v, tri)
         length = np.linalg.norm(v[a] - v[b], axis=1)
         a, b = np.r_[a, b, c, d], np.r_[b, a, d, c]
         length = np.r_[length, length, across, across]
         n = len(v)
-        key = a * n + b
-        order = np.lexsort((length, key))
-        first = order[np.r_[True, key[order][1:] != key[order][:-1]]] if len(key) else order
-        key, self.length = key[first], length[first]
-        a, self.next = key // n, key % n
-        self.start = np.searchsorted(a, np.arange(n + 1))
+        # one link per (a, b), the shortest
+        order = stable_order(a * n + b)
+        key = (a * n + b)[order]
+        starts = run_starts(key)[:-1]
+        key = key[starts]
+        length = np.minimum.reduceat(length[order], starts) if len(key) else length
+        return np.searchsorted(key // n, np.arange(n + 1)), key % n, length
+
+    @property
+    def start(self) -> np.ndarray:
+        return self._links[0]
+
+    @property
+    def next(self) -> np.ndarray:
+        return self._links[1]
+
+    @property
+    def length(self) -> np.ndarray:
+        return self._links[2]
+
+    @cached_property
+    def band(self) -> float:
+        """The lengths of the links a search expands per round: the median link."""
+        return float(np.median(self.length)) if len(self.length) else 1.0
 
 
 def unfolded(v: np.ndarray, triangles: np.ndarray
@@ -109,7 +135,7 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
     seen_key, seen_g = np.zeros(0, np.int64), np.zeros(0)
     # entries expanded per round: those within a band of the least estimate of their
     # pair (A* by bands), so that few are reached first by a longer path
-    band = float(np.median(graph.length)) if len(graph.length) else 1.0
+    band = graph.band
     while len(pair):
         f = g + np.linalg.norm(v[at] - q[pair], axis=1) - slack[pair]
         live = (f <= limit[pair]) & ~found[pair]
@@ -124,9 +150,13 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
         pair, at, g, f = pair[keep], at[keep], g[keep], f[keep]
         # one entry per (pair, vertex), the shortest, and only where it beats what is known
         key = pair * n_v + at
-        order = np.lexsort((g, key))
-        first = order[np.r_[True, key[order][1:] != key[order][:-1]]] if len(key) else order
-        key, pair, at, g, f = key[first], pair[first], at[first], g[first], f[first]
+        order = stable_order(key)
+        key = key[order]
+        runs = run_starts(key)[:-1]
+        key = key[runs]
+        g = np.minimum.reduceat(g[order], runs) if len(key) else g[:0]
+        pair, at = key // n_v, key % n_v
+        f = g + np.linalg.norm(v[at] - q[pair], axis=1) - slack[pair]
         where = np.minimum(np.searchsorted(seen_key, key), max(len(seen_key) - 1, 0))
         known = seen_key[where] == key if len(seen_key) else np.zeros(len(key), bool)
         better = ~known

@@ -26,14 +26,35 @@ DENSE_CELLS = 1 << 24
 _OFFSETS = np.array(list(product((-1, 0, 1), repeat=3)), dtype=np.int64)
 
 
-def cones(normals: np.ndarray, group: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
-    """Per group of unit ``normals`` (``group`` ids in 0..k-1) the mean
-    direction (k, 3) and the largest angle a member makes with it (k,)."""
-    total = np.stack([np.bincount(group, normals[:, a], k) for a in range(3)], axis=1)
+def stable_order(keys: np.ndarray) -> np.ndarray:
+    """``np.argsort(keys, kind="stable")`` of non-negative integer keys, sorting
+    the values ``key·n + position`` instead where they fit in 63 bits (several
+    times faster than an indirect stable sort)."""
+    n = len(keys)
+    if not n or int(keys.max()) >= (1 << 62) // n:
+        return np.argsort(keys, kind="stable")
+    return np.sort(keys * n + np.arange(n)) % n
+
+
+def run_starts(sorted_keys: np.ndarray) -> np.ndarray:
+    """Where each run of equal values starts in ``sorted_keys``, and its end (k + 1,)."""
+    n = len(sorted_keys)
+    if not n:
+        return np.zeros(1, np.int64)
+    return np.r_[0, np.flatnonzero(sorted_keys[1:] != sorted_keys[:-1]) + 1, n].astype(np.int64)
+
+
+def cones(normals: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per run ``normals[starts[g]:starts[g + 1]]`` of unit normals (no run
+    empty) the mean direction (k, 3) and the largest angle a member makes
+    with it (k,)."""
+    first = starts[:-1]
+    total = np.add.reduceat(normals, first, axis=0)
     length = np.linalg.norm(total, axis=1)
     mean = total / np.maximum(length, 1e-300)[:, None]
-    least = np.full(k, 1.0)
-    np.minimum.at(least, group, np.einsum("ij,ij->i", normals, mean[group]))
+    size = np.diff(starts)
+    dots = np.einsum("ij,ij->i", normals, np.repeat(mean, size, axis=0))
+    least = np.minimum.reduceat(dots, first)
     spread = np.where(length > 1e-9, np.arccos(np.clip(least, -1, 1)), np.pi)
     return mean, spread
 
@@ -42,8 +63,9 @@ def may_face(mean_a: np.ndarray, spread_a: np.ndarray, mean_b: np.ndarray,
              spread_b: np.ndarray) -> np.ndarray:
     """Whether some direction within ``spread_a`` of ``mean_a`` and some within
     ``spread_b`` of ``mean_b`` point against each other (dot product < 0)."""
-    return np.einsum("ij,ij->i", mean_a, mean_b) < np.sin(np.minimum(spread_a + spread_b,
-                                                                     np.pi / 2))
+    spread = spread_a + spread_b
+    return (np.einsum("ij,ij->i", mean_a, mean_b) < np.sin(np.minimum(spread, np.pi / 2))) \
+        | (spread >= np.pi / 2)
 
 
 def runs(first: np.ndarray, count: np.ndarray) -> np.ndarray:
@@ -68,17 +90,17 @@ class CellGrid:
         self.origin = lo - 2 * self.cell
         self.dims = np.floor((hi - self.origin) / self.cell).astype(np.int64) + 3
         keys = self.key(self.index(self.points))
-        self.order = np.argsort(keys, kind="stable")
-        self.cells, starts, group = np.unique(keys[self.order], return_index=True,
-                                              return_inverse=True)
-        self.starts = np.r_[starts, len(keys)].astype(np.int64)
+        self.order = stable_order(keys)
+        keys = keys[self.order]
+        self.starts = run_starts(keys)
+        self.cells = keys[self.starts[:-1]]
         # a dense table from cell key to occupied cell (-1: empty) where it is small
         self.table = None
         if self.n_cells <= DENSE_CELLS:
             self.table = np.full(self.n_cells, -1, dtype=np.int32)
             self.table[self.cells] = np.arange(len(self.cells))
-        self.cones = None if normals is None else \
-            cones(np.asarray(normals, float)[self.order], group.ravel(), len(self.cells))
+        self.cones = None if normals is None or not len(self.cells) else \
+            cones(np.asarray(normals, float)[self.order], self.starts)
 
     @property
     def n_cells(self) -> int:
@@ -88,7 +110,12 @@ class CellGrid:
     def index(self, x: np.ndarray) -> np.ndarray:
         """Integer cell coordinates (m, 3) of ``x``; those outside the grid
         are clipped to the inner cells of its empty border."""
-        return np.clip(np.floor((x - self.origin) / self.cell), 1, self.dims - 2).astype(np.int64)
+        f = x - self.origin
+        f /= self.cell
+        np.floor(f, out=f)
+        np.maximum(f, 1, out=f)
+        np.minimum(f, self.dims - 2, out=f)  # (not np.clip: several times slower)
+        return f.astype(np.int64)
 
     def occupied(self, key: np.ndarray) -> np.ndarray:
         """The occupied cell (an index into ``cells``) of each key, -1 if empty."""
@@ -108,10 +135,10 @@ class CellGrid:
         ijk = self.index(x)
         # the queries of one cell look up its neighbours together
         qkey = self.key(ijk)
-        qorder = np.argsort(qkey, kind="stable")
-        _, gfirst, group = np.unique(qkey[qorder], return_index=True, return_inverse=True)
-        group = group.ravel()
-        gsize = np.diff(np.r_[gfirst, len(x)])
+        qorder = stable_order(qkey)
+        gstarts = run_starts(qkey[qorder])
+        gfirst, gsize = gstarts[:-1], np.diff(gstarts)
+        group = np.repeat(np.arange(len(gfirst)), gsize)
         gijk = ijk[qorder[gfirst]]
         # the box of each group's queries, in cell units from the group's cell
         local = (x[qorder] - self.origin) / self.cell - gijk[group]
@@ -119,7 +146,7 @@ class CellGrid:
         box_hi = np.maximum.reduceat(local, gfirst)
         reach2 = (radius / self.cell) ** 2
         if normals is not None:
-            gmean, gspread = cones(np.asarray(normals, float)[qorder], group, len(gfirst))
+            gmean, gspread = cones(np.asarray(normals, float)[qorder], gstarts)
         groups, cells = [], []
         for off in _OFFSETS:
             # the cell at ``off`` spans [off, off + 1] per axis: skip it if the box is farther
@@ -149,9 +176,15 @@ class CellGrid:
         x = np.asarray(x, dtype=np.float64)
         if not len(self.cells) or not len(x):
             return
+        # queries taken a chunk at a time in the order of their cells, so that those
+        # of one cell look their neighbours up together (each query's pairs come in
+        # the same order whatever the chunks)
+        by_cell = stable_order(self.key(self.index(x)))
         for lo in range(0, len(x), CHUNK):
-            part = None if normals is None else normals[lo:lo + CHUNK]
-            qorder, first, size, c = self._links(x[lo:lo + CHUNK], radius, part)
+            part = by_cell[lo:lo + CHUNK]
+            qorder, first, size, c = self._links(x[part], radius,
+                                                 None if normals is None else normals[part])
+            qorder = part[qorder]
             per_query = self.starts[c + 1] - self.starts[c]
             # a link with more pairs than the budget, split into runs of fewer queries
             most = np.maximum(1, MAX_PAIRS // np.maximum(per_query, 1))
@@ -170,10 +203,10 @@ class CellGrid:
                 cc = np.repeat(c[s], size[s])
                 count = np.repeat(per_query[s], size[s])
                 q, p = np.repeat(query, count), self.order[runs(self.starts[cc], count)]
-                step = self.points[p] - x[lo + q]
+                step = self.points[p] - x[q]
                 d2 = np.einsum("ij,ij->i", step, step)
                 keep = d2 <= radius * radius  # squared, as a k-d tree compares
-                yield lo + q[keep], p[keep], np.sqrt(d2[keep])
+                yield q[keep], p[keep], np.sqrt(d2[keep])
 
     def within(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -34,7 +34,8 @@ def _overhanging(down_dot: np.ndarray, heights: np.ndarray, triangles: np.ndarra
     direction to the bed) and ``heights`` (per vertex, along that direction,
     the bed at the largest)."""
     bed = heights.max(axis=0) - settings.bed_tolerance
-    on_bed = (heights[triangles] >= bed).all(axis=1)
+    low = heights >= bed  # per vertex first: an eighth of the bytes of the corners' heights
+    on_bed = low[triangles[:, 0]] & low[triangles[:, 1]] & low[triangles[:, 2]]
     return (down_dot > np.sin(np.radians(settings.overhang_angle))) & ~on_bed
 
 

@@ -76,11 +76,20 @@ def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.n
     count = start[at[query] + 1] - start[at[query]]
     batch = np.cumsum(count) // MAX_PAIRS
     bounds = np.r_[0, np.flatnonzero(np.diff(batch)) + 1, len(query)]
+    # a face whose box (a hair wider) misses the point, or that lies wholly above it, is
+    # not under it: skipped before the exact test
+    hair = 1e-9 * max(cell, float(np.abs(origin).max()))
+    lo, hi, z_lo = lo - hair, hi + hair, p[:, :, 2].min(axis=1)
     for b0, b1 in zip(bounds[:-1], bounds[1:]):
         q = np.repeat(query[b0:b1], count[b0:b1])
         f = face[runs(start[at[query[b0:b1]]], count[b0:b1])]
-        z = _height_over(p[f], x[q])
-        ok = z < x[q, 2] - CLEARANCE
+        xq = x[q]
+        near = z_lo[f] < xq[:, 2] - CLEARANCE
+        for k in range(2):
+            near &= (lo[f, k] <= xq[:, k]) & (xq[:, k] <= hi[f, k])
+        q, f, xq = q[near], f[near], xq[near]
+        z = _height_over(p[f], xq)
+        ok = z < xq[:, 2] - CLEARANCE
         np.maximum.at(out, q[ok], z[ok])
     return out
 
