@@ -84,6 +84,8 @@ GAP_DETOUR = 4.0
 BORE_DETOUR = 1.2
 #: steps per ray, at most
 MAX_STEPS = 64
+#: gap queries looked up at once (their offset points and normals are made a slab at a time)
+SLAB = 1 << 18
 
 
 @dataclass
@@ -235,9 +237,15 @@ class Clearance:
     #: per sample: the width measured there (inf: nothing within reach)
     width: np.ndarray
     samples: Samples
-    #: the far point of each measure, and the face it lies on
-    other: np.ndarray
+    #: the face across of each measure (-1: none)
     other_face: np.ndarray
+    #: the samples measured (sorted), and the far point of each measure
+    measured: np.ndarray
+    far_points: np.ndarray
+
+    def other(self, j: np.ndarray) -> np.ndarray:
+        """The far points of the measures at samples ``j`` (measured ones)."""
+        return self.far_points[np.searchsorted(self.measured, j)]
 
     @property
     def narrowest(self) -> float | None:
@@ -259,7 +267,7 @@ class Clearance:
         out = []
         for group, i in worst_per_region(triangles, faces, self.width[worst], (near, far)):
             j = worst[i]
-            where = (0.5 * (self.samples.points[j] + self.other[j])).tolist()
+            where = (0.5 * (self.samples.points[j] + self.other(j))).tolist()
             out.append(Finding(check, severity, message.format(width=self.width[j], limit=limit),
                                group, location=where, value=float(self.width[j])))
         return out
@@ -304,27 +312,45 @@ def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
     s = surface_samples(vertices, triangles, r / 2, max_samples, memory)
     grid = CellGrid(s.points, GAP_CELL * r, normals[s.face])
     n = len(s.points)
-    width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
-    # every sample inside the ball touching each sample from the air side, a batch at a time
-    nrm = normals[s.face]
-    for i, j, _ in grid.batches(s.points + r * nrm, r * (1 - 1e-9), nrm):
-        fa, fb = s.face[i], s.face[j]
-        ok = ~_neighbours(triangles, fa, fb) & (np.einsum("ij,ij->i", normals[fa], normals[fb]) < 0)
-        i, fa, fb = i[ok], fa[ok], fb[ok]
-        q = closest_on_triangles(s.points[i], vertices[triangles[fb]])
-        step = q - s.points[i]
-        air = (np.einsum("ij,ij->i", step, normals[fa]) > 0) & \
-              (np.einsum("ij,ij->i", step, normals[fb]) < 0)
-        i, fa, fb, q, dist = i[air], fa[air], fb[air], q[air], np.linalg.norm(step[air], axis=1)
-        far = apart(graph, s.points[i], fa, q, fb, normals, dist, GAP_DETOUR, legs=False)
-        i, fb, q, dist = i[far], fb[far], q[far], dist[far]
-        order = np.lexsort((dist, i))
-        first = order[np.r_[True, i[order][1:] != i[order][:-1]]] if len(i) else order
-        i, fb, q, dist = i[first], fb[first], q[first], dist[first]
-        closer = dist < width[i]
-        i = i[closer]
-        width[i], other[i], other_face[i] = dist[closer], q[closer], fb[closer]
-    return Clearance(width, s, other, other_face)
+    width, other_face = np.full(n, np.inf), np.full(n, -1)
+    hits, points = [], []  # where the width was set, and the point across, in that order
+    # every sample inside the ball touching each sample from the air side, a slab of
+    # queries and a batch of pairs at a time
+    for lo in range(0, n, SLAB):
+        nrm = normals[s.face[lo:lo + SLAB]]
+        for i, j, _ in grid.batches(s.points[lo:lo + SLAB] + r * nrm, r * (1 - 1e-9), nrm):
+            i = i + lo
+            fa, fb = s.face[i], s.face[j]
+            ok = ~_neighbours(triangles, fa, fb) & \
+                (np.einsum("ij,ij->i", normals[fa], normals[fb]) < 0)
+            i, fa, fb = i[ok], fa[ok], fb[ok]
+            q = closest_on_triangles(s.points[i], vertices[triangles[fb]])
+            step = q - s.points[i]
+            air = (np.einsum("ij,ij->i", step, normals[fa]) > 0) & \
+                  (np.einsum("ij,ij->i", step, normals[fb]) < 0)
+            i, fa, fb, q, dist = i[air], fa[air], fb[air], q[air], np.linalg.norm(step[air], axis=1)
+            far = apart(graph, s.points[i], fa, q, fb, normals, dist, GAP_DETOUR, legs=False)
+            i, fb, q, dist = i[far], fb[far], q[far], dist[far]
+            order = np.lexsort((dist, i))
+            first = order[np.r_[True, i[order][1:] != i[order][:-1]]] if len(i) else order
+            i, fb, q, dist = i[first], fb[first], q[first], dist[first]
+            closer = dist < width[i]
+            i = i[closer]
+            width[i], other_face[i] = dist[closer], fb[closer]
+            hits.append(i)
+            points.append(q[closer])
+    return Clearance(width, s, other_face, *_last(hits, points))
+
+
+def _last(hits: list, points: list) -> tuple[np.ndarray, np.ndarray]:
+    """The samples given a width (sorted) and the point across of each, the
+    last given of those set several times (each set only where narrower)."""
+    i = np.concatenate([np.zeros(0, np.int64)] + hits)
+    x = np.concatenate([np.zeros((0, 3))] + points)
+    order = stable_order(i)  # (in the order given among the same sample)
+    i, x = i[order], x[order]
+    last = np.flatnonzero(np.r_[i[1:] != i[:-1], True]) if len(i) else np.zeros(0, np.int64)
+    return i[last], x[last]
 
 
 def clear_layers(grid: CellGrid, layers: int) -> np.ndarray:
@@ -332,13 +358,16 @@ def clear_layers(grid: CellGrid, layers: int) -> np.ndarray:
     nearest occupied one is (0: occupied; at most ``layers``), counting a step
     to any of the 26 cells around: a point in a cell ``k`` away is at least
     ``(k - 1)·cell`` from every point, a safe step for a ray."""
-    reached = np.zeros(grid.n_cells, dtype=bool)
-    reached[grid.cells] = True
-    reached = reached.reshape(grid.dims)
-    out = np.where(reached, 0, layers).astype(np.uint8)
-    for k in range(1, layers):
-        grown = reached.copy()
-        for axis in range(3):  # the 3×3×3 box, one axis at a time
+    grown = np.zeros(grid.n_cells, dtype=bool)
+    grown[grid.cells] = True
+    grown = grown.reshape(grid.dims)
+    # per cell, the number of dilations that have not yet reached it: the first that does
+    out = np.zeros(grid.dims, np.uint8)
+    for k in range(1, layers + 1):
+        out += ~grown
+        if k == layers:
+            break
+        for axis in range(3):  # grown by the 3×3×3 box, one axis at a time
             ahead = [slice(None)] * 3
             behind = [slice(None)] * 3
             ahead[axis], behind[axis] = slice(1, None), slice(None, -1)
@@ -346,9 +375,17 @@ def clear_layers(grid: CellGrid, layers: int) -> np.ndarray:
             spread[tuple(ahead)] |= grown[tuple(behind)]
             spread[tuple(behind)] |= grown[tuple(ahead)]
             grown = spread
-        out[grown & ~reached] = k
-        reached = grown
     return out
+
+
+class _Normals:
+    """The samples' normals, looked up through their faces' (not copied whole)."""
+
+    def __init__(self, normals: np.ndarray, face: np.ndarray):
+        self.normals, self.face = normals, face
+
+    def __getitem__(self, i: np.ndarray) -> np.ndarray:
+        return self.normals[self.face[i]]
 
 
 #: a sample ends a ray only if it looks back at it at least this much (the cosine):
@@ -357,7 +394,7 @@ def clear_layers(grid: CellGrid, layers: int) -> np.ndarray:
 LOOKS_BACK = -0.2
 
 
-def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: np.ndarray, h: float
+def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: "_Normals", h: float
               ) -> tuple[np.ndarray, np.ndarray]:
     """The rays (of ``rays``, at ``x``) that came within ``h`` of a sample
     looking back at them, and the nearest such sample of each."""
@@ -386,11 +423,12 @@ def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
     lo, hi = s.points.min(axis=0), s.points.max(axis=0)
     # cells of two spacings, larger if the box would hold more than MAX_CELLS of them
     cell = max(BORE_CELL * h, float(np.prod(hi - lo + 4 * BORE_CELL * h) / MAX_CELLS) ** (1 / 3))
-    nrm = normals[s.face]
-    grid = CellGrid(s.points, cell, nrm)
+    nrm = _Normals(normals, s.face)
+    grid = CellGrid(s.points, cell, normals[s.face])
     layers = int(np.ceil(reach / cell)) + 2
     far = clear_layers(grid, layers).ravel()
-    width, other, other_face = np.full(n, np.inf), np.zeros((n, 3)), np.full(n, -1)
+    width, other_face = np.full(n, np.inf), np.full(n, -1)
+    hits, points = [], []  # where the width was set, and the point across
     depth = np.full(n, 2 * h)
     live = np.arange(n)
     for _ in range(MAX_STEPS):
@@ -398,7 +436,7 @@ def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
             break
         x = s.points[live] + depth[live, None] * nrm[live]
         inside = ((x >= grid.origin) & (x < grid.origin + grid.dims * cell)).all(axis=1)
-        k = np.where(inside, far[grid.key(grid.index(x))], layers)
+        k = np.where(inside, far[grid.keys(x)], layers)
         near = np.flatnonzero(k <= 1)
         hit, j_hit = _arrivals(grid, x[near], live[near], nrm, h)
         arrived = np.zeros(n, dtype=bool)
@@ -415,11 +453,12 @@ def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
                              s.face[j_hit[walls]], normals, plane[walls], BORE_DETOUR, legs=False)
         hit, j_hit, plane, across = hit[walls], j_hit[walls], plane[walls], across[walls]
         width[hit] = plane
-        other[hit] = across
         other_face[hit] = s.face[j_hit]
+        hits.append(hit)
+        points.append(across)
         # away from the surface by the cells known empty; near it, by the ball known empty
         step = np.where(k <= 1, h, (k.astype(float) - 1) * cell)
         depth[live] += step
         live = live[~arrived[live] & inside]
         live = live[depth[live] < reach]
-    return Clearance(width, s, other, other_face)
+    return Clearance(width, s, other_face, *_last(hits, points))

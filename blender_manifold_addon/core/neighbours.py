@@ -89,7 +89,7 @@ class CellGrid:
         # one is farther than a cell from every point, and its neighbours exist
         self.origin = lo - 2 * self.cell
         self.dims = np.floor((hi - self.origin) / self.cell).astype(np.int64) + 3
-        keys = self.key(self.index(self.points))
+        keys = self.keys(self.points)
         self.order = stable_order(keys)
         keys = keys[self.order]
         self.starts = run_starts(keys)
@@ -99,8 +99,16 @@ class CellGrid:
         if self.n_cells <= DENSE_CELLS:
             self.table = np.full(self.n_cells, -1, dtype=np.int32)
             self.table[self.cells] = np.arange(len(self.cells))
-        self.cones = None if normals is None or not len(self.cells) else \
-            cones(np.asarray(normals, float)[self.order], self.starts)
+        self.cones = None
+        if normals is not None and len(self.cells):
+            normals = np.asarray(normals, float)
+            # a run of cells at a time, so that the points' normals are not copied whole
+            parts = np.searchsorted(self.starts, np.arange(0, len(keys), CHUNK * 8))
+            bounds = np.r_[np.unique(parts), len(self.cells)]
+            pieces = [cones(normals[self.order[self.starts[a]:self.starts[b]]],
+                            self.starts[a:b + 1] - self.starts[a])
+                      for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+            self.cones = tuple(np.concatenate(x) for x in zip(*pieces))
 
     @property
     def n_cells(self) -> int:
@@ -123,6 +131,12 @@ class CellGrid:
             return self.table[key]
         at = np.minimum(np.searchsorted(self.cells, key), len(self.cells) - 1)
         return np.where(self.cells[at] == key, at, -1)
+
+    def keys(self, x: np.ndarray) -> np.ndarray:
+        """``key(index(x))``, a chunk at a time (the cell coordinates of all at
+        once would take three times the bytes of the keys)."""
+        return np.concatenate([np.zeros(0, np.int64)] + [
+            self.key(self.index(x[lo:lo + CHUNK * 8])) for lo in range(0, len(x), CHUNK * 8)])
 
     def key(self, ijk: np.ndarray) -> np.ndarray:
         return (ijk[:, 0] * self.dims[1] + ijk[:, 1]) * self.dims[2] + ijk[:, 2]
@@ -179,7 +193,7 @@ class CellGrid:
         # queries taken a chunk at a time in the order of their cells, so that those
         # of one cell look their neighbours up together (each query's pairs come in
         # the same order whatever the chunks)
-        by_cell = stable_order(self.key(self.index(x)))
+        by_cell = stable_order(self.keys(x))
         for lo in range(0, len(x), CHUNK):
             part = by_cell[lo:lo + CHUNK]
             qorder, first, size, c = self._links(x[part], radius,

@@ -146,10 +146,11 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     stand = stability(posed, triangles, settings, mass_properties(posed, triangles)[1])
     clock("stability")
     graph = EdgeGraph(posed, triangles)  # paths along the surface, for both
-    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory, graph)
-    clock("gaps")
+    # the bores first: their result, of fewer samples, is held while the gaps are sought
     bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory, graph)
     clock("bores")
+    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory, graph)
+    clock("gaps")
     size = np.ptp(posed, axis=0)
     wall = None if thinnest_wall is None else thinnest_wall * mm_per_unit
     findings = (bed_findings(size, settings) + wall_findings(wall, settings)
