@@ -25,6 +25,7 @@ from pathlib import Path
 
 #: gallery order: the paper's order
 NAMES = (
+    "heptoroid",
     "viae_globi",
     "music_of_the_spheres",
     "interruption",
