@@ -127,16 +127,10 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
     slack = np.zeros(m) if legs else end_leg.max(axis=1)
     end_leg = end_leg if legs else np.zeros_like(end_leg)
     found = np.zeros(m, bool)
-    # the open entries: (pair, vertex, length so far, that plus the least to go)
-    pair = np.repeat(np.arange(m), 3)
-    at = tri[fa].ravel()
-    g = np.linalg.norm(v[at] - p[pair], axis=1) if legs else np.zeros(3 * m)
-    # the best length known per (pair, vertex), sorted by key
-    seen_key, seen_g = np.zeros(0, np.int64), np.zeros(0)
-    # entries expanded per round: those within a band of the least estimate of their
-    # pair (A* by bands), so that few are reached first by a longer path
-    band = graph.band
-    while len(pair):
+
+    def admit(pair, at, g):
+        """The entries (pair, vertex, length so far) still worth expanding, with
+        that length plus the least still to go; the pairs they arrive for found."""
         f = g + np.linalg.norm(v[at] - q[pair], axis=1) - slack[pair]
         live = (f <= limit[pair]) & ~found[pair]
         pair, at, g, f = pair[live], at[live], g[live], f[live]
@@ -147,16 +141,26 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
             <= limit[pair[arrived]]
         found[pair[arrived]] = True
         keep = ~found[pair]
-        pair, at, g, f = pair[keep], at[keep], g[keep], f[keep]
+        return pair[keep], at[keep], g[keep], f[keep]
+
+    at = tri[fa].ravel()
+    start = np.repeat(np.arange(m), 3)
+    pair, at, g, f = admit(start, at, np.linalg.norm(v[at] - p[start], axis=1) if legs
+                           else np.zeros(3 * m))
+    # the best length known per (pair, vertex), sorted by key
+    seen_key, seen_g = np.zeros(0, np.int64), np.zeros(0)
+    # entries expanded per round: those within a band of the least estimate of their
+    # pair (A* by bands), so that few are reached first by a longer path
+    band = graph.band
+    while len(pair):
         # one entry per (pair, vertex), the shortest, and only where it beats what is known
         key = pair * n_v + at
         order = stable_order(key)
         key = key[order]
         runs = run_starts(key)[:-1]
         key = key[runs]
-        g = np.minimum.reduceat(g[order], runs) if len(key) else g[:0]
+        g, f = np.minimum.reduceat(g[order], runs), np.minimum.reduceat(f[order], runs)
         pair, at = key // n_v, key % n_v
-        f = g + np.linalg.norm(v[at] - q[pair], axis=1) - slack[pair]
         where = np.minimum(np.searchsorted(seen_key, key), max(len(seen_key) - 1, 0))
         known = seen_key[where] == key if len(seen_key) else np.zeros(len(key), bool)
         better = ~known
@@ -165,19 +169,21 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
         at_new = np.searchsorted(seen_key, key[~known])
         seen_key = np.insert(seen_key, at_new, key[~known])
         seen_g = np.insert(seen_g, at_new, g[~known])
-        key, pair, at, g, f = key[better], pair[better], at[better], g[better], f[better]
+        pair, at, g, f = pair[better], at[better], g[better], f[better]
         if not len(pair):
             break
-        # expand the band; the rest waits
+        # expand the band; the rest waits (unless its pair is found meanwhile)
         least = np.full(m, np.inf)
         np.minimum.at(least, pair, f)
         now = f <= least[pair] + band
         wait = ~now
-        pair_w, at_w, g_w = pair[wait], at[wait], g[wait]
+        pair_w, at_w, g_w, f_w = pair[wait], at[wait], g[wait], f[wait]
         pair, at, g = pair[now], at[now], g[now]
         count = graph.start[at + 1] - graph.start[at]
         edge = np.repeat(graph.start[at] - np.cumsum(count) + count, count) + np.arange(count.sum())
-        pair = np.r_[pair_w, np.repeat(pair, count)]
-        g = np.r_[g_w, np.repeat(g, count) + graph.length[edge]]
-        at = np.r_[at_w, graph.next[edge]]
+        pair, at, g, f = admit(np.repeat(pair, count), graph.next[edge],
+                               np.repeat(g, count) + graph.length[edge])
+        wait = ~found[pair_w]
+        pair, at = np.r_[pair_w[wait], pair], np.r_[at_w[wait], at]
+        g, f = np.r_[g_w[wait], g], np.r_[f_w[wait], f]
     return found
