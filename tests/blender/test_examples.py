@@ -67,6 +67,8 @@ def test_example_builds_a_valid_solid_with_the_topology_of_its_construction(name
             if line.startswith("warning:") or "Warning:" in line] == []
     got = {k: report[k] for k in mod.EXPECT}
     assert got == mod.EXPECT
+    # a model the paper counts the vertices of (Fig. 12b's 72) has them
+    assert report["vertices"] == getattr(mod, "VERTICES", report["vertices"])
     # what the paper states; it counts the genus as handles, (2 - χ - b)/2
     handles = (2 - report["euler"] - report["borders"]) / 2
     stated = {"genus": handles, "borders": report["borders"], "sides": report["sides"]}
