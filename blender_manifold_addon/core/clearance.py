@@ -229,7 +229,12 @@ def closest_on_triangles(x: np.ndarray, corners: np.ndarray) -> np.ndarray:
 
 def _neighbours(triangles: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
     """Whether triangles ``fa[i]`` and ``fb[i]`` share a vertex."""
-    return (triangles[fa][:, :, None] == triangles[fb][:, None, :]).any(axis=(1, 2))
+    ta, tb = triangles[fa], triangles[fb]
+    out = np.zeros(len(fa), bool)
+    for i in range(3):
+        for j in range(3):
+            out |= ta[:, i] == tb[:, j]
+    return out
 
 
 @dataclass
@@ -435,7 +440,10 @@ def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
         if not len(live):
             break
         x = s.points[live] + depth[live, None] * nrm[live]
-        inside = ((x >= grid.origin) & (x < grid.origin + grid.dims * cell)).all(axis=1)
+        top = grid.origin + grid.dims * cell
+        inside = np.ones(len(x), bool)
+        for axis in range(3):
+            inside &= (x[:, axis] >= grid.origin[axis]) & (x[:, axis] < top[axis])
         k = np.where(inside, far[grid.keys(x)], layers)
         near = np.flatnonzero(k <= 1)
         hit, j_hit = _arrivals(grid, x[near], live[near], nrm, h)

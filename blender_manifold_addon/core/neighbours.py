@@ -141,26 +141,26 @@ class CellGrid:
     def key(self, ijk: np.ndarray) -> np.ndarray:
         return (ijk[:, 0] * self.dims[1] + ijk[:, 1]) * self.dims[2] + ijk[:, 2]
 
-    def _links(self, x: np.ndarray, radius: float, normals: np.ndarray | None
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The query order, and per link (the queries of one cell with the
-        points of one cell their ball reaches, and, with ``normals``, that may
-        face them): where its queries start in that order, how many, the cell."""
-        ijk = self.index(x)
+    def _links(self, x: np.ndarray, qkey: np.ndarray, radius: float,
+               normals: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per link (the queries ``x`` of one cell, given in the order of their
+        cell keys ``qkey``, with the points of one cell their ball reaches,
+        and, with ``normals``, that may face them): where its queries start,
+        how many, the cell."""
         # the queries of one cell look up its neighbours together
-        qkey = self.key(ijk)
-        qorder = stable_order(qkey)
-        gstarts = run_starts(qkey[qorder])
+        gstarts = run_starts(qkey)
         gfirst, gsize = gstarts[:-1], np.diff(gstarts)
         group = np.repeat(np.arange(len(gfirst)), gsize)
-        gijk = ijk[qorder[gfirst]]
+        gkey = qkey[gfirst]
+        gijk = np.stack([gkey // (self.dims[1] * self.dims[2]),
+                         gkey // self.dims[2] % self.dims[1], gkey % self.dims[2]], axis=1)
         # the box of each group's queries, in cell units from the group's cell
-        local = (x[qorder] - self.origin) / self.cell - gijk[group]
+        local = (x - self.origin) / self.cell - gijk[group]
         box_lo = np.minimum.reduceat(local, gfirst)
         box_hi = np.maximum.reduceat(local, gfirst)
         reach2 = (radius / self.cell) ** 2
         if normals is not None:
-            gmean, gspread = cones(np.asarray(normals, float)[qorder], gstarts)
+            gmean, gspread = cones(np.asarray(normals, float), gstarts)
         groups, cells = [], []
         for off in _OFFSETS:
             # the cell at ``off`` spans [off, off + 1] per axis: skip it if the box is farther
@@ -174,7 +174,7 @@ class CellGrid:
             groups.append(g)
             cells.append(at)
         g, c = np.concatenate(groups), np.concatenate(cells)
-        return qorder, gfirst[g], gsize[g], c
+        return gfirst[g], gsize[g], c
 
     def batches(self, x: np.ndarray, radius: float, normals: np.ndarray | None = None
                 ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -193,12 +193,13 @@ class CellGrid:
         # queries taken a chunk at a time in the order of their cells, so that those
         # of one cell look their neighbours up together (each query's pairs come in
         # the same order whatever the chunks)
-        by_cell = stable_order(self.keys(x))
+        keys = self.keys(x)
+        by_cell = stable_order(keys)
+        keys = keys[by_cell]
         for lo in range(0, len(x), CHUNK):
-            part = by_cell[lo:lo + CHUNK]
-            qorder, first, size, c = self._links(x[part], radius,
-                                                 None if normals is None else normals[part])
-            qorder = part[qorder]
+            qorder = by_cell[lo:lo + CHUNK]
+            first, size, c = self._links(x[qorder], keys[lo:lo + CHUNK], radius,
+                                         None if normals is None else normals[qorder])
             per_query = self.starts[c + 1] - self.starts[c]
             # a link with more pairs than the budget, split into runs of fewer queries
             most = np.maximum(1, MAX_PAIRS // np.maximum(per_query, 1))

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .neighbours import MAX_PAIRS, runs
+from .neighbours import MAX_PAIRS, run_starts, runs
 
 #: a column starts at least this far (mm) below its overhang: the face it
 #: hangs from, and its neighbours, are not what it stands on
@@ -45,7 +45,13 @@ def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.n
     if not len(up) or not len(x):
         return out
     p = posed[triangles[up]]
-    lo, hi = p[:, :, :2].min(axis=1), p[:, :, :2].max(axis=1)
+    # the faces by their lowest corner, so that those of a cell wholly above a point
+    # come last and are never paired with it
+    p = p[np.argsort(np.minimum(np.minimum(p[:, 0, 2], p[:, 1, 2]), p[:, 2, 2]), kind="stable")]
+    # (corner by corner: a reduction along the short axis is several times slower)
+    lo = np.minimum(np.minimum(p[:, 0], p[:, 1]), p[:, 2])
+    hi = np.maximum(np.maximum(p[:, 0], p[:, 1]), p[:, 2])[:, :2]
+    lo, z_lo = lo[:, :2], lo[:, 2]
     # cells about as wide as a face looking up (their median bounding box), wider
     # where a few large faces would otherwise cover more than MAX_PAIRS cells
     cell = max(float(np.median((hi - lo).max(axis=1))), 1e-9)
@@ -57,36 +63,36 @@ def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.n
         cell *= 2
     span = np.floor((np.maximum(hi.max(axis=0), x[:, :2].max(axis=0)) - origin) / cell)
     width = int(span[1]) + 1
-    # every face in each cell its bounding box covers
+    # every face in each cell its bounding box covers, by cell and then by height
     nx, ny = i1[:, 0] - i0[:, 0] + 1, i1[:, 1] - i0[:, 1] + 1
     face = np.repeat(np.arange(len(up)), nx * ny)
     k = np.arange(len(face)) - np.repeat(np.cumsum(nx * ny) - nx * ny, nx * ny)
     cx, cy = i0[face, 0] + k // ny[face], i0[face, 1] + k % ny[face]
-    key = cx * width + cy
-    order = np.argsort(key, kind="stable")
-    key, face = key[order], face[order]
-    cells, start = np.unique(key, return_index=True)
-    start = np.r_[start, len(key)]
-    # each point's cell, and the faces in it
+    entry = np.sort((cx * width + cy) * len(up) + face)
+    key, face = entry // len(up), entry % len(up)
+    start = run_starts(key)
+    cells = key[start[:-1]]
+    # each point's cell, and the faces in it lower than the point
     qk = np.floor((x[:, :2] - origin) / cell).astype(np.int64)
     qkey = qk[:, 0] * width + qk[:, 1]
     at = np.searchsorted(cells, qkey)
     found = (at < len(cells)) & (cells[np.minimum(at, len(cells) - 1)] == qkey)
     query = np.flatnonzero(found)
-    count = start[at[query] + 1] - start[at[query]]
+    lower = np.searchsorted(z_lo, x[query, 2] - CLEARANCE)  # faces wholly above: not under
+    first = start[at[query]]
+    count = np.searchsorted(entry, qkey[query] * len(up) + lower) - first
     batch = np.cumsum(count) // MAX_PAIRS
     bounds = np.r_[0, np.flatnonzero(np.diff(batch)) + 1, len(query)]
-    # a face whose box (a hair wider) misses the point, or that lies wholly above it, is
-    # not under it: skipped before the exact test
+    # a face whose box (a hair wider) misses the point is not under it: skipped
+    # before the exact test
     hair = 1e-9 * max(cell, float(np.abs(origin).max()))
-    lo, hi, z_lo = lo - hair, hi + hair, p[:, :, 2].min(axis=1)
+    lo, hi = lo - hair, hi + hair
     for b0, b1 in zip(bounds[:-1], bounds[1:]):
         q = np.repeat(query[b0:b1], count[b0:b1])
-        f = face[runs(start[at[query[b0:b1]]], count[b0:b1])]
+        f = face[runs(first[b0:b1], count[b0:b1])]
         xq = x[q]
-        near = z_lo[f] < xq[:, 2] - CLEARANCE
-        for k in range(2):
-            near &= (lo[f, k] <= xq[:, k]) & (xq[:, k] <= hi[f, k])
+        near = (lo[f, 0] <= xq[:, 0]) & (xq[:, 0] <= hi[f, 0])
+        near &= (lo[f, 1] <= xq[:, 1]) & (xq[:, 1] <= hi[f, 1])
         q, f, xq = q[near], f[near], xq[near]
         z = _height_over(p[f], xq)
         ok = z < xq[:, 2] - CLEARANCE
