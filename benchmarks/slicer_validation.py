@@ -1,17 +1,19 @@
 """Our support estimate against a real slicer's: PrusaSlicer's support filament.
 
-    .venv/bin/python benchmarks/slicer_validation.py [NAME ...]
+    .venv/bin/python benchmarks/slicer_validation.py [NAME ...] [--all]
 
-For each gallery example (default: a handful of the smaller ones), the batch
-writes its 3MF twice, as modelled and in the automatic pose, with the print
-checks' JSON; PrusaSlicer's command line slices each with support on (its
-defaults otherwise) and the G-code's extrusion is summed per feature type
-(``;TYPE:Support material`` and ``;TYPE:Support material interface``).
-Recorded beside this script (slicer_validation.md):
+For each gallery example (default: a handful of the smaller ones; ``--all``:
+every one, about an hour), the batch writes its 3MF twice, as modelled and
+in the automatic pose, with the print checks' JSON; PrusaSlicer's command
+line slices each with support on, told what our printer settings assume
+(``MATCHED``: overhangs from 45°, 0.2 mm layers; its defaults otherwise), and
+the G-code's extrusion is summed per feature type (``;TYPE:Support material``
+and ``;TYPE:Support material interface``). Recorded beside this script
+(slicer_validation.md):
 
-- the rank correlation (Spearman's ρ) of our ``support_volume_mm3`` (and,
-  for comparison, ``support_area_mm2``) with PrusaSlicer's support filament,
-  over every sliced piece and pose;
+- the rank correlation (Spearman's ρ) of our ``support_filament_mm3`` (and,
+  for comparison, the columns' volume and the support area) with
+  PrusaSlicer's support filament, over every sliced piece and pose;
 - for how many of the pieces whose modelled pose is stable the automatic
   pose needs no more support filament than the modelled one.
 
@@ -35,8 +37,12 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 DEFAULT = ["saddle_chain", "wholly_partial_toroids", "sudanese_band", "moebius_rim_sculpture",
-           "dyck_disk_loop"]
+           "dyck_disk_loop", "wholly"]
 SUPPORT = ("Support material", "Support material interface")
+#: PrusaSlicer's options for what our printer settings assume (``core/printer.py``:
+#: overhangs from 45° need support; ``core/support.py``: layers of 0.2 mm)
+MATCHED = ("--support-material-threshold", "45", "--layer-height", "0.2",
+           "--first-layer-height", "0.2")
 
 
 def slicer() -> str | None:
@@ -58,7 +64,8 @@ def batch(name: str, pose: str, out: Path) -> dict:
 def slice_3mf(tool: str, model: Path) -> Path:
     gcode = model.with_suffix(".gcode")
     run = subprocess.run([tool, "--export-gcode", "--support-material", "--dont-arrange",
-                          "--output", str(gcode), str(model)], capture_output=True, text=True)
+                          *MATCHED, "--output", str(gcode), str(model)],
+                         capture_output=True, text=True)
     if run.returncode != 0 or not gcode.exists():
         raise SystemExit(f"{model.name}: PrusaSlicer failed:\n{run.stdout}\n{run.stderr}")
     return gcode
@@ -118,7 +125,12 @@ def spearman(a: list[float], b: list[float]) -> float:
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("names", nargs="*", default=DEFAULT)
+    p.add_argument("--all", action="store_true", help="every gallery example")
     args = p.parse_args(argv)
+    if args.all:
+        sys.path.insert(0, str(ROOT))
+        from blender_manifold_addon import examples
+        args.names = examples.available()
     tool = slicer()
     if tool is None:
         print("skipped: PrusaSlicer's command line (prusa-slicer) is not installed "
@@ -135,6 +147,7 @@ def main(argv=None):
                 printed = batch(name, pose, model)["print"]
                 used = extrusion_by_type(slice_3mf(tool, model))
                 row[pose] = {"stable": printed["stable"],
+                             "estimate": printed["support_filament_mm3"],
                              "volume": printed["support_volume_mm3"],
                              "area": printed["support_area_mm2"],
                              "filament": sum(used.get(k, 0.0) for k in SUPPORT)}
@@ -147,26 +160,30 @@ def main(argv=None):
 def write(rows, version):
     pairs = [r[pose] for r in rows for pose in ("model", "auto")]
     filament = [x["filament"] for x in pairs]
+    rho = spearman([x["estimate"] for x in pairs], filament)
     rho_volume = spearman([x["volume"] for x in pairs], filament)
     rho_area = spearman([x["area"] for x in pairs], filament)
     stable = [r for r in rows if r["model"]["stable"]]
     better = [r for r in stable if r["auto"]["filament"] <= r["model"]["filament"] * 1.001]
     lines = ["# Our support against PrusaSlicer's", "",
              f"Measured {time.strftime('%Y-%m-%d %H:%M', time.gmtime())} UTC on "
-             f"{platform.machine()}, {os.cpu_count()} cores, with {version} (its defaults, "
-             f"support on). Rerun: `.venv/bin/python benchmarks/slicer_validation.py`.", "",
-             f"Spearman's ρ of our support volume with PrusaSlicer's support filament, over "
-             f"{len(pairs)} slices ({len(rows)} pieces, two poses each): **{rho_volume:.2f}** "
-             f"(goal 0.95; our support area: {rho_area:.2f}). Of the {len(stable)} pieces "
+             f"{platform.machine()}, {os.cpu_count()} cores, with {version} (support on, "
+             f"`{' '.join(MATCHED)}`, its defaults otherwise). Rerun: "
+             f"`.venv/bin/python benchmarks/slicer_validation.py`.", "",
+             f"Spearman's ρ of our support filament estimate with PrusaSlicer's support "
+             f"filament, over {len(pairs)} slices ({len(rows)} pieces, two poses each): "
+             f"**{rho:.2f}** (goal 0.95; the columns' volume alone: {rho_volume:.2f}, the "
+             f"support area: {rho_area:.2f}). Of the {len(stable)} pieces "
              f"whose modelled pose is stable, the automatic pose needs no more filament on "
              f"**{len(better)}** (goal: all).", "",
-             "| example | pose | stable | our volume mm³ | our area mm² | PrusaSlicer support "
-             "filament mm |", "|---|---|---|---|---|---|"]
+             "| example | pose | stable | our estimate mm³ | our volume mm³ | our area mm² "
+             "| PrusaSlicer support filament mm |", "|---|---|---|---|---|---|---|"]
     for r in rows:
         for pose in ("model", "auto"):
             x = r[pose]
             lines.append(f"| {r['name']} | {pose} | {'yes' if x['stable'] else 'no'} "
-                         f"| {x['volume']:.0f} | {x['area']:.0f} | {x['filament']:.0f} |")
+                         f"| {x['estimate']:.0f} | {x['volume']:.0f} | {x['area']:.0f} "
+                         f"| {x['filament']:.0f} |")
     (HERE / "slicer_validation.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

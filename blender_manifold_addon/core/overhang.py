@@ -5,8 +5,8 @@ further than ``overhang_angle`` from the vertical: ``-n_z > sin(angle)``.
 Faces lying on the bed are not overhangs. The support an overhang needs is
 measured by its footprint (the overhanging faces' area projected onto the
 bed, the area the support's top meets) and by the columns under it
-(``support``: their volume, down to the bed or the part below, which the
-filament follows)."""
+(``support``: their volume, down to the bed or the part below, their
+outline, and the filament they take)."""
 
 from dataclasses import dataclass
 

@@ -8,14 +8,14 @@ coplanar facets merged, and the six directions of the principal axes.
 
 - ``stand``: the stable candidate closest to the model's own down (−z): the
   piece upright, on its lowest stable base, such as a foot funnel;
-- ``auto``: the stable candidate with the least support volume
-  (``support``: columns down to the bed or the part; ties: the least contact
-  area, then the larger margin). The model's own down is a candidate too.
-  Every candidate's columns are bounded from above by their volume were they
-  all to stand on the bed (one pass over the faces); those of the
-  ``MAX_MEASURED`` least bounds, the ``stand`` candidate and the model's own
-  pose are measured, so ``auto`` never needs more support than ``stand`` or,
-  where it is stable, the pose as modelled.
+- ``auto``: the stable candidate whose support takes the least filament
+  (``support``: columns down to the bed or the part, their sheaths and
+  interface; ties: the least contact area, then the larger margin). The
+  model's own down is a candidate too. Candidates are ranked first by their
+  columns' volume were they all to stand on the bed (one pass over the
+  faces); those of the ``MAX_MEASURED`` least, the ``stand`` candidate and
+  the model's own pose are measured, so ``auto`` never needs more support
+  filament than ``stand`` or, where it is stable, the pose as modelled.
 
 Stable: the centre of mass at least ``PrinterSettings.needed_margin`` inside
 the footprint (more for a taller piece). Where no candidate is stable, both
@@ -152,13 +152,14 @@ def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
     model = [len(downs) - 1] if stable[-1] == len(downs) - 1 else []
     compared = np.unique(np.r_[stand, model, stable[np.argsort(-margin[stable], kind="stable")]
                                [:MAX_COMPARED - 2]]).astype(np.int64)
-    # the columns to the bed bound each volume from above; the least bounds measured
+    # ranked by their columns to the bed (a bound of each volume); the least measured
     _, bound = support_areas(vertices, triangles, downs[compared], settings, frames)
     measured = np.unique(np.r_[stand, model, compared[np.argsort(bound, kind="stable")
                                                       [:MAX_MEASURED]]]).astype(np.int64)
     support = [columns(downs[k], vertices, triangles, settings, frames) for k in measured]
-    volume = np.array([c.volume_mm3 for c in support])
+    filament = np.array([c.filament_mm3 for c in support])
     contact = np.array([c.contact_mm2 for c in support])
-    # the least volume (to a thousandth of a mm³); ties by the contact area, then the margin
-    best = measured[np.lexsort((-margin[measured], contact, np.round(volume, 3)))[0]]
+    # the least support filament (to a thousandth of a mm³); ties by the contact
+    # area, then the margin
+    best = measured[np.lexsort((-margin[measured], contact, np.round(filament, 3)))[0]]
     return posed(mode, downs[best], vertices, settings)

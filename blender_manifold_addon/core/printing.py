@@ -89,6 +89,8 @@ class PrintReport:
                 "support_area_mm2": self.overhang.support_area_mm2,
                 "support_volume_mm3": self.overhang.columns.volume_mm3,
                 "support_contact_mm2": self.overhang.columns.contact_mm2,
+                "support_sheath_mm2": self.overhang.columns.sheath_mm2,
+                "support_filament_mm3": self.overhang.columns.filament_mm3,
                 "stable": self.stability.stable,
                 "stability_margin_mm": self.stability.margin_mm,
                 "stability_needed_mm": self.stability.needed_mm,

@@ -9,7 +9,13 @@ area times its height; its contact area is where the columns touch the part:
 under the overhangs, and where they stand on the part rather than the bed.
 Slicers' support is a sparse infill of these columns, so its filament
 follows their volume (not their area: a tall column under a high overhang
-costs more than a short one under a low overhang of the same area).
+costs more than a short one under a low overhang of the same area), and a
+sheath: one line round each island of support on every layer, which for the
+narrow overhangs of a thin-walled piece (the underside of a 2 mm rim) is
+most of it. Where the support meets the part, a few solid interface layers.
+``filament_mm3`` adds the three up with a slicer's defaults
+(``SPARSE``, ``SHEATH_MM``, ``INTERFACE_MM``): the plastic the support takes,
+what the automatic pose minimises.
 
 What lies below is found by a vertical ray from each overhang's centre,
 against the faces looking up, binned in a grid over the bed (cells about a
@@ -25,15 +31,33 @@ from .neighbours import MAX_PAIRS, run_starts, runs
 #: a column starts at least this far (mm) below its overhang: the face it
 #: hangs from, and its neighbours, are not what it stands on
 CLEARANCE = 1e-6
+# PrusaSlicer's defaults for a 0.4 mm nozzle (2.5): support lines 0.45 mm wide
+# (1.125 nozzles) 2.5 mm apart (``support_material_spacing``), a sheath round
+# every island (``support_material_with_sheath``), three solid interface layers
+# (``support_material_interface_layers``), of 0.2 mm each
+#: the share of a column's volume its sparse lines fill
+SPARSE = 0.45 / 2.5
+#: the sheath's width: one line, every layer, round the column's outline
+SHEATH_MM = 0.45
+#: solid interface where the support touches the part
+INTERFACE_MM = 3 * 0.2
 
 
 @dataclass
 class Support:
     volume_mm3: float
     contact_mm2: float
+    #: the columns' outline (on the bed) times their height: the sheath's area
+    sheath_mm2: float
     #: per overhanging face: the column's height and whether it stands on the part
     height: np.ndarray
     on_part: np.ndarray
+
+    @property
+    def filament_mm3(self) -> float:
+        """The plastic the support takes: sparse lines, sheath and interface."""
+        return (SPARSE * self.volume_mm3 + SHEATH_MM * self.sheath_mm2
+                + INTERFACE_MM * self.contact_mm2)
 
 
 def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.ndarray
@@ -119,11 +143,24 @@ def support(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, areas
     """The columns under the overhanging ``faces`` of ``posed`` (millimetres,
     the bed at z = 0), from its unit ``normals`` and ``areas``."""
     if not len(faces):
-        return Support(0.0, 0.0, np.zeros(0), np.zeros(0, bool))
+        return Support(0.0, 0.0, 0.0, np.zeros(0), np.zeros(0, bool))
     centre = posed[triangles[faces]].mean(axis=1)
     under = below(posed, triangles, normals, centre)
     on_part = np.isfinite(under)
     floor = np.where(on_part, under, posed[:, 2].min())
     height = np.maximum(centre[:, 2] - floor, 0.0)
     footprint = areas[faces] * -normals[faces, 2]
-    return Support(float(footprint @ height), float(footprint @ (1.0 + on_part)), height, on_part)
+    return Support(float(footprint @ height), float(footprint @ (1.0 + on_part)),
+                   sheath(posed, triangles[faces], height), height, on_part)
+
+
+def sheath(posed: np.ndarray, overhanging: np.ndarray, height: np.ndarray) -> float:
+    """The outline of the overhanging triangles (their edges no other of them
+    shares, the other way round as a closed mesh has it), each edge's length
+    on the bed times its triangle's column ``height``: the sheath's area."""
+    a, b = overhanging.ravel(), overhanging[:, [1, 2, 0]].ravel()
+    n = np.int64(len(posed))
+    outline = ~np.isin(b * n + a, a * n + b)
+    a, b = a[outline], b[outline]
+    length = np.hypot(*(posed[a, :2] - posed[b, :2]).T)
+    return float(length @ np.repeat(height, 3)[outline])

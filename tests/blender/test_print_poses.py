@@ -39,7 +39,7 @@ def test_automatic_pose_needs_no_more_support_than_standing(name, tmp_path):
     support, stable = {}, {}
     for mode in ("model", "stand", "auto"):
         posed = pose.choose(mode, v, t, settings).apply(v)
-        support[mode] = overhang(posed, t, settings).columns.volume_mm3  # what auto minimises
+        support[mode] = overhang(posed, t, settings).columns.filament_mm3  # what auto minimises
         stable[mode] = stability(posed, t, settings).stable
     assert support["auto"] <= support["stand"] * (1 + 1e-6) + 1e-6, support
     if stable["model"]:  # the pose as modelled is among auto's candidates

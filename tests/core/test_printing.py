@@ -18,6 +18,7 @@ from blender_manifold_addon.core.pose import choose, rotation_down
 from blender_manifold_addon.core.printer import PrinterSettings
 from blender_manifold_addon.core.printing import check_print
 from blender_manifold_addon.core.stability import mass_properties
+from blender_manifold_addon.core.support import INTERFACE_MM, SHEATH_MM, SPARSE, support
 
 from .print_shapes import box, join, mushroom, polygon_area, spike, tube
 
@@ -77,8 +78,14 @@ def test_mushroom_cap_overhangs_by_its_underside_ring():
     assert report.overhang.area_mm2 == pytest.approx(ring)
     assert report.overhang.support_area_mm2 == pytest.approx(ring)
     # nothing under the cap: columns 20 mm tall, down to the bed
-    assert report.overhang.columns.volume_mm3 == pytest.approx(ring * 20)
-    assert report.overhang.columns.contact_mm2 == pytest.approx(ring)
+    columns = report.overhang.columns
+    assert columns.volume_mm3 == pytest.approx(ring * 20)
+    assert columns.contact_mm2 == pytest.approx(ring)
+    # the sheath runs round the ring's outer and inner polygons, 20 mm tall
+    outline = 2 * 32 * (12 + 3) * np.sin(np.pi / 32)
+    assert columns.sheath_mm2 == pytest.approx(outline * 20)
+    assert columns.filament_mm3 == pytest.approx(
+        SPARSE * ring * 20 + SHEATH_MM * outline * 20 + INTERFACE_MM * ring)
     assert report.stability.stable
 
 
@@ -93,6 +100,19 @@ def test_support_under_a_shelf_stands_on_the_floor_below_it():
     assert block["support_area_mm2"] == pytest.approx(36, rel=1e-6)
     assert block["support_volume_mm3"] == pytest.approx(36 * 4, rel=1e-6)
     assert block["support_contact_mm2"] == pytest.approx(72, rel=1e-6)
+    # round the 6 × 6 underside, 4 mm tall
+    assert block["support_sheath_mm2"] == pytest.approx(24 * 4, rel=1e-6)
+
+
+@settings(deadline=None, max_examples=20)
+@given(st.floats(0.5, 30), st.floats(0.5, 30), st.floats(0.5, 30))
+def test_the_sheath_under_a_floating_box_is_its_perimeter_times_its_height(w, d, h):
+    # a post beside it stands on the bed (z = 0), its own underside no column
+    v, t = join(box((0, 0, h), (w, d, h + 2)), box((w + 5, 0, 0), (w + 6, 1, h + 2)))
+    normals, areas = face_frames(v, t)
+    columns = support(v, t, normals, areas, np.flatnonzero(normals[:, 2] < -0.99))
+    assert columns.sheath_mm2 == pytest.approx(2 * (w + d) * h, rel=1e-9)
+    assert columns.volume_mm3 == pytest.approx(w * d * h, rel=1e-9)
 
 
 @settings(deadline=None, max_examples=25)
@@ -198,9 +218,9 @@ def test_auto_never_needs_more_support_than_stand_or_the_model(shape):
     _, auto = check_print(v, t, pose="auto")
     _, model = check_print(v, t, pose="model")
     assert auto.stability.stable
-    assert auto.overhang.columns.volume_mm3 <= stand.overhang.columns.volume_mm3 + 1e-6
+    assert auto.overhang.columns.filament_mm3 <= stand.overhang.columns.filament_mm3 + 1e-6
     if model.stability.stable:
-        assert auto.overhang.columns.volume_mm3 <= model.overhang.columns.volume_mm3 + 1e-6
+        assert auto.overhang.columns.filament_mm3 <= model.overhang.columns.filament_mm3 + 1e-6
 
 
 def test_auto_puts_the_mushroom_on_its_cap():
