@@ -2,7 +2,7 @@
 
     python -m blender_manifold_addon.batch SCULPTURE [--set FEATURE.PARAM=VALUE ...]
         [--levels N] [--thickness MM] [--stl OUT] [--obj OUT] [--blend OUT]
-        [--png OUT] [--skeleton-png OUT] [--json] [--allow-invalid] [--variant K]
+        [--png OUT] [--skeleton-png OUT [--stage STAGE]] [--json] [--allow-invalid] [--variant K]
     python -m blender_manifold_addon.batch SCULPTURE --explore [--json]
     python -m blender_manifold_addon.batch --feature KIND [--set NAME=VALUE ...]
         [--levels N] [--thickness T] [--stl OUT] [--obj OUT] [--json]
@@ -37,7 +37,7 @@ if __package__ in (None, ""):
 from . import examples  # noqa: E402
 from .core import cli  # noqa: E402
 from .generators import KINDS  # noqa: E402
-from .model.settings import SETTINGS  # noqa: E402
+from .model.settings import SETTINGS, SKELETON_STAGES  # noqa: E402
 from .names import LEVELS  # noqa: E402
 
 
@@ -70,6 +70,10 @@ def parser():
     p.add_argument("--skeleton-png", metavar="PNG",
                    help="render the sculpture's skeleton (its control mesh, features and "
                         "connecting mesh coloured by kind) to a PNG picture")
+    p.add_argument("--stage", choices=tuple(SKELETON_STAGES),
+                   help="draw in --skeleton-png only a stage of the modelling: "
+                        + "; ".join(f"{k}: {v}" for k, v in SKELETON_STAGES.items())
+                        + "; framed as the whole skeleton is")
     p.add_argument("--explore", action="store_true",
                    help="list the variants the orientation choices of the sculpture's bands "
                         "and tubes allow, by borders, sides, χ and genus (builds nothing)")
@@ -155,11 +159,11 @@ def run(args, report):
         if args.explore:
             return explore_sculptures(args, report)
         return build_sculptures(args, report)
-    if args.blend or args.png or args.skeleton_png or args.jitter is not None \
+    if args.blend or args.png or args.skeleton_png or args.stage or args.jitter is not None \
             or args.jitter_amount is not None or args.explore or args.variant is not None \
             or args.grade is not None:
-        return cli.fail("--blend, --png, --skeleton-png, --jitter, --grade, --explore and "
-                        "--variant are for sculptures, not --feature test pieces")
+        return cli.fail("--blend, --png, --skeleton-png, --stage, --jitter, --grade, --explore "
+                        "and --variant are for sculptures, not --feature test pieces")
     if args.levels is None:
         args.levels = LEVELS
     kind = KINDS.get(args.feature)
@@ -189,7 +193,8 @@ def build_sculptures(args, report):
     """Model or open the sculptures, build each, write the outputs; the exit status."""
     from .headless import sculpture_batch as sb
 
-    problem = cli.check_options(args) or sb.jitter_problem(args) or sb.grade_problem(args)
+    problem = cli.check_options(args) or sb.jitter_problem(args) or sb.grade_problem(args) \
+        or sb.stage_problem(args)
     if problem:
         return cli.fail(problem)
     progress = None if args.quiet else cli.StderrProgress()
@@ -210,7 +215,8 @@ def explore_sculptures(args, report):
     from .services import moves
 
     if args.variant is not None or args.jitter is not None or any(
-            getattr(args, name) for name in ("stl", "obj", "blend", "png", "skeleton_png")):
+            getattr(args, name) for name in ("stl", "obj", "blend", "png", "skeleton_png",
+                                             "stage")):
         return cli.fail("--explore lists variants and builds nothing: drop the outputs (and "
                         "--variant, --jitter), or build one with --variant K")
     try:

@@ -68,9 +68,11 @@ def frame_camera(scene, objects, elevation=28.0, azimuth=-40.0, margin=0.9):
 
 
 def render(objects, path, size=(640, 480), engine="BLENDER_WORKBENCH", color_type="OBJECT",
-           **view):
+           framing=None, **view):
     """Render ``objects`` (others hidden) to the PNG file ``path``; Workbench
-    colours them by ``color_type`` (``VERTEX``: their active colour attribute)."""
+    colours them by ``color_type`` (``VERTEX``: their active colour attribute).
+    The camera frames ``framing`` (objects; default ``objects``), so a part
+    can be shown where it sits in the whole."""
     scene = bpy.context.scene
     hidden = [o for o in scene.objects if o not in objects and not o.hide_render]
     for o in hidden:
@@ -98,7 +100,7 @@ def render(objects, path, size=(640, 480), engine="BLENDER_WORKBENCH", color_typ
     world = scene.world or bpy.data.worlds.new("Render World")
     scene.world = world
     world.color = (0.95, 0.95, 0.95)
-    cam = frame_camera(scene, objects, **view)
+    cam = frame_camera(scene, framing or objects, **view)
     scene.render.filepath = str(path)
     try:
         bpy.ops.render.render(write_still=True)

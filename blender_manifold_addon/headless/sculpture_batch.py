@@ -13,9 +13,11 @@ from dataclasses import replace
 from pathlib import Path
 
 import bpy
+import numpy as np
 
 from ..services import display, grade, jitter
 from .. import examples
+from ..assembly import stages
 from ..model import features, sculpture
 from ..model.settings import SETTINGS, BuildSettings
 from ..core import io, outputs, printing, referee
@@ -137,7 +139,9 @@ def save_blend(out, path):
 
 def write_outputs(out, collection, args, many, posed=None):
     """Stage the sculpture's outputs in ``out`` (renamed into place together);
-    ``posed``: its vertices as the print checks placed them, for the 3MF."""
+    ``posed``: its vertices as the print checks placed them, for the 3MF.
+    Returns what the report adds of them: the faces the skeleton drew."""
+    drawn = {}
     mesh = build.printable_mesh(collection)
     if args.three_mf and posed is None:
         print(f"warning: {collection.name}: no 3MF written: the print checks run on a valid "
@@ -158,20 +162,55 @@ def write_outputs(out, collection, args, many, posed=None):
                 lambda tmp: render([result], tmp, **view_of(collection)))
     if args.skeleton_png:
         out.add(output_path(args.skeleton_png, collection, many),
-                lambda tmp: render_skeleton(collection, tmp))
+                lambda tmp: drawn.update(skeleton=render_skeleton(collection, tmp, args.stage)))
+    return drawn
 
 
-def render_skeleton(collection, path):
-    """The sculpture's control mesh coloured by kind (``display.skeleton``),
-    seen as its result picture is, to the PNG file ``path``."""
-    from ..bl.render import render
-    objects = display.skeleton(
-        build.gather(collection, bpy.context.evaluated_depsgraph_get()),
-        f"{collection.name} Skeleton")
+def skeleton_of(collection):
+    return build.gather(collection, bpy.context.evaluated_depsgraph_get())
+
+
+def stage_of(collection, assembly, stage):
+    """The control faces ``stage`` shows of the sculpture (all without one);
+    raises ``BadInput`` for a stage it cannot show."""
+    if stage is None:
+        return np.ones(assembly.mesh.n_faces, dtype=bool)
     try:
-        render(objects, path, color_type="VERTEX", **view_of(collection))
+        return stages.stage_faces(assembly, stage)
+    except stages.StageError as err:
+        raise BadInput(f"--stage {stage}: {collection.name} cannot show it: {err}") from None
+
+
+def check_stages(collections, args):
+    """Refuse, before any build, a ``--stage`` a sculpture cannot show."""
+    if args.stage is not None:
+        for coll in collections:
+            stage_of(coll, skeleton_of(coll), args.stage)
+
+
+def stage_problem(args):
+    """What is wrong with --stage, or None."""
+    if args.stage is not None and not args.skeleton_png:
+        return f"--stage {args.stage} is a stage of the --skeleton-png picture: give one"
+    return None
+
+
+def render_skeleton(collection, path, stage=None):
+    """The sculpture's control mesh coloured by kind (``display.skeleton``),
+    seen as its result picture is, to the PNG file ``path``; with ``stage``
+    only the faces of that stage (``assembly.stages``), framed as the whole.
+    Returns the stage and how many of the control faces it drew."""
+    from ..bl.render import render
+    assembly = skeleton_of(collection)
+    shown = stage_of(collection, assembly, stage)
+    name = f"{collection.name} Skeleton"
+    whole = display.skeleton(assembly, name)
+    objects = whole if stage is None else display.skeleton(assembly, f"{name} ({stage})", shown)
+    try:
+        render(objects, path, color_type="VERTEX", framing=whole, **view_of(collection))
     finally:
-        display.remove(objects)
+        display.remove(objects if stage is None else objects + whole)
+    return {"stage": stage or "whole", "faces": int(shown.sum()), "control_faces": len(shown)}
 
 
 def build_all(args, progress=None):
@@ -181,6 +220,7 @@ def build_all(args, progress=None):
         progress(f"modelling {args.sculpture or bpy.data.filepath}", 0.0)
     collections, modelling = load(args.sculpture)
     apply_settings(collections, args.set)
+    check_stages(collections, args)
     variants = [apply_variant(c, args.variant) for c in collections] \
         if args.variant is not None else None
     with outputs.Outputs() as out:
@@ -339,6 +379,6 @@ def build_each(collections, args, modelling, out, progress):
             print(f"check failed: {held}", file=sys.stderr)
             status = 1
         elif valid or args.allow_invalid:
-            write_outputs(out, coll, args, many, posed)
+            report.update(write_outputs(out, coll, args, many, posed))
         reports.append(report)
     return status, reports

@@ -4,7 +4,8 @@
 an override (the batch's ``--levels`` and ``--thickness``) without writing into the scene.
 The build takes the value and the fingerprint hashes it, so a result records exactly what it
 was built with. ``SETTINGS`` says each one's label, meaning, unit, range and default once:
-the sculpture's properties, the preferences and the batch's ``--help`` are made from it.
+the sculpture's properties, the preferences and the batch's ``--help`` are made from it
+(and ``SKELETON_STAGES`` the batch's ``--stage`` choices and their help).
 
 No bpy here: the batch's option parser reads these before Blender's data is loaded.
 """
@@ -39,6 +40,17 @@ SETTINGS: dict[str, Setting] = {
     "symmetry_order": Setting("Order", "n of Cn, Cnv, Cnh, Dn, Dnh, Dnd, and of S2n (turns by 180°/n)", names.SYMMETRY_ORDER, 1, 24),
     "weld_features": Setting("Merge Coinciding Borders", "Weld feature border vertices that lie "
                              "on top of each other", False),
+}
+
+#: what a skeleton picture (the batch's ``--skeleton-png``) can show instead of the whole
+#: control mesh, ``--stage``: the stages the paper tells its method with
+#: (``assembly.stages``)
+SKELETON_STAGES: dict[str, str] = {
+    "features": "the features alone (Figs. 8b, 11a)",
+    "quads": "the features and the connecting faces that touch them, the first quads "
+             "(Figs. 8c, 17a)",
+    "piece": "the features and the one piece of connecting mesh the symmetry copies, before "
+             "its copies (Fig. 11b)",
 }
 
 

@@ -14,6 +14,7 @@ import hashlib
 import bpy
 import numpy as np
 
+from ..assembly import stages
 from ..model import features
 from ..core import labels, seam
 from ..names import (BORDER_ATTRIBUTE, COLOR_ATTRIBUTE, KIND_ATTRIBUTE, LABELS_PROPERTY,
@@ -212,19 +213,25 @@ def shade(color_type):
         scene.display.shading.color_type = color_type
 
 
-def skeleton(assembly, name):
+def skeleton(assembly, name, only=None):
     """The control mesh (features and connecting mesh, symmetry copies and
-    all) as new objects in the scene: its faces, flat, in the colours of
-    their kinds (colour attribute ``COLOR_ATTRIBUTE``), and its edges as dark
-    wires; the caller removes them (``remove``)."""
+    all; with ``only``, a mask of its faces, those alone) as new objects in the scene: its
+    faces, flat, in the colours of their kinds (colour attribute
+    ``COLOR_ATTRIBUTE``), and its edges as dark wires; the caller removes
+    them (``remove``)."""
     from ..bl.mesh import write_polymesh
 
-    faces = write_polymesh(assembly.mesh, name)
+    codes = kind_codes(assembly)
+    mesh = assembly.mesh
+    if only is not None:
+        mesh, codes = stages.only_faces(mesh, only), codes[only]
+    faces = write_polymesh(mesh, name)
     faces.polygons.foreach_set("use_smooth", np.zeros(len(faces.polygons), dtype=bool))
-    _color_attribute(faces, _palette(KIND_COLORS, kind_codes(assembly)[_corner_faces(faces)]))
-    edges = write_polymesh(assembly.mesh, f"{name} Edges")
+    _color_attribute(faces, _palette(KIND_COLORS, codes[_corner_faces(faces)]))
+    edges = write_polymesh(mesh, f"{name} Edges")
     _color_attribute(edges, np.tile(SEAM_COLOR, (len(edges.loops), 1)))
     out = [bpy.data.objects.new(name, faces), bpy.data.objects.new(f"{name} Edges", edges)]
+    # the wires as thick as the whole skeleton's, whatever the part drawn
     size = np.ptp(assembly.mesh.vertices, axis=0).max() if assembly.mesh.n_vertices else 1.0
     wire = out[1].modifiers.new("Edges", "WIREFRAME")
     wire.thickness = 0.004 * float(size)
