@@ -153,6 +153,8 @@ class PrintReport:
     mm_per_unit: float
     size_mm: tuple[float, float, float]
     support_area_mm2: float
+    #: the support columns' volume (None in a report kept before it was measured)
+    support_volume_mm3: float | None
     stable: bool
     min_gap_mm: float | None
     min_bore_mm: float | None
@@ -164,7 +166,7 @@ class PrintReport:
         return cls(pose=tuple(map(tuple, d["pose"])), pose_mode=d["pose_mode"],
                    translation_mm=tuple(d["translation_mm"]), mm_per_unit=d["mm_per_unit"],
                    size_mm=tuple(d["size_mm"]), support_area_mm2=d["support_area_mm2"],
-                   stable=d["stable"], min_gap_mm=d["min_gap_mm"], min_bore_mm=d["min_bore_mm"],
+                   support_volume_mm3=d.get("support_volume_mm3"), stable=d["stable"], min_gap_mm=d["min_gap_mm"], min_bore_mm=d["min_bore_mm"],
                    findings=tuple(Finding(f["check"], f["severity"], f["message"],
                                           np.asarray(f["indices"], np.int64), f["element"],
                                           f.get("location"), f.get("value"))

@@ -135,12 +135,19 @@ def modelled_size(report, mm_per_unit, fit_mm=None):
     return size_text([k * v for v in size])
 
 
+def support_volume_text(volume_mm3):
+    """The support columns' volume as the panel says it (a report kept before
+    the volume was measured has none)."""
+    return "Not measured: run again" if volume_mm3 is None else f"{volume_mm3:.0f} mm³"
+
+
 def print_rows(report):
     """(label, value, icon) rows of a print check's figures, in millimetres."""
     stable = ("Yes", "CHECKMARK") if report.stable else ("No", "ERROR")
     return [("Pose", report.pose_mode.title(), "NONE"),
             ("Print size", report.size_text(), "NONE"),
             ("Support area", f"{report.support_area_mm2:.1f} mm²", "NONE"),
+            ("Support volume", support_volume_text(report.support_volume_mm3), "NONE"),
             ("Stable", *stable),
             ("Narrowest gap", _mm(report.min_gap_mm), "NONE"),
             ("Narrowest bore", _mm(report.min_bore_mm), "NONE")]

@@ -130,6 +130,20 @@ def test_pose_and_fit_decide_the_print_size(built):
     assert max(report["size_mm"]) == pytest.approx(60.0)
 
 
+def test_the_panel_shows_the_support_volume_of_the_report(built):
+    """Beside the support area, the volume of the support columns (what the
+    automatic pose minimises), as the JSON report has it."""
+    ui = load("ui.panels")
+    assert bpy.ops.object.manifold_print_checks() == {"FINISHED"}
+    volume = checks().report_of(built).data["support_volume_mm3"]
+    assert volume > 0  # the tube's funnels overhang
+    shown = texts(draw(ui.VIEW3D_PT_manifold_checks))
+    at = shown.index("Support volume")
+    assert shown[at + 1] == f"{volume:.0f} mm³"
+    # a report kept before the volume was measured says so, not a number
+    assert ui.support_volume_text(None) == "Not measured: run again"
+
+
 # ---------------------------------------------------------------- findings
 
 def test_findings_are_listed_with_select_buttons_that_select_their_faces(mods, built):
