@@ -103,6 +103,7 @@ def build(name):
     return {"name": name, **examples.summary(mod), "paper": getattr(mod, "PAPER", {}),
             "picture": png.relative_to(ROOT).as_posix(),
             "skeleton": skeleton.relative_to(ROOT).as_posix(),
+            "stages": {stage: stage_picture(mod, stage) for stage in getattr(mod, "STAGES", ())},
             "levels": mod.LEVELS,
             "topology": {k: report[k] for k in ("borders", "sides", "euler", "genus",
                                                 "components", "vertices", "faces")},
@@ -110,6 +111,21 @@ def build(name):
             "build_seconds": report["timings"]["build"],
             "print": {**{k: report["print"][k] for k in PRINT_FIELDS},
                       **verdict(report["print"]["findings"])}}
+
+
+def stage_picture(mod, stage):
+    """The example's skeleton at one stage of its modelling (``--stage``), its path."""
+    name = mod.__name__.rsplit(".", 1)[-1]
+    png = GALLERY / f"{name}-{stage}.png"
+    run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", name,
+                          "--levels", str(mod.LEVELS), "--quiet", "--skeleton-png", str(png),
+                          "--stage", stage],
+                         cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                         capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.stderr.write(run.stderr)
+        raise SystemExit(f"{name}: the {stage} stage picture exited with {run.returncode}")
+    return png.relative_to(ROOT).as_posix()
 
 
 def row(entry):
@@ -120,6 +136,8 @@ def row(entry):
     if paper:
         title += f"<br>paper: {paper}"
     skeleton = f"<img src=\"{entry['skeleton']}\" width=\"200\">" if "skeleton" in entry else ""
+    skeleton += "".join(f"<br>{stage}:<br><img src=\"{png}\" width=\"200\">"
+                        for stage, png in entry.get("stages", {}).items())
     return (f"| {skeleton} | <img src=\"{entry['picture']}\" width=\"200\"> "
             f"| {title}<br>{entry['description']} "
             f"| {entry['symmetry']} | {t['borders']} | {t['sides']} | {t['euler']} | {t['genus']} "
@@ -138,7 +156,9 @@ def section(record):
     by_name = {e["name"]: e for e in record}
     lines += [row(by_name[n]) for n in examples.NAMES if n in by_name]
     lines += ["", "Skeleton: the control mesh the build subdivides, as the paper draws it "
-              "(Figs. 8b–d, 17a): rims red (a Dyck disk's disk too), funnels and bulbs blue, "
+              "(Figs. 8b–d, 17a), and below it the stages of the modelling the paper's figures "
+              "show (`--stage`: *features* alone, the first *quads*, the *piece* the symmetry "
+              "copies): rims red (a Dyck disk's disk too), funnels and bulbs blue, "
               "tunnels, stubs, collars and toroids green, connecting mesh and saddles yellow. "
               "Symmetry: the point group of the built solid (Schönflies; tested), "
               "where the paper's differs the example's docstring says why. "

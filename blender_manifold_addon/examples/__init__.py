@@ -12,6 +12,9 @@ An example is a module here with:
   tests and shown in the gallery;
 - ``LEVELS``: Catmull-Clark levels for the gallery build, and optionally
   ``TEST_LEVELS`` for the tests of the largest ones;
+- optionally ``STAGES``: the stages of the modelling the paper's figures of
+  it show (``--stage`` of ``--skeleton-png``: features, quads, piece), which
+  the gallery pictures beside the skeleton;
 - ``build()``: models the sculpture in the current (empty) scene with
   ``modeling.Sculpt`` and returns its collection.
 

@@ -30,6 +30,8 @@ EXPECT = {"borders": 2, "sides": 2, "euler": -6, "genus": 3}
 PAPER = {"sides": 2}
 LEVELS = 3
 VIEW = {"elevation": 12.0, "azimuth": -20.0}
+#: the stages of the modelling its figures show (Figs. 8b, 8c; ``--stage``)
+STAGES = ("features", "quads")
 
 
 def build():

@@ -33,6 +33,8 @@ SYMMETRY = "C3"
 EXPECT = topology(tunnels=3, funnels=1)
 LEVELS = 3
 VIEW = {"elevation": 15.0, "azimuth": -40.0}
+#: the stages of the modelling its figures show (Figs. 11a, 11b; ``--stage``)
+STAGES = ("features", "piece")
 
 
 def build():

@@ -32,6 +32,8 @@ EXPECT = {"borders": 2, "sides": 1, "euler": -7, "genus": 7}
 PAPER = {"sides": 1}
 LEVELS = 3
 VIEW = {"elevation": 20.0, "azimuth": 160.0}
+#: the stages of the modelling its figures show (Fig. 17a; ``--stage``)
+STAGES = ("quads",)
 
 #: quads along the rim: its attached half is COLUMNS - 3 long, 3 columns run under the bridge
 SEGMENTS = COLUMNS - 2

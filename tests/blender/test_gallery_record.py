@@ -22,6 +22,10 @@ def test_the_gallery_records_each_example_as_it_is_now():
         assert {k: entry["topology"][k] for k in mod.EXPECT} == mod.EXPECT, name
         assert entry["levels"] == mod.LEVELS, name
         assert entry["paper"] == getattr(mod, "PAPER", {}), name
+        # the stages its figures show, pictured beside its skeleton
+        assert tuple(entry.get("stages", {})) == getattr(mod, "STAGES", ()), name
+        for stage, png in entry.get("stages", {}).items():
+            assert png == f"docs/gallery/{name}-{stage}.png" and (ROOT / png).is_file(), name
 
 
 def test_the_recorded_print_checks_are_those_of_a_fresh_build():
