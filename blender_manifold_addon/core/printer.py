@@ -17,6 +17,11 @@ The defaults are those of a hobby FDM printer with a 0.4 mm nozzle:
   (half of a 0.2 mm first layer);
 - ``stability_margin`` 1 mm: how far inside the footprint the centre of mass
   must stand for the piece not to tip when the nozzle nudges it, at least;
+- ``open_fraction`` 1/20: an opening narrower than this share of the piece's
+  longest side reads as a pinhole or a dimple, not as a way through (the
+  cross-tunnels of a 150 mm piece with 2.5 mm bores look closed in every
+  picture of them); it is a matter of the sculpture, not of the printer, and a
+  warning;
 - ``tipping_angle`` 3°: and far enough that it would not tip with the bed
   tilted by that much, ``height · tan(angle)`` for a centre of mass ``height``
   above the bed: a bed slinger's acceleration leans the weight as a tilt of
@@ -57,6 +62,7 @@ class PrinterSettings:
     bed_tolerance: float = 0.1
     stability_margin: float = 1.0
     tipping_angle: float = 3.0
+    open_fraction: float = 0.05
 
     def needed_margin(self, height: float) -> float:
         """How far inside its footprint a centre of mass ``height`` mm above
@@ -75,6 +81,8 @@ class PrinterSettings:
             bad.append(f"stability_margin={self.stability_margin}")
         if not 0 <= self.tipping_angle < 90:
             bad.append(f"tipping_angle={self.tipping_angle} (0 to 90 degrees)")
+        if not 0 < self.open_fraction < 1:
+            bad.append(f"open_fraction={self.open_fraction} (between 0 and 1)")
         if bad:
             raise ValueError("bad printer settings: " + ", ".join(bad))
 

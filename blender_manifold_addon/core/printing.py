@@ -99,6 +99,19 @@ class PrintReport:
                 "findings": [f.as_dict() for f in self.findings]}
 
 
+def opening_findings(bore: Clearance, longest: float, settings: PrinterSettings,
+                     triangles: np.ndarray) -> list[Finding]:
+    """The narrowest passage, where it is under ``open_fraction`` of the
+    piece's ``longest`` side: at this size it does not read as an opening
+    (found within the bore check's reach, ``min_bore``)."""
+    limit = settings.open_fraction * longest
+    found = bore.findings("opening", WARNING, min(limit, settings.min_bore), settings.min_gap,
+                          triangles, "the narrowest opening, {width:.2f} mm across, is under "
+                          f"1/{1 / settings.open_fraction:g} of the piece's {longest:.0f} mm: "
+                          "it reads as a pinhole, not a way through")
+    return [min(found, key=lambda f: f.value)] if found else []
+
+
 def bed_findings(size: np.ndarray, settings: PrinterSettings) -> list[Finding]:
     bed = np.asarray(settings.bed_size, float)
     if (size <= bed).all():
@@ -164,6 +177,7 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
                                 "a passage {width:.2f} mm across (less than {limit:g} mm): "
                                 "support inside is hard to remove")
                 + clearance.coarse_finding("bore", bore.samples, settings.min_bore / 10)
+                + opening_findings(bore, float(size.max()), settings, triangles)
                 + over.findings(settings))
     return posed, PrintReport(chosen, float(mm_per_unit), size.tolist(), settings, over, stand,
                               gap, bore, findings, clock.seconds)

@@ -173,6 +173,21 @@ def test_tube_bore_is_twice_the_inner_apothem(n):
             assert np.linalg.norm(off_axis) <= 4 * np.sin(np.pi / n) + 1e-9
 
 
+@pytest.mark.parametrize("fraction", [0.2, 0.25, 0.27, 0.3, 0.5])
+def test_an_opening_under_a_share_of_the_piece_reads_as_a_pinhole(fraction):
+    """The tube's bore (7.8 mm) against a share of its length (30 mm): one
+    warning, at the narrowest passage, exactly where the bore is under it."""
+    v, t = tube(inner=4, outer=6, n=16)
+    bore = 2 * 4 * np.cos(np.pi / 16)
+    _, report = check_print(v, t, PrinterSettings(min_bore=12, open_fraction=fraction))
+    longest = max(report.size_mm)
+    found = [f for f in report.findings if f.check == "opening"]
+    assert len(found) == (bore < fraction * longest)
+    if found:
+        assert found[0].severity == "warning" and found[0].value == pytest.approx(bore)
+        assert f"{longest:.0f} mm" in found[0].message and len(found[0].indices)
+
+
 def test_a_wall_leaning_over_a_floor_is_no_bore():
     """A wall leaning 10° over a floor, finely meshed: rays from the floor by the
     wall graze it (its samples look back at them only by cos 100°). Once those
