@@ -283,3 +283,41 @@ def test_pictures_are_reproducible_byte_for_byte(tmp_path):
     for png in (first, second):
         assert batch(SMALLEST, "--levels", 1, "--png", png, "--quiet").returncode == 0
     assert first.read_bytes() == second.read_bytes()
+
+
+def test_the_heptoroid_border_is_a_4_3_torus_knot():
+    """Its control mesh's one border lies on the torus of the flange tips and
+    winds four times round the ring and three times round its core (as its
+    docstring says): the (4, 3) torus knot."""
+    mod = examples.module("heptoroid")
+    points, faces = mod.mesh()
+    points = np.asarray(points)
+    count = {}
+    for face in faces:
+        for a, b in zip(face, face[1:] + face[:1]):
+            key = (min(a, b), max(a, b))
+            count[key] = count.get(key, 0) + 1
+    border = [e for e, n in count.items() if n == 1]
+    after = {}
+    for a, b in border:
+        after.setdefault(a, []).append(b)
+        after.setdefault(b, []).append(a)
+    loop, prev = [border[0][0]], None
+    while True:
+        here = loop[-1]
+        step = next(v for v in after[here] if v != prev)
+        if step == loop[0]:
+            break
+        prev = here
+        loop.append(step)
+    assert len(loop) == len(after)  # one loop through every border vertex
+    p = points[loop + loop[:1]]
+    ring = np.arctan2(p[:, 0], p[:, 2])  # the ring lies in the xz plane
+    core = mod.RING * np.stack([np.sin(ring), np.zeros_like(ring), np.cos(ring)], axis=1)
+    off = p - core
+    radial = np.stack([np.sin(ring), np.zeros_like(ring), np.cos(ring)], axis=1)
+    assert np.allclose(np.linalg.norm(off, axis=1), mod.FLANGE)
+    round_core = np.arctan2(off[:, 1], (off * radial).sum(axis=1))
+    windings = [abs(round(float(np.sum(np.angle(np.exp(1j * np.diff(a))))) / (2 * np.pi)))
+                for a in (ring, round_core)]
+    assert windings == [4, 3]
