@@ -99,15 +99,20 @@ class CellGrid:
         if self.n_cells <= DENSE_CELLS:
             self.table = np.full(self.n_cells, -1, dtype=np.int32)
             self.table[self.cells] = np.arange(len(self.cells))
+        # per occupied cell, the box of its points and (with normals) their cone, a run
+        # of cells at a time, so that the points and normals are not copied whole
+        parts = np.searchsorted(self.starts, np.arange(0, len(keys), CHUNK * 8))
+        bounds = np.r_[np.unique(parts), len(self.cells)] if len(self.cells) else [0]
+        runs_of = [(self.order[self.starts[a]:self.starts[b]], self.starts[a:b + 1] - self.starts[a])
+                   for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+        boxes = [(np.minimum.reduceat(self.points[at], first[:-1]),
+                  np.maximum.reduceat(self.points[at], first[:-1])) for at, first in runs_of]
+        self.box_lo, self.box_hi = (np.concatenate(x) for x in zip(*boxes)) if boxes else \
+            (np.zeros((0, 3)), np.zeros((0, 3)))
         self.cones = None
         if normals is not None and len(self.cells):
             normals = np.asarray(normals, float)
-            # a run of cells at a time, so that the points' normals are not copied whole
-            parts = np.searchsorted(self.starts, np.arange(0, len(keys), CHUNK * 8))
-            bounds = np.r_[np.unique(parts), len(self.cells)]
-            pieces = [cones(normals[self.order[self.starts[a]:self.starts[b]]],
-                            self.starts[a:b + 1] - self.starts[a])
-                      for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+            pieces = [cones(normals[at], first) for at, first in runs_of]
             self.cones = tuple(np.concatenate(x) for x in zip(*pieces))
 
     @property
@@ -217,6 +222,19 @@ class CellGrid:
                 query = qorder[runs(first[s], size[s])]
                 cc = np.repeat(c[s], size[s])
                 count = np.repeat(per_query[s], size[s])
+                if normals is not None and self.cones is not None:
+                    # and query by query: a cell none of whose normals points against
+                    # the query's own yields it nothing
+                    keep = may_face(normals[query], np.zeros(len(query)), self.cones[0][cc],
+                                    self.cones[1][cc])
+                    query, cc, count = query[keep], cc[keep], count[keep]
+                # and a cell whose points' box lies beyond the radius (a hair more, for
+                # the rounding) yields nothing
+                xq = x[query]
+                gap = [np.maximum(0, np.maximum(self.box_lo[cc, a] - xq[:, a],
+                                                xq[:, a] - self.box_hi[cc, a])) for a in range(3)]
+                keep = gap[0] ** 2 + gap[1] ** 2 + gap[2] ** 2 <= radius * radius * (1 + 1e-9)
+                query, cc, count = query[keep], cc[keep], count[keep]
                 q, p = np.repeat(query, count), self.order[runs(self.starts[cc], count)]
                 step = self.points[p] - x[q]
                 d2 = np.einsum("ij,ij->i", step, step)
