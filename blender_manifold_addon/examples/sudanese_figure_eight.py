@@ -14,11 +14,12 @@ surface's own tangent (its outward conormal), by δ(ψ) = 0.3 + 0.7·sin²ψ
 on the row η = 0 and φ/2 + π on η = π): least at the top and bottom of the
 circle, most at its sides. There the conormal points at the circle's
 centre, so the sides pull in to a waist, and where it points out of the
-circle's plane (ψ = 45°, 135°, …) the rim waves out of it: seen along x
-(the picture's view) the rim is a figure-8, a lobe 3.5 units wide above a
-waist 0.74 wide and a lobe 0.8 wide below (unequal, as the projection draws
-the band's two halves); in space it rises and falls out of that plane by up
-to 1.4 units (the circle's radius is 1.41). The last column is welded to
+circle's plane (ψ = 45°, 135°, …) the rim waves out of it. Seen along x
+(the picture's view) the control mesh's rim is a figure-8: a lobe 3.5
+units wide above a waist 0.74 wide and a lobe 0.8 wide below (unequal, as
+the projection draws the band's two halves; the bottom lobe is barely wider
+than the waist); in space it rises and falls out of that plane by up to 1.4
+units (the circle's radius is 1.41). The last column is welded to
 the first upside down, as in the band: the extension rows continue each
 other across that seam, since (η, φ + 2π) is the point (π − η, φ) for
 every η.
