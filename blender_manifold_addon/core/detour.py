@@ -83,12 +83,18 @@ def unfolded(v: np.ndarray, triangles: np.ndarray
     straight line, the two unfolded flat, crosses it, and its length."""
     fa, fb = edge_neighbours(triangles)
     ta, tb = triangles[fa], triangles[fb]
-    # the shared edge's ends, and each triangle's third corner
-    shared = (ta[:, :, None] == tb[:, None, :]).any(axis=2)
-    c = np.take_along_axis(ta, np.argmin(shared, axis=1)[:, None], 1)[:, 0]
-    d = np.take_along_axis(tb, np.argmin((tb[:, :, None] == ta[:, None, :]).any(axis=2),
-                                         axis=1)[:, None], 1)[:, 0]
-    ends = np.sort(np.where(shared, ta, -1), axis=1)[:, 1:]
+    # each triangle's third corner (the one not in the other), and the shared edge's ends
+    rows = np.arange(len(fa))
+
+    def third(t, other):
+        alone = [~((t[:, i] == other[:, 0]) | (t[:, i] == other[:, 1]) | (t[:, i] == other[:, 2]))
+                 for i in range(3)]
+        return np.where(alone[0], 0, np.where(alone[1], 1, 2))
+
+    k = third(ta, tb)
+    c, d = ta[rows, k], tb[rows, third(tb, ta)]
+    e_a, e_b = ta[rows, (k + 1) % 3], ta[rows, (k + 2) % 3]
+    ends = np.stack([np.minimum(e_a, e_b), np.maximum(e_a, e_b)], axis=1)
     e0, e1 = v[ends[:, 0]], v[ends[:, 1]]
     axis = e1 - e0
     span = np.linalg.norm(axis, axis=1)
