@@ -8,7 +8,9 @@ The queries of one cell look up its neighbours together, and only those the
 box of their queries comes within ``radius`` of. With normals on both sides,
 a cell is skipped when no normal in it can point against a query's (each
 cell knows the mean of its normals and their spread): on a smooth wall,
-the cells of the wall a query starts from. ``CellGrid.within`` gathers the
+the cells of the wall a query starts from. Then, query by query, a cell is
+skipped when no normal in it points against that query's own, or when the
+box of its points lies beyond the radius. ``CellGrid.within`` gathers the
 candidate pairs a chunk of queries at a time and keeps those within the
 radius, so memory stays bounded by the batch."""
 
