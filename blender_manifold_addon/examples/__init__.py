@@ -6,7 +6,9 @@ An example is a module here with:
 - a docstring whose first line is its one-line description;
 - ``TITLE``, ``SECTION`` and ``FIGURE`` (of the reference paper, e.g. "11");
 - ``SYMMETRY``: its point group in Schönflies notation (e.g. "C3"), oriented
-  as ``symmetry`` says, which the tests check on the built solid;
+  as ``symmetry`` says, which the tests check on the built solid; optionally
+  ``SYMMETRY_FRAME``, the 3×3 matrix whose columns are the directions of
+  the group's x, y and z axes where the sculpture stands otherwise;
 - ``EXPECT``: the topology its construction implies — ``borders``,
   ``sides``, ``euler``, ``genus`` (formula (1), the core's) — checked by the
   tests and shown in the gallery;

@@ -1,38 +1,62 @@
-"""Two cross-tunnels bridging valleys of a saddle inside a 3-period Gabo ribbon (Hild's *Whole*).
+"""Two cross-tunnels standing as arches in valleys of a saddle inside a 3-period Gabo ribbon (Hild's *Whole*).
 
 Section 5, Fig. 9: Séquin's version of Eva Hild's *Whole*, two cross-tunnels
-surrounded by an undulating 3-period Gabo curve. The paper's model has C2h
-symmetry; this one has Ci (a centre of inversion) and no more.
+surrounded by an undulating 3-period Gabo curve, with strict C2h symmetry:
+a vertical mirror plane and a horizontal two-fold axis.
 
-Construction (``whole_parts``): the Gabo ribbon stands on its sphere; the
-film spanned inside its inner edge is a monkey saddle, three valleys seen
-from above and three from below. One cross-tunnel bridges the valley under
-the dip at +y from above, the other the valley over the rise at -y from
-below. The inversion through the centre maps the one onto the other (and
-above onto below). The mirror x → -x through both valleys would have to map
-each cross-tunnel onto itself with its rims swapped, which puts its upper
-tunnel where its lower one is but keeps its direction; the two tunnels cross
-at right angles, so no cross-tunnel has that mirror, and the half-turn
-about the x axis (the mirror times the inversion) goes with it: Ci.
+Construction (``whole_parts.whole_arches``): the Gabo ribbon stands on its
+sphere; the film spanned inside its inner edge is a monkey saddle, three
+valleys seen from above and three from below. The curve (cos t, sin t,
+h·sin 3t) is kept by the mirror x → -x (the yz plane, through the dip at +y
+and the rise at -y) and by the half-turn about the x axis, which swaps dip
+and rise. One cross-tunnel lies in the valley under the dip at +y, its
+collar along the valley's floor ray (in the mirror plane), its lower tunnel
+across the valley (along x) and its upper tunnel along the floor's normal
+(in the mirror plane). An elbow at each end of the collar turns it down
+into a hole in the floor, one towards the middle and one towards the
+ribbon: the cross-tunnel stands over the floor as an arch. The other
+cross-tunnel, its elbows and holes are the first's image under the
+half-turn: an arch under the rise at -y, seen from below.
+
+Symmetry: the mirror maps the ribbon, the film's polar grid (spoke k to
+24 - k) and each arch onto itself, since a cross-tunnel's own mirrors
+contain its collar axis and one tunnel (D2d); the half-turn maps the one
+arch onto the other; their product is the inversion: C2h = {E, C2(x),
+σ(yz), i}. Its two-fold axis lies along x, not z as ``symmetry`` orients
+C2h, hence ``SYMMETRY_FRAME``. No threefold turn keeps the arches, nor does
+a mirror through another valley (which has none), so the group is no
+larger. (Laid across a valley, from flank to flank, a collar is mapped
+onto itself by the mirror with its ends swapped, which no cross-tunnel
+allows: the former construction, with Ci only.)
+
+The collar is the smallest whose tunnels' mouths print (radius 8 mm), and
+the valley of the larger ribbon (radius 90 mm) just holds its arch; the
+tunnels' waists stay at 1.5 mm, about 1 % of the piece: a wider bore needs
+a wider collar than this valley has room for.
 
 Topology: the film is a sphere with five holes (the ribbon's inner edge and
-four collar rims), χ = -3; each cross-tunnel has χ = -4; the ribbon χ = 0;
-gluing along circles adds nothing: χ = -11. The only border is the ribbon's
-outer edge, b = 1. Each collar meets the film from one side, so the surface
-is two-sided (s = 2) and genus = (2 + 11 - 1)/2 = 6: two handles per
-cross-tunnel (its tunnels) and one per collar (the collar itself, a handle
-on the film).
+four feet), χ = -3; each cross-tunnel has χ = -4; its elbows, the ribbon
+and the gluing along circles add nothing: χ = -11. The only border is the
+ribbon's outer edge, b = 1. Each arch's tube meets the film from one side
+at both feet, so the surface is two-sided (s = 2) and genus = (2 + 11 -
+1)/2 = 6: two handles per cross-tunnel (its tunnels) and one per arch (the
+tube itself, a handle on the film).
 """
 
-from .whole_parts import topology, whole_like
+from .whole_parts import topology, whole_arches
 
 TITLE = "Whole"
 SECTION = 5
 FIGURE = "9"
-SYMMETRY = "Ci"
+SYMMETRY = "C2h"
+#: the group's two-fold axis (its z) is the horizontal x axis, its mirror the
+#: vertical yz plane
+SYMMETRY_FRAME = ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
 EXPECT = topology(tunnels=2)
 LEVELS = 3
+#: from above the arch at +y, across the one at -y
+VIEW = {"elevation": 50.0, "azimuth": 90.0}
 
 
 def build():
-    return whole_like("Whole", periods=3, valleys=((0, True), (2, False)), levels=LEVELS)
+    return whole_arches("Whole", levels=LEVELS)

@@ -22,6 +22,12 @@ vertices are then smoothed (each moved towards the mean of its neighbours,
 the ribbon, funnel and rim vertices held), which bends the film round the
 holes.
 
+*Whole* itself lays each collar along the floor of its valley instead, in
+the valley's mirror plane (``whole_arches``): an elbow at each end of the
+collar turns down into a hole in the valley's floor, so the cross-tunnel
+stands over the floor as an arch; its tube still meets the film from one
+side at both feet, a handle as before.
+
 Topology: see ``topology``.
 """
 
@@ -78,10 +84,10 @@ def collar_frame(a, b):
     return m
 
 
-def cross_tunnel_margin(length, radius, flare):
+def cross_tunnel_margin(length, radius, flare, separation=None):
     """collar_margin that makes a cross-tunnel of ``radius`` ``length`` long
-    (its defaults otherwise: separation 0.9 radii)."""
-    separation = 0.9 * radius
+    (``separation`` by default 0.9 radii)."""
+    separation = 0.9 * radius if separation is None else separation
     half = min(0.35 * separation, radius * math.pi / 8)
     return length / 2 - separation / 2 - half
 
@@ -137,26 +143,28 @@ class Film:
         self.spoke += [0] * len(extra)
         for a in range(m):
             for b in range(m):
-                self.faces.append([ids[a, b], ids[a + 1, b], ids[a + 1, b + 1], ids[a, b + 1]])
+                # wound as the rings are, so that smoothing weighs every edge once
+                self.faces.append([ids[a, b], ids[a, b + 1], ids[a + 1, b + 1], ids[a + 1, b]])
 
-    def hole(self, ring, spoke, rim):
-        """Take out the HOLE × HOLE quads round vertex (ring, spoke) and join
-        the block's edge to ``rim`` (16 points), matched to it without twist."""
-        h = HOLE // 2
-        rows = range(ring - h, ring + h)
-        cols = [(spoke + d) % SPOKES for d in range(-h, h)]
-        for j in rows:
-            for k in cols:
-                self.faces[self.cells[j, k]] = None
+    def hole(self, ring, spoke, rim, wide=HOLE // 2, flange=FLANGE):
+        """Take out the quads round vertex (ring, spoke), ``wide`` spokes to
+        either side and len(rim)/4 - ``wide`` rings (so that the block's edge
+        has as many vertices as the rim), and join the block's edge to ``rim``,
+        matched to it without twist, through a flat flange ``flange`` times
+        the rim's size."""
+        w, h = wide, len(rim) // 4 - wide
+        for j in range(ring - h, ring + h):
+            for d in range(-w, w):
+                self.faces[self.cells[j, (spoke + d) % SPOKES]] = None
         r = lambda j, k: self.rings[j][k % SPOKES]  # noqa: E731
         lo, hi = ring - h, ring + h
-        edge = ([r(lo, spoke + d) for d in range(-h, h)]
-                + [r(j, spoke + h) for j in range(lo, hi)]
-                + [r(hi, spoke - d) for d in range(-h, h)]
-                + [r(j, spoke - h) for j in range(hi, lo, -1)])
+        edge = ([r(lo, spoke + d) for d in range(-w, w)]
+                + [r(j, spoke + w) for j in range(lo, hi)]
+                + [r(hi, spoke - d) for d in range(-w, w)]
+                + [r(j, spoke - w) for j in range(hi, lo, -1)])
         ids = np.arange(len(rim)) + len(self.xyz)
         self.xyz = np.vstack([self.xyz, rim])
-        self.rims.append(spoke)
+        self.rims.append(ids)
         self.spoke += [spoke] * len(rim)
         self.held |= set(ids.tolist())
         best = None
@@ -165,16 +173,36 @@ class Film:
                 pair = np.roll(order, -shift)
                 cost = np.sum((self.xyz[edge] - self.xyz[pair]) ** 2)
                 if best is None or cost < best[0]:
-                    best = cost, pair
+                    best = cost, pair, order[0] != ids[0]
         pair = best[1]
         # the block's edge becomes a flat flange round the rim, continuing its
         # flare; the film then bends to meet it
         centre = rim.mean(axis=0)
-        self.xyz[edge] = centre + FLANGE * (self.xyz[pair] - centre)
+        self.xyz[edge] = centre + flange * (self.xyz[pair] - centre)
         self.held |= set(edge)
         n = len(edge)
         for i in range(n):
             self.faces.append([edge[i], edge[(i + 1) % n], pair[(i + 1) % n], pair[i]])
+        # these faces run along the rim against its order unless it was reversed
+        self.along = best[2]
+
+    def tube(self, rings):
+        """Extend the last hole's rim by a tube through ``rings`` (each as
+        many points as the rim, in its order), held; the last ring becomes
+        that hole's rim."""
+        previous = self.rims[-1]
+        for ring in rings:
+            ids = np.arange(len(ring)) + len(self.xyz)
+            self.xyz = np.vstack([self.xyz, ring])
+            self.spoke += [self.spoke[previous[0]]] * len(ring)
+            self.held |= set(ids.tolist())
+            n = len(ring)
+            for i in range(n):
+                a, b = (previous[i], previous[(i + 1) % n]), (ids[i], ids[(i + 1) % n])
+                self.faces.append([a[1], a[0], b[0], b[1]] if self.along else
+                                  [a[0], a[1], b[1], b[0]])
+            previous = ids
+        self.rims[-1] = previous
 
     def smooth(self, iterations, rate=0.5):
         """Move the free vertices towards the mean of their neighbours."""
@@ -193,8 +221,7 @@ class Film:
 
     def rim(self, number):
         """Ids of the ``number``-th hole's rim vertices, in rim order."""
-        first = len(self.xyz) - 16 * len(self.rims) + 16 * number
-        return range(first, first + 16)
+        return [int(v) for v in self.rims[number]]
 
 
 def add_patch(s, xyz, faces, anchors):
@@ -220,8 +247,8 @@ SIZES = dict(gabo_radius=6.4, amplitude=0.85, width=0.8, collar_radius=1.0, flar
              hole_ring=4, radii=(0.15, 0.27, 0.4, 0.53, 0.66, 0.79, 0.9, 1.0), smoothing=20)
 
 
-def gabo_values(periods):
-    return dict(radius=SIZES["gabo_radius"], amplitude=SIZES["amplitude"], periods=periods,
+def gabo_values(periods, radius=SIZES["gabo_radius"]):
+    return dict(radius=radius, amplitude=SIZES["amplitude"], periods=periods,
                 width=SIZES["width"], tilt=math.pi / 2, segments=SPOKES)
 
 
@@ -242,6 +269,90 @@ def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=
             film.hole(ring, spoke, s.port_points(tunnel, port))
             rims.append((tunnel, port))
     film.smooth(SIZES["smoothing"])
+    for number, (tunnel, port) in enumerate(rims):
+        anchors.update({v: Sculpt.on_port(tunnel, port, slot)
+                        for slot, v in enumerate(film.rim(number))})
+    add_patch(s, film.xyz, film.kept(), anchors)
+    return s.collection
+
+
+#: *Whole* (``whole_arches``): the film's rings, with an arch's feet on rings
+#: 2 and 8 (hole blocks of 6 × 2 and 4 × 4 quads, a free ring between them);
+#: the collar radius, tunnel separation (in collar radii) and waists; the
+#: elbows' bend (in rim radii) and legs (in collar radii). The collar has the
+#: smallest radius whose tunnels' mouths print (their bends stay wider than
+#: the wall's half thickness), and the valley just holds its arch, so the
+#: ribbon is larger than the other pieces'
+ARCH = dict(radii=(0.06, 0.13, 0.307, 0.47, 0.53, 0.58, 0.637, 0.72, 0.8, 0.88, 0.963, 1.0),
+            feet=(2, 8), wide=(3, 2), collar_radius=0.8, separation=1.15, waist=0.15,
+            bend=1.3, leg=0.6, flange=1.5, steps=4, smoothing=40, gabo_radius=9.0)
+
+
+def arch(rim, axis, up, bend, leg, steps):
+    """Rings of an elbow from a collar's ``rim`` (pointing along ``axis``,
+    away from the collar) turning by 90° towards -``up`` about a pivot
+    ``bend`` below the collar's axis, then straight down by ``leg``: the
+    rings run from that foot to the rim itself."""
+    centre = rim.mean(axis=0)
+    pivot = centre - bend * up
+    rings = []
+    for k in range(steps + 1):
+        phi = 0.5 * math.pi * k / steps
+        # the rotation in the (up, axis) plane taking up to cos·up + sin·axis
+        rel = rim - pivot
+        a, b = rel @ up, rel @ axis
+        rest = rel - np.outer(a, up) - np.outer(b, axis)
+        c, s = math.cos(phi), math.sin(phi)
+        rings.append(pivot + rest + np.outer(a * c - b * s, up) + np.outer(a * s + b * c, axis))
+    rings.append(rings[-1] - leg * up)
+    return rings[::-1]
+
+
+def whole_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0):
+    """*Whole* with C2h: a 3-period Gabo ribbon, one cross-tunnel over the
+    floor of the valley at +y seen from above and its image under the
+    half-turn about x in the valley at -y seen from below. Each collar lies
+    in the mirror plane x = 0 along the valley's floor ray, and an elbow at
+    each of its ends turns down into a hole in the floor: an arch."""
+    s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit)
+    ribbon = s.feature("gabo", name="Gabo Ribbon", **gabo_values(3, ARCH["gabo_radius"]))
+    edge = s.port_points(ribbon, "edge_a")
+    radii, feet = ARCH["radii"], ARCH["feet"]
+    film = Film(edge, radii)
+    anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
+    spoke = sum(valley(3, 0, True)) // 2
+    ray = edge[spoke] / np.linalg.norm(edge[spoke])
+    up = np.cross(ray, np.cross((0.0, 0.0, 1.0), ray))
+    up /= np.linalg.norm(up)
+    r = ARCH["collar_radius"]
+    bend, leg = ARCH["bend"] * r * (1 + SIZES["flare"]), ARCH["leg"] * r
+    # the collar's ends: a bend beyond each foot along the ray
+    ends = [radii[f] * np.linalg.norm(edge[spoke]) for f in feet]
+    ends = ends[0] + bend, ends[1] - bend
+    # collar (local z) along the ray, lower tunnel (local y) across the valley,
+    # upper tunnel (local x) along its normal: the mirror x = 0 keeps it
+    first = np.eye(4)
+    first[:3, 2], first[:3, 1] = ray, np.cross((0.0, 0.0, 1.0), ray) / np.linalg.norm(ray[:2])
+    first[:3, 0] = np.cross(first[:3, 1], ray)
+    first[:3, 3] = 0.5 * (ends[0] + ends[1]) * ray + (bend + leg) * up
+    length, separation = ends[1] - ends[0], ARCH["separation"] * r
+    rims = []
+    for number, g in enumerate((np.eye(4), np.diag((1.0, -1.0, -1.0, 1.0)))):
+        # the second is the first turned by the half-turn about x
+        matrix, axis, lift = g @ first, g[:3, :3] @ ray, g[:3, :3] @ up
+        tunnel = s.feature("cross_tunnel", name=f"Cross Tunnel {number + 1}", matrix=matrix,
+                           collar_radius=r, separation=separation, flare=SIZES["flare"],
+                           upper_radius=ARCH["waist"], lower_radius=ARCH["waist"],
+                           collar_margin=cross_tunnel_margin(length, r, SIZES["flare"], separation))
+        k = spoke if number == 0 else -spoke % SPOKES
+        for port, ring, wide, sign in (("bottom", feet[0], ARCH["wide"][0], -1),
+                                       ("top", feet[1], ARCH["wide"][1], 1)):
+            rings = arch(s.port_points(tunnel, port), sign * axis, lift, bend, leg,
+                         ARCH["steps"])
+            film.hole(ring, k, rings[0], wide, ARCH["flange"])
+            film.tube(rings[1:])
+            rims.append((tunnel, port))
+    film.smooth(ARCH["smoothing"])
     for number, (tunnel, port) in enumerate(rims):
         anchors.update({v: Sculpt.on_port(tunnel, port, slot)
                         for slot, v in enumerate(film.rim(number))})

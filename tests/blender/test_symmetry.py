@@ -6,10 +6,13 @@ differently count as the same shape and a misplaced part does not). A
 failure names the elements that fail and by how much. Solids are built by
 the batch at level 1 (subdividing and thickening keep a symmetry of the
 control mesh; validity is tested at the examples' own levels) and read
-back from the STL."""
+back from the STL. An example whose group's axes are not the ones
+``symmetry`` names (*Whole*: its two-fold axis is horizontal) states them
+as ``SYMMETRY_FRAME``, and the solid is measured in those axes."""
 
 import importlib
 
+import numpy as np
 import pytest
 
 from test_examples import batch, examples, read_stl
@@ -18,8 +21,12 @@ symmetry = importlib.import_module("blender_manifold_addon.assembly.symmetry")
 fit = importlib.import_module("tests.core.symmetry_fit")
 
 
-def solid_of(mesh):
-    return fit.Solid(mesh.vertices, mesh.corner_verts)
+def solid_of(mesh, frame=None):
+    """The solid in the coordinates of its group's axes (``SYMMETRY_FRAME``)."""
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    if frame is not None:
+        vertices = vertices @ np.asarray(frame, dtype=np.float64)
+    return fit.Solid(vertices, mesh.corner_verts)
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +39,8 @@ def solids(tmp_path_factory):
             stl = out / f"{name}.stl"
             run = batch(name, "--levels", 1, "--stl", stl, "--allow-invalid", "--quiet")
             assert run.returncode == 0, run.stderr
-            cache[name] = solid_of(read_stl(stl))
+            frame = getattr(examples.module(name), "SYMMETRY_FRAME", None)
+            cache[name] = solid_of(read_stl(stl), frame)
         return cache[name]
     return solid
 
