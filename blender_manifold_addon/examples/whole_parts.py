@@ -252,6 +252,18 @@ def gabo_values(periods, radius=SIZES["gabo_radius"]):
                 width=SIZES["width"], tilt=math.pi / 2, segments=SPOKES)
 
 
+def finish(s, film, anchors, rims, smoothing):
+    """Smooth the film, anchor its vertices on the ribbon (``anchors``) and
+    on each hole's rim (``rims``: (tunnel, port) in hole order) to those
+    ports, and add it to ``s``; returns the collection."""
+    film.smooth(smoothing)
+    for number, (tunnel, port) in enumerate(rims):
+        anchors.update({v: Sculpt.on_port(tunnel, port, slot)
+                        for slot, v in enumerate(film.rim(number))})
+    add_patch(s, film.xyz, film.kept(), anchors)
+    return s.collection
+
+
 def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=10.0):
     """A Gabo ribbon of ``periods`` with cross-tunnels bridging ``valleys``
     ((number, above) pairs, see ``valley``); returns the collection."""
@@ -268,12 +280,7 @@ def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=
         for port, spoke in (("bottom", k_a), ("top", k_b)):
             film.hole(ring, spoke, s.port_points(tunnel, port))
             rims.append((tunnel, port))
-    film.smooth(SIZES["smoothing"])
-    for number, (tunnel, port) in enumerate(rims):
-        anchors.update({v: Sculpt.on_port(tunnel, port, slot)
-                        for slot, v in enumerate(film.rim(number))})
-    add_patch(s, film.xyz, film.kept(), anchors)
-    return s.collection
+    return finish(s, film, anchors, rims, SIZES["smoothing"])
 
 
 #: *Whole* (``whole_arches``): the film's rings, with an arch's feet on rings
@@ -352,12 +359,7 @@ def whole_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0):
             film.hole(ring, k, rings[0], wide, ARCH["flange"])
             film.tube(rings[1:])
             rims.append((tunnel, port))
-    film.smooth(ARCH["smoothing"])
-    for number, (tunnel, port) in enumerate(rims):
-        anchors.update({v: Sculpt.on_port(tunnel, port, slot)
-                        for slot, v in enumerate(film.rim(number))})
-    add_patch(s, film.xyz, film.kept(), anchors)
-    return s.collection
+    return finish(s, film, anchors, rims, ARCH["smoothing"])
 
 
 def turned(points, turns):
