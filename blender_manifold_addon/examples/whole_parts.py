@@ -315,6 +315,54 @@ def arch(rim, axis, up, bend, leg, steps):
     return rings[::-1]
 
 
+class Arches:
+    """Cross-tunnels standing as arches over valley floors (see ``arch``):
+    the frame of the first, at the dip ``spoke`` of the ribbon's ``edge``,
+    and the film's feet for it and for its images under other elements."""
+
+    def __init__(self, edge, spoke):
+        radii, feet = ARCH["radii"], ARCH["feet"]
+        self.spoke, self.r = spoke, ARCH["collar_radius"]
+        ray = edge[spoke] / np.linalg.norm(edge[spoke])
+        up = np.cross(ray, np.cross((0.0, 0.0, 1.0), ray))
+        self.ray, self.up = ray, up / np.linalg.norm(up)
+        self.bend = ARCH["bend"] * self.r * (1 + SIZES["flare"])
+        self.leg = ARCH["leg"] * self.r
+        # the collar's ends: a bend beyond each foot along the ray
+        ends = [radii[f] * np.linalg.norm(edge[spoke]) for f in feet]
+        ends = ends[0] + self.bend, ends[1] - self.bend
+        self.length, self.separation = ends[1] - ends[0], ARCH["separation"] * self.r
+        # collar (local z) along the ray, lower tunnel (local y) across the
+        # valley, upper tunnel (local x) along its normal: the valley's mirror
+        # keeps it
+        m = np.eye(4)
+        m[:3, 2], m[:3, 1] = ray, np.cross((0.0, 0.0, 1.0), ray) / np.linalg.norm(ray[:2])
+        m[:3, 0] = np.cross(m[:3, 1], ray)
+        m[:3, 3] = 0.5 * (ends[0] + ends[1]) * ray + (self.bend + self.leg) * self.up
+        self.matrix = m
+
+    def tunnel(self, s, name, g=np.eye(3)):
+        """The cross-tunnel, moved by ``g``."""
+        matrix = np.eye(4)
+        matrix[:3, :3] = g
+        return s.feature("cross_tunnel", name=name, matrix=matrix @ self.matrix,
+                         collar_radius=self.r, separation=self.separation,
+                         flare=SIZES["flare"], upper_radius=ARCH["waist"],
+                         lower_radius=ARCH["waist"],
+                         collar_margin=cross_tunnel_margin(self.length, self.r, SIZES["flare"],
+                                                           self.separation))
+
+    def feet(self, film, ports, g, spoke):
+        """The holes and elbows in ``film`` for the tunnel moved by ``g`` to
+        the valley at ``spoke``, whose ports' points are ``ports`` (bottom,
+        top)."""
+        axis, up = g @ self.ray, g @ self.up
+        for points, ring, wide, sign in zip(ports, ARCH["feet"], ARCH["wide"], (-1, 1)):
+            rings = arch(points, sign * axis, up, self.bend, self.leg, ARCH["steps"])
+            film.hole(ring, spoke, rings[0], wide, ARCH["flange"])
+            film.tube(rings[1:])
+
+
 def whole_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0):
     """*Whole* with C2h: a 3-period Gabo ribbon, one cross-tunnel over the
     floor of the valley at +y seen from above and its image under the
@@ -324,41 +372,16 @@ def whole_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0):
     s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit)
     ribbon = s.feature("gabo", name="Gabo Ribbon", **gabo_values(3, ARCH["gabo_radius"]))
     edge = s.port_points(ribbon, "edge_a")
-    radii, feet = ARCH["radii"], ARCH["feet"]
-    film = Film(edge, radii)
+    film = Film(edge, ARCH["radii"])
     anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
-    spoke = sum(valley(3, 0, True)) // 2
-    ray = edge[spoke] / np.linalg.norm(edge[spoke])
-    up = np.cross(ray, np.cross((0.0, 0.0, 1.0), ray))
-    up /= np.linalg.norm(up)
-    r = ARCH["collar_radius"]
-    bend, leg = ARCH["bend"] * r * (1 + SIZES["flare"]), ARCH["leg"] * r
-    # the collar's ends: a bend beyond each foot along the ray
-    ends = [radii[f] * np.linalg.norm(edge[spoke]) for f in feet]
-    ends = ends[0] + bend, ends[1] - bend
-    # collar (local z) along the ray, lower tunnel (local y) across the valley,
-    # upper tunnel (local x) along its normal: the mirror x = 0 keeps it
-    first = np.eye(4)
-    first[:3, 2], first[:3, 1] = ray, np.cross((0.0, 0.0, 1.0), ray) / np.linalg.norm(ray[:2])
-    first[:3, 0] = np.cross(first[:3, 1], ray)
-    first[:3, 3] = 0.5 * (ends[0] + ends[1]) * ray + (bend + leg) * up
-    length, separation = ends[1] - ends[0], ARCH["separation"] * r
+    arches = Arches(edge, sum(valley(3, 0, True)) // 2)
     rims = []
-    for number, g in enumerate((np.eye(4), np.diag((1.0, -1.0, -1.0, 1.0)))):
+    for number, g in enumerate((np.eye(3), np.diag((1.0, -1.0, -1.0)))):
         # the second is the first turned by the half-turn about x
-        matrix, axis, lift = g @ first, g[:3, :3] @ ray, g[:3, :3] @ up
-        tunnel = s.feature("cross_tunnel", name=f"Cross Tunnel {number + 1}", matrix=matrix,
-                           collar_radius=r, separation=separation, flare=SIZES["flare"],
-                           upper_radius=ARCH["waist"], lower_radius=ARCH["waist"],
-                           collar_margin=cross_tunnel_margin(length, r, SIZES["flare"], separation))
-        k = spoke if number == 0 else -spoke % SPOKES
-        for port, ring, wide, sign in (("bottom", feet[0], ARCH["wide"][0], -1),
-                                       ("top", feet[1], ARCH["wide"][1], 1)):
-            rings = arch(s.port_points(tunnel, port), sign * axis, lift, bend, leg,
-                         ARCH["steps"])
-            film.hole(ring, k, rings[0], wide, ARCH["flange"])
-            film.tube(rings[1:])
-            rims.append((tunnel, port))
+        tunnel = arches.tunnel(s, f"Cross Tunnel {number + 1}", g)
+        spoke = arches.spoke if number == 0 else -arches.spoke % SPOKES
+        arches.feet(film, [s.port_points(tunnel, port) for port in ("bottom", "top")], g, spoke)
+        rims += [(tunnel, "bottom"), (tunnel, "top")]
     return finish(s, film, anchors, rims, ARCH["smoothing"])
 
 
