@@ -43,6 +43,8 @@ at both feet, so the surface is two-sided (s = 2) and genus = (2 + 11 -
 tube itself, a handle on the film).
 """
 
+import numpy as np
+
 from .whole_parts import topology, whole_arches
 
 TITLE = "Whole"
@@ -54,9 +56,10 @@ SYMMETRY = "C2h"
 SYMMETRY_FRAME = ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
 EXPECT = topology(tunnels=2)
 LEVELS = 3
-#: from above the arch at +y, across the one at -y
-VIEW = {"elevation": 50.0, "azimuth": 90.0}
+#: along the mirror plane, from above one arch, the other's feet beyond
+VIEW = {"elevation": 50.0, "azimuth": 180.0}
 
 
 def build():
-    return whole_arches("Whole", levels=LEVELS)
+    # the second arch is the first's image under the half-turn about x
+    return whole_arches("Whole", levels=LEVELS, images=(np.eye(3), np.diag((1.0, -1.0, -1.0))))

@@ -365,23 +365,26 @@ class Arches:
             film.tube(rings[1:])
 
 
-def whole_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0):
-    """*Whole* with C2h: a 3-period Gabo ribbon, one cross-tunnel over the
-    floor of the valley at +y seen from above and its image under the
-    half-turn about x in the valley at -y seen from below. Each collar lies
-    in the mirror plane x = 0 along the valley's floor ray, and an elbow at
-    each of its ends turns down into a hole in the floor: an arch."""
+def whole_arches(name, *, levels, periods=3, turn=0.0, images=(np.eye(3),), thickness_mm=1.5,
+                 mm_per_unit=10.0):
+    """Cross-tunnels standing as arches (``Arches``) in valleys of the saddle
+    inside a Gabo ribbon of ``periods``, turned by ``turn`` degrees about z:
+    one over the floor of the first valley seen from above and its images
+    under the matrices ``images`` (the first the identity), each in the
+    valley its image lands in. Each collar lies in its valley's mirror plane
+    along the floor's ray, and an elbow at each of its ends turns into a
+    hole in the floor."""
     s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit)
-    ribbon = s.feature("gabo", name="Gabo Ribbon", **gabo_values(3, ARCH["gabo_radius"]))
+    ribbon = s.feature("gabo", name="Gabo Ribbon", rotation=(0.0, 0.0, turn),
+                       **gabo_values(periods, ARCH["gabo_radius"]))
     edge = s.port_points(ribbon, "edge_a")
     film = Film(edge, ARCH["radii"])
     anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
-    arches = Arches(edge, sum(valley(3, 0, True)) // 2)
+    arches = Arches(edge, sum(valley(periods, 0, True)) // 2)
     rims = []
-    for number, g in enumerate((np.eye(3), np.diag((1.0, -1.0, -1.0)))):
-        # the second is the first turned by the half-turn about x
+    for number, g in enumerate(images):
         tunnel = arches.tunnel(s, f"Cross Tunnel {number + 1}", g)
-        spoke = arches.spoke if number == 0 else -arches.spoke % SPOKES
+        spoke = int(np.argmin(np.linalg.norm(edge - g @ edge[arches.spoke], axis=1)))
         arches.feet(film, [s.port_points(tunnel, port) for port in ("bottom", "top")], g, spoke)
         rims += [(tunnel, "bottom"), (tunnel, "top")]
     return finish(s, film, anchors, rims, ARCH["smoothing"])
