@@ -160,6 +160,10 @@ def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
     filament = np.array([c.filament_mm3 for c in support])
     contact = np.array([c.contact_mm2 for c in support])
     # the least support filament (to a thousandth of a mm³); ties by the contact
-    # area, then the margin
-    best = measured[np.lexsort((-margin[measured], contact, np.round(filament, 3)))[0]]
+    # area, then the margin, then the down direction itself: a symmetric piece
+    # ties exactly, and without it rounding noise (another numpy) picks the twin
+    down = np.round(downs[measured], 6)
+    best = measured[np.lexsort((down[:, 2], down[:, 1], down[:, 0],
+                                -np.round(margin[measured], 6), np.round(contact, 3),
+                                np.round(filament, 3)))[0]]
     return posed(mode, downs[best], vertices, settings)
