@@ -17,7 +17,7 @@ from blender_manifold_addon.core.io import write_obj
 from blender_manifold_addon.core.mesh import PolyMesh
 from blender_manifold_addon.core.pipeline import build
 from blender_manifold_addon.core.referee import in_process
-from blender_manifold_addon.core.refereeing import (CONFIRMED, judged, keep_case,
+from blender_manifold_addon.core.refereeing import (CONFIRMED, judged,
                                                     referee_problem)
 from blender_manifold_addon.core.shells import watertight_problem
 
@@ -124,7 +124,7 @@ def test_a_build_our_proof_passes_is_confirmed_and_may_leave():
 
 @pytest.mark.parametrize("damage", ["flip one", "drop"])
 def test_manifold3d_rejecting_what_our_proof_passed_names_both_and_blocks_the_files(
-        damage, tmp_path, monkeypatch, capsys):
+        damage, tmp_path, monkeypatch):
     """A referee that disagrees, made by asking manifold3d about a damaged copy
     of the solid our proof passed (what a defect in either would look like)."""
     result = a_checked_build()
