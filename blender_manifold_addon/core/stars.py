@@ -68,6 +68,12 @@ def row_blocks(vertices: np.ndarray | slice, *tables: np.ndarray, size: int | No
 
 
 def row_sums(table: np.ndarray) -> np.ndarray:
-    """The sums of the rows of a (n, width) float table: a product with ones
-    (BLAS), about three times as fast as ``sum(axis=1)`` or ``einsum``."""
-    return table @ np.ones(table.shape[1])
+    """The sums of the rows of a (n, width) float table, column by column from
+    the left: several times as fast as ``sum(axis=1)`` or ``einsum`` on these
+    narrow tables, and, unlike a product with ones (BLAS), single-threaded and
+    summed in one order on every machine (BLAS's threads lost most of a build's
+    time to a busy host's other work)."""
+    total = table[:, 0].copy()
+    for k in range(1, table.shape[1]):
+        total += table[:, k]
+    return total
