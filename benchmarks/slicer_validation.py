@@ -1,6 +1,6 @@
 """Our support estimate against a real slicer's: PrusaSlicer's support filament.
 
-    .venv/bin/python benchmarks/slicer_validation.py [NAME ...] [--all]
+    .venv/bin/python benchmarks/slicer_validation.py [NAME ...] [--all] [--update]
 
 For each gallery example (default: a handful of the smaller ones; ``--all``:
 every one, about an hour), the batch writes its 3MF twice, as modelled and
@@ -16,6 +16,10 @@ and ``;TYPE:Support material interface``). Recorded beside this script
   PrusaSlicer's support filament, over every sliced piece and pose;
 - for how many of the pieces whose modelled pose is stable the automatic
   pose needs no more support filament than the modelled one.
+
+Each piece's numbers are kept in slicer_validation.json as it is sliced, so
+``--update NAME ...`` reslices only those pieces (after a change to them) and
+records them with the others kept.
 
 Not a test: it needs PrusaSlicer (Debian: ``apt-get install prusa-slicer``)
 and takes minutes; where ``prusa-slicer`` is not on the PATH it says so and
@@ -38,6 +42,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 DEFAULT = ["saddle_chain", "wholly_partial_toroids", "sudanese_band", "moebius_rim_sculpture",
            "dyck_disk_loop", "wholly"]
+RECORD = HERE / "slicer_validation.json"
 SUPPORT = ("Support material", "Support material interface")
 #: PrusaSlicer's options for what our printer settings assume (``core/printer.py``:
 #: overhangs from 45° need support; ``core/support.py``: layers of 0.2 mm)
@@ -126,6 +131,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("names", nargs="*", default=DEFAULT)
     p.add_argument("--all", action="store_true", help="every gallery example")
+    p.add_argument("--update", action="store_true",
+                   help="keep the other pieces' recorded numbers (slicer_validation.json)")
     args = p.parse_args(argv)
     if args.all:
         sys.path.insert(0, str(ROOT))
@@ -138,7 +145,8 @@ def main(argv=None):
         return 0
     said = subprocess.run([tool, "--help"], capture_output=True, text=True).stdout.splitlines()
     version = next((x.split()[0] for x in said if x.startswith("PrusaSlicer")), "PrusaSlicer")
-    rows = []
+    kept = json.loads(RECORD.read_text()) if args.update and RECORD.exists() else []
+    rows = [r for r in kept if r["name"] not in args.names]
     with tempfile.TemporaryDirectory() as folder:
         for name in args.names:
             row = {"name": name}
@@ -153,6 +161,7 @@ def main(argv=None):
                              "filament": sum(used.get(k, 0.0) for k in SUPPORT)}
                 print(name, pose, row[pose], flush=True)
             rows.append(row)
+            RECORD.write_text(json.dumps(rows, indent=1) + "\n")
     write(rows, version)
     return 0
 
