@@ -29,8 +29,8 @@ continue into neighbouring tunnels: s = 2, genus (2 - χ - b)/s =
 This is the model of Fig. 13: nine sections, every tunnel an arched one
 (Fig. 12b's 72-vertex model of the same topology is ``wholly_topology``). The paper's later refinements are ``saddle_chain`` (Fig. 15b)
 and ``wholly_toroid_ends`` (Fig. 15c), where a whole toroid at each end,
-a handle more than the end section it replaces, stands for the last two
-tunnels and their wall. Fig. 14's chain of partial toroids is
+a handle more than the end section it replaces, and five saddles make the
+same eight passages in a row. Fig. 14's chain of partial toroids is
 ``wholly_partial_toroids``.
 """
 
