@@ -18,8 +18,10 @@ and ``;TYPE:Support material interface``). Recorded beside this script
   pose needs no more support filament than the modelled one.
 
 Each piece's numbers are kept in slicer_validation.json as it is sliced, so
-``--update NAME ...`` reslices only those pieces (after a change to them) and
-records them with the others kept.
+``--update NAME ...`` rebuilds only those pieces (after a change to them) and
+records them with the others kept; and PrusaSlicer's answer is kept per 3MF
+(by its SHA-256), so a 3MF the batch writes again byte for byte (a change to
+our estimate that leaves the pose alone) is not sliced again.
 
 Not a test: it needs PrusaSlicer (Debian: ``apt-get install prusa-slicer``)
 and takes minutes; where ``prusa-slicer`` is not on the PATH it says so and
@@ -27,6 +29,7 @@ stops without writing anything.
 """
 
 import argparse
+import hashlib
 import json
 import os
 import platform
@@ -145,7 +148,10 @@ def main(argv=None):
         return 0
     said = subprocess.run([tool, "--help"], capture_output=True, text=True).stdout.splitlines()
     version = next((x.split()[0] for x in said if x.startswith("PrusaSlicer")), "PrusaSlicer")
-    kept = json.loads(RECORD.read_text()) if args.update and RECORD.exists() else []
+    record = json.loads(RECORD.read_text()) if RECORD.exists() else {}
+    record = record if isinstance(record, dict) else {}
+    slices = record.get("slices", {})
+    kept = record.get("rows", []) if args.update else []
     rows = [r for r in kept if r["name"] not in args.names]
     with tempfile.TemporaryDirectory() as folder:
         for name in args.names:
@@ -153,15 +159,20 @@ def main(argv=None):
             for pose in ("model", "auto"):
                 model = Path(folder) / f"{name}-{pose}.3mf"
                 printed = batch(name, pose, model)["print"]
-                used = extrusion_by_type(slice_3mf(tool, model))
+                key = f"{version} {hashlib.sha256(model.read_bytes()).hexdigest()}"
+                if key not in slices:
+                    used = extrusion_by_type(slice_3mf(tool, model))
+                    slices[key] = {k: used.get(k, 0.0) for k in SUPPORT}
                 row[pose] = {"stable": printed["stable"],
                              "estimate": printed["support_filament_mm3"],
                              "volume": printed["support_volume_mm3"],
                              "area": printed["support_area_mm2"],
-                             "filament": sum(used.get(k, 0.0) for k in SUPPORT)}
+                             "outline": printed["support_outline_mm"],
+                             "filament": sum(slices[key].values()),
+                             "interface": slices[key][SUPPORT[1]]}
                 print(name, pose, row[pose], flush=True)
             rows.append(row)
-            RECORD.write_text(json.dumps(rows, indent=1) + "\n")
+            RECORD.write_text(json.dumps({"rows": rows, "slices": slices}, indent=1) + "\n")
     write(rows, version)
     return 0
 

@@ -90,6 +90,7 @@ class PrintReport:
                 "support_volume_mm3": self.overhang.columns.volume_mm3,
                 "support_contact_mm2": self.overhang.columns.contact_mm2,
                 "support_sheath_mm2": self.overhang.columns.sheath_mm2,
+                "support_outline_mm": self.overhang.columns.outline_mm,
                 "support_filament_mm3": self.overhang.columns.filament_mm3,
                 "stable": self.stability.stable,
                 "stability_margin_mm": self.stability.margin_mm,

@@ -13,9 +13,13 @@ costs more than a short one under a low overhang of the same area), and a
 sheath: one line round each island of support on every layer, which for the
 narrow overhangs of a thin-walled piece (the underside of a 2 mm rim) is
 most of it. Where the support meets the part, a few solid interface layers.
-``filament_mm3`` adds the three up with a slicer's defaults
-(``SPARSE``, ``SHEATH_MM``, ``INTERFACE_MM``): the plastic the support takes,
-what the automatic pose minimises.
+A slicer also widens every contact area by a margin all round before it
+builds the columns under it (``MARGIN_MM``), which for a narrow overhang
+is more than the overhang itself: the margin times the outline adds to the
+columns' volume (times their height) and to the interface (times one).
+``filament_mm3`` adds it all up with a slicer's defaults (``SPARSE``,
+``SHEATH_MM``, ``INTERFACE_MM``, ``MARGIN_MM``): the plastic the support
+takes, what the automatic pose minimises.
 
 What lies below is found by a vertical ray from each overhang's centre,
 against the faces looking up, binned in a grid over the bed (cells about a
@@ -41,6 +45,9 @@ SPARSE = 0.45 / 2.5
 SHEATH_MM = 0.45
 #: solid interface where the support touches the part
 INTERFACE_MM = 3 * 0.2
+#: how far PrusaSlicer widens each contact area all round (its support margin,
+#: ``SUPPORT_MATERIAL_MARGIN`` in its support generator, not a setting)
+MARGIN_MM = 1.5
 
 
 @dataclass
@@ -49,15 +56,21 @@ class Support:
     contact_mm2: float
     #: the columns' outline (on the bed) times their height: the sheath's area
     sheath_mm2: float
+    #: the length of that outline where the columns touch the part (once
+    #: under the overhang, again where they stand on the part): what the
+    #: margin widens the interface by, per millimetre of margin
+    outline_mm: float
     #: per overhanging face: the column's height and whether it stands on the part
     height: np.ndarray
     on_part: np.ndarray
 
     @property
     def filament_mm3(self) -> float:
-        """The plastic the support takes: sparse lines, sheath and interface."""
-        return (SPARSE * self.volume_mm3 + SHEATH_MM * self.sheath_mm2
-                + INTERFACE_MM * self.contact_mm2)
+        """The plastic the support takes: sparse lines, sheath and interface,
+        each over the columns widened by the margin."""
+        return (SPARSE * (self.volume_mm3 + MARGIN_MM * self.sheath_mm2)
+                + SHEATH_MM * self.sheath_mm2
+                + INTERFACE_MM * (self.contact_mm2 + MARGIN_MM * self.outline_mm))
 
 
 def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.ndarray
@@ -143,24 +156,25 @@ def support(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, areas
     """The columns under the overhanging ``faces`` of ``posed`` (millimetres,
     the bed at z = 0), from its unit ``normals`` and ``areas``."""
     if not len(faces):
-        return Support(0.0, 0.0, 0.0, np.zeros(0), np.zeros(0, bool))
+        return Support(0.0, 0.0, 0.0, 0.0, np.zeros(0), np.zeros(0, bool))
     centre = posed[triangles[faces]].mean(axis=1)
     under = below(posed, triangles, normals, centre)
     on_part = np.isfinite(under)
     floor = np.where(on_part, under, posed[:, 2].min())
     height = np.maximum(centre[:, 2] - floor, 0.0)
     footprint = areas[faces] * -normals[faces, 2]
+    length, face = outline(posed, triangles[faces])
     return Support(float(footprint @ height), float(footprint @ (1.0 + on_part)),
-                   sheath(posed, triangles[faces], height), height, on_part)
+                   float(length @ height[face]), float(length @ (1.0 + on_part[face])),
+                   height, on_part)
 
 
-def sheath(posed: np.ndarray, overhanging: np.ndarray, height: np.ndarray) -> float:
-    """The outline of the overhanging triangles (their edges no other of them
-    shares, the other way round as a closed mesh has it), each edge's length
-    on the bed times its triangle's column ``height``: the sheath's area."""
+def outline(posed: np.ndarray, overhanging: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The outline of the overhanging triangles: their edges no other of them
+    shares (the other way round, as a closed mesh has it), each edge's length
+    on the bed and the (row of the) triangle it is an edge of."""
     a, b = overhanging.ravel(), overhanging[:, [1, 2, 0]].ravel()
     n = np.int64(len(posed))
-    outline = ~np.isin(b * n + a, a * n + b)
-    a, b = a[outline], b[outline]
-    length = np.hypot(*(posed[a, :2] - posed[b, :2]).T)
-    return float(length @ np.repeat(height, 3)[outline])
+    edge = np.flatnonzero(~np.isin(b * n + a, a * n + b))
+    a, b = a[edge], b[edge]
+    return np.hypot(*(posed[a, :2] - posed[b, :2]).T), edge // 3

@@ -18,7 +18,7 @@ from blender_manifold_addon.core.pose import choose, rotation_down
 from blender_manifold_addon.core.printer import PrinterSettings
 from blender_manifold_addon.core.printing import check_print
 from blender_manifold_addon.core.stability import mass_properties
-from blender_manifold_addon.core.support import INTERFACE_MM, SHEATH_MM, SPARSE, support
+from blender_manifold_addon.core.support import INTERFACE_MM, MARGIN_MM, SHEATH_MM, SPARSE, support
 
 from .print_shapes import box, join, mushroom, polygon_area, spike, tube
 
@@ -84,8 +84,11 @@ def test_mushroom_cap_overhangs_by_its_underside_ring():
     # the sheath runs round the ring's outer and inner polygons, 20 mm tall
     outline = 2 * 32 * (12 + 3) * np.sin(np.pi / 32)
     assert columns.sheath_mm2 == pytest.approx(outline * 20)
+    assert columns.outline_mm == pytest.approx(outline)
+    # the slicer's margin widens the ring by MARGIN_MM each side, all 20 mm down
     assert columns.filament_mm3 == pytest.approx(
-        SPARSE * ring * 20 + SHEATH_MM * outline * 20 + INTERFACE_MM * ring)
+        SPARSE * (ring + MARGIN_MM * outline) * 20 + SHEATH_MM * outline * 20
+        + INTERFACE_MM * (ring + MARGIN_MM * outline))
     assert report.stability.stable
 
 
@@ -100,8 +103,9 @@ def test_support_under_a_shelf_stands_on_the_floor_below_it():
     assert block["support_area_mm2"] == pytest.approx(36, rel=1e-6)
     assert block["support_volume_mm3"] == pytest.approx(36 * 4, rel=1e-6)
     assert block["support_contact_mm2"] == pytest.approx(72, rel=1e-6)
-    # round the 6 × 6 underside, 4 mm tall
+    # round the 6 × 6 underside, 4 mm tall; touching the part above and below
     assert block["support_sheath_mm2"] == pytest.approx(24 * 4, rel=1e-6)
+    assert block["support_outline_mm"] == pytest.approx(2 * 24, rel=1e-6)
 
 
 @settings(deadline=None, max_examples=20)
@@ -110,8 +114,11 @@ def test_the_sheath_under_a_floating_box_is_its_perimeter_times_its_height(w, d,
     # a post beside it stands on the bed (z = 0), its own underside no column
     v, t = join(box((0, 0, h), (w, d, h + 2)), box((w + 5, 0, 0), (w + 6, 1, h + 2)))
     normals, areas = face_frames(v, t)
-    columns = support(v, t, normals, areas, np.flatnonzero(normals[:, 2] < -0.99))
+    # the box's underside (the post's stands on the bed: no overhang)
+    under = (normals[:, 2] < -0.99) & (v[t][:, :, 2].min(axis=1) > 0)
+    columns = support(v, t, normals, areas, np.flatnonzero(under))
     assert columns.sheath_mm2 == pytest.approx(2 * (w + d) * h, rel=1e-9)
+    assert columns.outline_mm == pytest.approx(2 * (w + d), rel=1e-9)
     assert columns.volume_mm3 == pytest.approx(w * d * h, rel=1e-9)
 
 
