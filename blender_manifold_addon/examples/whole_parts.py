@@ -22,11 +22,11 @@ vertices are then smoothed (each moved towards the mean of its neighbours,
 the ribbon, funnel and rim vertices held), which bends the film round the
 holes.
 
-*Whole* itself lays each collar along the floor of its valley instead, in
-the valley's mirror plane (``whole_arches``): an elbow at each end of the
-collar turns down into a hole in the valley's floor, so the cross-tunnel
-stands over the floor as an arch; its tube still meets the film from one
-side at both feet, a handle as before.
+*Whole* and *The Lighthouse* lay each collar along the floor of its valley
+instead, in the valley's mirror plane (``Arches``): an elbow at each end of
+the collar turns into a hole in the valley's floor, so the cross-tunnel
+stands over the floor (or hangs under it) as an arch; its tube still meets
+the film from one side at both feet, a handle as before.
 
 Topology: see ``topology``.
 """
@@ -285,13 +285,13 @@ def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=
 
 #: *Whole* (``whole_arches``): the film's rings, with an arch's feet on rings
 #: 2 and 8 (hole blocks of 6 × 2 and 4 × 4 quads, a free ring between them);
-#: the collar radius, tunnel separation (in collar radii) and waists; the
-#: elbows' bend (in rim radii) and legs (in collar radii). The collar has the
+#: the collar radius, tunnel separation (in collar radii), waists and quads
+#: along each tunnel; the elbows' bend (in rim radii) and legs (in collar radii). The collar has the
 #: smallest radius whose tunnels' mouths print (their bends stay wider than
 #: the wall's half thickness), and the valley just holds its arch, so the
 #: ribbon is larger than the other pieces'
 ARCH = dict(radii=(0.06, 0.13, 0.307, 0.47, 0.53, 0.58, 0.637, 0.72, 0.8, 0.88, 0.963, 1.0),
-            feet=(2, 8), wide=(3, 2), collar_radius=0.8, separation=1.15, waist=0.15,
+            feet=(2, 8), wide=(3, 2), collar_radius=0.8, separation=1.15, waist=0.15, rings=6,
             bend=1.3, leg=0.6, flange=1.5, steps=4, smoothing=40, gabo_radius=9.0)
 
 
@@ -320,12 +320,15 @@ class Arches:
     the frame of the first, at the dip ``spoke`` of the ribbon's ``edge``,
     and the film's feet for it and for its images under other elements."""
 
-    def __init__(self, edge, spoke):
-        radii, feet = ARCH["radii"], ARCH["feet"]
+    def __init__(self, edge, spoke, radii=ARCH["radii"], feet=ARCH["feet"], above=True,
+                 waist=ARCH["waist"], rings=ARCH["rings"]):
+        self.rings, self.waist, self.tunnel_rings = feet, waist, rings
         self.spoke, self.r = spoke, ARCH["collar_radius"]
         ray = edge[spoke] / np.linalg.norm(edge[spoke])
         up = np.cross(ray, np.cross((0.0, 0.0, 1.0), ray))
-        self.ray, self.up = ray, up / np.linalg.norm(up)
+        # the side of the film the arch stands on: above a valley seen from
+        # above, below one seen from below
+        self.ray, self.up = ray, (1 if above else -1) * up / np.linalg.norm(up)
         self.bend = ARCH["bend"] * self.r * (1 + SIZES["flare"])
         self.leg = ARCH["leg"] * self.r
         # the collar's ends: a bend beyond each foot along the ray
@@ -347,8 +350,8 @@ class Arches:
         matrix[:3, :3] = g
         return s.feature("cross_tunnel", name=name, matrix=matrix @ self.matrix,
                          collar_radius=self.r, separation=self.separation,
-                         flare=SIZES["flare"], upper_radius=ARCH["waist"],
-                         lower_radius=ARCH["waist"],
+                         flare=SIZES["flare"], upper_radius=self.waist, lower_radius=self.waist,
+                         rings=self.tunnel_rings,
                          collar_margin=cross_tunnel_margin(self.length, self.r, SIZES["flare"],
                                                            self.separation))
 
@@ -357,7 +360,7 @@ class Arches:
         the valley at ``spoke``, whose ports' points are ``ports`` (bottom,
         top)."""
         axis, up = g @ self.ray, g @ self.up
-        for points, ring, wide, sign in zip(ports, ARCH["feet"], ARCH["wide"], (-1, 1)):
+        for points, ring, wide, sign in zip(ports, self.rings, ARCH["wide"], (-1, 1)):
             rings = arch(points, sign * axis, up, self.bend, self.leg, ARCH["steps"])
             film.hole(ring, spoke, rings[0], wide, ARCH["flange"])
             film.tube(rings[1:])
@@ -388,43 +391,60 @@ def whole_arches(name, *, levels, periods=3, turn=0.0, images=(np.eye(3),), thic
     return finish(s, film, anchors, rims, ARCH["smoothing"])
 
 
-def turned(points, turns):
-    """``points`` rotated by ``turns`` thirds of a turn about z."""
-    c, s = math.cos(2 * math.pi * turns / 3), math.sin(2 * math.pi * turns / 3)
-    return points @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+#: *The Lighthouse*: its ribbon, a little larger than *Whole*'s, leaves room
+#: between the funnel's top (ring 0) and each arch's inner foot; the arch is
+#: *Whole*'s (``ARCH``) but for its tunnels: four quads along each rather
+#: than six round their mouths more gently, enough for a third wider waist
+#: (2 mm): at level 2 the mouths bend by about 0.9 mm and fold only under a
+#: wall over 1.7 mm (six quads and 1.5 mm waists bent by 0.76 mm, so that
+#: most Jitters of 2 % folded them)
+LIGHTHOUSE = dict(gabo_radius=10.0, radii=(0.09, 0.14, 0.183, 0.33, 0.477, 0.53, 0.58, 0.627,
+                                            0.7, 0.773, 0.846, 0.92, 1.0), feet=(3, 9),
+                  waist=0.2, rings=4)
 
 
-def lighthouse_like(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funnel_height=6.0,
-                    funnel_bottom=3.2, funnel_flare=0.3, funnel_rings=4):
-    """Three cross-tunnels bridging the valleys of a 3-period Gabo ribbon's
-    saddle, a funnel below its middle as a stand, built as one third (from
-    30° to 150° round z) with CYCLIC symmetry of order 3. The ribbon and the
-    funnel lie on the axis, so the symmetry keeps them once; the third's
-    cross-tunnel and film are copied."""
+def lighthouse_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funnel_height=9.4,
+                      funnel_bottom=4.5, funnel_flare=0.3, funnel_rings=4):
+    """*The Lighthouse* with C3v: an arch (``Arches``) hanging under the
+    floor of each valley of a 3-period Gabo ribbon's saddle seen from below,
+    a funnel below its middle as a stand. Ribbon and funnel are turned by
+    -30° about z, so that the rises lie on the mirrors of C3v as
+    ``symmetry`` orients it (through 0°, 120° and 240°). Built as one sixth,
+    from 0° to 60° round z, with CYCLIC_MIRROR symmetry of order 3: the
+    ribbon and the funnel are kept once, the cross-tunnel (on the mirror at
+    0°) once per coset of that mirror, three times; the sixth's film, with
+    half of the arch's elbows, is copied six times."""
     s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit,
-               symmetry="CYCLIC", order=3)
-    ribbon = s.feature("gabo", name="Gabo Ribbon", **gabo_values(3))
+               symmetry="CYCLIC_MIRROR", order=3)
+    turn = (0.0, 0.0, -30.0)
+    ribbon = s.feature("gabo", name="Gabo Ribbon", rotation=turn,
+                       **gabo_values(3, LIGHTHOUSE["gabo_radius"]))
     edge = s.port_points(ribbon, "edge_a")
-    radii, ring = SIZES["radii"], SIZES["hole_ring"]
-    # the funnel's top is the film's middle ring
+    radii = LIGHTHOUSE["radii"]
     stand = s.feature("funnel", name="Funnel", location=(0.0, 0.0, -funnel_height),
-                      bottom_radius=funnel_bottom,
+                      rotation=turn, bottom_radius=funnel_bottom,
                       top_radius=radii[0] * float(np.linalg.norm(edge[0])),
                       height=funnel_height, flare=funnel_flare, segments=INNER,
                       rings=funnel_rings)
     film = Film(edge, radii, inner=s.port_points(stand, "top"))
-    k_a, k_b = valley(3, 0, True)
-    tunnel = cross_tunnel(s, "Cross Tunnel", cone(edge, radii[ring], k_a),
-                          cone(edge, radii[ring], k_b), SIZES["collar_radius"], SIZES["flare"])
+    arches = Arches(edge, sum(valley(3, 0, False)) // 2, radii, LIGHTHOUSE["feet"], above=False,
+                    waist=LIGHTHOUSE["waist"], rings=LIGHTHOUSE["rings"])
+    tunnel = arches.tunnel(s, "Cross Tunnel")
+    ports = [s.port_points(tunnel, port) for port in ("bottom", "top")]
     for turns in range(3):
-        for port, spoke in (("bottom", k_a), ("top", k_b)):
-            film.hole(ring, spoke + turns * SPOKES // 3,
-                      turned(s.port_points(tunnel, port), turns))
-    film.smooth(SIZES["smoothing"])
-    # the third: spokes LOW..HIGH (of SPOKES); its edges weld to the copies'
-    low, high = SPOKES // 12, 5 * SPOKES // 12
-    spoke = np.array(film.spoke)
-    faces = [f for f in film.kept() if ((spoke[f] >= low) & (spoke[f] <= high)).all()]
+        g = turned(np.eye(3), turns).T
+        arches.feet(film, [p @ g.T for p in ports], g, arches.spoke + turns * SPOKES // 3)
+    film.smooth(ARCH["smoothing"])
+    # the sixth: faces whose middle lies between the mirrors at 60° and 120°;
+    # vertices on those mirrors put on them exactly, so that the copies weld
+    low, high = 0.0, math.radians(60.0)
+    faces = [f for f in film.kept()
+             if low < math.atan2(*film.xyz[f].mean(axis=0)[1::-1]) < high]
+    for angle in (low, high):
+        normal = np.array([-math.sin(angle), math.cos(angle), 0.0])
+        off = film.xyz @ normal
+        near = np.abs(off) < 1e-4 * LIGHTHOUSE["gabo_radius"]
+        film.xyz[near] -= np.outer(off[near], normal)
     anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
     anchors.update({int(v): Sculpt.on_port(stand, "top", k) for k, v in enumerate(film.rings[0])})
     for number, port in enumerate(("bottom", "top")):
@@ -432,3 +452,9 @@ def lighthouse_like(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funnel_
                         for slot, v in enumerate(film.rim(number))})
     add_patch(s, film.xyz, faces, anchors)
     return s.collection
+
+
+def turned(points, turns):
+    """``points`` rotated by ``turns`` thirds of a turn about z."""
+    c, s = math.cos(2 * math.pi * turns / 3), math.sin(2 * math.pi * turns / 3)
+    return points @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])

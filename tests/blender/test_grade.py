@@ -13,7 +13,7 @@ import pytest
 
 from addon_state import MODULE
 from test_examples import batch, error_lines, examples
-from test_jitter import THIRDS, lighthouse, state  # noqa: F401  (the fixture)
+from test_jitter import SIXTHS, TWINS, lighthouse, state  # noqa: F401  (the fixture)
 
 
 def test_grade_operator_scales_and_turns_copy_k_by_its_step(lighthouse):  # noqa: F811
@@ -27,16 +27,16 @@ def test_grade_operator_scales_and_turns_copy_k_by_its_step(lighthouse):  # noqa
     faces = len(s.connector.data.polygons)
     assert bpy.ops.object.manifold_grade(scale=0.98, turn=math.radians(1.0)) == {"FINISHED"}
     assert s.symmetry == "NONE" and not s.last_error
-    for k in (1, 2):
-        twin = np.array(lighthouse.objects[f"Cross Tunnel {k + 1}"].matrix_world)
+    for k, twin in TWINS.items():
+        twin = np.array(lighthouse.objects[twin].matrix_world)
         want = grade.step(k, 0.98, 1.0) @ elements[k] @ first[:3, :3]
         assert np.allclose(twin[:3, :3], want, atol=1e-6)
         assert np.allclose(twin[:3, 3], grade.step(k, 0.98, 1.0) @ elements[k] @ first[:3, 3],
                            atol=1e-6)
         assert np.linalg.norm(twin[:3, 0]) == pytest.approx(0.98 ** k, rel=1e-6)
-    assert len(s.connector.data.polygons) == 3 * faces
+    assert len(s.connector.data.polygons) == len(elements) * faces
     report = json.loads(s.last_report)
-    expect = examples.module(THIRDS).EXPECT
+    expect = examples.module(SIXTHS).EXPECT
     assert {k: report[k] for k in expect} == expect
     assert report["solid"]["valid"]
 
@@ -78,20 +78,20 @@ def test_grade_needs_a_symmetry(empty_scene):
 
 
 def test_batch_grade_keeps_topology_and_reports_the_grading(tmp_path):
-    run = batch(THIRDS, "--levels", 2, "--grade", "0.98,1", "--json", "--quiet")
+    run = batch(SIXTHS, "--levels", 2, "--grade", "0.98,1", "--json", "--quiet")
     assert run.returncode == 0, run.stderr
     report = json.loads(run.stdout)
-    expect = examples.module(THIRDS).EXPECT
+    expect = examples.module(SIXTHS).EXPECT
     assert {k: report[k] for k in expect} == expect and report["solid"]["valid"]
     assert report["grade"] == {"scale": 0.98, "turn": 1.0,
-                               "twins": ["Cross Tunnel 2", "Cross Tunnel 3"]}
+                               "twins": sorted(TWINS.values())}
 
 
 @pytest.mark.parametrize("value, says", [("0.9,x", "SCALE,TURN"), ("1,2,3", "SCALE,TURN"),
                                          ("0.01", "scale per step"), ("1", "change nothing"),
                                          ("0.9,400", "turn per step")])
 def test_bad_grades_are_named_in_one_line(value, says):
-    run = batch(THIRDS, "--grade", value)
+    run = batch(SIXTHS, "--grade", value)
     assert run.returncode == 2
     (line,) = error_lines(run)
     assert says in line and "--grade" in line

@@ -15,10 +15,15 @@ from addon_state import MODULE, building
 from test_examples import batch, error_lines, examples, manifold_of, read_stl
 from test_symmetry import solid_of
 
-#: a sculpture modelled as one third with CYCLIC symmetry, and one modelled whole
-THIRDS, WHOLE = "lighthouse", "dyck_ring_5"
+#: a sculpture modelled as one sixth with CYCLIC_MIRROR symmetry (C3v), its
+#: cross-tunnel on a mirror, and one modelled whole
+SIXTHS, WHOLE = "lighthouse", "dyck_ring_5"
 #: the lighthouse's features are packed tightly: small perturbations
-AMOUNT = {THIRDS: "0.02", WHOLE: "0.05"}
+AMOUNT = {SIXTHS: "0.02", WHOLE: "0.05"}
+#: the lighthouse's cross-tunnel is kept once per coset of its mirror: its
+#: copies are those of the first element of each coset, the turns by 120° and
+#: 240° (the group's elements 1 and 3, ``assembly.symmetry.group``)
+TWINS = {1: "Cross Tunnel 2", 3: "Cross Tunnel 4"}
 
 
 def jittered(name, tmp_path, seed, *more, levels=2):
@@ -29,7 +34,7 @@ def jittered(name, tmp_path, seed, *more, levels=2):
     return run, stl
 
 
-@pytest.mark.parametrize("name", [THIRDS, WHOLE])
+@pytest.mark.parametrize("name", [SIXTHS, WHOLE])
 def test_jitter_keeps_topology_and_validity_moves_the_solid_and_breaks_its_symmetry(
         name, tmp_path):
     plain, plain_stl = jittered(name, tmp_path, None)
@@ -44,8 +49,8 @@ def test_jitter_keeps_topology_and_validity_moves_the_solid_and_breaks_its_symme
     info = report["jitter"]
     assert (info["seed"], info["amount"]) == (4, float(AMOUNT[name]))
     assert 1 <= info["attempt"] == len(info["rejected"]) + 1
-    # the lighthouse's two copies of its third became features of their own
-    assert len(info["twins"]) == (2 if name == THIRDS else 0)
+    # the lighthouse's two copies of its cross-tunnel became features of their own
+    assert info["twins"] == (sorted(TWINS.values()) if name == SIXTHS else [])
     before, after = (read_stl(p) for p in (plain_stl, stl))
     size = float(np.ptp(before.vertices, axis=0).max())
     assert cKDTree(before.vertices).query(after.vertices)[0].max() / size > 1e-3
@@ -134,7 +139,7 @@ def state(coll):
 def lighthouse(empty_scene):
     import bpy
     sculpture = importlib.import_module(f"{MODULE}.model.sculpture")
-    assert bpy.ops.object.manifold_add_example(example=THIRDS, build=False) == {"FINISHED"}
+    assert bpy.ops.object.manifold_add_example(example=SIXTHS, build=False) == {"FINISHED"}
     coll = next(c for c in bpy.data.collections if sculpture.is_sculpture(c))
     sculpture.settings(coll).levels = 2
     building().build(coll)
@@ -149,13 +154,13 @@ def test_jitter_operator_unfolds_the_symmetry_and_keeps_a_valid_build(lighthouse
     assert bpy.types.OBJECT_OT_manifold_jitter.bl_description
     s = sculpture.settings(lighthouse)
     before = {o.name for o in sculpture.feature_objects(lighthouse)}
-    assert s.symmetry == "CYCLIC"
+    assert s.symmetry == "CYCLIC_MIRROR"
     assert bpy.ops.object.manifold_jitter(seed=3, amount=0.02) == {"FINISHED"}
     after = {o.name for o in sculpture.feature_objects(lighthouse)}
-    assert after - before == {"Cross Tunnel 2", "Cross Tunnel 3"}
+    assert after - before == set(TWINS.values())
     assert s.symmetry == "NONE" and not s.last_error
     report = json.loads(s.last_report)
-    expect = examples.module(THIRDS).EXPECT
+    expect = examples.module(SIXTHS).EXPECT
     assert {k: report[k] for k in expect} == expect
     assert report["solid"]["valid"]
 

@@ -16,8 +16,8 @@ from test_examples import batch, error_lines
 display = importlib.import_module("blender_manifold_addon.services.display")
 
 #: the example the paper tells in stages with a symmetry (Figs. 11a, 11b),
-#: modelled as one third with CYCLIC symmetry of order 3
-EXAMPLE, ORDER = "lighthouse", 3
+#: modelled as one sixth with CYCLIC_MIRROR symmetry of order 3 (six copies)
+EXAMPLE, COPIES = "lighthouse", 6
 
 
 @pytest.fixture(scope="module")
@@ -45,11 +45,11 @@ def test_each_stage_draws_only_its_faces(pictures):
     drawn = {stage: pictures[stage][0]["skeleton"]["faces"] for stage in pictures}
     assert all(pictures[s][0]["skeleton"]["stage"] == s for s in pictures)
     assert drawn["features"] < drawn["quads"] < drawn["whole"]
-    # the piece: every feature, and one of the ORDER copies of the connecting mesh
+    # the piece: every feature, and one of the COPIES of the connecting mesh
     # (the copies of a sheet are never kept once)
     connecting = drawn["whole"] - drawn["features"]
-    assert connecting % ORDER == 0
-    assert drawn["piece"] == drawn["features"] + connecting // ORDER
+    assert connecting % COPIES == 0
+    assert drawn["piece"] == drawn["features"] + connecting // COPIES
 
 
 def test_stage_pictures_show_what_their_stage_says(pictures):
