@@ -218,11 +218,15 @@ class Pose:
     their curves' points, the connector's vertices."""
     features: list
     connector: np.ndarray
+    #: per feature its location, rotation and scale as set: putting back a
+    #: world matrix decomposes it, which may change a turned one's floats
+    placements: list
 
     @classmethod
     def of(cls, collection):
         feats = []
-        for obj in sorted(sculpture.feature_objects(collection), key=lambda o: o.name):
+        objects = sorted(sculpture.feature_objects(collection), key=lambda o: o.name)
+        for obj in objects:
             data = rim_curve.curve_data(obj)
             points = None
             if data is not None and len(data.splines):
@@ -234,11 +238,11 @@ class Pose:
         if conn is not None:
             co = np.empty(3 * len(conn.data.vertices))
             conn.data.vertices.foreach_get("co", co)
-        return cls(feats, co)
+        return cls(feats, co, [_placement(obj) for obj in objects])
 
     def restore(self, collection):
-        for obj, matrix, params, points in self.features:
-            obj.matrix_world = matrix
+        for (obj, _, params, points), placement in zip(self.features, self.placements):
+            _place(obj, placement)
             features.set_params(obj, params)
             if points is not None:
                 spline = rim_curve.curve_data(obj).splines[0]
@@ -251,6 +255,20 @@ class Pose:
             conn.data.vertices.foreach_set("co", self.connector)
             conn.data.update()
         bpy.context.view_layer.update()
+
+
+PLACEMENT = ("location", "rotation_mode", "rotation_euler", "rotation_quaternion",
+             "rotation_axis_angle", "scale")
+
+
+def _placement(obj):
+    return [getattr(obj, name) if name == "rotation_mode" else tuple(getattr(obj, name))
+            for name in PLACEMENT]
+
+
+def _place(obj, placement):
+    for name, value in zip(PLACEMENT, placement):
+        setattr(obj, name, value)
 
 
 def _span(param, value):
