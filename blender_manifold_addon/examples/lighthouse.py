@@ -35,11 +35,12 @@ only.)
 
 As in *Whole*, the collars (radius 8 mm) are the smallest whose tunnels'
 mouths print, and the ribbon (radius 100 mm) is sized to hold the arches.
-Each tunnel has four quads along it rather than Whole's six, which rounds
-its mouths (a bend of 0.8-0.9 mm at levels 2-3 against the wall's 0.75 mm
-half thickness, where six gave 0.76 mm and most Jitters of 2 % folded
-them), and that leaves room for waists of 2 mm rather than 1.5 mm: the
-tunnels' bores are 2.5 mm across, about 1.2 % of the 205 mm piece, far
+Each tunnel has four quads along it rather than the kind's six, which
+rounds its mouths (a bend of 0.8-0.9 mm at levels 3-2 against the wall's
+0.75 mm half thickness, where six gave 0.76 mm and most Jitters of 2 %
+folded them), and that leaves room for waists of 2 mm rather than 1.5: the
+tunnels' bores are about 2.5 mm across (the narrowest passage the print
+checks find: 2.3 mm), about 1.2 % of the 205 mm piece, far
 from the tenth the paper's pictures suggest. What limits them: a waist is
 at most 0.9 of its hole's half-height, and a hole is one of the collar's
 eight 45° columns (2.8 mm here); a wider waist turns the tunnel's wall

@@ -30,9 +30,12 @@ onto itself by the mirror with its ends swapped, which no cross-tunnel
 allows: the former construction, with Ci only.)
 
 The collar is the smallest whose tunnels' mouths print (radius 8 mm), and
-the valley of the larger ribbon (radius 90 mm) just holds its arch; the
-tunnels' waists stay at 1.5 mm, about 1 % of the piece: a wider bore needs
-a wider collar than this valley has room for.
+the valley of the larger ribbon (radius 90 mm) just holds its arch. Four
+quads along each tunnel round its mouths enough for waists of 2 mm
+(``whole_parts.ARCH``): the tunnels' bores are about 2.5 mm across (the
+narrowest passage the print checks find: 2.3 mm), under 1.5 % of the piece. A wider bore needs a wider collar than this valley has room
+for: a waist is at most 0.9 of its hole's half-height (2.8 mm for this
+collar), and a wider one bends the mouths tighter.
 
 Topology: the film is a sphere with five holes (the ribbon's inner edge and
 four feet), χ = -3; each cross-tunnel has χ = -4; its elbows, the ribbon

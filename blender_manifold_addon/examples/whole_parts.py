@@ -286,12 +286,17 @@ def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=
 #: *Whole* (``whole_arches``): the film's rings, with an arch's feet on rings
 #: 2 and 8 (hole blocks of 6 × 2 and 4 × 4 quads, a free ring between them);
 #: the collar radius, tunnel separation (in collar radii), waists and quads
-#: along each tunnel; the elbows' bend (in rim radii) and legs (in collar radii). The collar has the
-#: smallest radius whose tunnels' mouths print (their bends stay wider than
-#: the wall's half thickness), and the valley just holds its arch, so the
-#: ribbon is larger than the other pieces'
+#: along each tunnel; the elbows' bend (in rim radii) and legs (in collar
+#: radii). The collar has the smallest radius whose tunnels' mouths print
+#: (their bends stay wider than the wall's half thickness), and the valley
+#: just holds its arch, so the ribbon is larger than the other pieces'.
+#: Four quads along a tunnel rather than the kind's six round its mouths
+#: more gently, enough for waists of 2 mm rather than 1.5: at level 3 the
+#: mouths bend by about 0.8 mm (a wall over 1.6 mm folds them), at level 2
+#: by about 0.9 mm (over 1.7 mm), where six quads and 1.5 mm waists bent by
+#: 0.76 mm and most Jitters of 2 % of *The Lighthouse* folded them
 ARCH = dict(radii=(0.06, 0.13, 0.307, 0.47, 0.53, 0.58, 0.637, 0.72, 0.8, 0.88, 0.963, 1.0),
-            feet=(2, 8), wide=(3, 2), collar_radius=0.8, separation=1.15, waist=0.15, rings=6,
+            feet=(2, 8), wide=(3, 2), collar_radius=0.8, separation=1.15, waist=0.2, rings=4,
             bend=1.3, leg=0.6, flange=1.5, steps=4, smoothing=40, gabo_radius=9.0)
 
 
@@ -320,9 +325,8 @@ class Arches:
     the frame of the first, at the dip ``spoke`` of the ribbon's ``edge``,
     and the film's feet for it and for its images under other elements."""
 
-    def __init__(self, edge, spoke, radii=ARCH["radii"], feet=ARCH["feet"], above=True,
-                 waist=ARCH["waist"], rings=ARCH["rings"]):
-        self.rings, self.waist, self.tunnel_rings = feet, waist, rings
+    def __init__(self, edge, spoke, radii=ARCH["radii"], feet=ARCH["feet"], above=True):
+        self.rings = feet
         self.spoke, self.r = spoke, ARCH["collar_radius"]
         ray = edge[spoke] / np.linalg.norm(edge[spoke])
         up = np.cross(ray, np.cross((0.0, 0.0, 1.0), ray))
@@ -350,8 +354,8 @@ class Arches:
         matrix[:3, :3] = g
         return s.feature("cross_tunnel", name=name, matrix=matrix @ self.matrix,
                          collar_radius=self.r, separation=self.separation,
-                         flare=SIZES["flare"], upper_radius=self.waist, lower_radius=self.waist,
-                         rings=self.tunnel_rings,
+                         flare=SIZES["flare"], upper_radius=ARCH["waist"],
+                         lower_radius=ARCH["waist"], rings=ARCH["rings"],
                          collar_margin=cross_tunnel_margin(self.length, self.r, SIZES["flare"],
                                                            self.separation))
 
@@ -392,15 +396,10 @@ def whole_arches(name, *, levels, periods=3, turn=0.0, images=(np.eye(3),), thic
 
 
 #: *The Lighthouse*: its ribbon, a little larger than *Whole*'s, leaves room
-#: between the funnel's top (ring 0) and each arch's inner foot; the arch is
-#: *Whole*'s (``ARCH``) but for its tunnels: four quads along each rather
-#: than six round their mouths more gently, enough for a third wider waist
-#: (2 mm): at level 2 the mouths bend by about 0.9 mm and fold only under a
-#: wall over 1.7 mm (six quads and 1.5 mm waists bent by 0.76 mm, so that
-#: most Jitters of 2 % folded them)
+#: between the funnel's top (ring 0) and each arch's inner foot; the arch
+#: itself is *Whole*'s (``ARCH``)
 LIGHTHOUSE = dict(gabo_radius=10.0, radii=(0.09, 0.14, 0.183, 0.33, 0.477, 0.53, 0.58, 0.627,
-                                            0.7, 0.773, 0.846, 0.92, 1.0), feet=(3, 9),
-                  waist=0.2, rings=4)
+                                            0.7, 0.773, 0.846, 0.92, 1.0), feet=(3, 9))
 
 
 def lighthouse_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funnel_height=9.4,
@@ -427,8 +426,7 @@ def lighthouse_arches(name, *, levels, thickness_mm=1.5, mm_per_unit=10.0, funne
                       height=funnel_height, flare=funnel_flare, segments=INNER,
                       rings=funnel_rings)
     film = Film(edge, radii, inner=s.port_points(stand, "top"))
-    arches = Arches(edge, sum(valley(3, 0, False)) // 2, radii, LIGHTHOUSE["feet"], above=False,
-                    waist=LIGHTHOUSE["waist"], rings=LIGHTHOUSE["rings"])
+    arches = Arches(edge, sum(valley(3, 0, False)) // 2, radii, LIGHTHOUSE["feet"], above=False)
     tunnel = arches.tunnel(s, "Cross Tunnel")
     ports = [s.port_points(tunnel, port) for port in ("bottom", "top")]
     for turns in range(3):
