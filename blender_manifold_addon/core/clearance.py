@@ -51,6 +51,7 @@ from .detour import EdgeGraph, close_along
 from .findings import WARNING, Finding, worst_per_region
 from .neighbours import MAX_PAIRS, CellGrid, stable_order
 from .printer import PrinterSettings
+from .vectors import row_norms
 
 MAX_SAMPLES = 2_000_000
 #: cells of the grid the bores' rays skip through, at most (one byte each)
@@ -101,8 +102,8 @@ def _corner_first(p: np.ndarray) -> np.ndarray:
     sines = []
     for k in range(3):
         e0, e1 = p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]
-        sines.append(np.linalg.norm(np.cross(e0, e1), axis=1)
-                     / np.maximum(np.linalg.norm(e0, axis=1) * np.linalg.norm(e1, axis=1), 1e-300))
+        sines.append(row_norms(np.cross(e0, e1))
+                     / np.maximum(row_norms(e0) * row_norms(e1), 1e-300))
     first = np.argmax(sines, axis=0)
     return p[np.arange(len(p))[:, None], (first[:, None] + np.arange(3)) % 3]
 
@@ -179,7 +180,7 @@ def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
     for the rest).
     ``memory`` bounds the bytes the check may use (``check_memory``)."""
     p = _corner_first(vertices[triangles])
-    widths = np.sqrt(2) * np.linalg.norm(p[:, 1:] - p[:, :1], axis=2)
+    widths = np.sqrt(2) * row_norms((p[:, 1:] - p[:, :1]).reshape(-1, 3)).reshape(-1, 2)
     most = max(max_samples, 2 * len(p))
     cuts = _cuts(widths, spacing)
     count = _count(cuts)
@@ -208,7 +209,7 @@ def closest_on_triangles(x: np.ndarray, corners: np.ndarray) -> np.ndarray:
     a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
     e0, e1 = b - a, c - a
     n = np.cross(e0, e1)
-    n /= np.linalg.norm(n, axis=1)[:, None]
+    n /= row_norms(n)[:, None]
     q = x - np.einsum("ij,ij->i", x - a, n)[:, None] * n
     d = q - a
     g = np.einsum("ij,ij->i", e0, e0), np.einsum("ij,ij->i", e0, e1), np.einsum("ij,ij->i", e1, e1)
@@ -217,11 +218,11 @@ def closest_on_triangles(x: np.ndarray, corners: np.ndarray) -> np.ndarray:
     v, w = (g[2] * h0 - g[1] * h1) / det, (g[0] * h1 - g[1] * h0) / det
     inside = (v >= 0) & (w >= 0) & (v + w <= 1)
     best = np.where(inside[:, None], q, np.nan)
-    dist = np.where(inside, np.linalg.norm(x - q, axis=1), np.inf)
+    dist = np.where(inside, row_norms(x - q), np.inf)
     for s, e in ((a, b), (b, c), (c, a)):
         t = np.clip(np.einsum("ij,ij->i", x - s, e - s) / np.einsum("ij,ij->i", e - s, e - s), 0, 1)
         y = s + t[:, None] * (e - s)
-        dy = np.linalg.norm(x - y, axis=1)
+        dy = row_norms(x - y)
         closer = dy < dist
         best[closer], dist[closer] = y[closer], dy[closer]
     return best
@@ -333,7 +334,7 @@ def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
             step = q - s.points[i]
             air = (np.einsum("ij,ij->i", step, normals[fa]) > 0) & \
                   (np.einsum("ij,ij->i", step, normals[fb]) < 0)
-            i, fa, fb, q, dist = i[air], fa[air], fb[air], q[air], np.linalg.norm(step[air], axis=1)
+            i, fa, fb, q, dist = i[air], fa[air], fb[air], q[air], row_norms(step[air])
             far = apart(graph, s.points[i], fa, q, fb, normals, dist, GAP_DETOUR, legs=False)
             i, fb, q, dist = i[far], fb[far], q[far], dist[far]
             order = np.lexsort((dist, i))

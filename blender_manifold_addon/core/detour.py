@@ -23,6 +23,7 @@ import numpy as np
 
 from .findings import edge_neighbours
 from .neighbours import run_starts, stable_order
+from .vectors import row_norms
 
 #: pairs searched at once (each holds the front of its ellipse)
 CHUNK = 1 << 10
@@ -47,7 +48,7 @@ class EdgeGraph:
         v, tri = self.vertices, self.triangles
         a, b = tri.ravel(), tri[:, [1, 2, 0]].ravel()
         c, d, across = unfolded(v, tri)
-        length = np.linalg.norm(v[a] - v[b], axis=1)
+        length = row_norms(v[a] - v[b])
         a, b = np.r_[a, b, c, d], np.r_[b, a, d, c]
         length = np.r_[length, length, across, across]
         n = len(v)
@@ -97,12 +98,12 @@ def unfolded(v: np.ndarray, triangles: np.ndarray
     ends = np.stack([np.minimum(e_a, e_b), np.maximum(e_a, e_b)], axis=1)
     e0, e1 = v[ends[:, 0]], v[ends[:, 1]]
     axis = e1 - e0
-    span = np.linalg.norm(axis, axis=1)
+    span = row_norms(axis)
     axis = axis / np.maximum(span, 1e-300)[:, None]
     # each third corner in the plane: along the edge, and its distance off it
     along_c, along_d = [np.einsum("ij,ij->i", v[x] - e0, axis) for x in (c, d)]
-    off_c = np.linalg.norm(v[c] - e0 - along_c[:, None] * axis, axis=1)
-    off_d = np.linalg.norm(v[d] - e0 - along_d[:, None] * axis, axis=1)
+    off_c = row_norms(v[c] - e0 - along_c[:, None] * axis)
+    off_d = row_norms(v[d] - e0 - along_d[:, None] * axis)
     # the unfolded line crosses the edge's line where it meets x = along at y = 0
     cross = along_c + (along_d - along_c) * off_c / np.maximum(off_c + off_d, 1e-300)
     ok = (cross > 0) & (cross < span) & (off_c + off_d > 0)
@@ -137,8 +138,10 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
     def admit(pair, at, g):
         """The entries (pair, vertex, length so far) still worth expanding, with
         that length plus the least still to go; the pairs they arrive for found."""
-        f = g + np.linalg.norm(v[at] - q[pair], axis=1) - slack[pair]
-        live = (f <= limit[pair]) & ~found[pair]
+        todo = ~found[pair]  # (first: the estimate only where it is needed)
+        pair, at, g = pair[todo], at[todo], g[todo]
+        f = g + row_norms(v[at] - q[pair]) - slack[pair]
+        live = f <= limit[pair]
         pair, at, g, f = pair[live], at[live], g[live], f[live]
         # arrived: at a corner of fb, within the limit with its leg
         corner = ends[pair] == at[:, None]
@@ -151,7 +154,7 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
 
     at = tri[fa].ravel()
     start = np.repeat(np.arange(m), 3)
-    pair, at, g, f = admit(start, at, np.linalg.norm(v[at] - p[start], axis=1) if legs
+    pair, at, g, f = admit(start, at, row_norms(v[at] - p[start]) if legs
                            else np.zeros(3 * m))
     # the best length known per (pair, vertex), sorted by key
     seen_key, seen_g = np.zeros(0, np.int64), np.zeros(0)

@@ -19,6 +19,8 @@ from itertools import product
 
 import numpy as np
 
+from .vectors import row_norms
+
 #: queries whose cells are looked up at once
 CHUNK = 1 << 15
 #: candidate pairs gathered at once, at most (about 60 bytes each at the peak)
@@ -52,7 +54,7 @@ def cones(normals: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarr
     with it (k,)."""
     first = starts[:-1]
     total = np.add.reduceat(normals, first, axis=0)
-    length = np.linalg.norm(total, axis=1)
+    length = row_norms(total)
     mean = total / np.maximum(length, 1e-300)[:, None]
     size = np.diff(starts)
     dots = np.einsum("ij,ij->i", normals, np.repeat(mean, size, axis=0))

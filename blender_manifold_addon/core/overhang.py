@@ -15,6 +15,7 @@ import numpy as np
 from .findings import WARNING, Finding
 from .printer import PrinterSettings
 from .support import Support, support
+from .vectors import row_norms
 
 #: entries of one (faces × candidates) block, to bound memory
 _BLOCK = 1 << 22
@@ -24,7 +25,7 @@ def face_frames(vertices: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray
     """Unit outward normals (m, 3) and areas (m,) of the triangles."""
     p = vertices[triangles]
     cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    double = np.linalg.norm(cross, axis=1)
+    double = row_norms(cross)
     return cross / np.maximum(double, 1e-300)[:, None], 0.5 * double
 
 

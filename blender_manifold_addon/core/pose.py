@@ -156,7 +156,14 @@ def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
     _, bound = support_areas(vertices, triangles, downs[compared], settings, frames)
     measured = np.unique(np.r_[stand, model, compared[np.argsort(bound, kind="stable")
                                                       [:MAX_MEASURED]]]).astype(np.int64)
-    support = [columns(downs[k], vertices, triangles, settings, frames) for k in measured]
+    # a direction that is several candidates (a hull plane that is also a principal
+    # axis or the model's down, to the last bit) is measured once
+    by_direction = {}
+    for k in measured:
+        if downs[k].tobytes() not in by_direction:
+            by_direction[downs[k].tobytes()] = columns(downs[k], vertices, triangles, settings,
+                                                       frames)
+    support = [by_direction[downs[k].tobytes()] for k in measured]
     filament = np.array([c.filament_mm3 for c in support])
     contact = np.array([c.contact_mm2 for c in support])
     # the least support filament (to a thousandth of a mm³); ties by the contact

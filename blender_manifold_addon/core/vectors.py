@@ -43,6 +43,16 @@ def cross(a: Vectors, b: Vectors) -> np.ndarray:
     return out
 
 
+def row_norms(x: np.ndarray) -> np.ndarray:
+    """The lengths of the rows of an (m, 3) array: ``np.linalg.norm(x, axis=1)``
+    to the last bit (the same squares summed in the same order), several times
+    faster (no reduction along the short axis)."""
+    out = x[:, 0] * x[:, 0]
+    out += x[:, 1] * x[:, 1]
+    out += x[:, 2] * x[:, 2]
+    return np.sqrt(out, out=out)
+
+
 def gather(arrays: Sequence[np.ndarray], index: np.ndarray,
            dtype: DTypeLike = np.float64) -> np.ndarray:
     """(len(arrays), len(index)) array of ``arrays[k][index]``."""
