@@ -1,6 +1,7 @@
 """Shared construction of the section-5 sculptures (*Whole*, its one- and
-three-tunnel variants, *The Lighthouse*): cross-tunnels bridging the valleys
-of a saddle-shaped film spanned inside an undulating Gabo ribbon.
+three-tunnel variants, *The Lighthouse*): cross-tunnels standing as arches
+in the valleys of a saddle-shaped film spanned inside an undulating Gabo
+ribbon.
 
 The Gabo ribbon stands on its sphere (tilt 90°), so its inner edge is a
 Gabo curve a little inside the sphere; the film is at first the cone over
@@ -8,25 +9,24 @@ that edge from the centre: its rays are the ribbon's own directions, so
 film and ribbon meet smoothly. Over the n periods the cone rises and falls
 n times; seen from above, each dip is a valley between two steep flanks
 (where the curve crosses the equator), and seen from below each rise is
-one. A cross-tunnel bridges a valley: its collar runs from one flank to the
-other, and each collar rim is joined to a hole cut in its flank. A tube
-whose two ends meet the film from the same side is a handle, so the surface
-stays two-sided.
+one.
 
 The film is a polar grid of quads: a square grid in the middle (or the top
 of a funnel, for *The Lighthouse*) with 24 vertices round its edge, one
 ring of pentagons doubling that to 48, then rings of 48 quads out to the
-ribbon. A hole is a 4 × 4 block of those quads taken out, whose 16 edge
-vertices are joined by 16 quads to the 16 of a collar rim. The free
+ribbon. A hole is a block of those quads taken out (16 edge vertices),
+joined by 16 quads to the 16 of a collar rim. The free
 vertices are then smoothed (each moved towards the mean of its neighbours,
 the ribbon, funnel and rim vertices held), which bends the film round the
 holes.
 
-*Whole* and *The Lighthouse* lay each collar along the floor of its valley
-instead, in the valley's mirror plane (``Arches``): an elbow at each end of
-the collar turns into a hole in the valley's floor, so the cross-tunnel
-stands over the floor (or hangs under it) as an arch; its tube still meets
-the film from one side at both feet, a handle as before.
+Each collar lies along the floor of its valley, in the valley's mirror
+plane (``Arches``): an elbow at each end of the collar turns into a hole in
+the valley's floor, so the cross-tunnel stands over the floor (or hangs
+under it) as an arch. Its tube meets the film from one side at both feet: a
+handle, so the surface stays two-sided. (Laid across a valley, from flank
+to flank, a collar is mapped onto itself by the valley's mirror with its
+ends swapped, which no cross-tunnel allows.)
 
 Topology: see ``topology``.
 """
@@ -68,20 +68,6 @@ def valley(periods, number, above):
 
 def cone(edge, s, spoke):
     return s * edge[spoke % SPOKES]
-
-
-def collar_frame(a, b):
-    """A cross-tunnel's matrix with its collar from rim point ``a`` (its
-    bottom port) to ``b`` (its top), the lower tunnel (local y) horizontal
-    and pointing away from the middle."""
-    z = (b - a) / np.linalg.norm(b - a)
-    y = np.cross((0.0, 0.0, 1.0), z)
-    y /= np.linalg.norm(y)
-    if np.dot(y, a + b) < 0:
-        y = -y
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = np.cross(y, z), y, z, (a + b) / 2
-    return m
 
 
 def cross_tunnel_margin(length, radius, flare, separation=None):
@@ -234,21 +220,12 @@ def add_patch(s, xyz, faces, anchors):
             [[int(new[v]) for v in f] for f in faces])
 
 
-def cross_tunnel(s, name, a, b, radius, flare):
-    """A cross-tunnel whose collar runs from rim point ``a`` to ``b``."""
-    length = float(np.linalg.norm(b - a))
-    return s.feature("cross_tunnel", name=name, matrix=collar_frame(a, b), collar_radius=radius,
-                     separation=0.9 * radius, flare=flare,
-                     collar_margin=cross_tunnel_margin(length, radius, flare))
+#: shared by every piece: the ribbon's amplitude (a latitude) and width, the collars' flare
+SIZES = dict(amplitude=0.85, width=0.8, flare=0.15)
 
 
-#: shared by both sculpture kinds: the ribbon, the collars and the film's rings
-SIZES = dict(gabo_radius=6.4, amplitude=0.85, width=0.8, collar_radius=1.0, flare=0.15,
-             hole_ring=4, radii=(0.15, 0.27, 0.4, 0.53, 0.66, 0.79, 0.9, 1.0), smoothing=20)
-
-
-def gabo_values(periods, radius=SIZES["gabo_radius"]):
-    return dict(radius=radius, amplitude=SIZES["amplitude"], periods=periods,
+def gabo_values(periods, radius, amplitude=SIZES["amplitude"]):
+    return dict(radius=radius, amplitude=amplitude, periods=periods,
                 width=SIZES["width"], tilt=math.pi / 2, segments=SPOKES)
 
 
@@ -262,25 +239,6 @@ def finish(s, film, anchors, rims, smoothing):
                         for slot, v in enumerate(film.rim(number))})
     add_patch(s, film.xyz, film.kept(), anchors)
     return s.collection
-
-
-def whole_like(name, *, periods, valleys, levels, thickness_mm=1.5, mm_per_unit=10.0):
-    """A Gabo ribbon of ``periods`` with cross-tunnels bridging ``valleys``
-    ((number, above) pairs, see ``valley``); returns the collection."""
-    s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit)
-    ribbon = s.feature("gabo", name="Gabo Ribbon", **gabo_values(periods))
-    edge = s.port_points(ribbon, "edge_a")
-    radii, ring = SIZES["radii"], SIZES["hole_ring"]
-    film = Film(edge, radii)
-    anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
-    rims = []
-    for number, (k_a, k_b) in enumerate(valley(periods, n, above) for n, above in valleys):
-        tunnel = cross_tunnel(s, f"Cross Tunnel {number + 1}", cone(edge, radii[ring], k_a),
-                              cone(edge, radii[ring], k_b), SIZES["collar_radius"], SIZES["flare"])
-        for port, spoke in (("bottom", k_a), ("top", k_b)):
-            film.hole(ring, spoke, s.port_points(tunnel, port))
-            rims.append((tunnel, port))
-    return finish(s, film, anchors, rims, SIZES["smoothing"])
 
 
 #: *Whole* (``whole_arches``): the film's rings, with an arch's feet on rings
@@ -371,21 +329,26 @@ class Arches:
 
 
 def whole_arches(name, *, levels, periods=3, turn=0.0, images=(np.eye(3),), thickness_mm=1.5,
-                 mm_per_unit=10.0):
+                 mm_per_unit=10.0, gabo_radius=ARCH["gabo_radius"], radii=ARCH["radii"],
+                 feet=ARCH["feet"], roll=0, amplitude=SIZES["amplitude"]):
     """Cross-tunnels standing as arches (``Arches``) in valleys of the saddle
-    inside a Gabo ribbon of ``periods``, turned by ``turn`` degrees about z:
-    one over the floor of the first valley seen from above and its images
-    under the matrices ``images`` (the first the identity), each in the
-    valley its image lands in. Each collar lies in its valley's mirror plane
-    along the floor's ray, and an elbow at each of its ends turns into a
-    hole in the floor."""
+    inside a Gabo ribbon of ``periods``, ``gabo_radius`` and ``amplitude``, turned by
+    ``turn`` degrees about z: one over the floor of the first valley seen
+    from above and its images under the matrices ``images`` (the first the
+    identity), each in the valley its image lands in. Each collar lies in its
+    valley's mirror plane along the floor's ray, and an elbow at each of its
+    ends turns into a hole in the floor. The film's rings are at ``radii``,
+    the arches' feet on rings ``feet``; its spoke k runs to the ribbon's edge
+    point k + ``roll`` (a mirror through spoke S keeps the film's middle
+    square grid only where S is a multiple of 6)."""
     s = Sculpt(name, levels=levels, thickness_mm=thickness_mm, mm_per_unit=mm_per_unit)
     ribbon = s.feature("gabo", name="Gabo Ribbon", rotation=(0.0, 0.0, turn),
-                       **gabo_values(periods, ARCH["gabo_radius"]))
-    edge = s.port_points(ribbon, "edge_a")
-    film = Film(edge, ARCH["radii"])
-    anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", k) for k, v in enumerate(film.rings[-1])}
-    arches = Arches(edge, sum(valley(periods, 0, True)) // 2)
+                       **gabo_values(periods, gabo_radius, amplitude))
+    edge = np.roll(s.port_points(ribbon, "edge_a"), -roll, axis=0)
+    film = Film(edge, radii)
+    anchors = {int(v): Sculpt.on_port(ribbon, "edge_a", (k + roll) % SPOKES)
+               for k, v in enumerate(film.rings[-1])}
+    arches = Arches(edge, (sum(valley(periods, 0, True)) // 2 - roll) % SPOKES, radii, feet)
     rims = []
     for number, g in enumerate(images):
         tunnel = arches.tunnel(s, f"Cross Tunnel {number + 1}", g)
