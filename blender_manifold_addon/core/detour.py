@@ -138,10 +138,8 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
     def admit(pair, at, g):
         """The entries (pair, vertex, length so far) still worth expanding, with
         that length plus the least still to go; the pairs they arrive for found."""
-        todo = ~found[pair]  # (first: the estimate only where it is needed)
-        pair, at, g = pair[todo], at[todo], g[todo]
         f = g + row_norms(v[at] - q[pair]) - slack[pair]
-        live = f <= limit[pair]
+        live = (f <= limit[pair]) & ~found[pair]
         pair, at, g, f = pair[live], at[live], g[live], f[live]
         # arrived: at a corner of fb, within the limit with its leg
         corner = ends[pair] == at[:, None]
