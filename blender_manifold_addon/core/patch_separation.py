@@ -38,6 +38,10 @@ def frames(normal: np.ndarray, along: Vectors) -> np.ndarray:
         along[:, parallel] = axis
         length[parallel] = np.sqrt(dot(axis, axis))
     along /= length
+    # once more: where the edge was nearly along the normal, the first pass left
+    # it across only to a few digits (1e-9 askew, found by hypothesis on numpy 2)
+    along -= dot(along, normal) * normal
+    along /= np.sqrt(dot(along, along))
     return np.stack([normal, along, cross(normal, along)])
 
 

@@ -300,6 +300,9 @@ UNIT = st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.dot(v, v) > 1e-6).
 @settings(max_examples=200, deadline=None)
 # an edge so short its squares underflow (found by hypothesis: the frame came out askew)
 @example([(np.array([1.0, 0.0, 0.0]), "any", (0.0, 1.7e-160, 3e-161), 0.0)], False)
+# an edge all but along the normal (found by hypothesis: 1.2e-9 askew after one pass)
+@example([(np.array([0.0, 1.0, 7.94728597e-08]) / np.hypot(1.0, 7.94728597e-08), "any",
+           (0.0, 1.0, 0.0), 0.0)], False)
 @given(st.lists(st.tuples(UNIT, st.sampled_from(["any", "along the normal", "none"]),
                           st.tuples(*[st.floats(-10, 10)] * 3), st.floats(-5, 5)),
                 min_size=1, max_size=6),
