@@ -30,6 +30,17 @@ for _name in [n for n in os.environ if n.startswith("BLENDER_USER_")]:
     del os.environ[_name]
 os.environ["BLENDER_USER_RESOURCES"] = str(USER_RESOURCES)
 
+# Bytecode cached for the run, outside the source tree, in this process and in every
+# subprocess it starts (the batch, the install probe). Blender unloads an extension's
+# modules when it is disabled, and the ``addon`` fixture enables the add-on for every
+# test: without a cache (PYTHONDONTWRITEBYTECODE) each enable compiled the whole
+# package again, most of the time of a short test. Only the speed changes.
+PYCACHE = Path(tempfile.mkdtemp(prefix="manifold-pycache-"))
+atexit.register(shutil.rmtree, PYCACHE, ignore_errors=True)
+sys.pycache_prefix, sys.dont_write_bytecode = str(PYCACHE), False
+os.environ["PYTHONPYCACHEPREFIX"] = str(PYCACHE)
+os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+
 import bpy  # noqa: E402
 import addon_utils  # noqa: E402  (Blender's own; importable once bpy is)
 
@@ -148,5 +159,6 @@ def pytest_unconfigure(config):
     if EXITS_BEFORE_BLENDER and EXIT_STATUS in config.stash:
         sys.stdout.flush()
         sys.stderr.flush()
-        shutil.rmtree(USER_RESOURCES, ignore_errors=True)  # atexit does not run
+        for folder in (USER_RESOURCES, PYCACHE):  # atexit does not run
+            shutil.rmtree(folder, ignore_errors=True)
         os._exit(config.stash[EXIT_STATUS])
