@@ -13,6 +13,7 @@ Every test fails if anything it ran printed a Python traceback or a handler erro
 import atexit
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import tomllib
@@ -94,6 +95,28 @@ def empty_scene(addon):
     return bpy.context.scene
 
 
+
+
+@pytest.fixture(scope="session")
+def level_one_stl(tmp_path_factory):
+    """name → the STL (millimetres) of that example as the batch builds it at level 1,
+    built once per run: the symmetry and print-pose tests measure the same solid.
+    Read only (its mode says so), so no test can change what another one reads."""
+    out, built = tmp_path_factory.mktemp("level-one"), {}
+
+    def stl(name):
+        if name not in built:
+            path = out / f"{name}.stl"
+            # a wall thinner than asked at level 1 is no matter to what they measure
+            run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", name,
+                                  "--levels", "1", "--stl", str(path), "--quiet", "--allow-invalid"],
+                                 cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                                 capture_output=True, text=True)
+            assert run.returncode == 0, run.stderr
+            path.chmod(0o444)
+            built[name] = path
+        return built[name]
+    return stl
 
 
 #: what Blender or Python print when code raised where nobody could catch it

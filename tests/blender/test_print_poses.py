@@ -6,8 +6,6 @@ pose looks at the solid's hull and its overhangs, which the first level
 already has)."""
 
 import importlib
-import os
-import subprocess
 import sys
 from pathlib import Path
 
@@ -24,15 +22,8 @@ PrinterSettings = importlib.import_module("blender_manifold_addon.core.printer")
 
 
 @pytest.mark.parametrize("name", examples.available())
-def test_automatic_pose_needs_no_more_support_than_standing(name, tmp_path):
-    stl = tmp_path / f"{name}.stl"
-    run = subprocess.run([sys.executable, "-m", "blender_manifold_addon.batch", name,
-                          # a wall thinner than asked at level 1 is no matter to the pose
-                          "--levels", "1", "--stl", str(stl), "--quiet", "--allow-invalid"],
-                         cwd=ROOT,
-                         env={**os.environ, "PYTHONPATH": str(ROOT)}, capture_output=True,
-                         text=True)
-    assert run.returncode == 0, run.stderr
+def test_automatic_pose_needs_no_more_support_than_standing(name, level_one_stl):
+    stl = level_one_stl(name)
     mesh = read_stl(stl)  # millimetres, as printed
     v, t = mesh.vertices, mesh.triangles()
     settings = PrinterSettings()

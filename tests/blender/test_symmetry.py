@@ -15,7 +15,7 @@ import importlib
 import numpy as np
 import pytest
 
-from test_examples import batch, examples, read_stl
+from test_examples import examples, read_stl
 
 symmetry = importlib.import_module("blender_manifold_addon.assembly.symmetry")
 fit = importlib.import_module("tests.core.symmetry_fit")
@@ -30,17 +30,13 @@ def solid_of(mesh, frame=None):
 
 
 @pytest.fixture(scope="module")
-def solids(tmp_path_factory):
-    out = tmp_path_factory.mktemp("symmetry")
+def solids(level_one_stl):
     cache = {}
 
     def solid(name):
         if name not in cache:
-            stl = out / f"{name}.stl"
-            run = batch(name, "--levels", 1, "--stl", stl, "--allow-invalid", "--quiet")
-            assert run.returncode == 0, run.stderr
             frame = getattr(examples.module(name), "SYMMETRY_FRAME", None)
-            cache[name] = solid_of(read_stl(stl), frame)
+            cache[name] = solid_of(read_stl(level_one_stl(name)), frame)
         return cache[name]
     return solid
 
