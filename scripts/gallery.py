@@ -35,7 +35,8 @@ END = "<!-- gallery end -->"
 
 #: the gallery's print checks: the automatic pose, the printer settings' defaults
 PRINT_POSE = "auto"
-PRINT_FIELDS = ("pose_mode", "pose", "size_mm", "support_area_mm2", "stable",
+PRINT_FIELDS = ("pose_mode", "pose", "size_mm", "support_area_mm2", "support_volume_mm3",
+                "support_filament_mm3", "stable",
                 "min_gap_mm", "min_bore_mm")
 
 
@@ -79,6 +80,7 @@ def printable(p):
 def print_cells(entry):
     p = entry["print"]
     return (f"| {printable(p)} | {turn(p['pose'])} | {p['support_area_mm2']:.0f} "
+            f"| {p['support_volume_mm3']:.0f} | {p['support_filament_mm3']:.0f} "
             f"| {mm(p['min_gap_mm'])} | {mm(p['min_bore_mm'])} ")
 
 
@@ -151,8 +153,8 @@ def section(record):
     lines = [BEGIN, "",
              "| skeleton | result | example | symmetry | b | s | χ | genus | control faces "
              "| levels | solid faces | checks pass | build time | print | print pose | support mm² "
-             "| narrowest gap mm | narrowest bore mm |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| support columns mm³ | support filament mm³ | narrowest gap mm | narrowest bore mm |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     by_name = {e["name"]: e for e in record}
     lines += [row(by_name[n]) for n in examples.NAMES if n in by_name]
     lines += ["", "Skeleton: the control mesh the build subdivides, as the paper draws it "
@@ -174,8 +176,12 @@ def section(record):
               "checks that warned (bore: a passage narrower than the minimum bore; overhang); "
               "then the print checks on the solid as built, "
               "in millimetres at the example's own scale, with the default printer settings: "
-              "the automatic pose (the turn from the model; the least support among the "
-              "stable candidates), the support area under its overhangs, and the narrowest "
+              "the automatic pose (the turn from the model; of the stable candidates, the one "
+              "whose support takes the least filament), the support area under its "
+              "overhangs, the volume of the columns under them (each overhang's area times "
+              "its height over the bed or the part below), the filament PrusaSlicer's "
+              "defaults would print for that support (`core/support.py`; ranked as "
+              "PrusaSlicer's own in `benchmarks/slicer_validation.md`), and the narrowest "
               "gap between walls and the narrowest passage (bore) within the checks' reach "
               "(twice the minimum gap, the minimum bore).", END]
     return "\n".join(lines)

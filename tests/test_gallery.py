@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from blender_manifold_addon import examples
+from blender_manifold_addon.core.support import SPARSE
 
 ROOT = Path(__file__).resolve().parents[1]
 _spec = importlib.util.spec_from_file_location("gallery", ROOT / "scripts" / "gallery.py")
@@ -51,6 +52,8 @@ def test_the_recorded_print_checks_give_pose_support_gap_and_bore():
         r = np.array(p["pose"])
         assert np.allclose(r @ r.T, np.eye(3), atol=1e-9) and np.linalg.det(r) > 0, entry["name"]
         assert p["support_area_mm2"] >= 0 and len(p["size_mm"]) == 3, entry["name"]
+        # the filament prints at least the columns' sparse share (core/support.py)
+        assert p["support_filament_mm3"] >= SPARSE * p["support_volume_mm3"] >= 0, entry["name"]
         for key in ("min_gap_mm", "min_bore_mm"):
             assert p[key] is None or p[key] > 0, (entry["name"], key)
 

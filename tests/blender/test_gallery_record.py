@@ -51,7 +51,8 @@ def test_the_recorded_print_checks_are_those_of_a_fresh_build():
     recorded = entry["print"]
     assert np.allclose(fresh["pose"], recorded["pose"], atol=1e-6), entry["name"]
     assert fresh["stable"] == recorded["stable"]
-    for key in ("support_area_mm2", "min_gap_mm", "min_bore_mm"):
+    for key in ("support_area_mm2", "support_volume_mm3", "support_filament_mm3", "min_gap_mm",
+                "min_bore_mm"):
         if recorded[key] is None:
             assert fresh[key] is None, key
         else:
