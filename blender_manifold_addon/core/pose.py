@@ -11,11 +11,13 @@ coplanar facets merged, and the six directions of the principal axes.
 - ``auto``: the stable candidate whose support takes the least filament
   (``support``: columns down to the bed or the part, their sheaths and
   interface; ties: the least contact area, then the larger margin). The
-  model's own down is a candidate too. Candidates are ranked first by their
-  columns' volume were they all to stand on the bed (one pass over the
-  faces); those of the ``MAX_MEASURED`` least, the ``stand`` candidate and
-  the model's own pose are measured, so ``auto`` never needs more support
-  filament than ``stand`` or, where it is stable, the pose as modelled.
+  model's own down is a candidate too, and where it is stable it is kept
+  unless another saves more than ``KEEP_MODEL`` of its filament. Candidates
+  are ranked first by their columns' volume were they all to stand on the
+  bed (one pass over the faces); those of the ``MAX_MEASURED`` least, the
+  ``stand`` candidate and the model's own pose are measured, so ``auto``
+  never needs more support filament than the pose as modelled, where that
+  is stable, nor more than ``KEEP_MODEL`` above ``stand``'s.
 
 Stable: the centre of mass at least ``PrinterSettings.needed_margin`` inside
 the footprint (more for a taller piece). Where no candidate is stable, both
@@ -39,6 +41,12 @@ MAX_BASES = 512
 MAX_COMPARED = 48
 #: of those, the ones with the least bounds whose columns are measured (each a ray cast)
 MAX_MEASURED = 3
+#: the share of its support filament another pose must save for ``auto`` to turn a
+#: stable piece from the pose it was modelled in: below it the printer sees no gain.
+#: PrusaSlicer 2.5's support filament for two congruent poses of the five-disk Dyck
+#: ring (flipped over its two-fold axis: our estimate 17,713 against 17,711 mm³)
+#: differed by 0.45 % (benchmarks/slicer_validation.md)
+KEEP_MODEL = 0.005
 #: facet normals closer than this (radians, about) are one plane
 _PLANE_ANGLE = 1e-4
 DOWN = np.array([0.0, 0.0, -1.0])
@@ -173,4 +181,6 @@ def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
     best = measured[np.lexsort((down[:, 2], down[:, 1], down[:, 0],
                                 -np.round(margin[measured], 6), np.round(contact, 3),
                                 np.round(filament, 3)))[0]]
+    if model and filament[measured == model[0]][0] <= filament.min() / (1 - KEEP_MODEL):
+        best = model[0]
     return posed(mode, downs[best], vertices, settings)

@@ -32,7 +32,8 @@ def test_automatic_pose_needs_no_more_support_than_standing(name, level_one_stl)
         posed = pose.choose(mode, v, t, settings).apply(v)
         support[mode] = overhang(posed, t, settings).columns.filament_mm3  # what auto minimises
         stable[mode] = stability(posed, t, settings).stable
-    assert support["auto"] <= support["stand"] * (1 + 1e-6) + 1e-6, support
+    # a stable piece keeps its modelled pose within KEEP_MODEL of the best
+    assert support["auto"] <= support["stand"] / (1 - pose.KEEP_MODEL) + 1e-6, support
     if stable["model"]:  # the pose as modelled is among auto's candidates
         assert support["auto"] <= support["model"] * (1 + 1e-6) + 1e-6, support
     # and it stands whenever standing does

@@ -14,7 +14,7 @@ from blender_manifold_addon.core import clearance
 from blender_manifold_addon.core.budget import BudgetError
 from blender_manifold_addon.core.clearance import surface_samples
 from blender_manifold_addon.core.overhang import face_frames, overhang
-from blender_manifold_addon.core.pose import choose, rotation_down
+from blender_manifold_addon.core.pose import KEEP_MODEL, choose, rotation_down
 from blender_manifold_addon.core.printer import PrinterSettings
 from blender_manifold_addon.core.printing import check_print
 from blender_manifold_addon.core.stability import mass_properties
@@ -240,9 +240,25 @@ def test_auto_never_needs_more_support_than_stand_or_the_model(shape):
     _, auto = check_print(v, t, pose="auto")
     _, model = check_print(v, t, pose="model")
     assert auto.stability.stable
-    assert auto.overhang.columns.filament_mm3 <= stand.overhang.columns.filament_mm3 + 1e-6
+    assert auto.overhang.columns.filament_mm3 <= (
+        stand.overhang.columns.filament_mm3 / (1 - KEEP_MODEL) + 1e-6)
     if model.stability.stable:
         assert auto.overhang.columns.filament_mm3 <= model.overhang.columns.filament_mm3 + 1e-6
+
+
+@pytest.mark.parametrize("turn", [0.0, 0.3, 1.1])
+def test_auto_keeps_a_stable_piece_as_modelled_unless_another_pose_saves_filament(turn):
+    """A cube needs no support on any face: every pose ties, and auto leaves
+    it as it was modelled (the tie used to go to the least down direction,
+    turning it onto a side); a mushroom on its stem needs support under its
+    cap, and auto turns it onto the cap. Turned about z first, so that the
+    tie cannot be broken by the axes."""
+    c, s = np.cos(turn), np.sin(turn)
+    r = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    for shape, kept in ((cube, True), (mushroom, False)):
+        v, t = shape()
+        pose = choose("auto", v @ r.T, t, PrinterSettings())
+        assert np.allclose(pose.rotation, np.eye(3)) == kept, (shape.__name__, pose.rotation)
 
 
 def test_auto_puts_the_mushroom_on_its_cap():
