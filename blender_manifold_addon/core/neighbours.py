@@ -78,6 +78,15 @@ def runs(first: np.ndarray, count: np.ndarray) -> np.ndarray:
     return np.repeat(first - (np.cumsum(count) - count), count) + np.arange(total)
 
 
+def _box_gaps(box_lo: np.ndarray, box_hi: np.ndarray) -> list[list[np.ndarray]]:
+    """Per axis ``a`` and offset ``o`` (-1, 0, 1, indexed ``o + 1``) along it, the
+    squared gap from each box (m, 3) of ``[box_lo, box_hi]`` to the cell
+    spanning ``[o, o + 1]`` on that axis (0 where they overlap): computed once
+    per axis, not once per offset of the 27 around."""
+    return [[np.square(np.maximum(0, np.maximum(o - box_hi[:, a], box_lo[:, a] - (o + 1))))
+             for o in (-1.0, 0.0, 1.0)] for a in range(3)]
+
+
 class CellGrid:
     """``points`` (n, 3) binned into cubic cells of side ``cell``; with their
     unit ``normals``, queries may ask only for points facing them."""
@@ -168,14 +177,18 @@ class CellGrid:
         box_lo = np.minimum.reduceat(local, gfirst)
         box_hi = np.maximum.reduceat(local, gfirst)
         reach2 = (radius / self.cell) ** 2
+        gap2 = _box_gaps(box_lo, box_hi)
         if normals is not None:
             gmean, gspread = cones(np.asarray(normals, float), gstarts)
         groups, cells = [], []
         for off in _OFFSETS:
-            # the cell at ``off`` spans [off, off + 1] per axis: skip it if the box is farther
-            gap = np.maximum(0, np.maximum(off - box_hi, box_lo - (off + 1)))
-            g = np.flatnonzero(np.einsum("ij,ij->i", gap, gap) <= reach2)
-            at = self.occupied(self.key(gijk[g] + off))
+            # skip the cell at ``off`` if the box is farther (the squares summed in
+            # the order einsum("ij,ij->i") sums them: the same links, to the last bit)
+            a0, a1, a2 = off + 1
+            g = np.flatnonzero(gap2[0][a0] + gap2[2][a2] + gap2[1][a1] <= reach2)
+            # (a key is linear in the cell's coordinates: the neighbour's is the
+            # group's plus the offset's)
+            at = self.occupied(gkey[g] + self.key(off[None])[0])
             g, at = g[at >= 0], at[at >= 0]
             if normals is not None and self.cones is not None:
                 keep = may_face(gmean[g], gspread[g], self.cones[0][at], self.cones[1][at])

@@ -8,7 +8,7 @@ from scipy.spatial import ConvexHull, cKDTree
 
 from blender_manifold_addon.core.clearance import clear_layers
 from blender_manifold_addon.core.hull import hull_2d, hull_3d
-from blender_manifold_addon.core.neighbours import CellGrid, pairs_within
+from blender_manifold_addon.core.neighbours import _OFFSETS, CellGrid, _box_gaps, pairs_within
 
 seeds = st.integers(0, 2 ** 32 - 1)
 
@@ -80,6 +80,23 @@ def test_pairs_within_are_cKDTrees_query_pairs(seed, n, r, rounded):
     differ = {tuple(x) for x in ours.tolist()} ^ {tuple(sorted(x)) for x in theirs.tolist()}
     for i, j in differ:
         assert abs(np.linalg.norm(p[i] - p[j]) - r) <= 1e-9 * r, (i, j)
+
+
+@settings(deadline=None, max_examples=30)
+@given(seeds, st.integers(1, 200))
+def test_box_gaps_are_the_squared_distances_to_the_27_cells(seed, m):
+    """Per offset, the three axes' squared gaps add up to the squared distance
+    from each box to that neighbour cell (nearest corners, clamped)."""
+    rng = np.random.default_rng(seed)
+    a, b = rng.uniform(-2.5, 3.5, (2, m, 3))
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    gap2 = _box_gaps(lo, hi)
+    for off in _OFFSETS:
+        # the point of the box nearest the cell's centre, and its distance to the cell
+        u = np.clip(off + 0.5, lo, hi)
+        want = ((np.clip(u, off, off + 1) - u) ** 2).sum(axis=1)
+        got = sum(gap2[k][o + 1] for k, o in enumerate(off))
+        assert np.allclose(got, want, rtol=1e-12, atol=1e-12), off
 
 
 def unit(v):
