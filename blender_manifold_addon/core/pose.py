@@ -30,7 +30,7 @@ import numpy as np
 from .hull import hull_3d
 from .overhang import face_frames, overhang, support_areas
 from .printer import PrinterSettings
-from .stability import footprint_margin, mass_properties
+from .stability import footprint_margin, margin_bound, mass_properties
 from .support import Support
 
 MODES = ("model", "stand", "auto")
@@ -111,18 +111,24 @@ def candidate_bases(vertices: np.ndarray, covariance: np.ndarray
 
 
 def _margins(downs: np.ndarray, points: np.ndarray, centre: np.ndarray,
-             settings: PrinterSettings) -> tuple[np.ndarray, np.ndarray]:
+             settings: PrinterSettings, exact: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Stability margin of resting along each of ``downs``, from the hull's
     ``points`` (the only ones that can touch the bed), and the margin needed
-    there (it grows with the centre of mass's height)."""
+    there (it grows with the centre of mass's height). Unless ``exact``, a
+    candidate that ``margin_bound`` shows unstable gets that bound instead:
+    most are, and the footprint's hull is most of the cost."""
     out, needed = np.empty(len(downs)), np.empty(len(downs))
+    scale = float(np.abs(points).max()) if len(points) else 1.0
     for i, d in enumerate(downs):  # one small 2-D hull per candidate, at most MAX_BASES
         r = rotation_down(d)
         q = points @ r.T
         touch = q[:, 2] <= q[:, 2].min() + settings.bed_tolerance
         c = r @ centre
-        out[i] = footprint_margin(q[touch, :2], c[:2])[0]
         needed[i] = settings.needed_margin(float(c[2] - q[:, 2].min()))
+        # (a margin under 0 is under a positive need too; the bound clear of rounding)
+        out[i] = margin_bound(q[touch, :2], c[:2]) if not exact else np.inf
+        if out[i] >= needed[i] - 1e-9 * scale or needed[i] <= 0:
+            out[i] = footprint_margin(q[touch, :2], c[:2])[0]
     return out, needed
 
 
@@ -150,7 +156,8 @@ def choose(mode: str, vertices: np.ndarray, triangles: np.ndarray,
     downs = np.r_[downs, DOWN[None]]
     margin, needed = _margins(downs, vertices[hull_points], centre, settings)
     stable = np.flatnonzero(margin >= needed)
-    if not len(stable):
+    if not len(stable):  # the least unstable: every margin exact
+        margin, needed = _margins(downs, vertices[hull_points], centre, settings, exact=True)
         return posed(mode, downs[np.argmax(margin - needed)], vertices, settings)
     bases = stable[stable < len(downs) - 1]
     stand = bases[np.argmax(downs[bases] @ DOWN)] if len(bases) else stable[0]

@@ -52,6 +52,20 @@ def footprint_margin(points: np.ndarray, centre: np.ndarray) -> tuple[float, np.
     return float(np.min(np.einsum("ij,ij->i", centre - corners, inward))), corners
 
 
+#: the directions across the bed of ``margin_bound``'s half-planes (both ways each)
+_ACROSS = np.array([[np.cos(a), np.sin(a)] for a in np.arange(8) * np.pi / 8]).T
+
+
+def margin_bound(points: np.ndarray, centre: np.ndarray) -> float:
+    """An upper bound of ``footprint_margin(points, centre)`` where that is at
+    least 0 (the centre over the footprint): the least distance from
+    ``centre`` to the edge of a strip holding ``points`` (k, 2), across 8
+    directions, without the hull (for a convex footprint, the margin is the
+    least such distance over every direction)."""
+    along = (points - centre) @ _ACROSS
+    return float(min(along.max(axis=0).min(), (-along).max(axis=0).min()))
+
+
 @dataclass
 class Stability:
     stable: bool

@@ -17,7 +17,8 @@ from blender_manifold_addon.core.overhang import face_frames, overhang
 from blender_manifold_addon.core.pose import KEEP_MODEL, choose, rotation_down
 from blender_manifold_addon.core.printer import PrinterSettings
 from blender_manifold_addon.core.printing import check_print
-from blender_manifold_addon.core.stability import mass_properties
+from blender_manifold_addon.core.pose import _margins, candidate_bases
+from blender_manifold_addon.core.stability import footprint_margin, margin_bound, mass_properties
 from blender_manifold_addon.core.support import INTERFACE_MM, MARGIN_MM, SHEATH_MM, SPARSE, support
 
 from .print_shapes import box, join, mushroom, polygon_area, spike, tube
@@ -225,6 +226,36 @@ def test_spike_is_unstable_on_its_point_and_stable_on_its_side():
     assert side @ stand.pose.down == pytest.approx(1)
     assert side[2] < 0 and abs(side[2]) < 0.2
     assert (np.abs(posed[:, 2]) < 1e-9).sum() == 3
+
+
+@settings(deadline=None, max_examples=60)
+@given(st.integers(0, 2 ** 32 - 1), st.integers(1, 40), st.floats(0, 3))
+def test_margin_bound_bounds_the_margin_over_the_footprint(seed, n, off):
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(n, 2)) * rng.uniform(0.1, 10, 2)
+    centre = points.mean(axis=0) + off * rng.normal(size=2)
+    margin = footprint_margin(points, centre)[0]
+    if margin >= 0:
+        assert margin_bound(points, centre) >= margin - 1e-9
+    # a square's margin, about its centre, is half its side: the bound is exact there
+    square = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
+    assert margin_bound(square, np.array([1.0, 1.0])) == pytest.approx(1.0)
+    assert margin_bound(square, np.array([1.5, 1.0])) == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("shape", [mushroom, spike, tube])
+def test_margins_bounded_find_the_same_stable_candidates(shape):
+    """The candidates a bound shows unstable keep it (below the need); the
+    others their exact margin."""
+    v, t = shape()
+    _, centre, covariance = mass_properties(v, t)
+    downs, _, hull = candidate_bases(v, covariance)
+    bounded, needed = _margins(downs, v[hull], centre, PrinterSettings())
+    exact, _ = _margins(downs, v[hull], centre, PrinterSettings(), exact=True)
+    assert ((bounded >= needed) == (exact >= needed)).all()
+    stable = exact >= needed
+    assert (bounded[stable] == exact[stable]).all()
+    assert (bounded != exact).any()  # the bound did spare some hulls
 
 
 @pytest.mark.parametrize("size", [(10, 20, 40), (30, 12, 5), (8, 8, 8)])
