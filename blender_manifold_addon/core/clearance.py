@@ -363,25 +363,77 @@ def clear_layers(grid: CellGrid, layers: int) -> np.ndarray:
     """Per cell of ``grid`` (dense, ``grid.dims``), how many cells away the
     nearest occupied one is (0: occupied; at most ``layers``), counting a step
     to any of the 26 cells around: a point in a cell ``k`` away is at least
-    ``(k - 1)·cell`` from every point, a safe step for a ray."""
-    grown = np.zeros(grid.n_cells, dtype=bool)
-    grown[grid.cells] = True
-    grown = grown.reshape(grid.dims)
-    # per cell, the number of dilations that have not yet reached it: the first that does
-    out = np.zeros(grid.dims, np.uint8)
+    ``(k - 1)·cell`` from every point, a safe step for a ray.
+
+    The occupied cells are grown by the 3×3×3 box ``layers - 1`` times, 64
+    cells to a word along the last axis (an eighth of the bytes of a bool per
+    cell, and each operation on 64 at once), and each cell counts the growths
+    that have not yet reached it in binary, a bit plane per digit."""
+    occupied = np.zeros(grid.n_cells, dtype=bool)
+    occupied[grid.cells] = True
+    grown, last = _packed(occupied.reshape(grid.dims))
+    del occupied
+    planes = [np.zeros_like(grown) for _ in range(int(layers).bit_length())]
     for k in range(1, layers + 1):
-        out += ~grown
-        if k == layers:
-            break
-        for axis in range(3):  # grown by the 3×3×3 box, one axis at a time
-            ahead = [slice(None)] * 3
-            behind = [slice(None)] * 3
-            ahead[axis], behind[axis] = slice(1, None), slice(None, -1)
-            spread = grown.copy()
-            spread[tuple(ahead)] |= grown[tuple(behind)]
-            spread[tuple(behind)] |= grown[tuple(ahead)]
-            grown = spread
+        _add_bits(planes, ~grown)
+        if k < layers:
+            grown = _grow(grown, last)
+    # the counts, a slab of rows at a time (unpacking whole planes would take their
+    # bytes twice over); the padding is counted too, and left out
+    out = np.empty(grid.dims, np.uint8)
+    for lo in range(0, grid.dims[0], 16):
+        rows = slice(lo, lo + 16)
+        out[rows] = sum(_unpacked(plane[rows], grid.dims[2]) << np.uint8(bit)
+                        for bit, plane in enumerate(planes))
     return out
+
+
+_ONE, _TOP = np.uint64(1), np.uint64(63)
+
+
+def _packed(cells: np.ndarray) -> tuple[np.ndarray, np.uint64]:
+    """A 3-D bool array as words (d0, d1, w) of 64 cells along the last axis,
+    cell ``64·j + i`` at bit ``i`` of word ``j``; and the mask of the last
+    word's bits that are cells (the rest are padding, kept 0)."""
+    words = cells.shape[2] // 64 + 1  # (the last bit of a row always padding, for ``_grow``)
+    bits = np.packbits(cells, axis=2, bitorder="little")
+    padded = np.zeros(cells.shape[:2] + (8 * words,), np.uint8)
+    padded[..., :bits.shape[2]] = bits
+    return padded.view("<u8"), np.uint64((1 << (cells.shape[2] - 64 * (words - 1))) - 1)
+
+
+def _unpacked(words: np.ndarray, length: int) -> np.ndarray:
+    """The cells (d0, d1, ``length``) of words made by ``_packed``, as 0 and 1."""
+    return np.unpackbits(words.view(np.uint8), axis=2, count=length, bitorder="little")
+
+
+def _grow(words: np.ndarray, last: np.uint64) -> np.ndarray:
+    """The cells of packed ``words`` grown by one cell all round (the 3×3×3
+    box, one axis at a time)."""
+    for axis in range(2):
+        ahead = [slice(None)] * 3
+        behind = [slice(None)] * 3
+        ahead[axis], behind[axis] = slice(1, None), slice(None, -1)
+        spread = words.copy()
+        spread[tuple(ahead)] |= words[tuple(behind)]
+        spread[tuple(behind)] |= words[tuple(ahead)]
+        words = spread
+    # along the last axis: each bit to its neighbours, across words at their ends (in
+    # the flat array: from one row into the next only a padding bit, cleared after)
+    spread = words | (words << _ONE) | (words >> _ONE)
+    flat, into = words.reshape(-1), spread.reshape(-1)
+    into[1:] |= flat[:-1] >> _TOP
+    into[:-1] |= flat[1:] << _TOP
+    spread[..., -1] &= last
+    return spread
+
+
+def _add_bits(planes: list[np.ndarray], bits: np.ndarray) -> None:
+    """Add ``bits`` (0 or 1 per bit) to the binary counters held a bit plane
+    per digit (least first), in place."""
+    carry = bits
+    for plane in planes:
+        carry, plane[...] = plane & carry, plane ^ carry
 
 
 class _Normals:

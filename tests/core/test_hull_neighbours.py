@@ -139,3 +139,20 @@ def test_clear_layers_bound_the_distance_to_every_point(seed, n, cell):
     nearest = cKDTree(p).query(x)[0]
     assert (nearest >= (k - 1) * cell - 1e-9).all()
     assert (layers[grid.cells] == 0).all() and (np.delete(layers, grid.cells) > 0).all()
+
+
+@settings(deadline=None, max_examples=25)
+@given(seeds, st.integers(1, 60), st.integers(1, 140), st.integers(1, 13))
+def test_clear_layers_are_the_chessboard_distance_in_cells(seed, n, long, layers):
+    """Per cell, the cells to the nearest occupied one (a step to any of the 26
+    around), at most ``layers``: exactly, along a last axis across several
+    64-cell words (the grid's own border included)."""
+    rng = np.random.default_rng(seed)
+    p = rng.uniform(0, 1, (n, 3)) * [6, 4, long]
+    grid = CellGrid(p, 1.0)
+    got = clear_layers(grid, layers)
+    assert got.shape == tuple(grid.dims) and got.dtype == np.uint8
+    cells = np.stack(np.unravel_index(grid.cells, grid.dims), axis=1)
+    every = np.stack(np.unravel_index(np.arange(grid.n_cells), grid.dims), axis=1)
+    chessboard = np.abs(every[:, None] - cells[None]).max(axis=2).min(axis=1)
+    assert got.ravel().tolist() == np.minimum(chessboard, layers).tolist()
