@@ -29,23 +29,18 @@ from .vectors import row_norms
 CHUNK = 1 << 10
 
 
-class EdgeGraph:
-    """The mesh's edges as adjacency lists (CSR) with their lengths, and
-    across every edge a link between the two corners opposite it, as long as
-    the straight line between them with the two triangles unfolded flat, where
-    that line crosses the edge: paths then run in twice as many directions,
-    and zigzag far less than along edges alone (on a mesh of long, thin
-    triangles, edges alone give half as much again as the true distance)."""
+class Links:
+    """Links between the vertices as adjacency lists (CSR), made from
+    ``triangles``: the links leaving vertex ``i`` reach ``next[start[i]:start[i
+    + 1]]``, ``length`` long. Along every edge, and across every edge a link
+    between the two corners opposite it, as long as the straight line between
+    them with the two triangles unfolded flat, where that line crosses the
+    edge: paths then run in twice as many directions, and zigzag far less than
+    along edges alone (on a mesh of long, thin triangles, edges alone give
+    half as much again as the true distance)."""
 
     def __init__(self, vertices: np.ndarray, triangles: np.ndarray):
-        self.vertices = np.asarray(vertices, float)
-        self.triangles = np.asarray(triangles, np.int64)
-
-    @cached_property
-    def _links(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(start, next, length): built on first use, since most pieces have
-        no pair to search."""
-        v, tri = self.vertices, self.triangles
+        v, tri = vertices, triangles
         a, b = tri.ravel(), tri[:, [1, 2, 0]].ravel()
         c, d, across = unfolded(v, tri)
         length = row_norms(v[a] - v[b])
@@ -57,25 +52,87 @@ class EdgeGraph:
         key = (a * n + b)[order]
         starts = run_starts(key)[:-1]
         key = key[starts]
-        length = np.minimum.reduceat(length[order], starts) if len(key) else length
-        return np.searchsorted(key // n, np.arange(n + 1)), key % n, length
-
-    @property
-    def start(self) -> np.ndarray:
-        return self._links[0]
-
-    @property
-    def next(self) -> np.ndarray:
-        return self._links[1]
-
-    @property
-    def length(self) -> np.ndarray:
-        return self._links[2]
+        self.length = np.minimum.reduceat(length[order], starts) if len(key) else length
+        self.start, self.next = np.searchsorted(key // n, np.arange(n + 1)), key % n
 
     @cached_property
     def band(self) -> float:
         """The lengths of the links a search expands per round: the median link."""
         return float(np.median(self.length)) if len(self.length) else 1.0
+
+
+class EdgeGraph:
+    """The links of a mesh (``Links``): all of them (``links``, built on first
+    use, since most pieces have no pair to search), or those around a few
+    places (``around``)."""
+
+    def __init__(self, vertices: np.ndarray, triangles: np.ndarray):
+        self.vertices = np.asarray(vertices, float)
+        self.triangles = np.asarray(triangles, np.int64)
+        #: triangles the local links (``around``) have been made of so far
+        self.taken = 0
+        self._cells = None  # the grid ``_near`` marks, set on its first use
+
+    @cached_property
+    def links(self) -> Links:
+        return Links(self.vertices, self.triangles)
+
+    @property
+    def start(self) -> np.ndarray:
+        return self.links.start
+
+    @property
+    def next(self) -> np.ndarray:
+        return self.links.next
+
+    @property
+    def length(self) -> np.ndarray:
+        return self.links.length
+
+    def around(self, centre: np.ndarray, radius: np.ndarray) -> Links:
+        """Links as ``links`` has them for every vertex within ``radius[k]`` of
+        some ``centre[k]`` (others may lack some): made of the triangles at
+        those vertices and those across their edges, which hold every link
+        they have. Once such local links have been made of half as many
+        triangles as the mesh has, all of them instead (and from then on)."""
+        if "links" in self.__dict__:
+            return self.links
+        tri = self.triangles
+        near = self._near(centre, radius)
+        at = near[tri[:, 0]] | near[tri[:, 1]] | near[tri[:, 2]]
+        # and the triangles across their edges: those at any of their corners
+        ring = np.zeros(len(self.vertices), bool)
+        ring[tri[at]] = True
+        sub = tri[ring[tri[:, 0]] | ring[tri[:, 1]] | ring[tri[:, 2]]]
+        self.taken += len(sub)
+        if 2 * self.taken >= len(tri):
+            return self.links
+        return Links(self.vertices, sub)
+
+    def _near(self, centre: np.ndarray, radius: np.ndarray) -> np.ndarray:
+        """Per vertex: whether it lies in a cell of a grid over the mesh's box
+        that the box of a ball (``centre``, ``radius``) reaches (every vertex
+        in the balls, and some more). The cells are as wide as the first
+        call's median radius, halved (at most 256 to a side), each vertex's cell kept."""
+        v = self.vertices
+        if self._cells is None:
+            lo, hi = v.min(axis=0), v.max(axis=0)
+            cell = max(float(np.median(radius)) / 2, float((hi - lo).max()) / 256, 1e-300)
+            dims = np.floor((hi - lo) / cell).astype(np.int64) + 1
+            ijk = np.minimum(np.floor((v - lo) / cell).astype(np.int64), dims - 1)
+            self._cells = lo, cell, dims, (ijk[:, 0] * dims[1] + ijk[:, 1]) * dims[2] + ijk[:, 2]
+        lo, cell, dims, key = self._cells
+        first, last = (np.clip(np.floor((centre + sign * radius[:, None] - lo) / cell), 0, dims - 1
+                               ).astype(np.int64) for sign in (-1, 1))
+        size = last - first + 1
+        count = size.prod(axis=1)
+        ball = np.repeat(np.arange(len(centre)), count)
+        r = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+        ijk = first[ball] + np.stack([r // (size[ball, 1] * size[ball, 2]),
+                                      r // size[ball, 2] % size[ball, 1], r % size[ball, 2]], 1)
+        marked = np.zeros(int(np.prod(dims)), bool)
+        marked[(ijk[:, 0] * dims[1] + ijk[:, 1]) * dims[2] + ijk[:, 2]] = True
+        return marked[key]
 
 
 def unfolded(v: np.ndarray, triangles: np.ndarray
@@ -116,15 +173,25 @@ def close_along(graph: EdgeGraph, p: np.ndarray, fa: np.ndarray, q: np.ndarray,
     ``fa[k]``) to ``q[k]`` (on ``fb[k]``) is at most ``limit[k]`` long.
     Without ``legs`` the straight legs between the points and the corners of
     their triangles count nothing: the path runs from a corner of ``fa`` to
-    one of ``fb``, at most two triangles' sizes shorter than the true one."""
+    one of ``fb``, at most two triangles' sizes shorter than the true one.
+    Only the links around the pairs are made (``EdgeGraph.around``): a search
+    admits only vertices x with |c - x| + |x - q| within its limit and slack
+    (c a corner of ``fa``), within half of that of the midpoint of c and q."""
     out = np.zeros(len(p), bool)
+    if not len(p):
+        return out
+    v, tri = graph.vertices, graph.triangles
+    start_leg = np.linalg.norm(v[tri[fa]] - p[:, None], axis=2).max(axis=1)
+    slack = 0.0 if legs else np.linalg.norm(v[tri[fb]] - q[:, None], axis=2).max(axis=1)
+    reach = (limit + slack + start_leg) / 2
+    links = graph.around((p + q) / 2, reach + 1e-6 * (1 + reach))  # (and a hair for rounding)
     for lo in range(0, len(p), CHUNK):
         s = slice(lo, lo + CHUNK)
-        out[s] = _close_along(graph, p[s], fa[s], q[s], fb[s], limit[s], legs)
+        out[s] = _close_along(graph, links, p[s], fa[s], q[s], fb[s], limit[s], legs)
     return out
 
 
-def _close_along(graph, p, fa, q, fb, limit, legs):
+def _close_along(graph, links, p, fa, q, fb, limit, legs):
     v, tri = graph.vertices, graph.triangles
     n_v, m = len(v), len(p)
     # the corners of fb, the leg from each to q, and the least still to go
@@ -158,7 +225,7 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
     seen_key, seen_g = np.zeros(0, np.int64), np.zeros(0)
     # entries expanded per round: those within a band of the least estimate of their
     # pair (A* by bands), so that few are reached first by a longer path
-    band = graph.band
+    band = links.band
     while len(pair):
         # one entry per (pair, vertex), the shortest, and only where it beats what is known
         key = pair * n_v + at
@@ -186,10 +253,10 @@ def _close_along(graph, p, fa, q, fb, limit, legs):
         wait = ~now
         pair_w, at_w, g_w, f_w = pair[wait], at[wait], g[wait], f[wait]
         pair, at, g = pair[now], at[now], g[now]
-        count = graph.start[at + 1] - graph.start[at]
-        edge = np.repeat(graph.start[at] - np.cumsum(count) + count, count) + np.arange(count.sum())
-        pair, at, g, f = admit(np.repeat(pair, count), graph.next[edge],
-                               np.repeat(g, count) + graph.length[edge])
+        count = links.start[at + 1] - links.start[at]
+        edge = np.repeat(links.start[at] - np.cumsum(count) + count, count) + np.arange(count.sum())
+        pair, at, g, f = admit(np.repeat(pair, count), links.next[edge],
+                               np.repeat(g, count) + links.length[edge])
         wait = ~found[pair_w]
         pair, at = np.r_[pair_w[wait], pair], np.r_[at_w[wait], at]
         g, f = np.r_[g_w[wait], g], np.r_[f_w[wait], f]

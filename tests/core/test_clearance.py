@@ -132,6 +132,32 @@ def test_paths_along_a_box_are_no_shorter_than_around_it():
     assert close_along(graph, p, fa, q, fb, np.array([20 * 1.06]))[0]
 
 
+def links_of(links, vertex):
+    """The links leaving ``vertex``: (next vertex, length) pairs, sorted."""
+    span = slice(links.start[vertex], links.start[vertex + 1])
+    return sorted(zip(links.next[span].tolist(), links.length[span].tolist()))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_links_around_a_few_places_are_those_of_the_whole_mesh(seed):
+    """Every vertex within the balls keeps every link it has in the whole
+    mesh's graph, to the last bit (and the local links take fewer triangles)."""
+    v, t = torus(20.0, 6.0, n=96, m=48)
+    rng = np.random.default_rng(seed)
+    centre = v[rng.integers(len(v), size=3)] + rng.normal(0, 1, (3, 3))
+    radius = rng.uniform(1, 4, 3)
+    graph = EdgeGraph(v, t)
+    local = graph.around(centre, radius)
+    assert 0 < graph.taken < len(t) / 2
+    inside = np.flatnonzero((np.linalg.norm(v[:, None] - centre, axis=2) <= radius).any(axis=1))
+    assert len(inside)
+    for k in inside:
+        assert links_of(local, k) == links_of(graph.links, k)
+    # and once half the mesh has been taken, all of it
+    assert graph.around(v.mean(axis=0)[None], np.array([100.0])) is graph.links
+    assert graph.around(centre, radius) is graph.links
+
+
 def test_the_search_finds_the_shortest_path_through_the_links():
     """Against scipy's Dijkstra on the same links: a path within the limit is
     found exactly when the shortest one (leg, links, leg) is within it."""
