@@ -51,7 +51,7 @@ from .detour import EdgeGraph, close_along
 from .findings import WARNING, Finding, worst_per_region
 from .neighbours import MAX_PAIRS, CellGrid, stable_order
 from .printer import PrinterSettings
-from .vectors import row_norms
+from .vectors import column_bounds, row_norms
 
 MAX_SAMPLES = 2_000_000
 #: cells of the grid the bores' rays skip through, at most (one byte each)
@@ -478,7 +478,7 @@ def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
     reach = settings.min_bore
     s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples, memory)
     h, n = s.spacing, len(s.points)
-    lo, hi = s.points.min(axis=0), s.points.max(axis=0)
+    lo, hi = column_bounds(s.points)
     # cells of two spacings, larger if the box would hold more than MAX_CELLS of them
     cell = max(BORE_CELL * h, float(np.prod(hi - lo + 4 * BORE_CELL * h) / MAX_CELLS) ** (1 / 3))
     nrm = _Normals(normals, s.face)

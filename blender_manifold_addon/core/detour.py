@@ -23,7 +23,7 @@ import numpy as np
 
 from .findings import edge_neighbours
 from .neighbours import run_starts, stable_order
-from .vectors import row_norms
+from .vectors import column_bounds, row_norms
 
 #: pairs searched at once (each holds the front of its ellipse)
 CHUNK = 1 << 10
@@ -116,7 +116,7 @@ class EdgeGraph:
         call's median radius, halved (at most 256 to a side), each vertex's cell kept."""
         v = self.vertices
         if self._cells is None:
-            lo, hi = v.min(axis=0), v.max(axis=0)
+            lo, hi = column_bounds(v)
             cell = max(float(np.median(radius)) / 2, float((hi - lo).max()) / 256, 1e-300)
             dims = np.floor((hi - lo) / cell).astype(np.int64) + 1
             ijk = np.minimum(np.floor((v - lo) / cell).astype(np.int64), dims - 1)

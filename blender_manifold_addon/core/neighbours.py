@@ -19,7 +19,7 @@ from itertools import product
 
 import numpy as np
 
-from .vectors import row_norms
+from .vectors import column_bounds, row_norms
 
 #: queries whose cells are looked up at once
 CHUNK = 1 << 15
@@ -96,8 +96,7 @@ class CellGrid:
         if not cell > 0:
             raise ValueError(f"the cell size must be positive, not {cell}")
         self.cell = float(cell)
-        lo = self.points.min(axis=0) if len(self.points) else np.zeros(3)
-        hi = self.points.max(axis=0) if len(self.points) else np.zeros(3)
+        lo, hi = column_bounds(self.points) if len(self.points) else (np.zeros(3),) * 2
         # two empty cells of border all round: a query clipped into the inner
         # one is farther than a cell from every point, and its neighbours exist
         self.origin = lo - 2 * self.cell

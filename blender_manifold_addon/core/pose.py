@@ -32,6 +32,7 @@ from .overhang import face_frames, overhang, support_areas
 from .printer import PrinterSettings
 from .stability import footprint_margin, margin_bound, mass_properties
 from .support import Support
+from .vectors import column_bounds
 
 MODES = ("model", "stand", "auto")
 
@@ -83,7 +84,7 @@ def rotation_down(down: np.ndarray) -> np.ndarray:
 
 def placement(rotated: np.ndarray, settings: PrinterSettings) -> np.ndarray:
     """The move that puts ``rotated`` on the bed, centred."""
-    lo, hi = rotated.min(axis=0), rotated.max(axis=0)
+    lo, hi = column_bounds(rotated)
     bed = np.asarray(settings.bed_size, float)
     return np.array([bed[0] / 2 - (lo[0] + hi[0]) / 2, bed[1] / 2 - (lo[1] + hi[1]) / 2, -lo[2]])
 

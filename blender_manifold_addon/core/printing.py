@@ -20,6 +20,7 @@ from .overhang import Overhang, face_frames, overhang
 from .pose import Pose, choose, placement
 from .printer import PRINT_SIZE_MM, PrinterSettings
 from .stability import Stability, mass_properties, stability
+from .vectors import column_bounds
 
 
 class Clock:
@@ -40,13 +41,19 @@ class ScaleError(MeshError):
     element = "none"
 
 
+def sizes(points: np.ndarray) -> np.ndarray:
+    """The box of ``points`` (m, 3), m > 0: its size along each axis."""
+    lo, hi = column_bounds(points)
+    return hi - lo
+
+
 def scaled(vertices: np.ndarray, mm_per_unit: float, fit_mm: float | None
            ) -> tuple[np.ndarray, float]:
     """``vertices`` in millimetres, their longest side ``fit_mm`` if given, and
     the millimetres per unit that makes; a ``ScaleError`` if the print would
     be smaller or larger than the checks take."""
     v = np.asarray(vertices, float)
-    extent = float(np.ptp(v, axis=0).max()) if len(v) else 0.0
+    extent = float(sizes(v).max()) if len(v) else 0.0
     if not (np.isfinite(extent) and extent > 0):
         raise ScaleError(f"the solid's extent is {extent:g}: nothing to print")
     if fit_mm is not None:
@@ -152,7 +159,7 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     clock("pose")
     rotated = mm @ chosen.rotation.T
     if fit_mm is not None:  # the posed piece's longest side, exactly
-        factor = fit_mm / float(np.ptp(rotated, axis=0).max())
+        factor = fit_mm / float(sizes(rotated).max())
         rotated, mm_per_unit = rotated * factor, mm_per_unit * factor
     chosen.translation = placement(rotated, settings)
     posed = rotated + chosen.translation
@@ -167,7 +174,7 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     clock("bores")
     gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory, graph)
     clock("gaps")
-    size = np.ptp(posed, axis=0)
+    size = sizes(posed)
     wall = None if thinnest_wall is None else thinnest_wall * mm_per_unit
     findings = (bed_findings(size, settings) + wall_findings(wall, settings)
                 + stand.findings(settings)

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .neighbours import MAX_PAIRS, run_starts, runs
+from .vectors import column_bounds
 
 #: a column starts at least this far (mm) below its overhang: the face it
 #: hangs from, and its neighbours, are not what it stands on
@@ -91,14 +92,14 @@ def below(posed: np.ndarray, triangles: np.ndarray, normals: np.ndarray, x: np.n
     lo, z_lo = lo[:, :2], lo[:, 2]
     # cells about as wide as a face looking up (their median bounding box), wider
     # where a few large faces would otherwise cover more than MAX_PAIRS cells
-    cell = max(float(np.median((hi - lo).max(axis=1))), 1e-9)
-    origin = np.minimum(lo.min(axis=0), x[:, :2].min(axis=0))
+    cell = max(float(np.median(np.maximum(hi[:, 0] - lo[:, 0], hi[:, 1] - lo[:, 1]))), 1e-9)
+    origin = np.minimum(column_bounds(lo)[0], column_bounds(x[:, :2])[0])
     while True:
         i0, i1 = (np.floor((b - origin) / cell).astype(np.int64) for b in (lo, hi))
         if ((i1 - i0 + 1).prod(axis=1).sum()) <= max(MAX_PAIRS, 4 * len(up)):
             break
         cell *= 2
-    span = np.floor((np.maximum(hi.max(axis=0), x[:, :2].max(axis=0)) - origin) / cell)
+    span = np.floor((np.maximum(column_bounds(hi)[1], column_bounds(x[:, :2])[1]) - origin) / cell)
     width = int(span[1]) + 1
     # every face in each cell its bounding box covers, by cell and then by height
     nx, ny = i1[:, 0] - i0[:, 0] + 1, i1[:, 1] - i0[:, 1] + 1

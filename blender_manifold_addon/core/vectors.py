@@ -53,6 +53,14 @@ def row_norms(x: np.ndarray) -> np.ndarray:
     return np.sqrt(out, out=out)
 
 
+def column_bounds(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``x.min(axis=0)`` and ``x.max(axis=0)`` of an (m, k) array (m > 0), a
+    column at a time: the same values, several times faster for few columns
+    (numpy reduces the rows k elements at a time)."""
+    return (np.array([x[:, k].min() for k in range(x.shape[1])]),
+            np.array([x[:, k].max() for k in range(x.shape[1])]))
+
+
 def gather(arrays: Sequence[np.ndarray], index: np.ndarray,
            dtype: DTypeLike = np.float64) -> np.ndarray:
     """(len(arrays), len(index)) array of ``arrays[k][index]``."""
