@@ -96,16 +96,17 @@ class Samples:
     spacing: float
 
 
-def _corner_first(p: np.ndarray) -> np.ndarray:
-    """The triangles' corners turned so that the first has the angle closest
-    to a right angle (the two edges at it span the least parallelogram)."""
+def squarest_corner(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Per triangle, its corner (0, 1, 2) with the angle closest to a right
+    angle (the two edges at it span the least parallelogram): where
+    ``surface_samples`` lays its grids from, at any spacing."""
+    p = vertices[triangles]
     sines = []
     for k in range(3):
         e0, e1 = p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]
         sines.append(row_norms(np.cross(e0, e1))
                      / np.maximum(row_norms(e0) * row_norms(e1), 1e-300))
-    first = np.argmax(sines, axis=0)
-    return p[np.arange(len(p))[:, None], (first[:, None] + np.arange(3)) % 3]
+    return np.argmax(sines, axis=0).astype(np.int8)
 
 
 def _cuts(widths: np.ndarray, spacing: float) -> np.ndarray:
@@ -170,7 +171,8 @@ def check_memory(n_samples: int, spacing: float, limit: int | None = None) -> No
 
 
 def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
-                    max_samples: int = MAX_SAMPLES, memory: int | None = None) -> Samples:
+                    max_samples: int = MAX_SAMPLES, memory: int | None = None,
+                    squarest: np.ndarray | None = None) -> Samples:
     """Samples at most about ``spacing`` apart (coarser if more than
     ``max_samples``): per triangle the cell centres of a grid along the two
     edges at its squarest corner, so a sliver gets a row, not a square.
@@ -178,8 +180,13 @@ def surface_samples(vertices: np.ndarray, triangles: np.ndarray, spacing: float,
     triangles may have twice as many samples as triangles (a budget of one
     per triangle would leave only the widest triangle's spacing, too coarse
     for the rest).
-    ``memory`` bounds the bytes the check may use (``check_memory``)."""
-    p = _corner_first(vertices[triangles])
+    ``memory`` bounds the bytes the check may use (``check_memory``);
+    ``squarest``: ``squarest_corner(vertices, triangles)``, if already found."""
+    if squarest is None:
+        squarest = squarest_corner(vertices, triangles)
+    # the corners, the squarest first
+    turned = (squarest[:, None] + np.arange(3)) % 3
+    p = vertices[np.take_along_axis(triangles, turned, axis=1)]
     widths = np.sqrt(2) * row_norms((p[:, 1:] - p[:, :1]).reshape(-1, 3)).reshape(-1, 2)
     most = max(max_samples, 2 * len(p))
     cuts = _cuts(widths, spacing)
@@ -309,13 +316,14 @@ def apart(graph: EdgeGraph, p: np.ndarray, fa: np.ndarray, q: np.ndarray, fb: np
 
 def gaps(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
          settings: PrinterSettings, max_samples: int = MAX_SAMPLES,
-         memory: int | None = None, graph: EdgeGraph | None = None) -> Clearance:
+         memory: int | None = None, graph: EdgeGraph | None = None,
+         squarest: np.ndarray | None = None) -> Clearance:
     """Gaps narrower than 2·``min_gap`` between walls facing each other
     across air, far apart along the surface (``GAP_DETOUR``); ``graph``, the
-    mesh's edges, if already built."""
+    mesh's edges, and ``squarest`` (``squarest_corner``), if already made."""
     graph = graph or EdgeGraph(vertices, triangles)
     r = settings.min_gap
-    s = surface_samples(vertices, triangles, r / 2, max_samples, memory)
+    s = surface_samples(vertices, triangles, r / 2, max_samples, memory, squarest)
     grid = CellGrid(s.points, GAP_CELL * r, normals[s.face])
     n = len(s.points)
     width, other_face = np.full(n, np.inf), np.full(n, -1)
@@ -471,12 +479,15 @@ def _arrivals(grid: CellGrid, x: np.ndarray, rays: np.ndarray, nrm: "_Normals", 
 
 def bores(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
           settings: PrinterSettings, max_samples: int = MAX_SAMPLES,
-          memory: int | None = None, graph: EdgeGraph | None = None) -> Clearance:
+          memory: int | None = None, graph: EdgeGraph | None = None,
+          squarest: np.ndarray | None = None) -> Clearance:
     """Widths of passages, along normals, up to ``min_bore``, between
-    walls far apart along the surface (``BORE_DETOUR``)."""
+    walls far apart along the surface (``BORE_DETOUR``); ``graph`` and
+    ``squarest`` as for ``gaps``."""
     graph = graph or EdgeGraph(vertices, triangles)
     reach = settings.min_bore
-    s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples, memory)
+    s = surface_samples(vertices, triangles, settings.min_bore / 10, max_samples, memory,
+                        squarest)
     h, n = s.spacing, len(s.points)
     lo, hi = column_bounds(s.points)
     # cells of two spacings, larger if the box would hold more than MAX_CELLS of them

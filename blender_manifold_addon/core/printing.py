@@ -168,11 +168,15 @@ def check_print(vertices: np.ndarray, triangles: np.ndarray,
     clock("overhang")
     stand = stability(posed, triangles, settings, mass_properties(posed, triangles)[1])
     clock("stability")
-    graph = EdgeGraph(posed, triangles)  # paths along the surface, for both
+    # paths along the surface, and the corners the samples are laid from, for both
+    graph = EdgeGraph(posed, triangles)
+    squarest = clearance.squarest_corner(posed, triangles)
     # the bores first: their result, of fewer samples, is held while the gaps are sought
-    bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory, graph)
+    bore = clearance.bores(posed, triangles, frames[0], settings, max_samples, memory, graph,
+                           squarest)
     clock("bores")
-    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory, graph)
+    gap = clearance.gaps(posed, triangles, frames[0], settings, max_samples, memory, graph,
+                         squarest)
     clock("gaps")
     size = sizes(posed)
     wall = None if thinnest_wall is None else thinnest_wall * mm_per_unit

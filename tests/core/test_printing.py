@@ -12,7 +12,7 @@ from scipy.spatial import cKDTree
 
 from blender_manifold_addon.core import clearance
 from blender_manifold_addon.core.budget import BudgetError
-from blender_manifold_addon.core.clearance import surface_samples
+from blender_manifold_addon.core.clearance import squarest_corner, surface_samples
 from blender_manifold_addon.core.overhang import face_frames, overhang
 from blender_manifold_addon.core.pose import KEEP_MODEL, choose, rotation_down
 from blender_manifold_addon.core.printer import PrinterSettings
@@ -494,3 +494,25 @@ def test_a_tall_piece_needs_a_wider_margin():
     assert any("needs 1.57 mm inside" in f.message for f in report.findings)
     _, flat = check_print(*box((0, 0, 0), (2, 2, 10)), pose="model")
     assert flat.stability.stable and flat.stability.needed_mm == 1.0
+
+
+@settings(deadline=None, max_examples=30)
+@given(st.integers(0, 2 ** 32 - 1))
+def test_samples_start_from_the_squarest_corner_however_found(seed):
+    """The corner whose angle is nearest a right angle, and the same samples
+    from it whether found beforehand (as the print checks share it) or not."""
+    rng = np.random.default_rng(seed)
+    v = rng.normal(size=(30, 3)) * rng.uniform(0.5, 5, 3)
+    t = np.array([rng.choice(30, 3, replace=False) for _ in range(20)])
+    first = squarest_corner(v, t)
+    p = v[t]
+    sine = [np.linalg.norm(np.cross(p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]),
+                           axis=1) / (np.linalg.norm(p[:, (k + 1) % 3] - p[:, k], axis=1)
+                                      * np.linalg.norm(p[:, (k + 2) % 3] - p[:, k], axis=1))
+            for k in range(3)]
+    sine = np.array(sine).T
+    assert (sine[np.arange(len(t)), first] >= sine.max(axis=1) - 1e-12).all()
+    right = np.array([[0.0, 0, 0], [3, 0, 0], [0, 4, 0]])
+    assert squarest_corner(right, np.array([[1, 2, 0]])).tolist() == [2]
+    a, b = surface_samples(v, t, 0.3), surface_samples(v, t, 0.3, squarest=first)
+    assert a.points.tobytes() == b.points.tobytes() and a.face.tolist() == b.face.tolist()
