@@ -77,18 +77,6 @@ class EdgeGraph:
     def links(self) -> Links:
         return Links(self.vertices, self.triangles)
 
-    @property
-    def start(self) -> np.ndarray:
-        return self.links.start
-
-    @property
-    def next(self) -> np.ndarray:
-        return self.links.next
-
-    @property
-    def length(self) -> np.ndarray:
-        return self.links.length
-
     def around(self, centre: np.ndarray, radius: np.ndarray) -> Links:
         """Links as ``links`` has them for every vertex within ``radius[k]`` of
         some ``centre[k]`` (others may lack some): made of the triangles at

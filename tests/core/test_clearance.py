@@ -171,8 +171,9 @@ def test_the_search_finds_the_shortest_path_through_the_links():
     weights = rng.dirichlet(np.ones(3), size=(2, 200))
     p = np.einsum("ij,ijk->ik", weights[0], v[t[fa]])
     q = np.einsum("ij,ijk->ik", weights[1], v[t[fb]])
-    source = np.repeat(np.arange(len(v)), np.diff(graph.start))
-    links = csr_matrix((graph.length, (source, graph.next)), shape=(len(v), len(v)))
+    whole = graph.links
+    source = np.repeat(np.arange(len(v)), np.diff(whole.start))
+    links = csr_matrix((whole.length, (source, whole.next)), shape=(len(v), len(v)))
     between = dijkstra(links, indices=np.arange(len(v)))
     for legs in (True, False):
         shortest = np.array([min(legs * np.linalg.norm(p[k] - v[a]) + between[a, b]
